@@ -1,0 +1,50 @@
+"""Errors raised by leafgrip: bad input names its parameter and bound; solver failures carry a residual."""
+
+from __future__ import annotations
+
+
+class ParameterError(ValueError):
+    """An input outside its valid range.
+
+    ``parameter`` names the offending input, ``value`` is what was given and ``bound`` says which
+    bound it broke, e.g. ``"> 0"`` or ``"distance between supports < finger length 1"``.
+    """
+
+    def __init__(self, parameter: str, value, bound: str, detail: str = ""):
+        self.parameter = parameter
+        self.value = value
+        self.bound = bound
+        message = f"{parameter} = {value!r} is invalid: must be {bound}"
+        if detail:
+            message += f" ({detail})"
+        super().__init__(message)
+
+
+class ConvergenceError(RuntimeError):
+    """A solve that did not converge; ``residual`` is the largest residual it reached."""
+
+    def __init__(self, message: str, residual: float):
+        self.residual = float(residual)
+        super().__init__(f"{message} (residual {self.residual:.3e})")
+
+
+class BranchError(ConvergenceError):
+    """The solver converged to an equilibrium on the other buckling branch than the one asked for."""
+
+
+def require_finite(name: str, value) -> float:
+    """``value`` as a float, or a ParameterError when it is not a finite real number."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(name, value, "a real number") from None
+    if v != v or v in (float("inf"), float("-inf")):
+        raise ParameterError(name, value, "finite")
+    return v
+
+
+def require_positive(name: str, value) -> float:
+    v = require_finite(name, value)
+    if v <= 0.0:
+        raise ParameterError(name, value, "> 0")
+    return v

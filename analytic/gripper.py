@@ -1,0 +1,197 @@
+"""The two-finger gripper of MODEL.md: supports from the model and stroke, arrangements of the fingers.
+
+Frame: gripper axis along x. Upper finger: base at ``(0, +y0)``, drive at ``(L - d, 0)`` clamped
+parallel to the axis; ``d`` is the stroke. Model 1 "clamped-pinned": pinned base. Model 2
+"clamped-clamped": base clamped at ``theta(0) = +phi0`` (radians, positive away from the axis).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ParameterError, require_finite
+from .finger import Finger, Support
+from .rod import DEFAULT_TOL, BendLine, solve_finger
+
+MODELS = ("clamped-pinned", "clamped-clamped")
+ARRANGEMENTS = ("symmetric", "transposed", "custom")
+BASE_SIDES = ("left", "right")
+
+
+def _check_model(model, phi0, name_model, name_phi0):
+    if model not in MODELS:
+        raise ParameterError(name_model, model, f"one of {MODELS}")
+    if model == "clamped-pinned":
+        if phi0 is not None:
+            raise ParameterError(name_phi0, phi0, "None for the clamped-pinned model (the base angle is free)")
+        return None
+    phi0 = 0.0 if phi0 is None else require_finite(name_phi0, phi0)
+    if not abs(phi0) < np.pi / 2:
+        raise ParameterError(name_phi0, phi0, "in (-pi/2, pi/2) rad")
+    return phi0
+
+
+def _check_y0(y0, name):
+    y0 = require_finite(name, y0)
+    if y0 < 0.0:
+        raise ParameterError(name, y0, ">= 0 (the base sits on its own side of the axis)")
+    return y0
+
+
+def _check_span(finger: Finger, y0: float, stroke: float, span_length: float, name_y0: str):
+    """Supports closer than the finger length: sqrt((L - d)^2 + y0^2) < L."""
+    dist = float(np.hypot(span_length - stroke, y0))
+    if not dist < finger.length:
+        d_min = span_length - np.sqrt(max(finger.length**2 - y0**2, 0.0))
+        raise ParameterError("stroke", stroke,
+                             f"> {d_min:.6g} so that the supports are closer than the finger length "
+                             f"{finger.length:g} (distance {dist:.6g} with {name_y0} = {y0:g})")
+
+
+@dataclass(frozen=True)
+class LowerFinger:
+    """The lower finger of a ``custom`` arrangement, described like an upper finger and then placed.
+
+    finger, model, y0 (length), phi0 (rad, positive away from the axis), branch (+1: away from the
+    axis). base_side "left": base at ``(0, -y0)``, drive at ``(L - d, 0)`` (mirror placement); "right":
+    base at ``(L - d, -y0)``, drive at ``(0, 0)`` (transposed placement). L is the upper finger's length.
+    """
+
+    finger: Finger
+    model: str
+    y0: float
+    phi0: float | None = None
+    branch: int = 1
+    base_side: str = "left"
+
+    def __post_init__(self):
+        if not isinstance(self.finger, Finger):
+            raise ParameterError("lower.finger", self.finger, "a Finger")
+        object.__setattr__(self, "phi0", _check_model(self.model, self.phi0, "lower.model", "lower.phi0"))
+        object.__setattr__(self, "y0", _check_y0(self.y0, "lower.y0"))
+        if self.branch not in (1, -1):
+            raise ParameterError("lower.branch", self.branch, "+1 or -1")
+        if self.base_side not in BASE_SIDES:
+            raise ParameterError("lower.base_side", self.base_side, f"one of {BASE_SIDES}")
+
+
+@dataclass(frozen=True)
+class GripperConfig:
+    """A two-finger gripper in the load condition (MODEL.md).
+
+    model: "clamped-pinned" (Model 1) or "clamped-clamped" (Model 2). y0: base offset from the axis
+    (length, >= 0). stroke: d, shortening of the span, drive at x = L - d (length). finger: the upper
+    finger (and the lower one unless ``arrangement="custom"``). phi0: base clamp angle of Model 2 (rad;
+    None means 0); must be None for Model 1. arrangement: "symmetric" (lower = mirror image),
+    "transposed" (lower = upper rotated 180 degrees about ((L - d)/2, 0)) or "custom" (``lower`` gives
+    the lower finger). branch: +1 the upper finger bows away from the axis, -1 towards it.
+    """
+
+    model: str
+    y0: float
+    stroke: float
+    finger: Finger
+    phi0: float | None = None
+    arrangement: str = "symmetric"
+    branch: int = 1
+    lower: LowerFinger | None = None
+
+    def __post_init__(self):
+        if not isinstance(self.finger, Finger):
+            raise ParameterError("finger", self.finger, "a Finger")
+        object.__setattr__(self, "phi0", _check_model(self.model, self.phi0, "model", "phi0"))
+        object.__setattr__(self, "y0", _check_y0(self.y0, "y0"))
+        stroke = require_finite("stroke", self.stroke)
+        L = self.finger.length
+        if stroke <= 0.0:
+            raise ParameterError("stroke", self.stroke, "> 0")
+        if stroke >= L:
+            raise ParameterError("stroke", self.stroke, f"< finger length {L:g}")
+        object.__setattr__(self, "stroke", stroke)
+        if self.branch not in (1, -1):
+            raise ParameterError("branch", self.branch, "+1 or -1")
+        if self.arrangement not in ARRANGEMENTS:
+            raise ParameterError("arrangement", self.arrangement, f"one of {ARRANGEMENTS}")
+        if self.arrangement == "custom":
+            if not isinstance(self.lower, LowerFinger):
+                raise ParameterError("lower", self.lower, "a LowerFinger for the custom arrangement")
+        elif self.lower is not None:
+            raise ParameterError("lower", self.lower, f"None for the {self.arrangement} arrangement")
+        _check_span(self.finger, self.y0, stroke, L, "y0")
+        if self.lower is not None:
+            _check_span(self.lower.finger, self.lower.y0, stroke, L, "lower.y0")
+
+    @property
+    def span(self) -> float:
+        """x of the drive support of the upper finger, L - d (length)."""
+        return self.finger.length - self.stroke
+
+    @property
+    def span_center(self) -> np.ndarray:
+        """Centre of the span ((L - d)/2, 0): the centre of the transposed arrangement's half turn."""
+        return np.array([0.5 * self.span, 0.0])
+
+    def with_stroke(self, stroke) -> "GripperConfig":
+        """The same gripper at another stroke."""
+        from dataclasses import replace
+        return replace(self, stroke=stroke)
+
+
+def upper_supports(model: str, y0: float, phi0: float | None, span: float) -> tuple[Support, Support]:
+    """Base and drive supports of a finger placed as the upper finger of MODEL.md."""
+    base = Support(0.0, y0, None if model == "clamped-pinned" else phi0)
+    return base, Support(span, 0.0, 0.0)
+
+
+def _solve_upper_style(finger, model, y0, phi0, span, branch, guess, tol) -> BendLine:
+    base, drive = upper_supports(model, y0, phi0, span)
+    return solve_finger(finger, base, drive, branch=branch, guess=guess, tol=tol)
+
+
+def bend_lines(config: GripperConfig, tol: float = DEFAULT_TOL,
+               guess: tuple[BendLine, BendLine] | None = None) -> tuple[BendLine, BendLine]:
+    """Load-condition bend lines ``(upper, lower)`` of both fingers (MODEL.md arrangements).
+
+    ``guess``: the bend lines of the same gripper at a nearby stroke, to warm-start the solver.
+    """
+    if not isinstance(config, GripperConfig):
+        raise ParameterError("config", config, "a GripperConfig")
+    g_upper = g_lower = None
+    if guess is not None:
+        g_upper = guess[0]
+        if config.arrangement == "custom":
+            g_lower = _unplace(guess[1], config.lower.base_side)
+    upper = _solve_upper_style(config.finger, config.model, config.y0, config.phi0, config.span,
+                               config.branch, g_upper, tol)
+    if config.arrangement == "symmetric":
+        lower = upper.mirrored()
+    elif config.arrangement == "transposed":
+        lower = upper.rotated_half_turn(config.span_center)
+    else:
+        lw = config.lower
+        source = _solve_upper_style(lw.finger, lw.model, lw.y0, lw.phi0, config.span, lw.branch, g_lower, tol)
+        lower = source.mirrored() if lw.base_side == "left" else source.rotated_half_turn(config.span_center)
+    return upper, lower
+
+
+def _unplace(lower: BendLine, base_side: str) -> BendLine:
+    """The upper-style finger whose placement gave ``lower`` (both placements are involutions)."""
+    if base_side == "left":
+        return lower.mirrored()
+    return lower.rotated_half_turn((0.5 * lower.base.x, 0.0))
+
+
+def stroke_sweep(config: GripperConfig, strokes, tol: float = DEFAULT_TOL) -> list[tuple[BendLine, BendLine]]:
+    """Bend lines along a sequence of strokes, each solve warm-started from the previous one."""
+    strokes = np.asarray(strokes, dtype=float)
+    if strokes.ndim != 1 or strokes.size == 0:
+        raise ParameterError("strokes", strokes, "a non-empty 1-D sequence")
+    out = []
+    guess = None
+    for d in strokes:
+        pair = bend_lines(config.with_stroke(float(d)), tol=tol, guess=guess)
+        out.append(pair)
+        guess = pair
+    return out
