@@ -40,6 +40,9 @@ _MIN_NODES = 8
 _MAX_NODES = 400
 _MAX_NEWTON = 40
 _STEP_TOL = 1e-13
+_STALL_TOL = 1e-10
+"""Newton stops at a full step below _STEP_TOL, or below _STALL_TOL once the residual stops falling
+(the round-off floor of an ill-conditioned grid)."""
 
 
 class RodState(NamedTuple):
@@ -464,8 +467,10 @@ def _newton(sys: _System, u, targets):
             step *= 0.5
         if not np.isfinite(norm_new):
             raise ConvergenceError("rod solver diverged", norm)
+        stalled = norm_new > 0.5 * norm
         u, F, sn, cs, norm = u_new, F_new, sn_new, cs_new, norm_new
-        if step == 1.0 and np.max(np.abs(du)) < _STEP_TOL * max(1.0, np.max(np.abs(u))):
+        size = np.max(np.abs(du)) / max(1.0, np.max(np.abs(u)))
+        if step == 1.0 and (size < _STEP_TOL or (stalled and size < _STALL_TOL)):
             return u, it
     raise ConvergenceError(f"rod solver did not converge in {_MAX_NEWTON} Newton iterations", norm)
 
@@ -613,33 +618,39 @@ def solve_finger(finger: Finger, base: Support, drive: Support, branch: int = +1
 
 
 def _continuation(pieces, base_angle, drive_angle, dx, dy, branch, tol, last_error):
-    """Follow the branch from a nearly straight problem (chord 0.995 L, end angles along the chord) to
-    the requested one, adapting the step; the fallback when Newton from the cold guess fails."""
+    """Follow the branch from an easy problem to the requested one, adapting the step; the fallback
+    when Newton from the cold guess fails. At t = 0 the finger is plain (all factors 1), its chord
+    0.995 L and its clamped ends along the chord; factors move as ``z**t``, chord and angles linearly."""
     chord = float(np.hypot(dx, dy))
     psi = float(np.arctan2(dy, dx))
     easy = max(chord, 0.995)
-    if easy == chord and base_angle is None and drive_angle is None:
+    plain = all(z == 1.0 for _, _, z in pieces)
+    if easy == chord and base_angle is None and drive_angle is None and plain:
         raise last_error
 
     def problem(t):
         c = easy + t * (chord - easy)
         ba = None if base_angle is None else psi + t * (base_angle - psi)
         da = None if drive_angle is None else psi + t * (drive_angle - psi)
-        return ba, da, c * np.cos(psi), c * np.sin(psi)
+        return tuple((a, b, z**t) for a, b, z in pieces), ba, da, c * np.cos(psi), c * np.sin(psi)
 
-    sys, u, total, tail = _solve_nondimensional(pieces, *problem(0.0), branch, tol)
+    sys, u, total, tail = _solve_nondimensional(*problem(0.0), branch, tol)
     t, dt = 0.0, 0.1
     while t < 1.0:
         t_next = min(1.0, t + dt)
         try:
             sys_n, u_n, its, tail = _solve_nondimensional(
-                pieces, *problem(t_next), branch, tol,
-                start=lambda new, old=sys, u=u: old.resampled(u, new.counts), counts=sys.counts)
+                *problem(t_next), branch, tol,
+                start=lambda new, old=sys, u=u: _carry(old, u, new), counts=sys.counts)
         except ConvergenceError as err:
             dt *= 0.5
             if dt < 1e-4:
-                raise ConvergenceError(f"rod solver failed along the continuation path at t = {t:.4f}",
-                                       err.residual) from err
+                raise ConvergenceError(
+                    f"no equilibrium found on branch {branch:+d} (bowing to the "
+                    f"{'left' if branch > 0 else 'right'} of the chord from base to drive): the continuation "
+                    f"from a plain, nearly straight finger stopped at t = {t:.4f} of the way; close to full "
+                    "extension with a clamp angle across the chord the finger may only bend the other way, "
+                    "and very stiff segments next to a clamp need a larger stroke", err.residual) from err
             continue
         total += its
         sys, u, t = sys_n, u_n, t_next
@@ -647,6 +658,12 @@ def _continuation(pieces, base_angle, drive_angle, dx, dy, branch, tol, last_err
     if sys.bow(u, dx, dy) != branch:
         raise BranchError("rod solver converged on the other buckling branch", sys.defect(u))
     return sys, u, total, tail
+
+
+def _carry(old: _System, u, new: _System):
+    """Start vector on grid ``new`` from the solution ``u`` on grid ``old`` (same piece edges)."""
+    theta = np.concatenate([cheb.resample(th, m) for (_, th), m in zip(old.blocks(u), new.counts)])
+    return new.from_theta(theta, u[-2:])
 
 
 def _start_from_bendline(guess: BendLine, L, EI):
