@@ -12,6 +12,10 @@ import numpy as np
 from .errors import ParameterError, require_finite, require_positive
 
 
+MIN_PIECE = 1e-6
+"""Shortest uniform piece of a finger (fraction of L) that the rod solver resolves."""
+
+
 @dataclass(frozen=True)
 class Reinforcement:
     """A reinforced finger segment ``[start, end]`` (fractions of the finger length, thesis eq. 27-28).
@@ -78,6 +82,13 @@ class Finger:
                     "reinforcements", segments,
                     "disjoint segments", f"[{a.start}, {a.end}] overlaps [{b.start}, {b.end}]",
                 )
+        edges = [0.0] + [e for r in ordered for e in (r.start, r.end)] + [1.0]
+        for a, b in zip(edges, edges[1:]):
+            if 0.0 < b - a < MIN_PIECE:
+                raise ParameterError(
+                    "reinforcements", segments,
+                    f"segments and the gaps between them (and the finger ends) either 0 or >= {MIN_PIECE:g} L",
+                    f"a piece [{a}, {b}] of the finger is {b - a:.3g} L long")
         object.__setattr__(self, "reinforcements", tuple(ordered))
 
     @classmethod

@@ -195,3 +195,23 @@ def stroke_sweep(config: GripperConfig, strokes, tol: float = DEFAULT_TOL) -> li
         out.append(pair)
         guess = pair
     return out
+
+
+def contact_surface(bend: BendLine, other: BendLine) -> np.ndarray:
+    """The finger's contact surface facing ``other``: its centreline offset by t/2 along the normal
+    that points towards the other finger, as an (N, 2) array ordered like ``bend.s`` (length)."""
+    half = 0.5 * bend.finger.thickness
+    normal = np.column_stack([-np.sin(bend.theta), np.cos(bend.theta)])
+    towards = np.mean(np.sum(normal * (other.points.mean(axis=0) - bend.points), axis=1))
+    sign = 1.0 if towards >= 0.0 else -1.0
+    return bend.points + sign * half * normal
+
+
+def gripping_zone(upper: BendLine, lower: BendLine) -> np.ndarray:
+    """Closed polygon (N, 2) of the region between the two contact surfaces (MODEL.md gripping zone),
+    from the upper surface's base end along it, back along the lower surface."""
+    top = contact_surface(upper, lower)
+    bottom = contact_surface(lower, upper)
+    if np.hypot(*(bottom[0] - top[-1])) > np.hypot(*(bottom[-1] - top[-1])):
+        bottom = bottom[::-1]
+    return np.vstack([top, bottom, top[:1]])

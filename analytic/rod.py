@@ -32,17 +32,22 @@ from .finger import Finger, Support
 DEFAULT_TOL = 1e-10
 """Default accuracy of ``solve_finger``: bound on the trailing Chebyshev coefficients of theta."""
 
+BOW_TOL = 1e-12
+"""Signed bow area (in L^2) below which a solution counts as bowing to neither side (an S-shape)."""
+
 SAMPLES = 401
 """Samples of the BendLine arrays over the whole finger (>= 200 as the API promises)."""
 
 _NODES_PER_LENGTH = 28
 _MIN_NODES = 8
 _MAX_NODES = 400
+_MAX_TOTAL_NODES = 1200
 _MAX_NEWTON = 40
 _STEP_TOL = 1e-13
-_STALL_TOL = 1e-10
+_STALL_TOL = 1e-8
 """Newton stops at a full step below _STEP_TOL, or below _STALL_TOL once the residual stops falling
-(the round-off floor of an ill-conditioned grid)."""
+(the round-off floor of an ill-conditioned grid: large forces, sharp bends); the last step then
+enters the reported error estimate."""
 
 
 class RodState(NamedTuple):
@@ -208,6 +213,22 @@ class BendLine:
         if -res.fun >= d[i]:
             return float(-res.fun), float(res.x)
         return float(d[i]), float(self.s[i])
+
+    @cached_property
+    def bow_area(self) -> float:
+        """Signed area between the finger and the chord from base to drive (length^2; > 0: the finger
+        lies to the left of the chord on balance, branch +1), integrated exactly on the series."""
+        chord = self.drive.point - self.base.point
+        c = chord / np.linalg.norm(chord)
+        k = np.arange(max(p.coef.shape[1] for p in self._pieces))
+        moments = np.where(k % 2 == 0, 2.0 / (1.0 - k**2 + (k == 1)), 0.0)
+        area = 0.0
+        for p in self._pieces:
+            n = p.coef.shape[1]
+            offset = c[0] * (p.coef[1] - np.r_[self.base.y, np.zeros(n - 1)]) - c[1] * (
+                p.coef[0] - np.r_[self.base.x, np.zeros(n - 1)])
+            area += 0.5 * (p.s1 - p.s0) * float(moments[:n] @ offset)
+        return area
 
     @property
     def max_deflection(self) -> float:
@@ -427,8 +448,9 @@ class _System:
             worst = max(worst, float(np.max(np.abs(p2 - f) / (1.0 + np.abs(f)))))
         return worst
 
-    def bow(self, u, dx, dy):
-        """Sign of the mean offset from the chord (+1: the finger bows to the left of it)."""
+    def on_branch(self, u, dx, dy, branch) -> bool:
+        """Whether the solution bows to the ``branch`` side of the chord: signed area between finger and
+        chord (+: left) times branch above -BOW_TOL (an S-shape with no net bow belongs to both)."""
         area = 0.0
         start = np.zeros(2)
         for (_, th), (s0, s1, _), m in zip(self.blocks(u), self.pieces, self.counts):
@@ -438,7 +460,7 @@ class _System:
             py = start[1] + A @ np.sin(th)
             area += float(cheb.lobatto(m)[2] @ (dx * py - dy * px)) * h
             start = np.array([px[-1], py[-1]])
-        return 1 if area > 0 else -1
+        return branch * area / np.hypot(dx, dy) > -BOW_TOL
 
 
 @lru_cache(maxsize=128)
@@ -447,7 +469,8 @@ def _system(pieces: tuple, counts: tuple, base_clamped: bool, drive_clamped: boo
 
 
 def _newton(sys: _System, u, targets):
-    """Damped Newton with the exact Jacobian; returns (u, iterations) or raises ConvergenceError."""
+    """Damped Newton with the exact Jacobian; returns (u, iterations, relative size of the last step)
+    or raises ConvergenceError."""
     F, sn, cs = sys.residual(u, targets)
     norm = np.max(np.abs(F))
     for it in range(1, _MAX_NEWTON + 1):
@@ -456,22 +479,21 @@ def _newton(sys: _System, u, targets):
             du = np.linalg.solve(Jm, -F)
         except np.linalg.LinAlgError:
             raise ConvergenceError("singular Jacobian in the rod solver", norm) from None
+        size = np.max(np.abs(du)) / max(1.0, np.max(np.abs(u)))
         step = 1.0
         while True:
             u_new = u + step * du
             F_new, sn_new, cs_new = sys.residual(u_new, targets)
             norm_new = np.max(np.abs(F_new))
-            if np.isfinite(norm_new) and (norm_new < (1.0 - 0.25 * step) * norm or norm_new < 1e-9
-                                          or step < 1e-3):
+            if step == 1.0 and np.isfinite(norm_new) and (
+                    size < _STEP_TOL or (size < _STALL_TOL and norm_new > 0.5 * norm)):
+                return u_new, it, float(size)
+            if np.isfinite(norm_new) and (norm_new < (1.0 - 0.25 * step) * norm or step < 1e-3):
                 break
             step *= 0.5
-        if not np.isfinite(norm_new):
+        if not np.isfinite(norm_new) or norm_new > 1e8:
             raise ConvergenceError("rod solver diverged", norm)
-        stalled = norm_new > 0.5 * norm
         u, F, sn, cs, norm = u_new, F_new, sn_new, cs_new, norm_new
-        size = np.max(np.abs(du)) / max(1.0, np.max(np.abs(u)))
-        if step == 1.0 and (size < _STEP_TOL or (stalled and size < _STALL_TOL)):
-            return u, it
     raise ConvergenceError(f"rod solver did not converge in {_MAX_NEWTON} Newton iterations", norm)
 
 
@@ -560,16 +582,17 @@ def _solve_nondimensional(pieces, base_angle, drive_angle, dx, dy, branch, tol, 
         sys = _system(pieces, counts, base_angle is not None, drive_angle is not None)
         if u is None:
             u = start(sys) if start is not None else _cold_guess(sys, psi, chord, base_angle, drive_angle, branch)
-        u, its = _newton(sys, u, sys.targets(base_angle, drive_angle, dx, dy))
+        u, its, last_step = _newton(sys, u, sys.targets(base_angle, drive_angle, dx, dy))
         iterations += its
         tail = sys.tail(u)
         if np.all(tail <= tol):
-            return sys, u, iterations, float(np.max(tail))
-        if max(counts) >= _MAX_NODES:
-            raise ConvergenceError(f"rod solver needs more than {_MAX_NODES} nodes per piece for tol {tol:g}",
-                                   float(np.max(tail)))
+            return sys, u, iterations, max(float(np.max(tail)), last_step)
         new_counts = tuple(min(_MAX_NODES, int(np.ceil(1.5 * m))) if e > tol else m
                            for m, e in zip(counts, tail))
+        if new_counts == counts or sum(new_counts) > _MAX_TOTAL_NODES:
+            raise ConvergenceError(f"rod solver needs more than {sum(counts)} nodes to reach tol {tol:g} "
+                                   "(a very sharp bend: is a stiff segment too close to a clamp?)",
+                                   float(np.max(tail)))
         u = sys.resampled(u, new_counts)
         counts = new_counts
 
@@ -610,7 +633,7 @@ def solve_finger(finger: Finger, base: Support, drive: Support, branch: int = +1
         except ConvergenceError as err:
             last_error = err
             continue
-        if sys.bow(u, dx, dy) == branch:
+        if sys.on_branch(u, dx, dy, branch):
             return _make_bendline(finger, base, drive, branch, sys, u, its, tail)
         last_error = BranchError("rod solver converged on the other buckling branch", sys.defect(u))
     sys, u, its, tail = _continuation(pieces, base.angle, drive.angle, dx, dy, branch, tol, last_error)
@@ -655,7 +678,7 @@ def _continuation(pieces, base_angle, drive_angle, dx, dy, branch, tol, last_err
         total += its
         sys, u, t = sys_n, u_n, t_next
         dt = min(0.25, dt * 1.5)
-    if sys.bow(u, dx, dy) != branch:
+    if not sys.on_branch(u, dx, dy, branch):
         raise BranchError("rod solver converged on the other buckling branch", sys.defect(u))
     return sys, u, total, tail
 

@@ -1,0 +1,124 @@
+"""The ``leafgrip`` command: parse, call one library function, print."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from .errors import ConvergenceError, ParameterError
+from .finger import Finger, Reinforcement
+from .gripper import ARRANGEMENTS, MODELS, GripperConfig
+
+
+def _reinforcement(text: str) -> Reinforcement:
+    try:
+        start, end, factor = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--reinforce {text!r}: expected START:END:FACTOR, e.g. 0.2:0.4:50")
+    try:
+        return Reinforcement(start, end, factor)
+    except ParameterError as err:
+        raise argparse.ArgumentTypeError(str(err))
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="leafgrip", description="Leaf-spring gripper design and validation.")
+    sub = p.add_subparsers(dest="command", required=True)
+    b = sub.add_parser("bend", help="bend lines of both fingers in the load condition",
+                       description="Solve and plot the load-condition bend lines. Defaults: the thesis's "
+                                   "Model 2 geometry, nondimensional (L = 1, EI = 1).")
+    b.add_argument("--model", choices=MODELS, default="clamped-clamped")
+    b.add_argument("--y0", type=float, default=0.1, help="base offset from the axis (length units)")
+    b.add_argument("--phi0", type=float, default=None,
+                   help="base clamp angle in DEGREES (Model 2 only; default 23 for clamped-clamped)")
+    b.add_argument("--stroke", type=float, default=0.15, help="stroke d: drive at x = L - d (length units)")
+    b.add_argument("--arrangement", choices=[a for a in ARRANGEMENTS if a != "custom"], default="symmetric")
+    b.add_argument("--branch", type=int, choices=(1, -1), default=1, help="+1: fingers bow away from the axis")
+    b.add_argument("--length", type=float, default=1.0, help="finger length L")
+    b.add_argument("--EI", type=float, default=None, help="bending stiffness (default 1, or E w t^3/12 with --strip)")
+    b.add_argument("--strip", nargs=3, type=float, metavar=("WIDTH", "THICKNESS", "E"),
+                   help="SI strip: width (m), thickness (m), Young's modulus (Pa); then --length is in m")
+    b.add_argument("--reinforce", type=_reinforcement, action="append", default=[], metavar="START:END:FACTOR",
+                   help="reinforced segment (fractions of L) with stiffness factor; repeatable")
+    b.add_argument("--out", default="bend.png", help="plot path (.png/.pdf/.svg); 'none' for no plot")
+    b.add_argument("--json", action="store_true", help="print the summary as JSON")
+    return p
+
+
+def _config(args) -> GripperConfig:
+    if args.strip is not None:
+        if args.EI is not None:
+            raise ParameterError("EI", args.EI, "unset when --strip gives the section")
+        w, t, E = args.strip
+        finger = Finger.from_strip(args.length, w, t, E, tuple(args.reinforce))
+    else:
+        finger = Finger(args.length, 1.0 if args.EI is None else args.EI, tuple(args.reinforce))
+    phi0 = args.phi0
+    if phi0 is None and args.model == "clamped-clamped":
+        phi0 = 23.0
+    return GripperConfig(args.model, args.y0, args.stroke, finger,
+                         phi0=None if phi0 is None else np.radians(phi0),
+                         arrangement=args.arrangement, branch=args.branch)
+
+
+def _print_bend(summary: dict, si: bool) -> None:
+    u = "m, N, N m, J" if si else "lengths in L, forces in EI/L^2, moments in EI/L, energy in EI/L"
+    c = summary["config"]
+    phi = "" if c["phi0_deg"] is None else f", phi0 = {c['phi0_deg']:g} deg"
+    print(f"{c['model']} ({c['arrangement']}), y0 = {c['y0']:g}, stroke = {c['stroke']:g}{phi}   [{u}]")
+    rows = [("max deflection from chord", "max_deflection", "{:.6f}"),
+            ("drive force on finger (x, y)", "drive_force", "({:.6g}, {:.6g})"),
+            ("base force on finger (x, y)", "base_force", "({:.6g}, {:.6g})"),
+            ("base moment", "base_moment", "{:.6g}"),
+            ("drive moment", "drive_moment", "{:.6g}"),
+            ("base angle (deg)", "base_angle_deg", "{:.4f}"),
+            ("peak |moment|", "peak_moment", "{:.6g}"),
+            ("strain energy", "strain_energy", "{:.6g}"),
+            ("peak bending stress (Pa)", "peak_bending_stress", "{:.4g}"),
+            ("residual / error estimate", None, None),
+            ]
+    print(f"{'':32s}{'upper':>26s}{'lower':>26s}")
+    for label, key, fmt in rows:
+        if key is None:
+            vals = [f"{summary[f]['residual']:.1e} / {summary[f]['error_estimate']:.1e}" for f in ("upper", "lower")]
+        elif key not in summary["upper"]:
+            continue
+        else:
+            vals = []
+            for f in ("upper", "lower"):
+                v = summary[f][key]
+                vals.append(fmt.format(*v) if isinstance(v, list) else fmt.format(v))
+        print(f"{label:32s}{vals[0]:>26s}{vals[1]:>26s}")
+    g = summary["gripper"]
+    print(f"total force on the drive body: ({0.0 - g['drive_force_total'][0]:.6g}, {0.0 - g['drive_force_total'][1]:.6g})"
+          f"   gripping zone height {g['zone_height']:.6f}, x in [{g['zone_x_range'][0]:.4f}, "
+          f"{g['zone_x_range'][1]:.4f}]")
+    if "plot" in summary:
+        print(f"plot: {summary['plot']}")
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        if args.command == "bend":
+            from .report import bend_report
+
+            summary = bend_report(_config(args), out=None if args.out.lower() == "none" else args.out)
+            if args.json:
+                print(json.dumps(summary, indent=2))
+            else:
+                _print_bend(summary, si=args.strip is not None)
+    except ParameterError as err:
+        print(f"leafgrip: error: {err}", file=sys.stderr)
+        return 2
+    except ConvergenceError as err:
+        print(f"leafgrip: solver failed: {err}", file=sys.stderr)
+        return 3
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,82 @@
+"""Headless plots of bend lines (matplotlib with the Agg backend), written atomically."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .errors import ParameterError
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def save_figure(fig, path) -> Path:
+    """Write ``fig`` to ``path`` through a temporary file in the same folder, so an interrupted or
+    failed write never leaves a half-written file behind."""
+    path = Path(path)
+    if path.suffix.lower() not in (".png", ".pdf", ".svg"):
+        raise ParameterError("out", str(path), "a .png, .pdf or .svg path")
+    if not path.parent.exists():
+        raise ParameterError("out", str(path), "in an existing folder")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=150, bbox_inches="tight")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def _draw_support(ax, support, color):
+    if support.angle is None:
+        ax.plot(support.x, support.y, "o", ms=7, mfc="white", mec=color, mew=1.5, zorder=5)
+    else:
+        L = 0.04
+        n = np.array([-np.sin(support.angle), np.cos(support.angle)])
+        a, b = support.point - L * n, support.point + L * n
+        ax.plot([a[0], b[0]], [a[1], b[1]], "-", color=color, lw=3, solid_capstyle="butt", zorder=5)
+
+
+def plot_bend_lines(upper, lower, path, title: str = "") -> Path:
+    """Both fingers' bend lines with their supports, chords, reinforced segments and the gripping zone
+    between the fingers' inner surfaces (centrelines offset by t/2)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7.5, 5.0))
+    try:
+        from .gripper import gripping_zone
+
+        zone = gripping_zone(upper, lower)
+        if zone is not None:
+            ax.fill(zone[:, 0], zone[:, 1], color="#dbe9f6", lw=0, label="gripping zone", zorder=1)
+        for bend, color, name in ((upper, "#1f4e9a", "upper finger"), (lower, "#b3402e", "lower finger")):
+            ax.plot(bend.x, bend.y, color=color, lw=1.8, label=name, zorder=3)
+            for r in bend.finger.reinforcements:
+                m = (bend.s >= r.start * bend.length) & (bend.s <= r.end * bend.length)
+                ax.plot(bend.x[m], bend.y[m], color=color, lw=5, alpha=0.6, solid_capstyle="butt", zorder=3)
+            ax.plot([bend.base.x, bend.drive.x], [bend.base.y, bend.drive.y], ":", color=color, lw=0.8, zorder=2)
+            _draw_support(ax, bend.base, color)
+            _draw_support(ax, bend.drive, color)
+        ax.axhline(0.0, color="0.6", lw=0.6, zorder=0)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+        if title:
+            ax.set_title(title, fontsize=9)
+        return save_figure(fig, path)
+    finally:
+        plt.close(fig)

@@ -1,0 +1,63 @@
+"""Summaries of solved grippers: the numbers the command line prints, as plain dictionaries."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .gripper import GripperConfig, bend_lines, gripping_zone
+from .rod import BendLine
+
+
+def finger_summary(bend: BendLine) -> dict:
+    """Key numbers of one bend line (units of the finger's parameters)."""
+    i_peak = int(np.argmax(np.abs(bend.M)))
+    at_max = bend.at(bend.max_deflection_s)
+    out = {
+        "max_deflection": bend.max_deflection,
+        "max_deflection_at": [float(at_max.x), float(at_max.y)],
+        "drive_force": bend.drive_force.tolist(),
+        "base_force": bend.base_force.tolist(),
+        "drive_moment": bend.drive_moment,
+        "base_moment": bend.base_moment,
+        "base_angle_deg": float(np.degrees(bend.at(0.0).theta)),
+        "peak_moment": float(bend.M[i_peak]),
+        "peak_moment_s": float(bend.s[i_peak]),
+        "strain_energy": bend.strain_energy,
+        "residual": bend.residual,
+        "error_estimate": bend.error_estimate,
+        "nodes": bend.nodes,
+    }
+    E, t = bend.finger.youngs_modulus, bend.finger.thickness
+    if E is not None and t > 0:
+        out["peak_bending_stress"] = float(E * t * np.max(np.abs(bend.kappa)) / 2.0)
+    return out
+
+
+def bend_report(config: GripperConfig, out=None) -> dict:
+    """Solve the load condition of ``config``, plot it to ``out`` (if given) and summarise it."""
+    upper, lower = bend_lines(config)
+    zone = gripping_zone(upper, lower)
+    summary = {
+        "config": {
+            "model": config.model, "y0": config.y0, "stroke": config.stroke,
+            "phi0_deg": None if config.phi0 is None else float(np.degrees(config.phi0)),
+            "arrangement": config.arrangement, "branch": config.branch,
+            "length": config.finger.length, "EI": config.finger.EI,
+            "reinforcements": [[r.start, r.end, r.factor] for r in config.finger.reinforcements],
+        },
+        "upper": finger_summary(upper),
+        "lower": finger_summary(lower),
+        "gripper": {
+            "drive_force_total": (upper.drive_force + lower.drive_force).tolist(),
+            "zone_height": float(zone[:, 1].max() - zone[:, 1].min()),
+            "zone_x_range": [float(zone[:, 0].min()), float(zone[:, 0].max())],
+        },
+    }
+    if out is not None:
+        from .plot import plot_bend_lines
+
+        phi = "" if config.phi0 is None else f", phi0 = {np.degrees(config.phi0):g} deg"
+        title = (f"{config.model}, {config.arrangement}: y0 = {config.y0:g}, d = {config.stroke:g}{phi}, "
+                 f"L = {config.finger.length:g}")
+        summary["plot"] = str(plot_bend_lines(upper, lower, out, title=title))
+    return summary
