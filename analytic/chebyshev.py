@@ -44,17 +44,27 @@ def antiderivative_matrix(n: int) -> np.ndarray:
 
 @lru_cache(maxsize=64)
 def _antiderivative_matrix(n: int) -> np.ndarray:
-    x, _, _, V_inv = lobatto(n)
-    # Integrate each basis coefficient vector, then evaluate at the nodes.
-    integ = np.zeros((n + 1, n))
-    for j in range(n):
-        e = np.zeros(n)
-        e[j] = 1.0
-        integ[:, j] = C.chebint(e, lbnd=-1.0)
-    Vp = C.chebvander(x, n)
-    A = Vp @ integ @ V_inv
+    x = lobatto(n)[0]
+    A = C.chebvander(x, n) @ antiderivative_coefficients(n)
     A.setflags(write=False)
     return A
+
+
+@lru_cache(maxsize=64)
+def integration_matrix(n: int) -> np.ndarray:
+    """(n + 1) x n matrix mapping Chebyshev coefficients to those of the antiderivative vanishing at
+    x = -1: int T_0 = T_1, int T_1 = T_2 / 4, int T_j = T_{j+1} / (2 (j+1)) - T_{j-1} / (2 (j-1))."""
+    B = np.zeros((n + 1, n))
+    B[1, 0] = 1.0
+    if n > 1:
+        B[2, 1] = 0.25
+    j = np.arange(2, n)
+    B[j + 1, j] = 1.0 / (2.0 * (j + 1))
+    B[j - 1, j] -= 1.0 / (2.0 * (j - 1))
+    signs = (-1.0) ** np.arange(n + 1)
+    B[0] = -(signs[1:] @ B[1:])
+    B.setflags(write=False)
+    return B
 
 
 def coefficients(values: np.ndarray) -> np.ndarray:
@@ -73,15 +83,21 @@ def resample(values: np.ndarray, n_new: int) -> np.ndarray:
 def antiderivative_coefficients(n: int) -> np.ndarray:
     """Matrix mapping node values of f to the n + 1 Chebyshev coefficients of its antiderivative
     vanishing at x = -1."""
-    V_inv = lobatto(n)[3]
-    integ = np.zeros((n + 1, n))
-    for j in range(n):
-        e = np.zeros(n)
-        e[j] = 1.0
-        integ[:, j] = C.chebint(e, lbnd=-1.0)
-    A = integ @ V_inv
+    A = integration_matrix(n) @ lobatto(n)[3]
     A.setflags(write=False)
     return A
+
+
+@lru_cache(maxsize=64)
+def derivative_matrix(n: int) -> np.ndarray:
+    """(n - 1) x n matrix mapping Chebyshev coefficients to those of the derivative:
+    d_k = (2 / c_k) sum_{j > k, j - k odd} j a_j with c_0 = 2, c_k = 1 otherwise."""
+    k = np.arange(n - 1)[:, None]
+    j = np.arange(n)[None, :]
+    D = np.where((j > k) & ((j - k) % 2 == 1), 2.0 * j, 0.0)
+    D[0] *= 0.5
+    D.setflags(write=False)
+    return D
 
 
 @lru_cache(maxsize=64)
@@ -91,25 +107,8 @@ def refinement(n: int) -> tuple[np.ndarray, np.ndarray]:
     x_fine = lobatto(2 * n)[0]
     V_inv = lobatto(n)[3]
     value = C.chebvander(x_fine, n - 1) @ V_inv
-    second = np.zeros((n, n))
-    for j in range(n):
-        e = np.zeros(n)
-        e[j] = 1.0
-        d2 = C.chebder(e, 2)
-        second[:len(d2), j] = d2
-    curvature = C.chebvander(x_fine, n - 1) @ second @ V_inv
+    second = derivative_matrix(n - 1) @ derivative_matrix(n)
+    curvature = C.chebvander(x_fine, n - 3) @ second @ V_inv
     for a in (value, curvature):
         a.setflags(write=False)
     return value, curvature
-
-
-@lru_cache(maxsize=64)
-def derivative_matrix(n: int) -> np.ndarray:
-    """Matrix mapping n Chebyshev coefficients to the n - 1 coefficients of the derivative."""
-    D = np.zeros((n - 1, n))
-    for j in range(n):
-        e = np.zeros(n)
-        e[j] = 1.0
-        D[:, j] = C.chebder(e)
-    D.setflags(write=False)
-    return D

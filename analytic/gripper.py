@@ -42,6 +42,8 @@ def _check_y0(y0, name):
 
 def _check_span(finger: Finger, y0: float, stroke: float, span_length: float, name_y0: str):
     """Supports closer than the finger length: sqrt((L - d)^2 + y0^2) < L."""
+    if not y0 < finger.length:
+        raise ParameterError(name_y0, y0, f"< finger length {finger.length:g} (the supports must be closer than L)")
     dist = float(np.hypot(span_length - stroke, y0))
     if not dist < finger.length:
         d_min = span_length - np.sqrt(max(finger.length**2 - y0**2, 0.0))

@@ -51,8 +51,10 @@ def check_solution(cfg, upper, lower):
     # Branch +1: the upper finger bows to the left of its chord (away from the axis); an S-shape near
     # full extension bows to neither side. The exact area agrees with the sampled one.
     chord = upper.drive.point - upper.base.point
-    offset = ((upper.y - upper.base.y) * chord[0] - (upper.x - upper.base.x) * chord[1]) / np.linalg.norm(chord)
-    assert abs(np.trapezoid(offset, upper.s) - upper.bow_area) < 1e-5 * max(upper.max_deflection, 1e-3)
+    s = np.linspace(0.0, upper.length, 20001)
+    p = upper.at(s)
+    offset = ((p.y - upper.base.y) * chord[0] - (p.x - upper.base.x) * chord[1]) / np.linalg.norm(chord)
+    assert abs(np.trapezoid(offset, s) - upper.bow_area) < 1e-8
     assert upper.bow_area > -BOW_TOL
 
 

@@ -1,0 +1,121 @@
+"""Speed benchmarks of the analytic core (figures printed by scripts/benchmark.py).
+
+Each figure is the median of several runs; the baseline (scipy's solve_bvp) is measured in the same
+run on the same problem. Nothing here is a test: the numbers depend on the machine.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import time
+
+import numpy as np
+import scipy
+from scipy.integrate import solve_bvp
+
+from . import chebyshev, rod
+from .finger import Finger
+from .gripper import GripperConfig, bend_lines, stroke_sweep, upper_supports
+from .rod import solve_finger
+
+THESIS_CONFIG = dict(model="clamped-clamped", y0=0.1, stroke=0.15, phi0=np.radians(23.0))
+
+
+def _median_time(fn, repeats):
+    times = []
+    out = None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times)), out
+
+
+def _clear_caches():
+    for f in (rod._system, rod._uniform_sampling_matrix, chebyshev.lobatto, chebyshev._antiderivative_matrix,
+              chebyshev.antiderivative_coefficients, chebyshev.refinement, chebyshev.derivative_matrix):
+        f.cache_clear()
+
+
+def _bvp(finger, base, drive, guess_theta, guess_Q, tol):
+    """scipy solve_bvp on (theta, M, x, y) with unknown (Qx, Qy), started from the same cold guess."""
+    s = np.linspace(0.0, finger.length, 50)
+    th = np.interp(s, *guess_theta)
+    dth = np.gradient(th, s)
+    x = base.x + np.concatenate([[0.0], np.cumsum(0.5 * (np.cos(th[1:]) + np.cos(th[:-1])) * np.diff(s))])
+    y = base.y + np.concatenate([[0.0], np.cumsum(0.5 * (np.sin(th[1:]) + np.sin(th[:-1])) * np.diff(s))])
+    Y0 = np.vstack([th, finger.EI * dth, x, y])
+
+    def rhs(s, Y, p):
+        return np.vstack([Y[1] / finger.EI, p[0] * np.sin(Y[0]) - p[1] * np.cos(Y[0]), np.cos(Y[0]), np.sin(Y[0])])
+
+    def bc(ya, yb, p):
+        return np.array([ya[0] - base.angle, ya[2] - base.x, ya[3] - base.y, yb[0] - drive.angle,
+                         yb[2] - drive.x, yb[3] - drive.y])
+
+    sol = solve_bvp(rhs, bc, s, Y0, p=guess_Q, tol=tol, max_nodes=100000)
+    if not sol.success:
+        raise RuntimeError(f"solve_bvp failed: {sol.message}")
+    return sol
+
+
+def cold_solve_benchmark(repeats: int = 30, bvp_repeats: int = 5) -> dict:
+    """One cold solve (no guess) of the thesis's Model 2 finger at tol 1e-8 against solve_bvp at 1e-10."""
+    finger = Finger(1.0, 1.0)
+    base, drive = upper_supports(THESIS_CONFIG["model"], THESIS_CONFIG["y0"], THESIS_CONFIG["phi0"],
+                                 1.0 - THESIS_CONFIG["stroke"])
+    ref = solve_finger(finger, base, drive, tol=1e-13)
+    s = np.linspace(0.0, 1.0, 2001)
+    r = ref.at(s)
+
+    def cold():
+        _clear_caches()
+        return solve_finger(finger, base, drive, tol=1e-8)
+
+    t_cold, bend = _median_time(cold, repeats)
+    t_cached, _ = _median_time(lambda: solve_finger(finger, base, drive, tol=1e-8), repeats)
+    st = bend.at(s)
+    err = float(np.max(np.hypot(st.x - r.x, st.y - r.y)))
+
+    # The same cold guess the spectral solver starts from, handed to solve_bvp.
+    sys = rod._system(finger.pieces(), (60,), True, True)
+    u0 = rod._cold_guess(sys, float(np.arctan2(drive.y - base.y, drive.x - base.x)),
+                         float(np.hypot(drive.x - base.x, drive.y - base.y)), base.angle, drive.angle, 1)
+    guess_theta = (sys.s, sys.theta(u0))
+    t_bvp, sol = _median_time(lambda: _bvp(finger, base, drive, guess_theta, u0[-2:], 1e-10), bvp_repeats)
+    Y = sol.sol(s)
+    err_bvp = float(np.max(np.hypot(Y[2] - r.x, Y[3] - r.y)))
+    return {
+        "problem": "Model 2 (clamped-clamped), y0 = 0.1 L, phi0 = 23 deg, d = 0.15 L, element A",
+        "spectral_cold_s": t_cold, "spectral_cached_grid_s": t_cached, "spectral_error_L": err,
+        "spectral_nodes": bend.nodes, "spectral_newton_iterations": bend.iterations,
+        "solve_bvp_s": t_bvp, "solve_bvp_error_L": err_bvp, "solve_bvp_nodes": int(sol.x.size),
+        "speedup_vs_solve_bvp": t_bvp / t_cold,
+    }
+
+
+def sweep_benchmark(repeats: int = 5) -> dict:
+    """Warm-started continuation along 200 strokes up to 0.4 L."""
+    out = {}
+    cases = {
+        "y0 = 0, phi0 = 0, d in (0, 0.4]": (GripperConfig("clamped-clamped", 0.0, 0.1, Finger(1.0, 1.0)),
+                                             np.linspace(0.0, 0.4, 201)[1:]),
+        "thesis Model 2 (y0 = 0.1, phi0 = 23 deg), d in [0.01, 0.4]": (
+            GripperConfig(finger=Finger(1.0, 1.0), **THESIS_CONFIG), np.linspace(0.01, 0.4, 200)),
+    }
+    for name, (cfg, strokes) in cases.items():
+        t, result = _median_time(lambda: stroke_sweep(cfg, strokes), repeats)
+        out[name] = {"strokes": int(strokes.size), "seconds": t,
+                     "max_residual": float(max(u.residual for u, _ in result))}
+    return out
+
+
+def machine() -> dict:
+    return {"python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__,
+            "cpus": os.cpu_count(), "processor": platform.processor() or platform.machine()}
+
+
+def run_all() -> dict:
+    bend_lines(GripperConfig(finger=Finger(1.0, 1.0), **THESIS_CONFIG))  # import-time costs out of the way
+    return {"machine": machine(), "cold_solve": cold_solve_benchmark(), "sweep": sweep_benchmark()}
