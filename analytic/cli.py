@@ -64,6 +64,11 @@ def _config(args) -> GripperConfig:
                          arrangement=args.arrangement, branch=args.branch)
 
 
+def _clean(v: float) -> float:
+    """Round-off zeros print as 0, not -0."""
+    return 0.0 if abs(v) < 1e-12 else v
+
+
 def _print_bend(summary: dict, si: bool) -> None:
     u = "m, N, N m, J" if si else "lengths in L, forces in EI/L^2, moments in EI/L, energy in EI/L"
     c = summary["config"]
@@ -93,9 +98,10 @@ def _print_bend(summary: dict, si: bool) -> None:
                 vals.append(fmt.format(*v) if isinstance(v, list) else fmt.format(v))
         print(f"{label:32s}{vals[0]:>26s}{vals[1]:>26s}")
     g = summary["gripper"]
-    print(f"total force on the drive body: ({0.0 - g['drive_force_total'][0]:.6g}, {0.0 - g['drive_force_total'][1]:.6g})"
-          f"   gripping zone height {g['zone_height']:.6f}, x in [{g['zone_x_range'][0]:.4f}, "
-          f"{g['zone_x_range'][1]:.4f}]")
+    fx, fy = (_clean(-v) for v in g["drive_force_total"])
+    x0, x1 = (_clean(v) for v in g["zone_x_range"])
+    print(f"total force on the drive body: ({fx:.6g}, {fy:.6g})   gripping zone height {g['zone_height']:.6f}, "
+          f"x in [{x0:.4f}, {x1:.4f}]")
     if "plot" in summary:
         print(f"plot: {summary['plot']}")
 
