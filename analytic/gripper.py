@@ -199,14 +199,19 @@ def stroke_sweep(config: GripperConfig, strokes, tol: float = DEFAULT_TOL) -> li
     return out
 
 
-def contact_surface(bend: BendLine, other: BendLine) -> np.ndarray:
+def contact_surface(bend: BendLine, other: BendLine, s=None) -> np.ndarray:
     """The finger's contact surface facing ``other``: its centreline offset by t/2 along the normal
-    that points towards the other finger, as an (N, 2) array ordered like ``bend.s`` (length)."""
-    half = 0.5 * bend.finger.thickness
-    normal = np.column_stack([-np.sin(bend.theta), np.cos(bend.theta)])
-    towards = np.mean(np.sum(normal * (other.points.mean(axis=0) - bend.points), axis=1))
+    that points towards the other finger, as an (N, 2) array at arc lengths ``s`` (default: the
+    BendLine's samples) (length)."""
+    if s is None:
+        pts, theta = bend.points, bend.theta
+    else:
+        st = bend.at(s)
+        pts, theta = np.column_stack([st.x, st.y]), st.theta
+    normal = np.column_stack([-np.sin(theta), np.cos(theta)])
+    towards = np.mean(np.sum(normal * (other.points.mean(axis=0) - pts), axis=1))
     sign = 1.0 if towards >= 0.0 else -1.0
-    return bend.points + sign * half * normal
+    return pts + sign * 0.5 * bend.finger.thickness * normal
 
 
 def gripping_zone(upper: BendLine, lower: BendLine) -> np.ndarray:

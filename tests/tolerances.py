@@ -31,3 +31,11 @@ ERROR_CONTROL = 10.0
 
 SOLVE_BVP = 1e-7
 """Spectral solver against scipy's solve_bvp at tol 1e-10 on problems without a closed form, in L."""
+
+# Contact geometry and ideal objects (issue 3).
+DISTANCE = 1e-12
+"""Point-to-ellipse distance against the foot point constructed on the ellipse, in L."""
+CONTACT_LENGTH_REL = 1e-4
+"""Contact length against a closed form (a line tangent to a circle), relative, 1601 samples."""
+FIT_RECOVERY = 1e-4
+"""A fit on surfaces built from a known ellipse arc recovers centre and axes to this, in L (issue 3)."""

@@ -1,0 +1,324 @@
+"""Contact geometry between a rigid object and the two finger surfaces (MODEL.md).
+
+A finger surface point is in contact when its distance to the object boundary is at most the
+contact tolerance ``delta_c``; the contact length is the arc length of the surface in contact,
+interpolated linearly between samples. The object may not cross a surface by more than
+``delta_p``. Distances are true (orthogonal) point-to-curve distances, signed: positive outside
+the object, negative inside (penetration).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ParameterError
+from .gripper import contact_surface
+from .rod import BendLine
+
+DELTA_C = 1e-3
+"""Default contact tolerance, in units of the finger length L."""
+DELTA_P = 1e-6
+"""Default penetration tolerance, in units of the finger length L."""
+SURFACE_SAMPLES = 1601
+"""Samples per finger surface taken from a BendLine (chord sagitta below DELTA_P for curvature < 10/L)."""
+MIN_SURFACE_POINTS = 5
+
+
+@dataclass(frozen=True)
+class Surface:
+    """A finger's contact surface as an ordered polyline.
+
+    points: (N, 2) (length). s: the parameter the contact intervals are reported in (the finger's arc
+    length for a BendLine, the polyline arc length for a plain array). arc: cumulative polyline arc
+    length (length), used to measure contact length.
+    """
+
+    points: np.ndarray
+    s: np.ndarray
+    arc: np.ndarray
+    name: str = ""
+
+    @classmethod
+    def from_points(cls, points, name="") -> "Surface":
+        p = np.asarray(points, dtype=float)
+        if p.ndim != 2 or p.shape[1] != 2:
+            raise ParameterError(name or "surface", p.shape, "an (N, 2) array of points")
+        if len(p) < MIN_SURFACE_POINTS:
+            raise ParameterError(name or "surface", len(p), f"at least {MIN_SURFACE_POINTS} points")
+        if not np.all(np.isfinite(p)):
+            raise ParameterError(name or "surface", "non-finite values", "finite coordinates")
+        seg = np.hypot(*np.diff(p, axis=0).T)
+        if np.any(seg <= 0.0):
+            raise ParameterError(name or "surface", "repeated points", "distinct consecutive points")
+        arc = np.concatenate([[0.0], np.cumsum(seg)])
+        # Ordered along the finger: no step may jump across a large part of the curve's extent.
+        diagonal = float(np.hypot(*np.ptp(p, axis=0)))
+        if len(p) > 8 and np.max(seg) > 0.25 * diagonal:
+            raise ParameterError(name or "surface", "unordered points",
+                                 "points ordered along the finger (a step longer than 1/4 of its extent)")
+        return cls(p, arc.copy(), arc, name)
+
+    @classmethod
+    def from_bendline(cls, bend: BendLine, other: BendLine, samples: int = SURFACE_SAMPLES, name="") -> "Surface":
+        """The centreline offset by t/2 towards ``other``, sampled at ``samples`` arc lengths."""
+        s = np.linspace(0.0, bend.length, samples)
+        pts = contact_surface(bend, other, s)
+        arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+        return cls(pts, s, arc, name)
+
+
+def finger_surfaces(upper, lower, samples: int = SURFACE_SAMPLES) -> tuple[Surface, Surface]:
+    """Both contact surfaces from BendLines (offset by t/2 towards each other) or (N, 2) arrays."""
+    if isinstance(upper, BendLine) != isinstance(lower, BendLine):
+        raise ParameterError("lower", type(lower).__name__, "the same kind as upper (BendLine or array)")
+    if isinstance(upper, BendLine):
+        return (Surface.from_bendline(upper, lower, samples, "upper"),
+                Surface.from_bendline(lower, upper, samples, "lower"))
+    return Surface.from_points(upper, "upper"), Surface.from_points(lower, "lower")
+
+
+def zone_polygon(upper: Surface, lower: Surface) -> np.ndarray:
+    """Closed polygon between the two surfaces (the gripping zone), first vertex repeated at the end."""
+    top, bottom = upper.points, lower.points
+    if np.hypot(*(bottom[0] - top[-1])) > np.hypot(*(bottom[-1] - top[-1])):
+        bottom = bottom[::-1]
+    return np.vstack([top, bottom, top[:1]])
+
+
+def inside_polygon(points, polygon) -> np.ndarray:
+    """Even-odd rule: which of ``points`` (M, 2) lie inside the closed ``polygon`` (K, 2)."""
+    p = np.atleast_2d(points)
+    a, b = polygon[:-1], polygon[1:]
+    px, py = p[:, 0:1], p[:, 1:2]
+    crosses = ((a[:, 1] > py) != (b[:, 1] > py))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x_at = a[:, 0] + (py - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+    return np.sum(crosses & (px < x_at), axis=1) % 2 == 1
+
+
+def check_zone(upper: Surface, lower: Surface) -> np.ndarray:
+    """The gripping zone polygon, or a ParameterError when the surfaces cross or enclose no area."""
+    poly = zone_polygon(upper, lower)
+    area = 0.5 * np.sum(poly[:-1, 0] * poly[1:, 1] - poly[1:, 0] * poly[:-1, 1])
+    if abs(area) < 1e-9 * max(upper.arc[-1], lower.arc[-1]) ** 2:
+        raise ParameterError("upper/lower", f"zone area {area:.3g}", "surfaces that enclose a gripping zone")
+    if _polylines_cross(upper.points, lower.points):
+        raise ParameterError("upper/lower", "crossing surfaces", "finger surfaces that do not cross")
+    return poly
+
+
+def _polylines_cross(p, q) -> bool:
+    """Whether two polylines properly intersect (coarse pre-filter by bounding boxes, exact test)."""
+    step = max(1, len(p) // 200)
+    p, q = p[::step], q[::max(1, len(q) // 200)]
+    a, b = p[:-1, None, :], p[1:, None, :]
+    c, d = q[None, :-1, :], q[None, 1:, :]
+
+    def orient(u, v, w):
+        return (v[..., 0] - u[..., 0]) * (w[..., 1] - u[..., 1]) - (v[..., 1] - u[..., 1]) * (w[..., 0] - u[..., 0])
+
+    o1, o2 = orient(a, b, c), orient(a, b, d)
+    o3, o4 = orient(c, d, a), orient(c, d, b)
+    cross = (o1 * o2 < 0) & (o3 * o4 < 0)
+    # Fingers that share a support point (y0 = 0) touch there; that is not a crossing.
+    scale = max(np.ptp(p, axis=0).max(), np.ptp(q, axis=0).max())
+    touching = np.min([np.hypot(*(u - w).transpose(2, 0, 1)) for u in (a, b) for w in (c, d)], axis=0)
+    return bool(np.any(cross & (touching > 1e-9 * scale)))
+
+
+@dataclass(frozen=True)
+class Ellipse:
+    """Ellipse with centre (x, y), semi-axes (a, b) along its own axes, axis ``a`` at ``angle`` (rad)."""
+
+    center: tuple[float, float]
+    semi_axes: tuple[float, float]
+    angle: float = 0.0
+
+    def __post_init__(self):
+        a, b = self.semi_axes
+        if not (a > 0 and b > 0 and np.isfinite(a) and np.isfinite(b)):
+            raise ParameterError("semi_axes", self.semi_axes, "two positive finite lengths")
+
+    def local(self, points):
+        c, s = np.cos(self.angle), np.sin(self.angle)
+        d = np.atleast_2d(points) - np.asarray(self.center)
+        return d @ np.array([[c, -s], [s, c]])
+
+    def boundary(self, n: int = 720) -> np.ndarray:
+        t = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+        a, b = self.semi_axes
+        c, s = np.cos(self.angle), np.sin(self.angle)
+        u, v = a * np.cos(t), b * np.sin(t)
+        return np.column_stack([self.center[0] + c * u - s * v, self.center[1] + s * u + c * v])
+
+    def signed_distance(self, points) -> np.ndarray:
+        """True orthogonal distance to the boundary, positive outside, negative inside."""
+        uv = self.local(points)
+        return ellipse_signed_distance(uv[:, 0], uv[:, 1], *self.semi_axes)
+
+
+def ellipse_signed_distance(u, v, a, b, iterations: int = 64) -> np.ndarray:
+    """Signed distance from points (u, v) in the ellipse frame to x^2/a^2 + y^2/b^2 = 1 (a, b scalars
+    or arrays broadcasting with u, v), positive outside.
+
+    Eberly's robust method: in the first quadrant with a >= b, the closest point is
+    (a^2 u / (t + a^2), b^2 v / (t + b^2)) with t the root of a monotone function, found by bisection
+    on a bracket that always contains it.
+    """
+    u, v = np.abs(np.asarray(u, dtype=float)), np.abs(np.asarray(v, dtype=float))
+    a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+    swap = a < b
+    u, v = np.where(swap, v, u), np.where(swap, u, v)
+    a, b = np.where(swap, b, a), np.where(swap, a, b)
+    z0, z1 = u / a, v / b
+    g = z0 * z0 + z1 * z1 - 1.0
+    r0 = (a / b) ** 2
+    n0 = r0 * z0
+    s0 = z1 - 1.0
+    s1 = np.where(g < 0.0, 0.0, np.hypot(n0, z1) - 1.0)
+    lo, hi = np.minimum(s0, s1), np.maximum(s0, s1)
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        ratio0 = n0 / (mid + r0)
+        ratio1 = z1 / (mid + 1.0)
+        f = ratio0 * ratio0 + ratio1 * ratio1 - 1.0
+        lo = np.where(f > 0.0, mid, lo)
+        hi = np.where(f > 0.0, hi, mid)
+    sbar = 0.5 * (lo + hi)
+    x0 = r0 * u / (sbar + r0)
+    x1 = v / (sbar + 1.0)
+    # On the major axis inside the ellipse (v = 0), the closest point may be off the axis.
+    focal = a * a - b * b
+    on_axis = (v == 0.0) & (u * a < focal)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x0_axis = a * a * u / focal
+    x0 = np.where(on_axis, x0_axis, x0)
+    x1 = np.where(on_axis, b * np.sqrt(np.clip(1.0 - (x0 / a) ** 2, 0.0, None)), x1)
+    dist = np.hypot(x0 - u, x1 - v)
+    return np.where(g < 0.0, -dist, dist)
+
+
+def ellipse_signed_distance_near(u, v, a, b, iterations: int = 5) -> np.ndarray:
+    """Signed distance for points close to the ellipse (within a fraction of its smaller radius of
+    curvature): Newton's method on the parametric angle of the closest point, from the scaled angle.
+    Quadratically convergent there; ``ellipse_signed_distance`` is the robust version for any point."""
+    u, v = np.asarray(u, dtype=float), np.asarray(v, dtype=float)
+    a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+    phi = np.arctan2(a * v, b * u)
+    e = a * a - b * b
+    for _ in range(iterations):
+        c, s = np.cos(phi), np.sin(phi)
+        f = e * s * c - u * a * s + v * b * c
+        df = e * (c * c - s * s) - u * a * c - v * b * s
+        phi = phi - f / np.where(np.abs(df) > 1e-300, df, 1e-300)
+    dist = np.hypot(a * np.cos(phi) - u, b * np.sin(phi) - v)
+    inside = (u / a) ** 2 + (v / b) ** 2 < 1.0
+    return np.where(inside, -dist, dist)
+
+
+@dataclass(frozen=True)
+class Polygon:
+    """A convex or simple polygon object with vertices (K, 2) in counter-clockwise or clockwise order."""
+
+    vertices: np.ndarray
+
+    def boundary(self, n: int = 0) -> np.ndarray:
+        return np.asarray(self.vertices, dtype=float)
+
+    def signed_distance(self, points) -> np.ndarray:
+        closed = np.vstack([self.vertices, self.vertices[:1]])
+        return polyline_signed_distance(points, closed)
+
+
+def polyline_signed_distance(points, closed) -> np.ndarray:
+    """Distance from points (M, 2) to the closed polyline (K, 2) (first = last vertex); negative inside."""
+    p = np.atleast_2d(points)[:, None, :]
+    a, b = closed[None, :-1, :], closed[None, 1:, :]
+    ab = b - a
+    t = np.clip(np.sum((p - a) * ab, axis=2) / np.maximum(np.sum(ab * ab, axis=2), 1e-300), 0.0, 1.0)
+    d = np.min(np.hypot(*(p - (a + t[..., None] * ab)).transpose(2, 0, 1)), axis=1)
+    inside = inside_polygon(np.atleast_2d(points), closed)
+    return np.where(inside, -d, d)
+
+
+@dataclass(frozen=True)
+class ContactMeasure:
+    """Contact between an object and both finger surfaces.
+
+    contact_length: total (length). contact_lengths: (upper, lower). contact_intervals: per finger a
+    list of (s_start, s_end) in the surface's parameter. min_clearance: least signed distance of any
+    surface point to the object (negative: penetration). clearances: per finger, the signed distance
+    of every sample (for plots). penetrates: min_clearance < -delta_p.
+    """
+
+    contact_length: float
+    contact_lengths: tuple[float, float]
+    contact_intervals: tuple[list, list]
+    min_clearance: float
+    clearances: tuple[np.ndarray, np.ndarray]
+    penetrates: bool
+    delta_c: float
+    delta_p: float
+
+
+def contact_on_surface(surface: Surface, d: np.ndarray, delta_c: float):
+    """Contact length and intervals of one surface whose samples are at signed distances ``d``."""
+    g = delta_c - np.abs(d)
+    g0, g1 = g[:-1], g[1:]
+    seg = np.diff(surface.arc)
+    frac = np.where((g0 >= 0) & (g1 >= 0), 1.0,
+                    np.where((g0 < 0) & (g1 < 0), 0.0,
+                             np.maximum(g0, g1) / np.maximum(np.abs(g0 - g1), 1e-300)))
+    length = float(np.sum(frac * seg))
+    intervals = []
+    inside = g >= 0
+    if inside.any():
+        edges = np.flatnonzero(np.diff(inside.astype(int)))
+        starts = [0] if inside[0] else []
+        ends = []
+        for e in edges:
+            (starts if not inside[e] else ends).append(e)
+        if inside[-1]:
+            ends.append(len(g) - 1)
+
+        def cross(i):
+            return surface.s[i] + (surface.s[i + 1] - surface.s[i]) * g[i] / (g[i] - g[i + 1])
+
+        for st, en in zip(starts, ends):
+            s_start = surface.s[0] if st == 0 and inside[0] else cross(st)
+            s_end = surface.s[-1] if en == len(g) - 1 and inside[-1] else cross(en)
+            intervals.append((float(s_start), float(s_end)))
+    return length, intervals
+
+
+def measure_contact(shape, upper, lower, delta_c: float | None = None, delta_p: float | None = None,
+                    length_scale: float | None = None) -> ContactMeasure:
+    """Contact of ``shape`` (an Ellipse, a Polygon, or a closed (M, 2) boundary array) with both
+    finger surfaces (BendLines, offset by t/2, or plain (N, 2) arrays used as given).
+
+    ``delta_c``, ``delta_p`` default to DELTA_C and DELTA_P times the finger length (the upper
+    BendLine's, or ``length_scale`` for arrays, else the upper polyline's length)."""
+    up, lo = (upper, lower) if isinstance(upper, Surface) else finger_surfaces(upper, lower)
+    if length_scale is None:
+        length_scale = upper.length if isinstance(upper, BendLine) else up.arc[-1]
+    delta_c = DELTA_C * length_scale if delta_c is None else float(delta_c)
+    delta_p = DELTA_P * length_scale if delta_p is None else float(delta_p)
+    if not delta_c > 0:
+        raise ParameterError("delta_c", delta_c, "> 0")
+    if not delta_p >= 0:
+        raise ParameterError("delta_p", delta_p, ">= 0")
+    if isinstance(shape, np.ndarray) or isinstance(shape, (list, tuple)):
+        b = np.asarray(shape, dtype=float)
+        if b.ndim != 2 or b.shape[1] != 2 or len(b) < 3:
+            raise ParameterError("shape", np.shape(b), "an (M, 2) closed boundary with M >= 3")
+        closed = b if np.allclose(b[0], b[-1]) else np.vstack([b, b[:1]])
+        dist = lambda pts: polyline_signed_distance(pts, closed)  # noqa: E731
+    else:
+        dist = shape.signed_distance
+    du, dl = dist(up.points), dist(lo.points)
+    lu, iu = contact_on_surface(up, du, delta_c)
+    ll, il = contact_on_surface(lo, dl, delta_c)
+    m = float(min(du.min(), dl.min()))
+    return ContactMeasure(lu + ll, (lu, ll), (iu, il), m, (du, dl), m < -delta_p, delta_c, delta_p)
