@@ -121,11 +121,14 @@ def _polylines_cross(p, q) -> bool:
 
     o1, o2 = orient(a, b, c), orient(a, b, d)
     o3, o4 = orient(c, d, a), orient(c, d, b)
-    cross = (o1 * o2 < 0) & (o3 * o4 < 0)
+    i, j = np.nonzero((o1 * o2 < 0) & (o3 * o4 < 0))
+    if len(i) == 0:
+        return False
     # Fingers that share a support point (y0 = 0) touch there; that is not a crossing.
     scale = max(np.ptp(p, axis=0).max(), np.ptp(q, axis=0).max())
-    touching = np.min([np.hypot(*(u - w).transpose(2, 0, 1)) for u in (a, b) for w in (c, d)], axis=0)
-    return bool(np.any(cross & (touching > 1e-9 * scale)))
+    ends_p, ends_q = (p[i], p[i + 1]), (q[j], q[j + 1])
+    gap = np.min([np.hypot(*(u - w).T) for u in ends_p for w in ends_q], axis=0)
+    return bool(np.any(gap > 1e-9 * scale))
 
 
 @dataclass(frozen=True)

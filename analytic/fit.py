@@ -67,6 +67,12 @@ class EllipseFit:
                 "delta_c": self.delta_c, "delta_p": self.delta_p}
 
 
+GRID = (24, 10, 15)
+"""Coarse search grid: centre x, centre y (general case only), log axis ratio."""
+STARTS = 2
+"""Nelder-Mead runs from the best grid points."""
+MAX_FEV = 100
+"""Evaluations per Nelder-Mead run (four times as many in the general case)."""
 SEARCH_STRIDE = 4
 """The search evaluates every 4th surface sample (401 of the default 1601); the result is measured
 on all of them."""
@@ -88,28 +94,44 @@ class _Problem:
         surfaces = [up] if symmetric else [up, lo]
         self.surfaces = [s.points[::SEARCH_STRIDE] for s in surfaces]
         self.segments = [np.hypot(*np.diff(pts, axis=0).T) for pts in self.surfaces]
+        self.grid_surfaces = [pts[::2] for pts in self.surfaces]
+        self.grid_segments = [np.hypot(*np.diff(pts, axis=0).T) for pts in self.grid_surfaces]
         obstacles = np.vstack(self.surfaces + [closure])
         if symmetric:
             obstacles = obstacles[obstacles[:, 1] >= -1e-12]
         self.obstacles = obstacles
+        self.coarse_zone = np.vstack([zone[:-1:SEARCH_STRIDE], zone[-1:]])
+        if symmetric:  # centres on the x axis: inside the zone on one interval of x
+            xs = np.linspace(zone[:, 0].min(), zone[:, 0].max(), 401)
+            inside = xs[inside_polygon(np.column_stack([xs, np.zeros_like(xs)]), self.coarse_zone)]
+            self.axis_interval = (inside.min(), inside.max()) if len(inside) else (np.inf, -np.inf)
         self.all_obstacles = np.vstack([up.points, lo.points, closure])
         self.evaluations = 0
 
     def touching(self, center, ratio, angle):
         """Semi-axes of the largest ellipse crossing none of the full-resolution surface samples."""
-        u, v = self._local(self.all_obstacles, np.atleast_2d(center), np.atleast_1d(angle))
+        u, v = _Problem._rotate(self.all_obstacles, np.atleast_2d(center), np.atleast_1d(angle))
         a = float(np.sqrt(np.min(u * u + (v / ratio) ** 2)))
         return a, a * ratio
 
     @staticmethod
-    def _local(points, centers, angles):
+    def _rotate(points, centers, angles):
         c, s = np.cos(angles)[:, None], np.sin(angles)[:, None]
         dx = points[None, :, 0] - centers[:, 0:1]
         dy = points[None, :, 1] - centers[:, 1:2]
         return dx * c + dy * s, -dx * s + dy * c
 
-    def batch(self, centers, ratios, angles):
-        """Contact length (both fingers) and semi-axes of the touching ellipses of K candidates."""
+    def _local(self, points, centers, angles):
+        dx = points[None, :, 0] - centers[:, 0:1]
+        dy = points[None, :, 1] - centers[:, 1:2]
+        if self.symmetric:
+            return dx, dy
+        c, s = np.cos(angles)[:, None], np.sin(angles)[:, None]
+        return dx * c + dy * s, -dx * s + dy * c
+
+    def batch(self, centers, ratios, angles, coarse=False):
+        """Contact length (both fingers) and semi-axes of the touching ellipses of K candidates
+        (``coarse``: on every other search sample, for ranking a grid)."""
         centers = np.atleast_2d(np.asarray(centers, dtype=float))
         ratios = np.broadcast_to(np.asarray(ratios, dtype=float), (len(centers),))
         angles = np.broadcast_to(np.asarray(angles, dtype=float), (len(centers),))
@@ -117,17 +139,21 @@ class _Problem:
         u, v = self._local(self.obstacles, centers, angles)
         a = np.sqrt(np.min(u * u + (v / ratios[:, None]) ** 2, axis=1))
         b = a * ratios
-        ok = inside_polygon(centers, self.zone) & (a > 0)
+        if self.symmetric:
+            ok = (centers[:, 0] > self.axis_interval[0]) & (centers[:, 0] < self.axis_interval[1]) & (a > 0)
+        else:
+            ok = inside_polygon(centers, self.coarse_zone) & (a > 0)
         total = np.zeros(len(centers))
-        for pts, seg in zip(self.surfaces, self.segments):
+        surfaces = zip(self.grid_surfaces, self.grid_segments) if coarse else zip(self.surfaces, self.segments)
+        for pts, seg in surfaces:
             u, v = self._local(pts, centers, angles)
             A, B = np.maximum(a, 1e-300)[:, None], np.maximum(b, 1e-300)[:, None]
             F = (u / A) ** 2 + (v / B) ** 2 - 1.0
             d = F / np.maximum(2.0 * np.sqrt((u / A**2) ** 2 + (v / B**2) ** 2), 1e-300)
-            near = np.abs(d) < 4.0 * self.delta_c
+            near = np.abs(d) < 2.0 * self.delta_c
             if near.any():
                 rows = np.nonzero(near)[0]
-                d[near] = ellipse_signed_distance_near(u[near], v[near], A[rows, 0], B[rows, 0])
+                d[near] = ellipse_signed_distance_near(u[near], v[near], A[rows, 0], B[rows, 0], iterations=3)
             g = self.delta_c - np.abs(d)
             g0, g1 = g[:, :-1], g[:, 1:]
             frac = np.where((g0 >= 0) & (g1 >= 0), 1.0,
@@ -192,14 +218,15 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
     x_lo, x_hi = zone[:, 0].min(), zone[:, 0].max()
     y_lo, y_hi = zone[:, 1].min(), zone[:, 1].max()
     q_lo, q_hi = np.log(RATIO_RANGE[0]), np.log(RATIO_RANGE[1])
-    xs = np.linspace(x_lo, x_hi, 42)[1:-1]
-    ys = np.linspace(y_lo, y_hi, 12)[1:-1]
-    qs = np.linspace(q_lo, q_hi, 25)
+    xs = np.linspace(x_lo, x_hi, GRID[0] + 2)[1:-1]
+    ys = np.linspace(y_lo, y_hi, GRID[1] + 2)[1:-1]
+    qs = np.linspace(q_lo, q_hi, GRID[2])
     angles = np.linspace(-np.pi / 2, np.pi / 2, 8, endpoint=False)
     axes = ([xs] if circle else [xs, qs]) if symmetric else ([xs, ys] if circle else [xs[::2], ys, qs[::2], angles])
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(axes))
-    scores = np.concatenate([prob.batch(*unpack(chunk))[0] for chunk in np.array_split(grid, max(1, len(grid) // 400))])
-    order = np.argsort(-scores)[:2]
+    scores = np.concatenate([prob.batch(*unpack(chunk), coarse=True)[0]
+                             for chunk in np.array_split(grid, max(1, len(grid) // 400))])
+    order = np.argsort(-scores)[:STARTS]
     history.append({"stage": "grid", "evaluations": prob.evaluations, "contact_length": float(scores[order[0]])})
     steps = np.array([xs[1] - xs[0]] + ([] if symmetric else [ys[1] - ys[0]])
                      + ([] if circle else [qs[1] - qs[0]] + ([] if symmetric else [angles[1] - angles[0]])))
@@ -209,7 +236,7 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
         simplex = np.vstack([p0] + [p0 + np.eye(len(p0))[k] * steps[k] for k in range(len(p0))])
         res = minimize(objective, p0, method="Nelder-Mead",
                        options={"initial_simplex": simplex, "xatol": 1e-6 * scale, "fatol": 1e-7 * scale,
-                                "maxfev": 150 if symmetric else 400})
+                                "maxfev": MAX_FEV if symmetric else 4 * MAX_FEV})
         if res.fun < best_v:
             best_p, best_v = res.x, res.fun
     history.append({"stage": "nelder-mead", "evaluations": prob.evaluations, "contact_length": float(-best_v)})
@@ -278,8 +305,7 @@ def _polish(prob: _Problem, best, symmetric: bool, circle: bool):
             return np.full(len(pts), 1.0)
         cs, sn = np.cos(ang), np.sin(ang)
         dd = pts - c
-        return ellipse_signed_distance(dd[:, 0] * cs + dd[:, 1] * sn, -dd[:, 0] * sn + dd[:, 1] * cs, aa, bb,
-                                       iterations=56)
+        return ellipse_signed_distance_near(dd[:, 0] * cs + dd[:, 1] * sn, -dd[:, 0] * sn + dd[:, 1] * cs, aa, bb)
 
     # Robust loss: points of the surface that only pass within delta_c of the ellipse (where it leaves
     # the arc) must not pull the fit off the arc it matches.
