@@ -111,6 +111,25 @@ def sweep_benchmark(repeats: int = 5) -> dict:
     return out
 
 
+def fit_benchmark(repeats: int = 5) -> dict:
+    """fit_ellipse(method="max-contact") at the default resolution (1601 samples per surface) on the
+    thesis's cases: Models 1 and 2, y0 0 and 0.1, strokes 0.10-0.25, element A."""
+    from .fit import fit_ellipse
+
+    cases = [GripperConfig(model, y0, d, Finger(1.0, 1.0), phi0=phi)
+             for model, phi in (("clamped-pinned", None), ("clamped-clamped", np.radians(23.0)))
+             for y0 in (0.0, 0.1) for d in (0.10, 0.15, 0.20, 0.25)]
+    out = {}
+    for shape in ("ellipse", "circle"):
+        per_case = []
+        for cfg in cases:
+            upper, lower = bend_lines(cfg)
+            t, fit = _median_time(lambda: fit_ellipse(upper, lower, shape=shape), repeats)
+            per_case.append(t)
+        out[shape] = {"cases": len(cases), "median_s": float(np.median(per_case)), "max_s": float(np.max(per_case))}
+    return out
+
+
 def machine() -> dict:
     return {"python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__,
             "cpus": os.cpu_count(), "processor": platform.processor() or platform.machine()}
@@ -118,4 +137,5 @@ def machine() -> dict:
 
 def run_all() -> dict:
     bend_lines(GripperConfig(finger=Finger(1.0, 1.0), **THESIS_CONFIG))  # import-time costs out of the way
-    return {"machine": machine(), "cold_solve": cold_solve_benchmark(), "sweep": sweep_benchmark()}
+    return {"machine": machine(), "cold_solve": cold_solve_benchmark(), "sweep": sweep_benchmark(),
+            "fit": fit_benchmark()}

@@ -24,27 +24,41 @@ def _reinforcement(text: str) -> Reinforcement:
         raise argparse.ArgumentTypeError(str(err))
 
 
+def _gripper_arguments() -> argparse.ArgumentParser:
+    g = argparse.ArgumentParser(add_help=False)
+    g.add_argument("--model", choices=MODELS, default="clamped-clamped")
+    g.add_argument("--y0", type=float, default=0.1, help="base offset from the axis (length units)")
+    g.add_argument("--phi0", type=float, default=None,
+                   help="base clamp angle in DEGREES (Model 2 only; default 23 for clamped-clamped)")
+    g.add_argument("--stroke", type=float, default=0.15, help="stroke d: drive at x = L - d (length units)")
+    g.add_argument("--arrangement", choices=[a for a in ARRANGEMENTS if a != "custom"], default="symmetric")
+    g.add_argument("--branch", type=int, choices=(1, -1), default=1, help="+1: fingers bow away from the axis")
+    g.add_argument("--length", type=float, default=1.0, help="finger length L")
+    g.add_argument("--EI", type=float, default=None, help="bending stiffness (default 1, or E w t^3/12 with --strip)")
+    g.add_argument("--thickness", type=float, default=None,
+                   help="strip thickness t for the contact surfaces (default 0, or the --strip thickness)")
+    g.add_argument("--strip", nargs=3, type=float, metavar=("WIDTH", "THICKNESS", "E"),
+                   help="SI strip: width (m), thickness (m), Young's modulus (Pa); then --length is in m")
+    g.add_argument("--reinforce", type=_reinforcement, action="append", default=[], metavar="START:END:FACTOR",
+                   help="reinforced segment (fractions of L) with stiffness factor; repeatable")
+    return g
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="leafgrip", description="Leaf-spring gripper design and validation.")
     sub = p.add_subparsers(dest="command", required=True)
-    b = sub.add_parser("bend", help="bend lines of both fingers in the load condition",
+    common = _gripper_arguments()
+    b = sub.add_parser("bend", parents=[common], help="bend lines of both fingers in the load condition",
                        description="Solve and plot the load-condition bend lines. Defaults: the thesis's "
                                    "Model 2 geometry, nondimensional (L = 1, EI = 1).")
-    b.add_argument("--model", choices=MODELS, default="clamped-clamped")
-    b.add_argument("--y0", type=float, default=0.1, help="base offset from the axis (length units)")
-    b.add_argument("--phi0", type=float, default=None,
-                   help="base clamp angle in DEGREES (Model 2 only; default 23 for clamped-clamped)")
-    b.add_argument("--stroke", type=float, default=0.15, help="stroke d: drive at x = L - d (length units)")
-    b.add_argument("--arrangement", choices=[a for a in ARRANGEMENTS if a != "custom"], default="symmetric")
-    b.add_argument("--branch", type=int, choices=(1, -1), default=1, help="+1: fingers bow away from the axis")
-    b.add_argument("--length", type=float, default=1.0, help="finger length L")
-    b.add_argument("--EI", type=float, default=None, help="bending stiffness (default 1, or E w t^3/12 with --strip)")
-    b.add_argument("--strip", nargs=3, type=float, metavar=("WIDTH", "THICKNESS", "E"),
-                   help="SI strip: width (m), thickness (m), Young's modulus (Pa); then --length is in m")
-    b.add_argument("--reinforce", type=_reinforcement, action="append", default=[], metavar="START:END:FACTOR",
-                   help="reinforced segment (fractions of L) with stiffness factor; repeatable")
     b.add_argument("--out", default="bend.png", help="plot path (.png/.pdf/.svg); 'none' for no plot")
     b.add_argument("--json", action="store_true", help="print the summary as JSON")
+    f = sub.add_parser("fit", parents=[common], help="the ideal object the bent fingers hold best",
+                       description="Fit the object with the largest contact length in the gripping zone of "
+                                   "the load condition and print it as JSON.")
+    f.add_argument("--shape", choices=("ellipse", "circle"), default="ellipse")
+    f.add_argument("--method", choices=("max-contact",), default="max-contact")
+    f.add_argument("--out", default="fit.png", help="plot path (.png/.pdf/.svg); 'none' for no plot")
     return p
 
 
@@ -52,10 +66,13 @@ def _config(args) -> GripperConfig:
     if args.strip is not None:
         if args.EI is not None:
             raise ParameterError("EI", args.EI, "unset when --strip gives the section")
+        if args.thickness is not None:
+            raise ParameterError("thickness", args.thickness, "unset when --strip gives the section")
         w, t, E = args.strip
         finger = Finger.from_strip(args.length, w, t, E, tuple(args.reinforce))
     else:
-        finger = Finger(args.length, 1.0 if args.EI is None else args.EI, tuple(args.reinforce))
+        finger = Finger(args.length, 1.0 if args.EI is None else args.EI, tuple(args.reinforce),
+                        thickness=0.0 if args.thickness is None else args.thickness)
     phi0 = args.phi0
     if phi0 is None and args.model == "clamped-clamped":
         phi0 = 23.0
@@ -117,6 +134,12 @@ def main(argv=None) -> int:
                 print(json.dumps(summary, indent=2))
             else:
                 _print_bend(summary, si=args.strip is not None)
+        elif args.command == "fit":
+            from .report import fit_report
+
+            summary = fit_report(_config(args), shape=args.shape, method=args.method,
+                                 out=None if args.out.lower() == "none" else args.out)
+            print(json.dumps(summary, indent=2))
     except ParameterError as err:
         print(f"leafgrip: error: {err}", file=sys.stderr)
         return 2

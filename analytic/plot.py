@@ -50,33 +50,62 @@ def _draw_support(ax, support, color):
         ax.plot([a[0], b[0]], [a[1], b[1]], "-", color=color, lw=3, solid_capstyle="butt", zorder=5)
 
 
+def _draw_gripper(ax, upper, lower):
+    from .gripper import gripping_zone
+
+    zone = gripping_zone(upper, lower)
+    ax.fill(zone[:, 0], zone[:, 1], color="#dbe9f6", lw=0, label="gripping zone", zorder=1)
+    for bend, color, name in ((upper, "#1f4e9a", "upper finger"), (lower, "#b3402e", "lower finger")):
+        ax.plot(bend.x, bend.y, color=color, lw=1.8, label=name, zorder=3)
+        for r in bend.finger.reinforcements:
+            m = (bend.s >= r.start * bend.length) & (bend.s <= r.end * bend.length)
+            ax.plot(bend.x[m], bend.y[m], color=color, lw=5, alpha=0.6, solid_capstyle="butt", zorder=3)
+        ax.plot([bend.base.x, bend.drive.x], [bend.base.y, bend.drive.y], ":", color=color, lw=0.8, zorder=2)
+        _draw_support(ax, bend.base, color)
+        _draw_support(ax, bend.drive, color)
+    ax.axhline(0.0, color="0.6", lw=0.6, zorder=0)
+
+
+def _finish(ax, fig, path, title):
+    ax.set_aspect("equal")
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    if title:
+        ax.set_title(title, fontsize=9)
+    return save_figure(fig, path)
+
+
 def plot_bend_lines(upper, lower, path, title: str = "") -> Path:
     """Both fingers' bend lines with their supports, chords, reinforced segments and the gripping zone
     between the fingers' inner surfaces (centrelines offset by t/2)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 5.0))
     try:
-        from .gripper import gripping_zone
+        _draw_gripper(ax, upper, lower)
+        return _finish(ax, fig, path, title)
+    finally:
+        plt.close(fig)
 
-        zone = gripping_zone(upper, lower)
-        if zone is not None:
-            ax.fill(zone[:, 0], zone[:, 1], color="#dbe9f6", lw=0, label="gripping zone", zorder=1)
-        for bend, color, name in ((upper, "#1f4e9a", "upper finger"), (lower, "#b3402e", "lower finger")):
-            ax.plot(bend.x, bend.y, color=color, lw=1.8, label=name, zorder=3)
-            for r in bend.finger.reinforcements:
-                m = (bend.s >= r.start * bend.length) & (bend.s <= r.end * bend.length)
-                ax.plot(bend.x[m], bend.y[m], color=color, lw=5, alpha=0.6, solid_capstyle="butt", zorder=3)
-            ax.plot([bend.base.x, bend.drive.x], [bend.base.y, bend.drive.y], ":", color=color, lw=0.8, zorder=2)
-            _draw_support(ax, bend.base, color)
-            _draw_support(ax, bend.drive, color)
-        ax.axhline(0.0, color="0.6", lw=0.6, zorder=0)
-        ax.set_aspect("equal")
-        ax.set_xlabel("x")
-        ax.set_ylabel("y")
-        ax.grid(alpha=0.3)
-        ax.legend(loc="best", fontsize=8)
-        if title:
-            ax.set_title(title, fontsize=9)
-        return save_figure(fig, path)
+
+def plot_fit(upper, lower, fit, path, title: str = "") -> Path:
+    """Bend lines, gripping zone, the fitted object and the parts of each finger surface in contact."""
+    from .contact import finger_surfaces, measure_contact
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7.5, 5.0))
+    try:
+        _draw_gripper(ax, upper, lower)
+        b = np.vstack([fit.boundary, fit.boundary[:1]])
+        ax.fill(b[:, 0], b[:, 1], color="#f2c14e", alpha=0.45, lw=0, zorder=2)
+        ax.plot(b[:, 0], b[:, 1], color="#8a6d1d", lw=1.2, label=f"fitted {fit.shape}", zorder=4)
+        surfaces = finger_surfaces(upper, lower)
+        m = measure_contact(fit.ellipse, *surfaces, fit.delta_c, fit.delta_p)
+        for k, (surface, d) in enumerate(zip(surfaces, m.clearances)):
+            pts = np.where((np.abs(d) <= fit.delta_c)[:, None], surface.points, np.nan)
+            ax.plot(pts[:, 0], pts[:, 1], color="#2a9d3f", lw=4, solid_capstyle="butt", zorder=5,
+                    label=f"contact ({m.contact_length:.4g} in all)" if k == 0 else None)
+        return _finish(ax, fig, path, title)
     finally:
         plt.close(fig)

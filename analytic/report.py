@@ -33,18 +33,23 @@ def finger_summary(bend: BendLine) -> dict:
     return out
 
 
+def bend_report_config(config: GripperConfig) -> dict:
+    """The inputs of a gripper as plain numbers (angles in degrees)."""
+    return {
+        "model": config.model, "y0": config.y0, "stroke": config.stroke,
+        "phi0_deg": None if config.phi0 is None else float(np.degrees(config.phi0)),
+        "arrangement": config.arrangement, "branch": config.branch,
+        "length": config.finger.length, "EI": config.finger.EI, "thickness": config.finger.thickness,
+        "reinforcements": [[r.start, r.end, r.factor] for r in config.finger.reinforcements],
+    }
+
+
 def bend_report(config: GripperConfig, out=None) -> dict:
     """Solve the load condition of ``config``, plot it to ``out`` (if given) and summarise it."""
     upper, lower = bend_lines(config)
     zone = gripping_zone(upper, lower)
     summary = {
-        "config": {
-            "model": config.model, "y0": config.y0, "stroke": config.stroke,
-            "phi0_deg": None if config.phi0 is None else float(np.degrees(config.phi0)),
-            "arrangement": config.arrangement, "branch": config.branch,
-            "length": config.finger.length, "EI": config.finger.EI,
-            "reinforcements": [[r.start, r.end, r.factor] for r in config.finger.reinforcements],
-        },
+        "config": bend_report_config(config),
         "upper": finger_summary(upper),
         "lower": finger_summary(lower),
         "gripper": {
@@ -60,4 +65,21 @@ def bend_report(config: GripperConfig, out=None) -> dict:
         title = (f"{config.model}, {config.arrangement}: y0 = {config.y0:g}, d = {config.stroke:g}{phi}, "
                  f"L = {config.finger.length:g}")
         summary["plot"] = str(plot_bend_lines(upper, lower, out, title=title))
+    return summary
+
+
+def fit_report(config: GripperConfig, shape: str = "ellipse", method: str = "max-contact", out=None) -> dict:
+    """Load-condition bend lines of ``config``, the ideal object of ``shape`` and, if ``out`` is given,
+    the plot of both; the fit as a dictionary."""
+    from .fit import fit_ellipse
+
+    upper, lower = bend_lines(config)
+    fit = fit_ellipse(upper, lower, method=method, shape=shape)
+    summary = {"config": bend_report_config(config), "fit": fit.to_dict()}
+    if out is not None:
+        from .plot import plot_fit
+
+        phi = "" if config.phi0 is None else f", phi0 = {np.degrees(config.phi0):g} deg"
+        title = (f"ideal {shape} ({method}): {config.model}, y0 = {config.y0:g}, d = {config.stroke:g}{phi}")
+        summary["plot"] = str(plot_fit(upper, lower, fit, out, title=title))
     return summary

@@ -75,3 +75,16 @@ def test_runs_as_a_module_headless(tmp_path):
                         str(tmp_path / "t.png")], capture_output=True, text=True, env=env, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "t.png").stat().st_size > 10_000
+
+
+def test_fit_prints_json_and_plots(tmp_path, capsys):
+    out = tmp_path / "fit.png"
+    assert main(["fit", "--shape", "circle", "--model", "clamped-pinned", "--y0", "0.1", "--stroke", "0.15",
+                 "--out", str(out)]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    fit = summary["fit"]
+    assert fit["shape"] == "circle" and fit["semi_axes"][0] == fit["semi_axes"][1]
+    assert fit["min_clearance"] >= -1e-6 and fit["contact_length"] > 0
+    assert out.read_bytes()[:4] == b"\x89PNG"
+    assert main(["fit", "--shape", "ellipse", "--thickness", "-0.1", "--out", "none"]) == 2
+    assert "thickness = " in capsys.readouterr().err
