@@ -120,13 +120,14 @@ def fit_benchmark(repeats: int = 5) -> dict:
              for model, phi in (("clamped-pinned", None), ("clamped-clamped", np.radians(23.0)))
              for y0 in (0.0, 0.1) for d in (0.10, 0.15, 0.20, 0.25)]
     out = {}
-    for shape in ("ellipse", "circle"):
+    for name, kw in (("ellipse, max-contact", dict(shape="ellipse")), ("circle, max-contact", dict(shape="circle")),
+                     ("ellipse, thesis (mode 3, n = 5)", dict(method="thesis"))):
         per_case = []
         for cfg in cases:
             upper, lower = bend_lines(cfg)
-            t, fit = _median_time(lambda: fit_ellipse(upper, lower, shape=shape), repeats)
+            t, fit = _median_time(lambda: fit_ellipse(upper, lower, **kw), repeats)
             per_case.append(t)
-        out[shape] = {"cases": len(cases), "median_s": float(np.median(per_case)), "max_s": float(np.max(per_case))}
+        out[name] = {"cases": len(cases), "median_s": float(np.median(per_case)), "max_s": float(np.max(per_case))}
     return out
 
 

@@ -57,7 +57,8 @@ def _parser() -> argparse.ArgumentParser:
                        description="Fit the object with the largest contact length in the gripping zone of "
                                    "the load condition and print it as JSON.")
     f.add_argument("--shape", choices=("ellipse", "circle"), default="ellipse")
-    f.add_argument("--method", choices=("max-contact",), default="max-contact")
+    f.add_argument("--method", choices=("max-contact", "thesis"), default="max-contact",
+                   help="max-contact (default) or the thesis's chapter-4 algorithm (ellipse only)")
     f.add_argument("--out", default="fit.png", help="plot path (.png/.pdf/.svg); 'none' for no plot")
     return p
 

@@ -87,6 +87,15 @@ def zone_polygon(upper: Surface, lower: Surface) -> np.ndarray:
     return np.vstack([top, bottom, top[:1]])
 
 
+def zone_closure(upper: Surface, lower: Surface, samples: int = 48) -> np.ndarray:
+    """Points on the two segments that close the gripping zone between the surfaces' ends (the base
+    opening and the drive end): an object in the zone may not cross them either."""
+    zone = zone_polygon(upper, lower)
+    n = len(upper.points)
+    t = np.linspace(0.0, 1.0, samples)[:, None]
+    return np.vstack([zone[n - 1] + t * (zone[n] - zone[n - 1]), zone[-2] + t * (zone[-1] - zone[-2])])
+
+
 def inside_polygon(points, polygon) -> np.ndarray:
     """Even-odd rule: which of ``points`` (M, 2) lie inside the closed ``polygon`` (K, 2)."""
     p = np.atleast_2d(points)

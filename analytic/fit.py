@@ -18,12 +18,12 @@ import numpy as np
 from scipy.optimize import least_squares, minimize
 
 from .contact import (DELTA_C, DELTA_P, Ellipse, Surface, check_zone, contact_on_surface, ellipse_signed_distance,
-                      ellipse_signed_distance_near,
+                      ellipse_signed_distance_near, zone_closure,
                       finger_surfaces, inside_polygon, measure_contact)
 from .errors import ParameterError
 from .rod import BendLine
 
-METHODS = ("max-contact",)
+METHODS = ("max-contact", "thesis")
 SHAPES = ("ellipse", "circle")
 RATIO_RANGE = (0.1, 10.0)
 """Axis ratios b/a the search covers."""
@@ -86,11 +86,7 @@ class _Problem:
 
     def __init__(self, up: Surface, lo: Surface, zone: np.ndarray, delta_c: float, symmetric: bool):
         self.zone, self.delta_c, self.symmetric = zone, delta_c, symmetric
-        closure = []
-        for p, q in ((zone[len(up.points) - 1], zone[len(up.points)]), (zone[-2], zone[-1])):
-            t = np.linspace(0.0, 1.0, 48)[:, None]
-            closure.append(p + t * (q - p))
-        closure = np.vstack(closure)
+        closure = zone_closure(up, lo)
         surfaces = [up] if symmetric else [up, lo]
         self.surfaces = [s.points[::SEARCH_STRIDE] for s in surfaces]
         self.segments = [np.hypot(*np.diff(pts, axis=0).T) for pts in self.surfaces]
@@ -173,18 +169,30 @@ def _is_mirror(up: Surface, lo: Surface, scale: float) -> bool:
 
 
 def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse", symmetric: bool | None = None,
-                delta_c: float | None = None, delta_p: float | None = None) -> EllipseFit:
+                delta_c: float | None = None, delta_p: float | None = None, settings=None) -> EllipseFit:
     """The ellipse (``shape="circle"``: circle) in the gripping zone with the largest contact length.
 
     upper, lower: BendLines (surfaces offset by t/2 towards each other) or (N, 2) surface points
     ordered along each finger. symmetric: constrain the centre to the x axis and the axes to x and y
     (default: when the lower surface is the mirror image of the upper one). delta_c, delta_p: contact
-    and penetration tolerances (default 1e-3 L and 1e-6 L). The result never penetrates.
+    and penetration tolerances (default 1e-3 L and 1e-6 L). method="thesis": the thesis's chapter-4
+    algorithm (analytic.thesis_fit, ``settings`` a ThesisSettings), axis-parallel by construction. The
+    result never penetrates.
     """
     if method not in METHODS:
         raise ParameterError("method", method, f"one of {METHODS}")
     if shape not in SHAPES:
         raise ParameterError("shape", shape, f"one of {SHAPES}")
+    if method == "thesis":
+        if shape != "ellipse":
+            raise ParameterError("shape", shape, "'ellipse' for the thesis method (chapter 4 fits ellipses)")
+        from .thesis_fit import thesis_ellipse
+
+        ell, m, history, info = thesis_ellipse(upper, lower, settings, delta_c=delta_c, delta_p=delta_p)
+        history = history + [{"stage": "result", **info}]
+        return EllipseFit(ell.center, ell.semi_axes, ell.angle, m.contact_length, m.contact_lengths,
+                          m.contact_intervals, m.min_clearance, ell.boundary(), method, shape, True,
+                          m.delta_c, m.delta_p, history)
     up, lo = finger_surfaces(upper, lower)
     scale = upper.length if isinstance(upper, BendLine) else max(up.arc[-1], lo.arc[-1])
     delta_c = DELTA_C * scale if delta_c is None else float(delta_c)
@@ -224,6 +232,8 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
     angles = np.linspace(-np.pi / 2, np.pi / 2, 8, endpoint=False)
     axes = ([xs] if circle else [xs, qs]) if symmetric else ([xs, ys] if circle else [xs[::2], ys, qs[::2], angles])
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(axes))
+    if symmetric:
+        grid = np.vstack([grid, _window_candidates(prob.surfaces[0], circle)])
     scores = np.concatenate([prob.batch(*unpack(chunk), coarse=True)[0]
                              for chunk in np.array_split(grid, max(1, len(grid) // 400))])
     order = np.argsort(-scores)[:STARTS]
@@ -274,6 +284,48 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
     return EllipseFit(ell.center, ell.semi_axes, ell.angle, m.contact_length, m.contact_lengths,
                       m.contact_intervals, m.min_clearance, ell.boundary(), method, shape, bool(symmetric),
                       delta_c, delta_p, history)
+
+
+WINDOWS = (0.08, 0.15, 0.25, 0.4)
+"""Window lengths (fractions of the upper surface) of the algebraic seeds of a symmetric search."""
+
+
+def _window_candidates(points, circle: bool) -> np.ndarray:
+    """Seeds for a symmetric search: the axis-parallel conic x^2 + A x + B y^2 + C = 0 (centre on the
+    x axis; B = 1 for a circle) fitted by linear least squares to every window of the upper surface,
+    all windows at once through prefix sums. Returns rows (x_c,) or (x_c, log(b/a))."""
+    x, y = points[:, 0], points[:, 1]
+    y2 = y * y
+    if circle:
+        cols, rhs = [x, np.ones_like(x)], -(x * x + y2)
+    else:
+        cols, rhs = [x, y2, np.ones_like(x)], -x * x
+    m = len(cols)
+    prod = np.stack([cols[i] * cols[j] for i in range(m) for j in range(m)], axis=1)
+    prod_rhs = np.stack([cols[i] * rhs for i in range(m)], axis=1)
+    P = np.vstack([np.zeros((1, m * m)), np.cumsum(prod, axis=0)])
+    R = np.vstack([np.zeros((1, m)), np.cumsum(prod_rhs, axis=0)])
+    n = len(x)
+    out = []
+    for frac in WINDOWS:
+        w = max(6, int(frac * n))
+        starts = np.arange(0, n - w + 1, max(1, w // 6))
+        A = (P[starts + w] - P[starts]).reshape(-1, m, m)
+        b = R[starts + w] - R[starts]
+        ok = np.abs(np.linalg.det(A)) > 1e-300
+        sol = np.linalg.solve(A[ok], b[ok][..., None])[..., 0]
+        xc = -0.5 * sol[:, 0]
+        if circle:
+            out.append(xc[:, None])
+            continue
+        B, Cc = sol[:, 1], sol[:, 2]
+        a2 = xc * xc - Cc
+        good = (B > 0) & (a2 > 0)
+        out.append(np.column_stack([xc[good], -0.5 * np.log(B[good])]))
+    cand = np.vstack(out) if out else np.zeros((0, 1 if circle else 2))
+    if not circle:
+        cand = cand[(cand[:, 1] > np.log(RATIO_RANGE[0])) & (cand[:, 1] < np.log(RATIO_RANGE[1]))]
+    return cand
 
 
 def _polish(prob: _Problem, best, symmetric: bool, circle: bool):

@@ -83,3 +83,37 @@ def fit_report(config: GripperConfig, shape: str = "ellipse", method: str = "max
         title = (f"ideal {shape} ({method}): {config.model}, y0 = {config.y0:g}, d = {config.stroke:g}{phi}")
         summary["plot"] = str(plot_fit(upper, lower, fit, out, title=title))
     return summary
+
+
+def thesis_fit_cases():
+    """The thesis's ellipse cases: Models 1 and 2, y0 0 and 0.1 L, phi0 0 and 23 deg (Model 2),
+    strokes 0.10-0.25 L, element A (nondimensional L = 1, EI = 1)."""
+    from .finger import Finger
+
+    cases = []
+    for model, phis in (("clamped-pinned", (None,)), ("clamped-clamped", (0.0, np.radians(23.0)))):
+        for phi0 in phis:
+            for y0 in (0.0, 0.1):
+                for d in (0.10, 0.15, 0.20, 0.25):
+                    cases.append(GripperConfig(model, y0, d, Finger(1.0, 1.0), phi0=phi0))
+    return cases
+
+
+def ellipse_method_table() -> list[dict]:
+    """Both ellipse methods on the thesis's cases: contact length, size and clearance of each."""
+    from .fit import fit_ellipse
+
+    rows = []
+    for cfg in thesis_fit_cases():
+        upper, lower = bend_lines(cfg)
+        row = {"model": cfg.model, "y0": cfg.y0, "phi0_deg": None if cfg.phi0 is None else float(np.degrees(cfg.phi0)),
+               "stroke": cfg.stroke}
+        for method in ("thesis", "max-contact"):
+            fit = fit_ellipse(upper, lower, method=method)
+            row[method] = {"contact_length": fit.contact_length, "center_x": fit.center[0],
+                           "semi_axes": list(fit.semi_axes), "min_clearance": fit.min_clearance}
+            if method == "thesis":
+                row[method]["shrink"] = fit.history[-1]["shrink"]
+                row[method]["exit_condition_met"] = fit.history[-1]["exit_condition_met"]
+        rows.append(row)
+    return rows

@@ -73,9 +73,8 @@ class _Piece:
         return (2.0 * np.asarray(s, dtype=float) - self.s0 - self.s1) / (self.s1 - self.s0)
 
     @classmethod
-    def from_angle(cls, s0, s1, EI, c_theta, c_x, c_y):
+    def from_angle(cls, s0, s1, EI, c_theta, c_x, c_y, c_M):
         n = len(c_theta)
-        c_M = (cheb.derivative_matrix(n) @ c_theta) * (2.0 * EI / (s1 - s0))
         coef = np.zeros((4, n + 1))
         coef[0, :len(c_x)] = c_x
         coef[1, :len(c_y)] = c_y
@@ -699,7 +698,7 @@ def _make_bendline(finger, base, drive, branch, sys: _System, u, iterations, tai
     L, EI = finger.length, finger.EI
     pieces = []
     start = np.array([base.x, base.y], dtype=float)
-    for (_, th), (s0, s1, zf) in zip(sys.blocks(u), sys.pieces):
+    for (psi, th), (s0, s1, zf) in zip(sys.blocks(u), sys.pieces):
         h = 0.5 * (s1 - s0) * L
         A = cheb.antiderivative_coefficients(len(th)) * h
         c_x = A @ np.cos(th)
@@ -707,7 +706,9 @@ def _make_bendline(finger, base, drive, branch, sys: _System, u, iterations, tai
         c_x[0] += start[0]
         c_y[0] += start[1]
         start = np.array([c_x.sum(), c_y.sum()])
-        pieces.append(_Piece.from_angle(s0 * L, s1 * L, EI * zf, cheb.coefficients(th), c_x, c_y))
+        # M = EI z theta' = EI psi': from psi, so that a stiff piece's moment keeps its digits.
+        c_M = (cheb.derivative_matrix(len(psi)) @ cheb.coefficients(psi)) * (2.0 * EI / ((s1 - s0) * L))
+        pieces.append(_Piece.from_angle(s0 * L, s1 * L, EI * zf, cheb.coefficients(th), c_x, c_y, c_M))
     closure = max(abs(start[0] - drive.x), abs(start[1] - drive.y)) / L
     residual = max(sys.defect(u), closure)
     if not np.isfinite(residual) or not np.all(np.isfinite(u)):

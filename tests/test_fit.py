@@ -126,3 +126,53 @@ def test_fit_input_errors():
     with pytest.raises(ParameterError) as info:
         fit_ellipse(up, -up, method="fitzgibbon")
     assert info.value.parameter == "method"
+
+
+# ----- the thesis's chapter-4 algorithm
+from analytic.thesis_fit import ThesisSettings, conic_ellipse  # noqa: E402
+
+THESIS_CASES = [(model, y0, phi0, d) for model, phi0 in (("clamped-pinned", None), ("clamped-clamped", np.radians(23)))
+                for y0 in (0.0, 0.1) for d in (0.10, 0.15, 0.20, 0.25)]
+
+
+def test_conic_fit_and_eq_22_26_recover_an_axis_parallel_ellipse():
+    """Module 2 on exact points of (x - 0.3)^2 / 0.25^2 + (y - 0.02)^2 / 0.15^2 = 1: centre and
+    semi-axes from eq. 22-26; the semi-major axis lies along x below the 0.15 stroke and along y above."""
+    t = np.linspace(0.3, 2.0, 60)
+    pts = np.c_[0.3 + 0.25 * np.cos(t), 0.02 + 0.15 * np.sin(t)]
+    x0, y0, ax, by = conic_ellipse(pts, 0.10, 0.15)
+    assert (x0, y0, ax, by) == pytest.approx((0.3, 0.02, 0.25, 0.15), abs=1e-12)
+    pts_tall = np.c_[0.3 + 0.15 * np.cos(t), 0.02 + 0.25 * np.sin(t)]
+    assert conic_ellipse(pts_tall, 0.25, 0.15) == pytest.approx((0.3, 0.02, 0.15, 0.25), abs=1e-12)
+    # The thesis's rule picks the axis by the stroke, not by the data: on the tall ellipse at a small
+    # stroke it reports the axes swapped, as the thesis program does.
+    assert conic_ellipse(pts_tall, 0.10, 0.15)[2:] == pytest.approx((0.25, 0.15), abs=1e-12)
+    assert conic_ellipse(np.c_[t, 2 * t + 1], 0.1, 0.15) is None  # a line is no ellipse
+
+
+@pytest.mark.parametrize("model, y0, phi0, d", THESIS_CASES)
+def test_max_contact_beats_the_thesis_method_and_neither_penetrates(model, y0, phi0, d):
+    upper, lower = bend_lines(GripperConfig(model, y0, d, Finger(1.0, 1.0), phi0=phi0))
+    thesis = fit_ellipse(upper, lower, method="thesis")
+    best = fit_ellipse(upper, lower)
+    for fit in (thesis, best):
+        again = measure_contact(fit.ellipse, upper, lower)
+        assert not again.penetrates and fit.min_clearance >= -fit.delta_p
+    assert best.contact_length >= thesis.contact_length
+    info = thesis.history[-1]
+    assert info["stage"] == "result" and 0.0 < info["shrink"] <= 1.0
+
+
+def test_thesis_operation_modes_and_settings():
+    upper, lower = bend_lines(GripperConfig("clamped-clamped", 0.0, 0.15, Finger(1.0, 1.0)))
+    one = fit_ellipse(upper, lower, method="thesis", settings=ThesisSettings(mode=1))
+    two = fit_ellipse(upper, lower, method="thesis", settings=ThesisSettings(mode=2, n=5))
+    assert len([h for h in one.history if "iteration" in h and "stage" not in h]) <= 2
+    assert len([h for h in two.history if "iteration" in h and "stage" not in h]) <= 10
+    for bad, parameter in ((dict(mode=4), "mode"), (dict(n=0), "n"), (dict(window=1.5), "window"),
+                           (dict(tol_y=0.0), "tol_y")):
+        with pytest.raises(ParameterError) as info:
+            ThesisSettings(**bad)
+        assert info.value.parameter == parameter
+    with pytest.raises(ParameterError):
+        fit_ellipse(upper, lower, method="thesis", shape="circle")
