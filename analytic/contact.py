@@ -171,7 +171,7 @@ class Ellipse:
         return ellipse_signed_distance(uv[:, 0], uv[:, 1], *self.semi_axes)
 
 
-def ellipse_signed_distance(u, v, a, b, iterations: int = 64) -> np.ndarray:
+def ellipse_signed_distance(u, v, a, b, iterations: int = 56) -> np.ndarray:
     """Signed distance from points (u, v) in the ellipse frame to x^2/a^2 + y^2/b^2 = 1 (a, b scalars
     or arrays broadcasting with u, v), positive outside.
 

@@ -71,7 +71,7 @@ GRID = (24, 10, 15)
 """Coarse search grid: centre x, centre y (general case only), log axis ratio."""
 STARTS = 2
 """Nelder-Mead runs from the best grid points."""
-MAX_FEV = 100
+MAX_FEV = 70
 """Evaluations per Nelder-Mead run (four times as many in the general case)."""
 SEARCH_STRIDE = 4
 """The search evaluates every 4th surface sample (401 of the default 1601); the result is measured
@@ -362,7 +362,7 @@ def _polish(prob: _Problem, best, symmetric: bool, circle: bool):
     # Robust loss: points of the surface that only pass within delta_c of the ellipse (where it leaves
     # the arc) must not pull the fit off the arc it matches.
     res = least_squares(residual, np.array(p0, dtype=float), loss="soft_l1", f_scale=0.05 * prob.delta_c,
-                        xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=200)
+                        xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=60)
     c, aa, bb, ang = unpack(res.x)
     if not (aa > 0 and bb > 0):
         return None
