@@ -6,8 +6,10 @@ within ``delta_c`` of the boundary). For a given centre, axis ratio and angle th
 non-crossing ellipse touches the nearest surface point, and growing an ellipse about its centre only
 brings every outside point closer, so the search runs over (centre, ratio, angle) with the size set
 by that touching condition: a coarse grid, then Nelder-Mead, then a geometric (orthogonal-distance)
-least-squares polish on the contact points that is kept only if it does not lose contact. Symmetric
-arrangements are searched with the centre on the x axis and the axes along x and y.
+least-squares polish on the contact points, kept unless it loses more than CONTACT_TIE of the
+contact length. Symmetric arrangements are searched with the centre on the x axis and the axes along
+x and y, seeded also by algebraic fits to windows of the bend line. The object must stay inside the
+gripping zone, which the base opening and the drive end close.
 """
 
 from __future__ import annotations
@@ -269,7 +271,8 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
         m = measure_contact(ell, up, lo, delta_c, delta_p)
         history.append({"stage": stage, "evaluations": prob.evaluations, "contact_length": m.contact_length,
                         "center": list(ell.center), "semi_axes": list(ell.semi_axes), "angle": ell.angle})
-        if final is None or m.contact_length > final[1].contact_length + 1e-12 * scale:
+        if final is None or m.contact_length > final[1].contact_length + 1e-12 * scale or (
+                stage == "geometric polish" and m.contact_length >= (1.0 - CONTACT_TIE) * final[1].contact_length):
             final = (ell, m)
     ell, m = final
     if not symmetric:  # report the major axis as a, its angle in (-pi/2, pi/2]
@@ -285,6 +288,12 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
                       m.contact_intervals, m.min_clearance, ell.boundary(), method, shape, bool(symmetric),
                       delta_c, delta_p, history)
 
+
+CONTACT_TIE = 0.005
+"""Relative contact-length band within which the geometric (orthogonal least-squares) fit to the
+contact points is preferred to the search's raw optimum: inside the delta_c band, ellipses that
+differ by about delta_c tie on the arc they match and differ only by where they graze the surface
+beyond it; the best-fitting one is the meaningful ideal object."""
 
 WINDOWS = (0.08, 0.15, 0.25, 0.4)
 """Window lengths (fractions of the upper surface) of the algebraic seeds of a symmetric search."""
@@ -362,7 +371,7 @@ def _polish(prob: _Problem, best, symmetric: bool, circle: bool):
     # Robust loss: points of the surface that only pass within delta_c of the ellipse (where it leaves
     # the arc) must not pull the fit off the arc it matches.
     res = least_squares(residual, np.array(p0, dtype=float), loss="soft_l1", f_scale=0.05 * prob.delta_c,
-                        xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=60)
+                        xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=200)
     c, aa, bb, ang = unpack(res.x)
     if not (aa > 0 and bb > 0):
         return None

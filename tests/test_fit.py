@@ -131,8 +131,9 @@ def test_fit_input_errors():
 # ----- the thesis's chapter-4 algorithm
 from analytic.thesis_fit import ThesisSettings, conic_ellipse  # noqa: E402
 
-THESIS_CASES = [(model, y0, phi0, d) for model, phi0 in (("clamped-pinned", None), ("clamped-clamped", np.radians(23)))
-                for y0 in (0.0, 0.1) for d in (0.10, 0.15, 0.20, 0.25)]
+from analytic.report import thesis_fit_cases  # noqa: E402
+
+THESIS_CASES = thesis_fit_cases()
 
 
 def test_conic_fit_and_eq_22_26_recover_an_axis_parallel_ellipse():
@@ -150,9 +151,9 @@ def test_conic_fit_and_eq_22_26_recover_an_axis_parallel_ellipse():
     assert conic_ellipse(np.c_[t, 2 * t + 1], 0.1, 0.15) is None  # a line is no ellipse
 
 
-@pytest.mark.parametrize("model, y0, phi0, d", THESIS_CASES)
-def test_max_contact_beats_the_thesis_method_and_neither_penetrates(model, y0, phi0, d):
-    upper, lower = bend_lines(GripperConfig(model, y0, d, Finger(1.0, 1.0), phi0=phi0))
+@pytest.mark.parametrize("cfg", THESIS_CASES, ids=lambda c: f"{c.model}-y0={c.y0}-phi0={c.phi0}-d={c.stroke}")
+def test_max_contact_beats_the_thesis_method_and_neither_penetrates(cfg):
+    upper, lower = bend_lines(cfg)
     thesis = fit_ellipse(upper, lower, method="thesis")
     best = fit_ellipse(upper, lower)
     for fit in (thesis, best):
