@@ -1,11 +1,16 @@
-"""leafgrip.analytic: large-deflection bend lines of leaf-spring gripper fingers (numpy/scipy only)."""
+"""leafgrip.analytic: bend lines of leaf-spring gripper fingers and the ideal objects they hold
+(numpy and scipy only; never imports mujoco)."""
 
+from .contact import ContactMeasure, Ellipse, Polygon, measure_contact
 from .errors import BranchError, ConvergenceError, ParameterError
+from .fit import EllipseFit, fit_ellipse
 from .finger import Finger, Reinforcement, Support
 from .gripper import ARRANGEMENTS, MODELS, GripperConfig, LowerFinger, bend_lines, stroke_sweep, upper_supports
 from .rod import BendLine, RodState, solve_finger
+from .thesis_fit import ThesisSettings
 
 __all__ = [
+    "ContactMeasure", "Ellipse", "EllipseFit", "Polygon", "ThesisSettings", "fit_ellipse", "measure_contact",
     "ARRANGEMENTS", "MODELS", "GripperConfig", "LowerFinger", "bend_lines", "stroke_sweep", "upper_supports",
     "BendLine", "BranchError", "ConvergenceError", "Finger", "ParameterError", "Reinforcement",
     "RodState", "Support", "solve_finger",

@@ -305,22 +305,29 @@ def contact_on_surface(surface: Surface, d: np.ndarray, delta_c: float):
     return length, intervals
 
 
-def measure_contact(shape, upper, lower, delta_c: float | None = None, delta_p: float | None = None,
-                    length_scale: float | None = None) -> ContactMeasure:
-    """Contact of ``shape`` (an Ellipse, a Polygon, or a closed (M, 2) boundary array) with both
-    finger surfaces (BendLines, offset by t/2, or plain (N, 2) arrays used as given).
-
-    ``delta_c``, ``delta_p`` default to DELTA_C and DELTA_P times the finger length (the upper
-    BendLine's, or ``length_scale`` for arrays, else the upper polyline's length)."""
-    up, lo = (upper, lower) if isinstance(upper, Surface) else finger_surfaces(upper, lower)
+def tolerances(upper, surfaces, delta_c=None, delta_p=None, length_scale=None):
+    """(length scale, delta_c, delta_p): the finger length of a BendLine (else ``length_scale`` or
+    the longer surface polyline) and the tolerances, defaulting to DELTA_C and DELTA_P times it."""
     if length_scale is None:
-        length_scale = upper.length if isinstance(upper, BendLine) else up.arc[-1]
+        length_scale = upper.length if isinstance(upper, BendLine) else max(s.arc[-1] for s in surfaces)
     delta_c = DELTA_C * length_scale if delta_c is None else float(delta_c)
     delta_p = DELTA_P * length_scale if delta_p is None else float(delta_p)
     if not delta_c > 0:
         raise ParameterError("delta_c", delta_c, "> 0")
     if not delta_p >= 0:
         raise ParameterError("delta_p", delta_p, ">= 0")
+    return length_scale, delta_c, delta_p
+
+
+def measure_contact(shape, upper, lower, delta_c: float | None = None, delta_p: float | None = None,
+                    length_scale: float | None = None) -> ContactMeasure:
+    """Contact of ``shape`` (an Ellipse, a Polygon, or a closed (M, 2) boundary array) with both
+    finger surfaces (BendLines, offset by t/2, or plain (N, 2) arrays used as given).
+
+    ``delta_c``, ``delta_p`` default to DELTA_C and DELTA_P times the finger length (see
+    ``tolerances``)."""
+    up, lo = (upper, lower) if isinstance(upper, Surface) else finger_surfaces(upper, lower)
+    _, delta_c, delta_p = tolerances(upper, (up, lo), delta_c, delta_p, length_scale)
     if isinstance(shape, np.ndarray) or isinstance(shape, (list, tuple)):
         b = np.asarray(shape, dtype=float)
         if b.ndim != 2 or b.shape[1] != 2 or len(b) < 3:

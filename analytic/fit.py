@@ -19,11 +19,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import least_squares, minimize
 
-from .contact import (DELTA_C, DELTA_P, Ellipse, Surface, check_zone, contact_on_surface, ellipse_signed_distance,
-                      ellipse_signed_distance_near, zone_closure,
+from .contact import (Ellipse, Surface, check_zone, ellipse_signed_distance,
+                      ellipse_signed_distance_near, tolerances, zone_closure,
                       finger_surfaces, inside_polygon, measure_contact)
 from .errors import ParameterError
-from .rod import BendLine
 
 METHODS = ("max-contact", "thesis")
 SHAPES = ("ellipse", "circle")
@@ -196,13 +195,7 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
                           m.contact_intervals, m.min_clearance, ell.boundary(), method, shape, True,
                           m.delta_c, m.delta_p, history)
     up, lo = finger_surfaces(upper, lower)
-    scale = upper.length if isinstance(upper, BendLine) else max(up.arc[-1], lo.arc[-1])
-    delta_c = DELTA_C * scale if delta_c is None else float(delta_c)
-    delta_p = DELTA_P * scale if delta_p is None else float(delta_p)
-    if not delta_c > 0:
-        raise ParameterError("delta_c", delta_c, "> 0")
-    if not delta_p >= 0:
-        raise ParameterError("delta_p", delta_p, ">= 0")
+    scale, delta_c, delta_p = tolerances(upper, (up, lo), delta_c, delta_p)
     zone = check_zone(up, lo)
     if symmetric is None:
         symmetric = _is_mirror(up, lo, scale)

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .contact import DELTA_C, DELTA_P, Ellipse, finger_surfaces, measure_contact, zone_closure
+from .contact import Ellipse, finger_surfaces, measure_contact, tolerances, zone_closure
 from .errors import ParameterError, require_finite
 from .rod import BendLine
 
@@ -163,9 +163,7 @@ def thesis_ellipse(upper, lower, settings: ThesisSettings | None = None, stroke:
 def _finish(ell, upper, lower, history, exited, i, k, delta_c, delta_p):
     x0, y0, a_x, b_y = ell
     surfaces = finger_surfaces(upper, lower)
-    scale = upper.length if isinstance(upper, BendLine) else max(s.arc[-1] for s in surfaces)
-    delta_c = DELTA_C * scale if delta_c is None else delta_c
-    delta_p = DELTA_P * scale if delta_p is None else delta_p
+    _, delta_c, delta_p = tolerances(upper, surfaces, delta_c, delta_p)
     thesis = Ellipse((x0, y0), (a_x, b_y), 0.0)
     m = measure_contact(thesis, *surfaces, delta_c, delta_p)
     shrink = 1.0

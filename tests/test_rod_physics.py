@@ -176,7 +176,7 @@ def test_spectral_convergence_with_nodes():
 
 def _solve_bvp_reference(finger, base, drive):
     """scipy's solve_bvp on the first-order system (theta, M, x, y) with unknowns Qx, Qy."""
-    L, EI = finger.length, finger.EI
+    L = finger.length
     guess = solve_finger(finger, base, drive, tol=1e-4)
 
     def rhs(s, Y, p):
