@@ -59,6 +59,11 @@ class EllipseFit:
     def ellipse(self) -> Ellipse:
         return Ellipse(self.center, self.semi_axes, self.angle)
 
+    @property
+    def geometry(self) -> Ellipse:
+        """The fitted object as a shape that ``measure_contact`` takes."""
+        return self.ellipse
+
     def to_dict(self) -> dict:
         return {"shape": self.shape, "method": self.method, "center": list(self.center),
                 "semi_axes": list(self.semi_axes), "angle": self.angle, "contact_length": self.contact_length,

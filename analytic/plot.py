@@ -101,7 +101,7 @@ def plot_fit(upper, lower, fit, path, title: str = "") -> Path:
         ax.fill(b[:, 0], b[:, 1], color="#f2c14e", alpha=0.45, lw=0, zorder=2)
         ax.plot(b[:, 0], b[:, 1], color="#8a6d1d", lw=1.2, label=f"fitted {fit.shape}", zorder=4)
         surfaces = finger_surfaces(upper, lower)
-        m = measure_contact(fit.ellipse, *surfaces, fit.delta_c, fit.delta_p)
+        m = measure_contact(fit.geometry, *surfaces, fit.delta_c, fit.delta_p)
         for k, (surface, d) in enumerate(zip(surfaces, m.clearances)):
             pts = np.where((np.abs(d) <= fit.delta_c)[:, None], surface.points, np.nan)
             ax.plot(pts[:, 0], pts[:, 1], color="#2a9d3f", lw=4, solid_capstyle="butt", zorder=5,

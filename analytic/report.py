@@ -74,7 +74,13 @@ def fit_report(config: GripperConfig, shape: str = "ellipse", method: str = "max
     from .fit import fit_ellipse
 
     upper, lower = bend_lines(config)
-    fit = fit_ellipse(upper, lower, method=method, shape=shape)
+    if shape == "rectangle":
+        from .polygon_fit import fit_rectangle
+
+        grip = "symmetric" if config.arrangement == "symmetric" else "transposed"
+        fit = fit_rectangle(upper, lower, grip=grip, approach="range" if method == "range" else "segments")
+    else:
+        fit = fit_ellipse(upper, lower, method=method, shape=shape)
     summary = {"config": bend_report_config(config), "fit": fit.to_dict()}
     if out is not None:
         from .plot import plot_fit

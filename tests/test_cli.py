@@ -87,3 +87,14 @@ def test_fit_prints_json_and_plots(tmp_path, capsys):
     assert out.read_bytes()[:4] == b"\x89PNG"
     assert main(["fit", "--shape", "ellipse", "--thickness", "-0.1", "--out", "none"]) == 2
     assert "thickness = " in capsys.readouterr().err
+
+
+def test_fit_rectangle_from_the_command_line(capsys):
+    args = ["fit", "--shape", "rectangle", "--y0", "0", "--phi0", "0", "--stroke", "0.1", "--out", "none"]
+    for seg in ("0.1:0.3:1e6", "0.4:0.6:1e6", "0.7:0.9:1e6"):
+        args += ["--reinforce", seg]
+    assert main(args) == 0
+    fit = json.loads(capsys.readouterr().out)["fit"]
+    assert fit["shape"] == "rectangle" and len(fit["corners"]) == 4 and fit["contact_length"] > 0.3
+    assert main(["fit", "--shape", "rectangle", "--method", "thesis", "--out", "none"]) == 2
+    assert "method = " in capsys.readouterr().err
