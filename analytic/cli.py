@@ -56,7 +56,7 @@ def _parser() -> argparse.ArgumentParser:
     f = sub.add_parser("fit", parents=[common], help="the ideal object the bent fingers hold best",
                        description="Fit the object with the largest contact length in the gripping zone of "
                                    "the load condition and print it as JSON.")
-    f.add_argument("--shape", choices=("ellipse", "circle", "rectangle"), default="ellipse")
+    f.add_argument("--shape", choices=("ellipse", "circle", "rectangle", "triangle"), default="ellipse")
     f.add_argument("--method", choices=("max-contact", "thesis", "segments", "range"), default=None,
                    help="ellipse/circle: max-contact (default) or thesis (chapter 4, ellipse only); "
                         "rectangle: segments (default) or range (thesis 5.3's two approaches)")
@@ -139,10 +139,11 @@ def main(argv=None) -> int:
         elif args.command == "fit":
             from .report import fit_report
 
-            method = args.method or ("segments" if args.shape == "rectangle" else "max-contact")
-            if (args.shape == "rectangle") != (method in ("segments", "range")):
-                raise ParameterError("method", method, f"a method for the {args.shape}: "
-                                     + ("segments or range" if args.shape == "rectangle" else "max-contact or thesis"))
+            allowed = {"rectangle": ("segments", "range"), "triangle": ("segments",)}.get(
+                args.shape, ("max-contact", "thesis"))
+            method = args.method or allowed[0]
+            if method not in allowed:
+                raise ParameterError("method", method, f"one of {allowed} for the {args.shape}")
             summary = fit_report(_config(args), shape=args.shape, method=method,
                                  out=None if args.out.lower() == "none" else args.out)
             print(json.dumps(summary, indent=2))

@@ -265,3 +265,118 @@ def fit_rectangle(upper: BendLine, lower: BendLine, grip: str = "transposed", ap
     return RectangleFit(c, (float(center[0]), float(center[1])), float(t1 - t0), float(hu - hl), float(angle),
                         m.contact_length, m.contact_lengths, m.contact_intervals, m.min_clearance, corner_gap,
                         slopes, bool(within), grip, approach, delta_c, delta_p, history)
+
+
+@dataclass(frozen=True)
+class TriangleFit:
+    """A fitted triangle: vertices (3, 2) (V0 where the lines L1 and L2 meet, V1 on L1, V2 on L2),
+    centroid (eq. 32), contact_length, contact_lengths (upper, lower), contact_intervals,
+    min_clearance, slopes (L1, L2 and the segments'), segments (the reinforced segment index used on
+    each finger), history (every pair of segments tried)."""
+
+    vertices: np.ndarray
+    centroid: tuple[float, float]
+    contact_length: float
+    contact_lengths: tuple[float, float]
+    contact_intervals: tuple[list, list]
+    min_clearance: float
+    slopes: dict
+    segments: tuple[int, int]
+    delta_c: float
+    delta_p: float
+    history: list = field(default_factory=list, repr=False)
+
+    shape = "triangle"
+
+    @property
+    def boundary(self) -> np.ndarray:
+        return self.vertices
+
+    @property
+    def geometry(self) -> Polygon:
+        return Polygon(self.vertices)
+
+    def to_dict(self) -> dict:
+        return {"shape": "triangle", "vertices": self.vertices.tolist(), "centroid": list(self.centroid),
+                "contact_length": self.contact_length, "contact_lengths": list(self.contact_lengths),
+                "contact_intervals": [list(map(list, iv)) for iv in self.contact_intervals],
+                "min_clearance": self.min_clearance, "slopes": self.slopes, "segments": list(self.segments)}
+
+
+def _intersect(p, d, q, e):
+    """Intersection of the lines p + t d and q + s e, or None when parallel."""
+    den = d[0] * e[1] - d[1] * e[0]
+    if abs(den) < 1e-12:
+        return None
+    t = ((q[0] - p[0]) * e[1] - (q[1] - p[1]) * e[0]) / den
+    return p + t * d
+
+
+def fit_triangle(upper: BendLine, lower: BendLine, segments=(None, None), corner_clearance: float | None = None,
+                 delta_c: float | None = None, delta_p: float | None = None) -> TriangleFit:
+    """The triangle of thesis 5.4 (fig. 5.8-5.9): side L1 along a reinforced segment of the upper
+    finger, side L2 along a straight (reinforced) segment of the lower finger, both least-squares lines
+    (eq. 29); V0 where they meet, V1 and V2 a corner clearance short of the far ends of the segments.
+    Every pair of segments is tried (or the given ones); the triangle in the zone that crosses no
+    finger and has the most contact is returned."""
+    if not (isinstance(upper, BendLine) and isinstance(lower, BendLine)):
+        raise ParameterError("upper/lower", type(upper).__name__, "BendLines (the reinforced segments are needed)")
+    up, lo = finger_surfaces(upper, lower)
+    _, delta_c, delta_p = tolerances(upper, (up, lo), delta_c, delta_p)
+    clearance = 2.0 * delta_c if corner_clearance is None else require_finite("corner_clearance", corner_clearance)
+    if clearance < 0:
+        raise ParameterError("corner_clearance", clearance, ">= 0")
+    zone = check_zone(up, lo)
+    lines = []
+    for name, bend, surf, idx in (("upper", upper, up, segments[0]), ("lower", lower, lo, segments[1])):
+        segs = bend.finger.reinforcements
+        if not segs:
+            raise ParameterError(f"{name}.finger.reinforcements", (), "at least one reinforced segment for a "
+                                 "triangle fit (thesis 5.4: L1, L2 lie on straight segments)")
+        chosen = range(len(segs)) if idx is None else [idx]
+        found = []
+        for i in chosen:
+            if not 0 <= i < len(segs):
+                raise ParameterError("segments", idx, f"an index below {len(segs)}")
+            r = segs[i]
+            pts = surf.points[(surf.s >= r.start * bend.length) & (surf.s <= r.end * bend.length)]
+            d = pts[-1] - pts[0]
+            d = d / np.hypot(*d)
+            m, _ = _line_fit(pts)
+            found.append({"index": i, "points": pts, "dir": d, "m": m, "centre": pts.mean(axis=0)})
+        lines.append(found)
+    history, best = [], None
+    for a in lines[0]:
+        for b in lines[1]:
+            v0 = _intersect(a["centre"], a["dir"], b["centre"], b["dir"])
+            entry = {"segments": [a["index"], b["index"]]}
+            if v0 is None:
+                history.append({**entry, "rejected": "parallel lines"})
+                continue
+            verts = []
+            for ln in (a, b):
+                t = (ln["points"] - v0) @ ln["dir"]
+                far = ln["points"][np.argmax(np.abs(t))]
+                away = (far - v0) / np.hypot(*(far - v0))
+                verts.append(far - clearance * away)
+            tri = np.array([v0, verts[0], verts[1]])
+            probe = tri + (tri.mean(axis=0) - tri) * 1e-6
+            if not np.all(inside_polygon(probe, zone)):
+                history.append({**entry, "rejected": "a vertex outside the gripping zone"})
+                continue
+            m = measure_contact(Polygon(tri), up, lo, delta_c, delta_p)
+            entry.update(contact_length=m.contact_length, min_clearance=m.min_clearance)
+            if m.penetrates:
+                history.append({**entry, "rejected": "crosses a finger"})
+                continue
+            history.append(entry)
+            if best is None or m.contact_length > best[1].contact_length:
+                best = (tri, m, a, b)
+    if best is None:
+        raise ParameterError("upper/lower", "no triangle", "reinforced segments whose lines meet inside the zone "
+                             "and bound a triangle that crosses no finger")
+    tri, m, a, b = best
+    G = tri.mean(axis=0)
+    slopes = {"L1": a["m"], "L2": b["m"]}
+    return TriangleFit(tri, (float(G[0]), float(G[1])), m.contact_length, m.contact_lengths, m.contact_intervals,
+                       m.min_clearance, slopes, (a["index"], b["index"]), delta_c, delta_p, history)

@@ -74,7 +74,11 @@ def fit_report(config: GripperConfig, shape: str = "ellipse", method: str = "max
     from .fit import fit_ellipse
 
     upper, lower = bend_lines(config)
-    if shape == "rectangle":
+    if shape == "triangle":
+        from .polygon_fit import fit_triangle
+
+        fit = fit_triangle(upper, lower)
+    elif shape == "rectangle":
         from .polygon_fit import fit_rectangle
 
         grip = "symmetric" if config.arrangement == "symmetric" else "transposed"

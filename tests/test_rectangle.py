@@ -68,3 +68,42 @@ def test_rectangle_input_errors():
     with pytest.raises(ParameterError) as info:
         fit_rectangle(*tilted, grip="symmetric")
     assert "no rectangle" in str(info.value)
+
+
+# ----- triangles (thesis 5.4)
+from analytic import LowerFinger  # noqa: E402
+from analytic.polygon_fit import fit_triangle  # noqa: E402
+
+
+def test_triangle_wedged_between_two_reinforced_segments():
+    """Element D on both fingers: the triangle's sides L1, L2 lie on a segment of each finger, V0 where
+    their lines meet inside the zone; centroid by eq. 32; nothing crosses a finger."""
+    finger = Finger(1.0, 1.0, ELEMENT_D)
+    cfg = GripperConfig("clamped-clamped", 0.1, 0.15, finger, phi0=np.radians(23), arrangement="custom",
+                        lower=LowerFinger(finger, "clamped-clamped", 0.0, 0.0))
+    upper, lower = bend_lines(cfg)
+    tri = fit_triangle(upper, lower)
+    assert tri.centroid == pytest.approx(tuple(tri.vertices.mean(axis=0)), abs=1e-15)
+    assert tri.min_clearance >= -tri.delta_p
+    assert not measure_contact(tri.geometry, upper, lower).penetrates
+    clearance = 2 * tri.delta_c
+    for k in (0, 1):  # each side is flush over (nearly) its whole 0.2 L segment
+        assert tri.contact_lengths[k] >= 0.2 - 2 * clearance
+    i, j = tri.segments
+    seg_up = upper.finger.reinforcements[i]
+    p0, p1 = upper.at(seg_up.start), upper.at(seg_up.end)
+    assert tri.slopes["L1"] == pytest.approx((p1.y - p0.y) / (p1.x - p0.x), rel=1e-6)
+
+
+def test_triangle_errors_are_named():
+    plain = bend_lines(GripperConfig("clamped-clamped", 0.0, 0.1, Finger(1.0, 1.0)))
+    with pytest.raises(ParameterError) as info:
+        fit_triangle(*plain)
+    assert info.value.parameter == "upper.finger.reinforcements"
+    # A flat lower segment whose line meets none of the upper segments' lines inside the zone.
+    cfg = GripperConfig("clamped-clamped", 0.1, 0.15, Finger(1.0, 1.0, ELEMENT_D), phi0=np.radians(23),
+                        arrangement="custom",
+                        lower=LowerFinger(Finger(1.0, 1.0, (Reinforcement(0.3, 0.7, 1e6),)), "clamped-clamped", 0.0, 0.0))
+    with pytest.raises(ParameterError) as info:
+        fit_triangle(*bend_lines(cfg))
+    assert "no triangle" in str(info.value)
