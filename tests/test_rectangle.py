@@ -13,13 +13,14 @@ def fingers(arrangement, model="clamped-clamped", y0=0.0, phi0=0.0, d=0.1, segme
     return bend_lines(GripperConfig(model, y0, d, Finger(1.0, 1.0, segments), phi0=phi0, arrangement=arrangement))
 
 
+@pytest.mark.parametrize("grip", ["symmetric", "parallel"])
 @pytest.mark.parametrize("d", [0.1, 0.2])
-def test_symmetric_grip_sits_flush_on_the_flat_middle_segments(d):
+def test_symmetric_grip_sits_flush_on_the_flat_middle_segments(d, grip):
     """y0 = 0, phi0 = 0: each finger is symmetric about s = L/2, so its middle segment is flat and
-    horizontal at the lens's height. The rectangle's long sides lie on both middle segments and end a
-    corner clearance short of each segment end."""
+    horizontal at the lens's height (a parallel grip too, fig. 5.3). The rectangle's long sides lie
+    on both middle segments and end a corner clearance short of each segment end."""
     upper, lower = fingers("symmetric", d=d)
-    r = fit_rectangle(upper, lower, grip="symmetric")
+    r = fit_rectangle(upper, lower, grip=grip)
     apex = upper.at(0.5)
     # Factor 1e6 leaves the segment bowed by its elastic sagitta M l^2 / (8 z EI) ~ 3e-8 L.
     assert r.height == pytest.approx(2 * apex.y, abs=1e-6)
