@@ -6,10 +6,13 @@ from .errors import BranchError, ConvergenceError, ParameterError
 from .fit import EllipseFit, fit_ellipse
 from .finger import Finger, Reinforcement, Support
 from .gripper import ARRANGEMENTS, MODELS, GripperConfig, LowerFinger, bend_lines, stroke_sweep, upper_supports
+from .polygon_fit import RectangleFit, TriangleFit, fit_rectangle, fit_triangle
 from .rod import BendLine, RodState, solve_finger
+from .rollover import ContactLoad, RolloverCheck, non_rollover
 from .thesis_fit import ThesisSettings
 
 __all__ = [
+    "ContactLoad", "RectangleFit", "RolloverCheck", "TriangleFit", "fit_rectangle", "fit_triangle", "non_rollover",
     "ContactMeasure", "Ellipse", "EllipseFit", "Polygon", "ThesisSettings", "fit_ellipse", "measure_contact",
     "ARRANGEMENTS", "MODELS", "GripperConfig", "LowerFinger", "bend_lines", "stroke_sweep", "upper_supports",
     "BendLine", "BranchError", "ConvergenceError", "Finger", "ParameterError", "Reinforcement",
