@@ -236,10 +236,17 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
         grid = np.vstack([grid, _window_candidates(prob.surfaces[0], circle)])
     scores = np.concatenate([prob.batch(*unpack(chunk), coarse=True)[0]
                              for chunk in np.array_split(grid, max(1, len(grid) // 400))])
-    order = np.argsort(-scores)[:STARTS]
-    history.append({"stage": "grid", "evaluations": prob.evaluations, "contact_length": float(scores[order[0]])})
     steps = np.array([xs[1] - xs[0]] + ([] if symmetric else [ys[1] - ys[0]])
                      + ([] if circle else [qs[1] - qs[0]] + ([] if symmetric else [angles[1] - angles[0]])))
+    # Starts: the best candidates that lie at least two grid steps from each other (nearby starts
+    # would refine the same peak).
+    order = []
+    for i in np.argsort(-scores):
+        if all(np.max(np.abs(grid[i] - grid[j]) / steps) >= 2.0 for j in order):
+            order.append(i)
+        if len(order) == STARTS:
+            break
+    history.append({"stage": "grid", "evaluations": prob.evaluations, "contact_length": float(scores[order[0]])})
     best_p, best_v = None, np.inf
     for i in order:
         p0 = grid[i]
