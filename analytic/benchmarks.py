@@ -33,7 +33,7 @@ def _median_time(fn, repeats):
 
 
 def _clear_caches():
-    for f in (rod._system, rod._uniform_sampling_matrix, chebyshev.lobatto, chebyshev._antiderivative_matrix,
+    for f in (rod._system, rod._uniform_sampling_matrix, chebyshev.lobatto, chebyshev.antiderivative_matrix,
               chebyshev.antiderivative_coefficients, chebyshev.refinement, chebyshev.derivative_matrix):
         f.cache_clear()
 

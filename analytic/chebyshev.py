@@ -37,13 +37,9 @@ def lobatto(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     return x, D, w, V_inv
 
 
+@lru_cache(maxsize=64)
 def antiderivative_matrix(n: int) -> np.ndarray:
     """Matrix mapping node values of f to node values of its antiderivative vanishing at x = -1."""
-    return _antiderivative_matrix(n)
-
-
-@lru_cache(maxsize=64)
-def _antiderivative_matrix(n: int) -> np.ndarray:
     x = lobatto(n)[0]
     A = C.chebvander(x, n) @ antiderivative_coefficients(n)
     A.setflags(write=False)

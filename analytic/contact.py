@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ParameterError
-from .gripper import contact_surface
+from .gripper import close_zone, contact_surface
 from .rod import BendLine
 
 DELTA_C = 1e-3
@@ -81,10 +81,7 @@ def finger_surfaces(upper, lower, samples: int = SURFACE_SAMPLES) -> tuple[Surfa
 
 def zone_polygon(upper: Surface, lower: Surface) -> np.ndarray:
     """Closed polygon between the two surfaces (the gripping zone), first vertex repeated at the end."""
-    top, bottom = upper.points, lower.points
-    if np.hypot(*(bottom[0] - top[-1])) > np.hypot(*(bottom[-1] - top[-1])):
-        bottom = bottom[::-1]
-    return np.vstack([top, bottom, top[:1]])
+    return close_zone(upper.points, lower.points)
 
 
 def zone_closure(upper: Surface, lower: Surface, samples: int = 48) -> np.ndarray:

@@ -217,8 +217,12 @@ def contact_surface(bend: BendLine, other: BendLine, s=None) -> np.ndarray:
 def gripping_zone(upper: BendLine, lower: BendLine) -> np.ndarray:
     """Closed polygon (N, 2) of the region between the two contact surfaces (MODEL.md gripping zone),
     from the upper surface's base end along it, back along the lower surface."""
-    top = contact_surface(upper, lower)
-    bottom = contact_surface(lower, upper)
+    return close_zone(contact_surface(upper, lower), contact_surface(lower, upper))
+
+
+def close_zone(top: np.ndarray, bottom: np.ndarray) -> np.ndarray:
+    """Closed polygon from the upper surface points along them, then back along the lower surface
+    (reversed if needed so that it starts near the upper surface's end), first vertex repeated."""
     if np.hypot(*(bottom[0] - top[-1])) > np.hypot(*(bottom[-1] - top[-1])):
         bottom = bottom[::-1]
     return np.vstack([top, bottom, top[:1]])

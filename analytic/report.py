@@ -127,3 +127,27 @@ def ellipse_method_table() -> list[dict]:
                 row[method]["exit_condition_met"] = fit.history[-1]["exit_condition_met"]
         rows.append(row)
     return rows
+
+
+def closed_form_errors(strokes=None) -> dict:
+    """Largest differences of the rod solver (default tolerance) from the closed-form elastica over
+    ``strokes`` (default 25 strokes 1e-3..0.6 L): positions (L) and drive force (relative to the load)."""
+    from . import exact
+    from .finger import Finger, Support
+    from .rod import solve_finger
+
+    strokes = np.geomspace(1e-3, 0.6, 25) if strokes is None else np.asarray(strokes, dtype=float)
+    ends = {"pinned-pinned": (None, None), "clamped-clamped": (0.0, 0.0), "clamped-pinned": (None, 0.0)}
+    s = np.linspace(0.0, 1.0, 1001)
+    out = {}
+    for kind, (a0, a1) in ends.items():
+        pos = force = 0.0
+        for d in strokes:
+            ref = exact.SOLUTIONS[kind](d)
+            bend = solve_finger(Finger(1.0, 1.0), Support(0.0, 0.0, a0), Support(1.0 - d, 0.0, a1))
+            x, y, _ = ref.shape(s)
+            st = bend.at(s)
+            pos = max(pos, float(np.max(np.hypot(st.x - x, st.y - y))))
+            force = max(force, float(np.max(np.abs(bend.drive_force - ref.drive_force)) / ref.load))
+        out[kind] = {"strokes": int(strokes.size), "position_L": pos, "force_rel": force}
+    return out
