@@ -69,6 +69,35 @@ class Surface:
         return cls(pts, s, arc, name)
 
 
+    @classmethod
+    def from_centerline(cls, points, s, other_points, thickness: float, refine: int = 8,
+                        name="") -> "Surface":
+        """A polyline centreline (vertices ``points`` (N, 2) at arc lengths ``s``, length) offset by
+        ``thickness / 2`` towards ``other_points`` (the other finger's centreline), along the normal
+        averaged from the two edges at each vertex; each edge is split into ``refine`` straight pieces
+        so that contact is resolved between vertices."""
+        p = np.asarray(points, dtype=float)
+        s = np.asarray(s, dtype=float)
+        if p.ndim != 2 or p.shape[1] != 2 or len(p) < 2 or s.shape != (len(p),):
+            raise ParameterError(name or "centerline", p.shape, "(N, 2) points with N >= 2 arc lengths")
+        if not np.all(np.diff(s) > 0):
+            raise ParameterError(name or "centerline", "arc lengths", "strictly increasing")
+        if refine < 1:
+            raise ParameterError("refine", refine, ">= 1")
+        edge = np.diff(p, axis=0)
+        edge /= np.maximum(np.hypot(*edge.T), 1e-300)[:, None]
+        tangent = np.vstack([edge[:1], edge[:-1] + edge[1:], edge[-1:]])
+        tangent /= np.maximum(np.hypot(*tangent.T), 1e-300)[:, None]
+        normal = np.column_stack([-tangent[:, 1], tangent[:, 0]])
+        towards = np.mean(np.sum(normal * (np.asarray(other_points, dtype=float).mean(axis=0) - p), axis=1))
+        offset = p + (1.0 if towards >= 0.0 else -1.0) * 0.5 * float(thickness) * normal
+        frac = np.arange(refine) / refine
+        s_fine = np.concatenate([(s[:-1, None] + frac * np.diff(s)[:, None]).ravel(), s[-1:]])
+        pts = np.column_stack([np.interp(s_fine, s, offset[:, 0]), np.interp(s_fine, s, offset[:, 1])])
+        arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+        return cls(pts, s_fine, arc, name)
+
+
 def finger_surfaces(upper, lower, samples: int = SURFACE_SAMPLES) -> tuple[Surface, Surface]:
     """Both contact surfaces from BendLines (offset by t/2 towards each other) or (N, 2) arrays."""
     if isinstance(upper, BendLine) != isinstance(lower, BendLine):

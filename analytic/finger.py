@@ -49,6 +49,8 @@ class Finger:
     length: L (length unit). EI: bending stiffness of the plain strip (force * length^2).
     reinforcements: disjoint segments with stiffness ``factor * EI``. thickness: t, used only to
     offset the contact surface by t/2 from the centreline. width: w (out of plane), optional.
+    youngs_modulus: E (force / length^2), optional. density: rho of the strip (mass / length^3),
+    optional; the analytic side never needs it, the simulation takes the finger masses from it.
     """
 
     length: float
@@ -57,6 +59,7 @@ class Finger:
     thickness: float = 0.0
     width: float | None = None
     youngs_modulus: float | None = field(default=None, compare=True)
+    density: float | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "length", require_positive("length", self.length))
@@ -71,6 +74,8 @@ class Finger:
             object.__setattr__(self, "width", require_positive("width", self.width))
         if self.youngs_modulus is not None:
             object.__setattr__(self, "youngs_modulus", require_positive("youngs_modulus", self.youngs_modulus))
+        if self.density is not None:
+            object.__setattr__(self, "density", require_positive("density", self.density))
         segments = tuple(self.reinforcements)
         for i, r in enumerate(segments):
             if not isinstance(r, Reinforcement):
@@ -92,13 +97,14 @@ class Finger:
         object.__setattr__(self, "reinforcements", tuple(ordered))
 
     @classmethod
-    def from_strip(cls, length, width, thickness, youngs_modulus, reinforcements=()):
-        """A finger cut from a strip: ``EI = E w t^3 / 12`` (length, width, thickness in m, E in Pa gives N m^2)."""
+    def from_strip(cls, length, width, thickness, youngs_modulus, reinforcements=(), density=None):
+        """A finger cut from a strip: ``EI = E w t^3 / 12`` (length, width, thickness in m, E in Pa gives
+        N m^2; density in kg/m^3)."""
         w = require_positive("width", width)
         t = require_positive("thickness", thickness)
         E = require_positive("youngs_modulus", youngs_modulus)
         return cls(length=length, EI=E * w * t**3 / 12.0, reinforcements=tuple(reinforcements),
-                   thickness=t, width=w, youngs_modulus=E)
+                   thickness=t, width=w, youngs_modulus=E, density=density)
 
     def pieces(self) -> tuple[tuple[float, float, float], ...]:
         """The finger as uniform pieces ``(s_start, s_end, stiffness factor)`` in fractions of L."""

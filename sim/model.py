@@ -1,0 +1,383 @@
+"""The simulated gripper built in code with ``mujoco.MjSpec`` on the static scene of ``models/``.
+
+Each finger is a raw 1D flex with box-section rod elasticity (discrete elastic rods): vertices at
+the cell centres ``s_i = (i - 1/2) h``, ``h = L / elements``, plus one vertex outside each end so that
+the clamped end edges are centred on the support points (a clamp made from an edge acts at the
+edge's midpoint; notes/mujoco-rods.md). The free length between the supports is then exactly L and
+every bending vertex owns one cell of length h. The two vertices of each end edge belong to the
+support body (a clamp); a pinned base (Model 1) is a clamp on a free hinge. Reinforced segments
+scale the bending records of the vertices whose cells they cover (``apply_reinforcements``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from analytic.errors import ParameterError
+from analytic.finger import Finger
+from analytic.gripper import GripperConfig
+
+from .errors import SimulationError
+from .named import flex_id
+from .objects import GraspObject
+from .settings import SimSettings
+
+SCENE_FILE = "scene.xml"
+REFERENCE_LENGTH = 0.1
+"""The finger length (m) that the visual sizes and the camera of models/ are drawn for."""
+SUPPORT_MASS = 1000.0
+"""kg of each mount body: the prescribed-motion equalities stiffen with the mass they move."""
+SUPPORT_INERTIA = 1000.0
+"""kg m^2 of a clamped base's hinge body, for the same reason."""
+RECORD = 10
+"""Values per 1D bending record in mjModel.flex_bending (MuJoCo 4.0 changelog, item 17):
+[v0, v1, v2, -1, k1, k2 - k1, |kb0|, jnt, kt, b]."""
+
+
+def models_dir() -> Path:
+    """The directory of the shipped MJCF: ``sim/models/`` when installed (package data, see
+    pyproject.toml), ``models/`` beside ``sim/`` in a source checkout or an editable install."""
+    here = Path(__file__).resolve().parent
+    for candidate in (here / "models", here.parent / "models"):
+        if (candidate / SCENE_FILE).is_file():
+            return candidate
+    raise FileNotFoundError(f"no {SCENE_FILE} in {here / 'models'} or {here.parent / 'models'}: "
+                            "the MJCF of models/ was not installed with sim")
+
+
+def scene_path() -> Path:
+    """``models/scene.xml``."""
+    return models_dir() / SCENE_FILE
+
+
+@dataclass(frozen=True)
+class Placement:
+    """Where a finger sits: ``side`` "upper"/"lower"; ``direction`` +1 when its arc length runs along +x
+    (base on the left, on the frame), -1 when along -x (base on the right, on the drive carriage);
+    ``y0`` the signed base offset (m); ``base_angle`` the base hinge's rotation from the finger's
+    straight reference direction (rad, None: pinned, free hinge); ``branch`` +1 when the finger bows
+    towards +y."""
+
+    side: str
+    finger: Finger
+    model: str
+    y0: float
+    base_angle: float | None
+    direction: int
+    bow: int
+
+    @property
+    def base_carriage(self) -> str:
+        return "frame" if self.direction > 0 else "drive"
+
+    @property
+    def drive_carriage(self) -> str:
+        return "drive" if self.direction > 0 else "frame"
+
+
+def placements(config: GripperConfig) -> tuple[Placement, Placement]:
+    """The upper and lower finger placements of a configuration (MODEL.md arrangements)."""
+    pinned = config.model == "clamped-pinned"
+    phi0 = None if pinned else float(config.phi0 or 0.0)
+    upper = Placement("upper", config.finger, config.model, config.y0, phi0, +1, config.branch)
+    if config.arrangement == "symmetric":
+        lower = Placement("lower", config.finger, config.model, -config.y0, None if pinned else -phi0, +1,
+                          -config.branch)
+    elif config.arrangement == "transposed":
+        lower = Placement("lower", config.finger, config.model, -config.y0, phi0, -1, -config.branch)
+    else:
+        lw = config.lower
+        lp = None if lw.model == "clamped-pinned" else float(lw.phi0 or 0.0)
+        if lw.base_side == "left":
+            lower = Placement("lower", lw.finger, lw.model, -lw.y0, None if lp is None else -lp, +1, -lw.branch)
+        else:
+            lower = Placement("lower", lw.finger, lw.model, -lw.y0, lp, -1, -lw.branch)
+    return upper, lower
+
+
+def check_strip(finger: Finger, name: str) -> None:
+    """The simulation needs a physical strip: t, w, E and density, consistent with EI."""
+    for attr in ("thickness", "width", "youngs_modulus", "density"):
+        value = getattr(finger, attr)
+        if value is None or value <= 0:
+            raise ParameterError(f"{name}.{attr}", value, "> 0 for the simulation (use Finger.from_strip(..., density=...))")
+    ei = finger.youngs_modulus * finger.width * finger.thickness**3 / 12.0
+    if abs(ei - finger.EI) > 1e-9 * ei:
+        raise ParameterError(f"{name}.EI", finger.EI, f"E w t^3 / 12 = {ei:.6g} for the simulated strip")
+    if finger.width <= 2 * finger.thickness:
+        raise ParameterError(f"{name}.width", finger.width, f"> 2 t = {2 * finger.thickness:g} (a strip bends about its weak axis)")
+
+
+@dataclass
+class FingerRod:
+    """One simulated finger, by name. ``s``: reference arc length of every vertex (m), the first and
+    last outside [0, L]; ``vertex_bodies``: the body of each vertex (support bodies for the clamped
+    end edges); ``dual``: length each vertex's mass stands for (m)."""
+
+    placement: Placement
+    s: np.ndarray
+    h: float
+    vertex_bodies: list[str]
+    dual: np.ndarray
+    base_support: str
+    base_mount_joint: str
+    base_angle_joint: str
+    base_y_eq: str
+    base_angle_eq: str | None
+    twist_joints: list[str] = field(default_factory=list)
+
+    @property
+    def name(self) -> str:
+        return self.placement.side
+
+    @property
+    def free_vertices(self) -> list[int]:
+        return list(range(2, len(self.s) - 2))
+
+    def reference_xy(self) -> np.ndarray:
+        """Straight reference (qpos0) positions of the vertices in world coordinates (m)."""
+        L = self.placement.finger.length
+        x = self.s if self.placement.direction > 0 else L - self.s
+        return np.column_stack([x, np.zeros_like(x)])
+
+
+@dataclass
+class GripperModel:
+    """The compiled simulated gripper: spec, model and the names of everything that is read or driven."""
+
+    config: GripperConfig
+    obj: GraspObject | None
+    settings: SimSettings
+    spec: mujoco.MjSpec
+    model: mujoco.MjModel
+    fingers: tuple[FingerRod, FingerRod]
+    object_body: str | None = None
+    object_geom: str | None = None
+
+    @property
+    def length(self) -> float:
+        return self.config.finger.length
+
+
+def _slide(body, name, axis):
+    return body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis)
+
+
+def _joint_equality(spec, name, joint, settings):
+    eq = spec.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, name=name, name1=joint)
+    eq.data[:5] = 0.0
+    eq.solref = [settings.constraint_timeconst, 1.0]
+    eq.solimp = settings.solimp
+    return eq
+
+
+def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings) -> FingerRod:
+    f = p.finger
+    L, t, w = f.length, f.thickness, f.width
+    n = settings.elements
+    h = L / n
+    s = (np.arange(n + 2) - 0.5) * h
+    dual = np.full(n + 2, h)
+    dual[0] = dual[-1] = 0.5 * h
+    mass = f.density * w * t * dual * settings.mass_scale
+    name = p.side
+    carriage = spec.body(p.base_carriage)
+    mount = carriage.add_body(name=f"{name}_base_mount")
+    mount.explicitinertial = True
+    mount.mass = SUPPORT_MASS
+    mount.inertia = [1.0, 1.0, 1.0]
+    _slide(mount, f"{name}_base_y", [0, 1, 0])
+    support = mount.add_body(name=f"{name}_base")
+    support.explicitinertial = True
+    if p.base_angle is None:
+        # A pin: the hinge carries the clamped end edge, inertia like the vertices it holds.
+        support.mass = float(mass[0] + mass[1])
+        support.inertia = [float((mass[0] + mass[1]) * h * h)] * 3
+    else:
+        # A clamp turned to phi0 by its equality, heavy so that the equality is stiff.
+        support.mass = SUPPORT_MASS
+        support.inertia = [SUPPORT_INERTIA] * 3
+    support.add_joint(name=f"{name}_base_angle", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
+    support.add_geom(default=spec.find_default("support"), name=f"{name}_base_clamp",
+                     size=[0.5 * h, 2.0 * t, 0.6 * w])
+    drive_body = spec.body(p.drive_carriage)
+    drive_origin = L if p.drive_carriage == "drive" else 0.0
+    bodies, verts = [], []
+    for i, si in enumerate(s):
+        x_world = si if p.direction > 0 else L - si
+        if i <= 1:
+            bodies.append(support.name)
+            base_x = 0.0 if p.direction > 0 else L
+            verts += [x_world - base_x, 0.0, 0.0]
+        elif i >= n:
+            bodies.append(drive_body.name)
+            verts += [x_world - drive_origin, 0.0, 0.0]
+        else:
+            b = spec.worldbody.add_body(name=f"{name}_{i}", pos=[x_world, 0.0, 0.0])
+            b.explicitinertial = True
+            b.mass = float(mass[i])
+            b.inertia = [float(mass[i] * (0.5 * t) ** 2)] * 3
+            for axis in ([1, 0, 0], [0, 1, 0], [0, 0, 1]):
+                _slide(b, "", axis)
+            bodies.append(b.name)
+            verts += [0.0, 0.0, 0.0]
+    a, bhalf = 0.5 * t, 0.5 * w
+    twist = []
+    for e in range(1, n):
+        me = f.density * w * t * h * settings.mass_scale
+        tb = spec.worldbody.add_body(name=f"{name}_twist_{e}")
+        tb.explicitinertial = True
+        tb.mass = 1e-9
+        tb.inertia = [me * (a * a + bhalf * bhalf) / 3.0] * 3
+        tb.add_joint(name=f"{name}_twist_{e}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0])
+        twist.append(f"{name}_twist_{e}")
+    flex = spec.add_flex()
+    flex.name = name
+    flex.dim = 1
+    flex.vertbody = bodies
+    flex.vert = verts
+    flex.elem = [k for e in range(n + 1) for k in (e, e + 1)]
+    flex.radius = a
+    flex.young = f.youngs_modulus
+    flex.poisson = 0.3
+    flex.section = mujoco.mjtFlexSection.mjFLEXSECTION_BOX
+    flex.sectionsize = [a, bhalf]
+    flex.selfcollide = mujoco.mjtFlexSelf.mjFLEXSELF_NONE
+    flex.contype = 1
+    flex.conaffinity = 0
+    flex.condim = 3
+    flex.solref = [settings.contact_timeconst, 1.0]
+    flex.solimp = settings.solimp
+    flex.material = ["finger"]
+    edges = spec.add_equality(type=mujoco.mjtEq.mjEQ_FLEX, name=f"{name}_edges", name1=name)
+    edges.solref = [settings.constraint_timeconst, 1.0]
+    edges.solimp = settings.solimp
+    _joint_equality(spec, f"{name}_base_y", f"{name}_base_y", settings)
+    angle_eq = None
+    if p.base_angle is not None:
+        angle_eq = f"{name}_base_angle"
+        _joint_equality(spec, angle_eq, f"{name}_base_angle", settings)
+    return FingerRod(p, s, h, bodies, dual, support.name, f"{name}_base_y", f"{name}_base_angle",
+                     f"{name}_base_y", angle_eq, twist)
+
+
+def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: SimSettings) -> tuple[str, str]:
+    c = obj.center
+    body = spec.worldbody.add_body(name="object", pos=[float(c[0]), float(c[1]), 0.0])
+    body.add_freejoint(name="object")
+    kind = obj.kind
+    geom = body.add_geom(default=spec.find_default("object"), name="object")
+    if kind == "circle":
+        geom.type = mujoco.mjtGeom.mjGEOM_CYLINDER
+        geom.size = [float(obj.shape.semi_axes[0]), 0.5 * depth, 0.0]
+    elif kind == "rectangle":
+        v = obj.outline_local()
+        e0, e1 = v[1] - v[0], v[2] - v[1]
+        geom.type = mujoco.mjtGeom.mjGEOM_BOX
+        geom.size = [0.5 * float(np.hypot(*e0)), 0.5 * float(np.hypot(*e1)), 0.5 * depth]
+        ang = float(np.arctan2(e0[1], e0[0]))
+        geom.quat = [np.cos(0.5 * ang), 0.0, 0.0, np.sin(0.5 * ang)]
+    else:
+        v = obj.outline_local()
+        prism = np.concatenate([np.column_stack([v, np.full(len(v), z)]) for z in (-0.5 * depth, 0.5 * depth)])
+        spec.add_mesh(name="object_prism", uservert=prism.ravel().tolist())
+        geom.type = mujoco.mjtGeom.mjGEOM_MESH
+        geom.meshname = "object_prism"
+    geom.density = obj.density
+    geom.friction = [obj.friction, 0.005, 0.0001]
+    geom.solref = [settings.contact_timeconst, 1.0]
+    geom.solimp = settings.solimp
+    return body.name, geom.name
+
+
+def _scale_static_parts(spec: mujoco.MjSpec, L: float) -> None:
+    k = L / REFERENCE_LENGTH
+    for name in ("frame_plate", "drive_plate"):
+        g = spec.geom(name)
+        g.size = (np.asarray(g.size) * k).tolist()
+        g.pos = (np.asarray(g.pos) * k).tolist()
+    cam = spec.camera("front")
+    cam.pos = (np.asarray(cam.pos) * k).tolist()
+    spec.body("drive").pos = [L, 0.0, 0.0]
+
+
+def apply_reinforcements(model: mujoco.MjModel, rod: FingerRod) -> None:
+    """Scale the bending records of the vertices covered by reinforced segments.
+
+    Each bending vertex owns the cell between its edges' midpoints; its stiffness factor is the
+    harmonic mean of EI(s)/EI over the cell (the cell's rotation under a uniform moment is exact).
+    Checks the record layout against k1 = E I / (l0 + l1) before touching anything."""
+    f = rod.placement.finger
+    fid = flex_id(model, rod.name)
+    adr = int(model.flex_bendingadr[fid])
+    count = int(round(model.flex_bending[adr]))
+    records = model.flex_bending[adr + 1: adr + 1 + RECORD * count].reshape(count, RECORD)
+    weak = f.youngs_modulus * f.width * f.thickness**3 / 12.0
+    s = rod.s
+    for r in records:
+        if r[3] >= 0:
+            raise SimulationError("unexpected hinge-pair bending record", f"flex '{rod.name}'",
+                                  "this MuJoCo version lays out mjModel.flex_bending differently; pin mujoco 4.0.x")
+        v = int(round(r[1]))
+        expected = weak / (s[v + 1] - s[v - 1])
+        if abs(r[4] - expected) > 1e-6 * expected:
+            raise SimulationError("bending record does not match E I / (l0 + l1)", f"flex '{rod.name}' vertex {v}",
+                                  "this MuJoCo version stores rod stiffness differently; pin mujoco 4.0.x", float(r[4]))
+    if not f.reinforcements:
+        return
+    for j in range(count):
+        v = int(round(records[j, 1]))
+        lo = 0.5 * (s[v - 1] + s[v])
+        hi = 0.5 * (s[v] + s[v + 1])
+        factor = _harmonic_factor(f, lo, hi)
+        base = adr + 1 + RECORD * j
+        for k in (4, 5, 8):
+            model.flex_bending[base + k] *= factor
+
+
+def _harmonic_factor(f: Finger, lo: float, hi: float) -> float:
+    """(hi - lo) / integral of EI / EI(s) ds over [lo, hi] (lengths in m)."""
+    L = f.length
+    compliance = 0.0
+    for a, b, z in f.pieces():
+        a, b = a * L, b * L
+        overlap = min(hi, b) - max(lo, a)
+        if overlap > 0:
+            compliance += overlap / z
+    return (hi - lo) / compliance
+
+
+def build_model(config: GripperConfig, obj: GraspObject | None = None,
+                settings: SimSettings = SimSettings()) -> GripperModel:
+    """The simulated gripper of ``config`` (SI units) holding ``obj`` (None: the load condition)."""
+    if not isinstance(config, GripperConfig):
+        raise ParameterError("config", config, "a GripperConfig")
+    if obj is not None and not isinstance(obj, GraspObject):
+        raise ParameterError("obj", obj, "a GraspObject or None")
+    if not isinstance(settings, SimSettings):
+        raise ParameterError("settings", settings, "a SimSettings")
+    upper_p, lower_p = placements(config)
+    check_strip(upper_p.finger, "finger")
+    check_strip(lower_p.finger, "lower.finger")
+    if abs(lower_p.finger.length - upper_p.finger.length) > 1e-12 * upper_p.finger.length:
+        raise ParameterError("lower.finger.length", lower_p.finger.length,
+                             f"= finger.length {upper_p.finger.length:g} (both fingers span the same supports)")
+    spec = mujoco.MjSpec.from_file(str(scene_path()))
+    spec.option.timestep = settings.timestep
+    L = config.finger.length
+    _scale_static_parts(spec, L)
+    rods = (_add_finger(spec, upper_p, settings), _add_finger(spec, lower_p, settings))
+    body = geom = None
+    if obj is not None:
+        body, geom = _add_object(spec, obj, obj.depth or config.finger.width, settings)
+    try:
+        model = spec.compile()
+    except ValueError as exc:
+        raise SimulationError("the generated model does not compile", "MjSpec.compile", str(exc)) from None
+    for rod in rods:
+        apply_reinforcements(model, rod)
+    return GripperModel(config, obj, settings, spec, model, rods, body, geom)

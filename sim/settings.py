@@ -1,0 +1,105 @@
+"""Settings of the simulated gripper: discretisation, solver, the quasi-static protocol, the pull tests.
+
+Times in s (simulated), rates in N/s, lengths as fractions of the finger length L where the name
+says ``_L`` (so one set of settings serves every strip size), everything else SI.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from analytic.contact import DELTA_C
+from analytic.errors import ParameterError, require_finite, require_positive
+
+MIN_ELEMENTS = 4
+MAX_ELEMENTS = 400
+
+
+def _positive(name, value):
+    return require_positive(name, value)
+
+
+@dataclass(frozen=True)
+class SimSettings:
+    """How the gripper is simulated and measured.
+
+    elements: bending cells per finger over its free length L (the clamped edges are extra).
+    timestep: s. mass_scale: finger vertex masses are multiplied by this; it makes the soft edge
+    and support constraints stiff (their compliance goes as 1 / mass) and slows the dynamics, so
+    it is valid only for the quasi-static answers measured here (tests compare 1e4 and 1e5).
+    drag: 1/s, a mass-proportional velocity drag on the finger vertices, twist joints and pinned
+    supports that removes the kinetic energy while settling; it vanishes at rest.
+    constraint_timeconst, contact_timeconst: solref time constants (s) of the equalities and of
+    finger-object contact (MuJoCo raises both to 2 timesteps). solimp_width: impedance 1 - this.
+    start_fraction: the simulation starts from the analytic load condition at the stroke
+    d_min + start_fraction (d_first - d_min) (d_min: the smallest feasible stroke, d_first: the first
+    target) and finds its own equilibrium from there; ramp_time: s per stroke ramp.
+    settle_speed_L: settled when every vertex and the object move slower than this (L/s) for
+    settle_steps consecutive steps; settle_time_limit: s simulated per settle before giving up.
+    max_penetration_t: the largest allowed finger-object penetration as a fraction of t.
+    max_edge_strain, max_support_error_L: limits on the inextensible-edge and support constraints.
+    delta_c_L: contact tolerance (fraction of L) for the geometric contact length.
+    clear_margin_L: the object is placed at a stroke where both surfaces clear it by this (L).
+    pull_z_rate: N/s of the out-of-plane pull (None: 0.5 mu N_total per s); slip_distance_L: the
+    object has slipped once it moved this far along z (L). pull_x_speed_L: L/s of the axial pull's
+    spring end; pull_x_stiffness: N/m of that spring (None: 20 N_total / L); pull_x_path_L: how far
+    the spring end travels (L; None: the object's extent along x plus 0.1 L).
+    """
+
+    elements: int = 40
+    timestep: float = 1e-3
+    mass_scale: float = 1e5
+    drag: float = 10.0
+    constraint_timeconst: float = 2e-4
+    contact_timeconst: float = 2e-4
+    solimp_width: float = 1e-4
+    start_fraction: float = 0.5
+    ramp_time: float = 1.0
+    settle_speed_L: float = 1e-5
+    settle_steps: int = 50
+    settle_time_limit: float = 10.0
+    max_penetration_t: float = 0.1
+    max_edge_strain: float = 1e-4
+    max_support_error_L: float = 1e-5
+    delta_c_L: float = DELTA_C
+    clear_margin_L: float = 2e-3
+    pull_z_rate: float | None = None
+    slip_distance_L: float = 5e-3
+    pull_z_time_limit: float = 6.0
+    pull_x_speed_L: float = 0.05
+    pull_x_stiffness: float | None = None
+    pull_x_path_L: float | None = None
+
+    def __post_init__(self):
+        if not isinstance(self.elements, int) or isinstance(self.elements, bool):
+            raise ParameterError("elements", self.elements, "an integer")
+        if not MIN_ELEMENTS <= self.elements <= MAX_ELEMENTS:
+            raise ParameterError("elements", self.elements, f"between {MIN_ELEMENTS} and {MAX_ELEMENTS}")
+        for name in ("timestep", "mass_scale", "constraint_timeconst", "contact_timeconst", "ramp_time",
+                     "settle_speed_L", "settle_time_limit", "max_penetration_t", "max_edge_strain",
+                     "max_support_error_L", "delta_c_L", "clear_margin_L", "slip_distance_L",
+                     "pull_z_time_limit", "pull_x_speed_L"):
+            object.__setattr__(self, name, _positive(name, getattr(self, name)))
+        if self.timestep > 1e-2:
+            raise ParameterError("timestep", self.timestep, "<= 0.01 s")
+        drag = require_finite("drag", self.drag)
+        if drag < 0 or drag * self.timestep >= 1.0:
+            raise ParameterError("drag", self.drag, f">= 0 and < 1 / timestep = {1 / self.timestep:g} 1/s",
+                                 "the drag is explicit")
+        object.__setattr__(self, "drag", drag)
+        w = require_finite("solimp_width", self.solimp_width)
+        if not 0.0 < w < 0.1:
+            raise ParameterError("solimp_width", self.solimp_width, "in (0, 0.1)")
+        f = require_finite("start_fraction", self.start_fraction)
+        if not 0.0 <= f < 1.0:
+            raise ParameterError("start_fraction", self.start_fraction, "in [0, 1)")
+        if not isinstance(self.settle_steps, int) or self.settle_steps < 1:
+            raise ParameterError("settle_steps", self.settle_steps, "an integer >= 1")
+        for name in ("pull_z_rate", "pull_x_stiffness", "pull_x_path_L"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, _positive(name, getattr(self, name)))
+
+    @property
+    def solimp(self) -> list[float]:
+        """MuJoCo solimp of the equalities and contacts."""
+        return [1.0 - self.solimp_width, 1.0 - self.solimp_width, 0.001, 0.5, 2.0]

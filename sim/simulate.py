@@ -1,0 +1,608 @@
+"""The quasi-static protocol and what the simulation measures.
+
+``simulate_grip(config, obj=None, ...)``: start from the analytic load condition at a smaller stroke,
+ramp the drive, let the gripper settle (kinetic energy removed by a drag that vanishes at rest),
+measure. With an object: ramp to a stroke at which the object is clear of both fingers, place it
+at its pose, ramp to the grip stroke ``d + preload``, settle, measure the grip, then run the two pull
+tests from that state (out-of-plane along z, axial along -x).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from analytic.contact import Surface, inside_polygon, measure_contact
+from analytic.errors import ParameterError, require_finite
+from analytic.gripper import GripperConfig, bend_lines, close_zone, contact_surface
+
+from .errors import SimulationError
+from .model import FingerRod, GripperModel, build_model
+from .named import Named, flex_id
+from .objects import GraspObject
+from .settings import SimSettings
+
+WARNINGS = {int(getattr(mujoco.mjtWarning, n)): n for n in mujoco.mjtWarning.__members__ if n != "mjNWARNING"}
+
+
+@dataclass
+class Contacts:
+    """Every finger-object contact: ``finger`` 0 upper / 1 lower, ``s`` arc length on that finger (m),
+    ``point`` (K, 3) (m), ``normal`` (K, 3) unit normal from the finger to the object,
+    ``normal_force`` and ``friction_force`` (K,) (N, from mj_contactForce), ``depth`` (K,) penetration (m)."""
+
+    finger: np.ndarray
+    s: np.ndarray
+    point: np.ndarray
+    normal: np.ndarray
+    normal_force: np.ndarray
+    friction_force: np.ndarray
+    depth: np.ndarray
+
+    @classmethod
+    def empty(cls) -> "Contacts":
+        z = np.zeros(0)
+        return cls(np.zeros(0, dtype=int), z, np.zeros((0, 3)), np.zeros((0, 3)), z, z, z)
+
+    def __len__(self) -> int:
+        return len(self.s)
+
+    def to_dict(self) -> dict:
+        return {k: getattr(self, k).tolist() for k in ("finger", "s", "point", "normal", "normal_force",
+                                                         "friction_force", "depth")}
+
+
+@dataclass
+class PullTest:
+    """A pull test: ``force`` (N) against ``displacement`` of the object (m) at ``time`` (s simulated);
+    ``peak``: the reported force (N); ``criterion``: how it was found; ``rate``: N/s or m/s of the ramp."""
+
+    direction: str
+    time: np.ndarray
+    force: np.ndarray
+    displacement: np.ndarray
+    peak: float
+    criterion: str
+    rate: float
+    left_grip: bool
+
+    def to_dict(self) -> dict:
+        return {"direction": self.direction, "peak": self.peak, "criterion": self.criterion, "rate": self.rate,
+                "left_grip": self.left_grip, "time": self.time.tolist(), "force": self.force.tolist(),
+                "displacement": self.displacement.tolist()}
+
+
+@dataclass
+class GripResult:
+    """What one simulated run measured (SI: m, N, rad, s).
+
+    centerlines: (upper, lower) (N, 2) centreline points at ``arc_lengths`` (s from 0 at the base to L
+    at the drive, the support points included). drive_force: x force the drive carriage exerts on the
+    fingers (negative: pushing towards the base). stroke: the drive's actual stroke. contacts: every
+    finger-object contact. contact_length / contact_lengths / contact_intervals: the geometric
+    contact of the simulated surfaces (centreline offset by t/2, interpolated between vertices)
+    within ``delta_c`` of the object at its simulated pose. contact_extent: per finger, the arc-length
+    extent of the force-carrying contacts. normal_force_total: sum of the contact normal forces.
+    holding_force_z, pullout_force_x: the pull tests' peaks (None without an object or when not run).
+    object_pose: (x, y, angle) of the object's centre (None without one). diagnostics: constraint
+    errors, penetration, settling, wall time and real-time factor.
+    """
+
+    config: GripperConfig
+    settings: SimSettings
+    preload: float
+    stroke: float
+    centerlines: tuple[np.ndarray, np.ndarray]
+    arc_lengths: tuple[np.ndarray, np.ndarray]
+    drive_force: float
+    contacts: Contacts
+    contact_length: float = 0.0
+    contact_lengths: tuple[float, float] = (0.0, 0.0)
+    contact_intervals: tuple[list, list] = ([], [])
+    contact_extent: tuple[float, float] = (0.0, 0.0)
+    normal_force_total: float = 0.0
+    holding_force_z: float | None = None
+    pullout_force_x: float | None = None
+    pull_z: PullTest | None = None
+    pull_x: PullTest | None = None
+    object_pose: tuple[float, float, float] | None = None
+    delta_c: float = 0.0
+    diagnostics: dict = field(default_factory=dict)
+
+    def summary(self) -> dict:
+        """The scalar results (JSON-ready)."""
+        return {
+            "stroke": self.stroke, "preload": self.preload, "drive_force": self.drive_force,
+            "contact_length": self.contact_length, "contact_lengths": list(self.contact_lengths),
+            "contact_extent": list(self.contact_extent), "normal_force_total": self.normal_force_total,
+            "holding_force_z": self.holding_force_z, "pullout_force_x": self.pullout_force_x,
+            "object_pose": None if self.object_pose is None else list(self.object_pose),
+            "contacts": len(self.contacts), "delta_c": self.delta_c, "diagnostics": self.diagnostics,
+        }
+
+
+def smallest_stroke(config: GripperConfig) -> float:
+    """The least stroke at which both fingers fit between their supports (m)."""
+    L = config.finger.length
+    y = max(config.y0, config.lower.y0 if config.lower is not None else 0.0)
+    return L - math.sqrt(max(L * L - y * y, 0.0))
+
+
+class GripperSim:
+    """A running simulation of a GripperModel: state, the protocol's phases and the checks."""
+
+    def __init__(self, gm: GripperModel, progress=None):
+        self.gm = gm
+        self.m = gm.model
+        self.d = mujoco.MjData(self.m)
+        self.named = Named(self.m, self.d)
+        self.settings = gm.settings
+        self.L = gm.length
+        self.progress = progress
+        self.steps = 0
+        self.wall = 0.0
+        self._build_drag()
+        self.frames = None
+
+    def _build_drag(self):
+        m, g = self.m, self.settings.drag
+        mass = np.zeros(m.nv)
+        for rod in self.gm.fingers:
+            for i in rod.free_vertices:
+                dofs = self.named.body_dofs(f"{rod.name}_{i}")
+                mass[dofs] = m.body_mass[m.body(f"{rod.name}_{i}").id]
+            for j in rod.twist_joints:
+                b = m.jnt_bodyid[m.joint(j).id]
+                mass[self.named.dof_adr(j)] = m.body_inertia[b][0]
+            if rod.base_angle_eq is None:
+                b = m.body(rod.base_support).id
+                mass[self.named.dof_adr(rod.base_angle_joint)] = m.body_inertia[b][2]
+        self.finger_drag = g * mass
+        self.object_drag = np.zeros(m.nv)
+        self.vertex_dofs = np.flatnonzero(mass > 0)
+        self.object_dofs = np.arange(0)
+        if self.gm.object_body is not None:
+            self.object_dofs = self.named.body_dofs(self.gm.object_body)
+            b = m.body(self.gm.object_body).id
+            self.object_drag[self.object_dofs[:3]] = g * m.body_mass[b]
+            self.object_drag[self.object_dofs[3:]] = g * m.body_inertia[b]
+        self.drag = self.finger_drag.copy()
+
+    # -- state -------------------------------------------------------------------------------
+    def start_from(self, config: GripperConfig, stroke: float) -> None:
+        """Set the fingers onto the analytic load condition at ``stroke`` (m), at rest."""
+        upper, lower = bend_lines(config.with_stroke(stroke))
+        nm = self.named
+        mujoco.mj_resetData(self.m, self.d)
+        for rod, bend in zip(self.gm.fingers, (upper, lower)):
+            p = rod.placement
+            ref = rod.reference_xy()
+            st = bend.at(np.clip(rod.s, 0.0, self.L))
+            for i in rod.free_vertices:
+                nm.set_qpos_body = None
+                dofs = nm.body_dofs(f"{rod.name}_{i}")
+                q0 = self.m.jnt_qposadr[self.m.dof_jntid[dofs[0]]]
+                self.d.qpos[q0: q0 + 3] = [st.x[i] - ref[i, 0], st.y[i] - ref[i, 1], 0.0]
+            nm.set_qpos(rod.base_mount_joint, p.y0)
+            nm.set_target(rod.base_y_eq, p.y0)
+            if rod.base_angle_eq is not None:
+                nm.set_qpos(rod.base_angle_joint, p.base_angle)
+                nm.set_target(rod.base_angle_eq, p.base_angle)
+            else:
+                nm.set_qpos(rod.base_angle_joint, _wrap(float(bend.at(0.0).theta) - (0.0 if p.direction > 0 else math.pi)))
+        nm.set_qpos("drive_x", -stroke)
+        nm.set_target("drive", -stroke)
+        if self.gm.object_body is not None:
+            self.set_object_contact(False)
+            c = self.gm.obj.center
+            nm.set_qpos("object", [c[0], c[1], 0.0, 1.0, 0.0, 0.0, 0.0])
+        mujoco.mj_forward(self.m, self.d)
+
+    def set_object_contact(self, on: bool) -> None:
+        self.m.geom_conaffinity[self.m.geom(self.gm.object_geom).id] = 1 if on else 0
+
+    def snapshot(self) -> np.ndarray:
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        state = np.empty(mujoco.mj_stateSize(self.m, spec))
+        mujoco.mj_getState(self.m, self.d, state, spec)
+        return state
+
+    def restore(self, state: np.ndarray) -> None:
+        mujoco.mj_setState(self.m, self.d, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+        self.d.xfrc_applied[:] = 0.0
+        mujoco.mj_forward(self.m, self.d)
+
+    # -- stepping ------------------------------------------------------------------------------
+    def step(self, n: int = 1) -> None:
+        t0 = time.perf_counter()
+        d = self.d
+        for _ in range(n):
+            d.qfrc_applied[:] = -self.drag * d.qvel
+            mujoco.mj_step(self.m, d)
+        self.steps += n
+        self.wall += time.perf_counter() - t0
+        if self.frames is not None:
+            self.frames.maybe_capture(self)
+
+    def check_warnings(self, phase: str) -> None:
+        for k, name in WARNINGS.items():
+            if self.d.warning[k].number > 0:
+                raise SimulationError(f"MuJoCo warning {name} during {phase}", f"step {self.steps}",
+                                      _WARNING_ADVICE.get(name, "reduce the timestep or the load rate"),
+                                      float(self.d.warning[k].lastinfo))
+        if not np.all(np.isfinite(self.d.qpos)) or not np.all(np.isfinite(self.d.qvel)):
+            raise SimulationError(f"non-finite state during {phase}", f"step {self.steps}",
+                                  "reduce the timestep or raise mass_scale")
+
+    def ramp_drive(self, stroke_to: float, duration: float, phase: str) -> None:
+        """Move the drive target smoothly (C1 ramp) to ``stroke_to`` over ``duration`` seconds."""
+        nm = self.named
+        start = -nm.target("drive")
+        steps = max(1, int(round(duration / self.m.opt.timestep)))
+        chunk = max(1, steps // 20)
+        for k in range(1, steps + 1):
+            u = k / steps
+            u = u * u * (3.0 - 2.0 * u)
+            nm.set_target("drive", -(start + (stroke_to - start) * u))
+            self.step()
+            if k % chunk == 0:
+                self.check_warnings(phase)
+                self._report(phase, k / steps)
+        self.check_warnings(phase)
+
+    def max_speed(self) -> float:
+        v = self.d.qvel
+        speed = np.abs(v[self.vertex_dofs_linear]).max() if len(self.vertex_dofs_linear) else 0.0
+        if len(self.object_dofs):
+            speed = max(speed, float(np.abs(v[self.object_dofs[:3]]).max()))
+        return float(speed)
+
+    @property
+    def vertex_dofs_linear(self) -> np.ndarray:
+        if not hasattr(self, "_vlin"):
+            dofs = []
+            for rod in self.gm.fingers:
+                for i in rod.free_vertices:
+                    dofs.extend(self.named.body_dofs(f"{rod.name}_{i}"))
+            self._vlin = np.asarray(dofs, dtype=int)
+        return self._vlin
+
+    def settle(self, phase: str) -> float:
+        """Step until every vertex and the object are slower than settle_speed_L * L for settle_steps
+        steps; the simulated time it took (s)."""
+        s = self.settings
+        limit = s.settle_speed_L * self.L
+        t0 = self.d.time
+        calm = 0
+        max_steps = int(round(s.settle_time_limit / self.m.opt.timestep))
+        for k in range(max_steps):
+            self.step()
+            calm = calm + 1 if self.max_speed() < limit else 0
+            if k % 200 == 0:
+                self.check_warnings(phase)
+                self._report(phase, k / max_steps)
+            if calm >= s.settle_steps:
+                self.check_warnings(phase)
+                return self.d.time - t0
+        raise SimulationError(f"not settled after {s.settle_time_limit:g} s simulated during {phase}",
+                              self._fastest_body(), "raise settle_time_limit or drag, or loosen settle_speed_L",
+                              self.max_speed())
+
+    def _fastest_body(self) -> str:
+        v = np.abs(self.d.qvel)
+        dof = int(np.argmax(v))
+        return f"body '{self.m.body(self.m.dof_bodyid[dof]).name}'"
+
+    def _report(self, phase, fraction):
+        if self.progress is not None:
+            self.progress(phase, fraction)
+
+    # -- checks and measurements ---------------------------------------------------------------
+    def check_constraints(self, phase: str) -> dict:
+        """Edge stretch, support and drive errors; raises SimulationError past the settings' limits."""
+        s, nm = self.settings, self.named
+        out = {}
+        for rod in self.gm.fingers:
+            strain = nm.flex_edge_strain(rod.name)
+            k = int(np.argmax(np.abs(strain)))
+            out[f"{rod.name}_edge_strain"] = float(abs(strain[k]))
+            if abs(strain[k]) > s.max_edge_strain:
+                raise SimulationError(f"edge {k} of the {rod.name} finger stretched by {strain[k]:.2e} during {phase}",
+                                      f"equality '{rod.name}_edges'", "raise mass_scale or lower constraint_timeconst",
+                                      float(strain[k]))
+            joints = [(rod.base_y_eq, rod.base_mount_joint, self.L)]
+            if rod.base_angle_eq is not None:
+                joints.append((rod.base_angle_eq, rod.base_angle_joint, 1.0))
+            for eq, joint, scale in joints:
+                err = abs(nm.qpos(joint) - nm.target(eq)) / scale
+                out[f"{eq}_error"] = err
+                if err > s.max_support_error_L:
+                    raise SimulationError(f"support off its target by {err:.2e} (L or rad) during {phase}",
+                                          f"equality '{eq}'", "raise mass_scale or lower constraint_timeconst", err)
+        err = abs(nm.qpos("drive_x") - nm.target("drive")) / self.L
+        out["drive_error"] = err
+        if err > s.max_support_error_L:
+            raise SimulationError(f"drive off its target by {err:.2e} L during {phase}", "equality 'drive'",
+                                  "lower constraint_timeconst or raise the carriage mass", err)
+        return out
+
+    def check_branch(self, phase: str) -> None:
+        for rod in self.gm.fingers:
+            p = rod.placement
+            pts, _ = self.centerline(rod)
+            chord = pts[-1] - pts[0]
+            side = np.cross(chord, pts - pts[0]) / np.hypot(*chord)
+            bow = float(np.mean(side)) * (1.0 if p.direction > 0 else -1.0)
+            if bow * p.bow < 0:
+                raise SimulationError(f"the {rod.name} finger buckled onto the other branch during {phase}",
+                                      f"flex '{rod.name}'", "raise start_fraction (start closer to the target stroke)")
+
+    def centerline(self, rod: FingerRod) -> tuple[np.ndarray, np.ndarray]:
+        """(N, 2) centreline from the support point at s = 0 through the bending vertices to s = L."""
+        v = self.named.flex_vertices(rod.name)[:, :2]
+        pts = np.vstack([0.5 * (v[0] + v[1]), v[1:-1], 0.5 * (v[-2] + v[-1])])
+        s = np.concatenate([[0.0], rod.s[1:-1], [self.L]])
+        return pts, s
+
+    def object_pose(self) -> tuple[float, float, float]:
+        q = self.d.qpos[self.named.qpos_adr("object"): self.named.qpos_adr("object") + 7]
+        w, x, y, z = q[3:7]
+        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+        return float(q[0]), float(q[1]), yaw
+
+    def contacts(self) -> Contacts:
+        m, d = self.m, self.d
+        if self.gm.object_geom is None:
+            return Contacts.empty()
+        og = m.geom(self.gm.object_geom).id
+        flex_ids = {flex_id(m, rod.name): k for k, rod in enumerate(self.gm.fingers)}
+        rows = []
+        f6 = np.zeros(6)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            if og not in (c.geom[0], c.geom[1]):
+                continue
+            side = 0 if c.flex[0] >= 0 else 1
+            fid = int(c.flex[side])
+            if fid not in flex_ids:
+                continue
+            k = flex_ids[fid]
+            rod = self.gm.fingers[k]
+            mujoco.mj_contactForce(m, d, i, f6)
+            normal = np.array(c.frame[:3]) * (1.0 if side == 0 else -1.0)
+            e = int(c.elem[side])
+            v = self.named.flex_vertices(rod.name)
+            a, b = v[e], v[e + 1]
+            u = float(np.clip(np.dot(c.pos - a, b - a) / max(np.dot(b - a, b - a), 1e-300), 0.0, 1.0))
+            s = float(np.clip(rod.s[e] + u * (rod.s[e + 1] - rod.s[e]), 0.0, self.L))
+            rows.append((k, s, np.array(c.pos), normal, f6[0], math.hypot(f6[1], f6[2]), max(-c.dist, 0.0)))
+        if not rows:
+            return Contacts.empty()
+        cols = list(zip(*rows))
+        return Contacts(np.array(cols[0], dtype=int), np.array(cols[1]), np.array(cols[2]), np.array(cols[3]),
+                        np.array(cols[4]), np.array(cols[5]), np.array(cols[6]))
+
+    def surfaces(self) -> tuple[Surface, Surface]:
+        (pu, su), (pl, sl) = (self.centerline(r) for r in self.gm.fingers)
+        t_u = self.gm.fingers[0].placement.finger.thickness
+        t_l = self.gm.fingers[1].placement.finger.thickness
+        return (Surface.from_centerline(pu, su, pl, t_u, name="upper"),
+                Surface.from_centerline(pl, sl, pu, t_l, name="lower"))
+
+    def drive_force(self) -> float:
+        return float(np.sum(self.named.eq_force("drive")))
+
+
+_WARNING_ADVICE = {
+    "mjWARN_BADQACC": "the accelerations blew up: reduce the timestep or raise mass_scale",
+    "mjWARN_CNSTRFULL": "too many constraints for the arena: raise memory in models/leafgrip.xml",
+    "mjWARN_CONTACTFULL": "too many contacts for the arena: raise memory in models/leafgrip.xml",
+    "mjWARN_INERTIA": "a body has a degenerate inertia: check the object's size and density",
+}
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def clear_stroke(config: GripperConfig, obj: GraspObject, margin: float) -> float:
+    """A stroke near ``config.stroke`` at which ``obj`` lies inside the gripping zone and both finger
+    surfaces clear it by at least ``margin`` (m): the stroke at which the object is placed."""
+    L = config.finger.length
+    d_min = smallest_stroke(config)
+    step = 0.005 * L
+    for k in range(1, 41):
+        for sign in (+1, -1):
+            d = config.stroke + sign * k * step
+            if not d_min + 1e-3 * L < d < 0.9 * L:
+                continue
+            try:
+                upper, lower = bend_lines(config.with_stroke(d))
+            except Exception:
+                continue
+            cm = measure_contact(obj.shape, upper, lower, delta_c=margin)
+            if cm.min_clearance < margin:
+                continue
+            zone = close_zone(contact_surface(upper, lower), contact_surface(lower, upper))
+            if np.all(inside_polygon(obj.outline_local() + obj.center, zone)):
+                return d
+    raise ParameterError("obj", obj.kind, f"an object that some stroke within 0.2 L of d = {config.stroke:g} "
+                         f"clears by {margin:g} m inside the gripping zone (none found)")
+
+
+def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, settings: SimSettings = SimSettings(),
+                  preload: float = 0.0, pulls: bool = True, progress=None, recorder=None) -> GripResult:
+    """Simulate the gripper of ``config`` (SI units): the load condition at ``config.stroke`` when
+    ``obj`` is None, else the grip of ``obj`` at the stroke ``config.stroke + preload`` (m) and, when
+    ``pulls``, the two pull tests. ``progress(phase, fraction)`` is called during long phases;
+    ``recorder`` (sim.render.ClipRecorder) captures frames."""
+    if not isinstance(config, GripperConfig):
+        raise ParameterError("config", config, "a GripperConfig")
+    preload = require_finite("preload", preload)
+    L = config.finger.length
+    grip_stroke = config.stroke + preload
+    if obj is not None:
+        d_min = smallest_stroke(config)
+        if not d_min < grip_stroke < L:
+            raise ParameterError("preload", preload, f"a grip stroke d + preload in ({d_min:.6g}, {L:g}) m")
+    elif preload != 0.0:
+        raise ParameterError("preload", preload, "0 without an object (the load condition)")
+    gm = build_model(config, obj, settings)
+    sim = GripperSim(gm, progress)
+    sim.frames = recorder
+    d_min = smallest_stroke(config)
+    first = clear_stroke(config, obj, settings.clear_margin_L * L) if obj is not None else config.stroke
+    d_start = d_min + settings.start_fraction * (first - d_min)
+    sim.start_from(config, d_start)
+    if recorder is not None:
+        recorder.start(sim)
+    diag = {"start_stroke": d_start}
+    sim.ramp_drive(first, settings.ramp_time, "stroke ramp")
+    diag["settle_time_load"] = sim.settle("load-condition settle")
+    sim.check_branch("the stroke ramp")
+    if obj is None:
+        return _measure(sim, config, settings, 0.0, diag)
+    diag["clear_stroke"] = first
+    sim.set_object_contact(True)
+    sim.drag = sim.finger_drag + sim.object_drag
+    sim.ramp_drive(grip_stroke, settings.ramp_time, "grip ramp")
+    diag["settle_time_grip"] = sim.settle("grip settle")
+    result = _measure(sim, config, settings, preload, diag)
+    if pulls and result.normal_force_total > 0.0:
+        state = sim.snapshot()
+        sim.drag = sim.finger_drag.copy()
+        result.pull_z = _pull_z(sim, result, settings)
+        result.holding_force_z = result.pull_z.peak
+        sim.restore(state)
+        result.pull_x = _pull_x(sim, result, settings)
+        result.pullout_force_x = result.pull_x.peak
+    result.diagnostics["steps"] = sim.steps
+    result.diagnostics["wall_time"] = sim.wall
+    result.diagnostics["simulated_time"] = sim.steps * sim.m.opt.timestep
+    result.diagnostics["real_time_factor"] = result.diagnostics["simulated_time"] / max(sim.wall, 1e-12)
+    return result
+
+
+def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
+    L = sim.L
+    diag = dict(diag)
+    diag.update(sim.check_constraints("the measurement"))
+    lines = [sim.centerline(r) for r in sim.gm.fingers]
+    contacts = sim.contacts()
+    t_min = min(r.placement.finger.thickness for r in sim.gm.fingers)
+    penetration = float(contacts.depth.max()) if len(contacts) else 0.0
+    diag["max_penetration"] = penetration
+    if penetration > settings.max_penetration_t * t_min:
+        k = int(np.argmax(contacts.depth))
+        raise SimulationError(f"the object penetrates a finger by {penetration:.3g} m "
+                              f"(> {settings.max_penetration_t:g} t)",
+                              f"{sim.gm.fingers[contacts.finger[k]].name} finger at s = {contacts.s[k]:.4g} m",
+                              "lower contact_timeconst or the timestep, or reduce the preload", penetration)
+    result = GripResult(config, settings, preload, -sim.named.qpos("drive_x"),
+                        (lines[0][0], lines[1][0]), (lines[0][1], lines[1][1]), sim.drive_force(), contacts,
+                        delta_c=settings.delta_c_L * L, diagnostics=diag)
+    result.diagnostics["steps"] = sim.steps
+    result.diagnostics["wall_time"] = sim.wall
+    result.diagnostics["simulated_time"] = sim.steps * sim.m.opt.timestep
+    result.diagnostics["real_time_factor"] = result.diagnostics["simulated_time"] / max(sim.wall, 1e-12)
+    if sim.gm.obj is None:
+        return result
+    pose = sim.object_pose()
+    result.object_pose = pose
+    c = sim.gm.obj.center
+    placed = sim.gm.obj.placed(pose[0] - c[0], pose[1] - c[1], pose[2])
+    up, lo = sim.surfaces()
+    cm = measure_contact(placed, up, lo, delta_c=result.delta_c, delta_p=settings.max_penetration_t * t_min,
+                         length_scale=L)
+    result.contact_length = cm.contact_length
+    result.contact_lengths = cm.contact_lengths
+    result.contact_intervals = cm.contact_intervals
+    loaded = contacts.normal_force > 0.0
+    ext = []
+    for k in (0, 1):
+        s = contacts.s[(contacts.finger == k) & loaded]
+        ext.append(float(np.ptp(s)) if len(s) else 0.0)
+    result.contact_extent = (ext[0], ext[1])
+    result.normal_force_total = float(np.sum(contacts.normal_force))
+    return result
+
+
+def _object_push(sim: GripperSim, force: np.ndarray) -> None:
+    sim.d.xfrc_applied[sim.m.body(sim.gm.object_body).id, :3] = force
+
+
+def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest:
+    """Ramp a force along +z on the object until it has moved slip_distance_L * L along z."""
+    mu = sim.gm.obj.friction
+    rate = settings.pull_z_rate or 0.5 * max(mu, 0.05) * grip.normal_force_total
+    slip = settings.slip_distance_L * sim.L
+    z0 = sim.named.xpos(sim.gm.object_body)[2]
+    dt = sim.m.opt.timestep
+    times, forces, disp = [], [], []
+    steps = int(round(settings.pull_z_time_limit / dt))
+    t0 = sim.d.time
+    for k in range(steps):
+        f = rate * (sim.d.time - t0)
+        _object_push(sim, np.array([0.0, 0.0, f]))
+        sim.step()
+        dz = sim.named.xpos(sim.gm.object_body)[2] - z0
+        if k % 10 == 0:
+            times.append(sim.d.time - t0)
+            forces.append(f)
+            disp.append(dz)
+        if k % 200 == 0:
+            sim.check_warnings("the z pull")
+            sim._report("z pull", k / steps)
+        if dz > slip:
+            times.append(sim.d.time - t0)
+            forces.append(f)
+            disp.append(dz)
+            _object_push(sim, np.zeros(3))
+            return PullTest("+z", np.array(times), np.array(forces), np.array(disp), float(f),
+                            f"object moved {slip:.3g} m along z", rate, True)
+    _object_push(sim, np.zeros(3))
+    raise SimulationError(f"the object did not slip along z within {settings.pull_z_time_limit:g} s "
+                          f"(force reached {forces[-1]:.3g} N)", "the z pull",
+                          "raise pull_z_time_limit or pull_z_rate", forces[-1])
+
+
+def _pull_x(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest:
+    """Pull the object along -x through a spring whose end moves at pull_x_speed_L * L per s; the
+    peak spring force over the path is the pull-out force."""
+    L = sim.L
+    obj = sim.gm.obj
+    k_spring = settings.pull_x_stiffness or 20.0 * max(grip.normal_force_total, 1e-3) / L
+    speed = settings.pull_x_speed_L * L
+    path = (settings.pull_x_path_L * L) if settings.pull_x_path_L else obj.extent_x() + 0.1 * L
+    x0 = sim.named.xpos(sim.gm.object_body)[0]
+    dt = sim.m.opt.timestep
+    steps = int(round(path / speed / dt))
+    times, forces, disp = [], [], []
+    left = False
+    t0 = sim.d.time
+    half = 0.5 * obj.extent_x()
+    for k in range(steps):
+        target = x0 - speed * (sim.d.time - t0)
+        x = sim.named.xpos(sim.gm.object_body)[0]
+        f = k_spring * (target - x)
+        _object_push(sim, np.array([f, 0.0, 0.0]))
+        sim.step()
+        if k % 10 == 0:
+            times.append(sim.d.time - t0)
+            forces.append(-f)
+            disp.append(x - x0)
+        if k % 200 == 0:
+            sim.check_warnings("the x pull")
+            sim._report("x pull", k / steps)
+        if x + half < -0.02 * L:
+            left = True
+            break
+    _object_push(sim, np.zeros(3))
+    forces_a = np.array(forces)
+    return PullTest("-x", np.array(times), forces_a, np.array(disp), float(forces_a.max()) if len(forces_a) else 0.0,
+                    "peak spring force over the path" + ("" if left else " (object still held at the end)"),
+                    speed, left)
