@@ -99,13 +99,81 @@ class Surface:
 
 
 def finger_surfaces(upper, lower, samples: int = SURFACE_SAMPLES) -> tuple[Surface, Surface]:
-    """Both contact surfaces from BendLines (offset by t/2 towards each other) or (N, 2) arrays."""
+    """Both contact surfaces from BendLines (offset by t/2 towards each other, trimmed where they
+    cross: strips of thickness t that share a support overlap near it) or (N, 2) arrays."""
     if isinstance(upper, BendLine) != isinstance(lower, BendLine):
         raise ParameterError("lower", type(lower).__name__, "the same kind as upper (BendLine or array)")
     if isinstance(upper, BendLine):
-        return (Surface.from_bendline(upper, lower, samples, "upper"),
-                Surface.from_bendline(lower, upper, samples, "lower"))
+        return trim_at_crossings(Surface.from_bendline(upper, lower, samples, "upper"),
+                                 Surface.from_bendline(lower, upper, samples, "lower"))
     return Surface.from_points(upper, "upper"), Surface.from_points(lower, "lower")
+
+
+def _crossings(p, q) -> list[tuple[float, float, np.ndarray]]:
+    """Proper intersections of polylines p and q as (parameter on p, parameter on q, point), a
+    parameter being segment index + fraction. Only segments near the other polyline are tested."""
+    from scipy.spatial import cKDTree
+
+    seg_p = np.max(np.hypot(*np.diff(p, axis=0).T))
+    seg_q = np.max(np.hypot(*np.diff(q, axis=0).T))
+    reach = seg_p + seg_q
+    near_p = np.flatnonzero(cKDTree(q).query(p, distance_upper_bound=reach)[0] < np.inf)
+    near_q = np.flatnonzero(cKDTree(p).query(q, distance_upper_bound=reach)[0] < np.inf)
+    ip = np.unique(np.clip(np.concatenate([near_p - 1, near_p]), 0, len(p) - 2))
+    iq = np.unique(np.clip(np.concatenate([near_q - 1, near_q]), 0, len(q) - 2))
+    if len(ip) == 0 or len(iq) == 0:
+        return []
+    a, b = p[ip][:, None, :], p[ip + 1][:, None, :]
+    c, d = q[iq][None, :, :], q[iq + 1][None, :, :]
+    r, s = b - a, d - c
+    denom = r[..., 0] * s[..., 1] - r[..., 1] * s[..., 0]
+    ac = c - a
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = (ac[..., 0] * s[..., 1] - ac[..., 1] * s[..., 0]) / denom
+        v = (ac[..., 0] * r[..., 1] - ac[..., 1] * r[..., 0]) / denom
+    hit = (denom != 0) & (u > 0) & (u < 1) & (v > 0) & (v < 1)
+    out = []
+    for i, j in zip(*np.nonzero(hit)):
+        out.append((ip[i] + u[i, j], iq[j] + v[i, j], p[ip[i]] + u[i, j] * r[i, 0]))
+    return sorted(out, key=lambda x: x[0])
+
+
+def _sub_surface(surface: Surface, t0: float, t1: float) -> Surface:
+    """The part of a surface between polyline parameters t0 < t1 (segment index + fraction)."""
+    p, s = surface.points, surface.s
+    idx = np.arange(len(p), dtype=float)
+
+    def at(t):
+        return (np.array([np.interp(t, idx, p[:, 0]), np.interp(t, idx, p[:, 1])]), float(np.interp(t, idx, s)))
+
+    inner = np.flatnonzero((idx > t0) & (idx < t1))
+    (pa, sa), (pb, sb) = at(t0), at(t1)
+    pts = np.vstack([pa, p[inner], pb])
+    ss = np.concatenate([[sa], s[inner], [sb]])
+    keep = np.concatenate([[True], np.hypot(*np.diff(pts, axis=0).T) > 0])
+    pts, ss = pts[keep], ss[keep]
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+    return Surface(pts, ss, arc, surface.name)
+
+
+def trim_at_crossings(upper: Surface, lower: Surface) -> tuple[Surface, Surface]:
+    """Where the two surfaces cross (strips of thickness t overlap near a shared support), keep the
+    longest stretch of the upper surface between crossings (or its ends) and the part of the lower
+    surface between the same crossings: the gripping zone closes where the surfaces meet."""
+    hits = _crossings(upper.points, lower.points)
+    if not hits:
+        return upper, lower
+    n_p, n_q = len(upper.points) - 1, len(lower.points) - 1
+
+    def q_end_near(point):
+        return 0.0 if np.hypot(*(lower.points[0] - point)) <= np.hypot(*(lower.points[-1] - point)) else float(n_q)
+
+    bounds = [(0.0, q_end_near(upper.points[0]))] + [(h[0], h[1]) for h in hits] + \
+             [(float(n_p), q_end_near(upper.points[-1]))]
+    arc = np.interp([b[0] for b in bounds], np.arange(n_p + 1), upper.arc)
+    k = int(np.argmax(np.diff(arc)))
+    (p0, q0), (p1, q1) = bounds[k], bounds[k + 1]
+    return _sub_surface(upper, p0, p1), _sub_surface(lower, min(q0, q1), max(q0, q1))
 
 
 def zone_polygon(upper: Surface, lower: Surface) -> np.ndarray:

@@ -268,7 +268,13 @@ def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings) -> Fin
 def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: SimSettings) -> tuple[str, str]:
     c = obj.center
     body = spec.worldbody.add_body(name="object", pos=[float(c[0]), float(c[1]), 0.0])
-    body.add_freejoint(name="object")
+    # The object moves in the plane (x, y, yaw) and along z; it does not tilt out of the plane:
+    # the model is planar and the strips are as wide as the object.
+    for name, axis in (("object_x", [1, 0, 0]), ("object_y", [0, 1, 0]), ("object_z", [0, 0, 1])):
+        _slide(body, name, axis)
+    body.add_joint(name="object_yaw", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
+    lock = _joint_equality(spec, "object_z_lock", "object_z", settings)
+    lock.active = False
     kind = obj.kind
     geom = body.add_geom(default=spec.find_default("object"), name="object")
     if kind == "circle":
@@ -292,6 +298,15 @@ def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: S
     geom.solref = [settings.contact_timeconst, 1.0]
     geom.solimp = settings.solimp
     return body.name, geom.name
+
+
+def object_armature(model: mujoco.MjModel, body: str, mass_scale: float) -> np.ndarray:
+    """Armature (kg, kg m^2) of the object's joints (x, y, z, yaw) that makes it mass_scale times
+    heavier: a light object between mass-scaled fingers chatters from contact to contact (statics
+    only; the pull tests take it off to pull the real object)."""
+    b = model.body(body).id
+    m = model.body_mass[b]
+    return (mass_scale - 1.0) * np.array([m, m, m, model.body_inertia[b][2]])
 
 
 def _scale_static_parts(spec: mujoco.MjSpec, L: float) -> None:
@@ -380,4 +395,13 @@ def build_model(config: GripperConfig, obj: GraspObject | None = None,
         raise SimulationError("the generated model does not compile", "MjSpec.compile", str(exc)) from None
     for rod in rods:
         apply_reinforcements(model, rod)
+    if body is not None:
+        start = int(model.jnt_dofadr[model.joint("object_x").id])
+        model.dof_armature[start: start + 4] = object_armature(model, body, settings.object_mass_scale)
+        # Recompute the constraint weights (dof_invweight0 and friends) for the heavier object.
+        bending = model.flex_bending.copy()
+        mujoco.mj_setConst(model, mujoco.MjData(model))
+        if not np.array_equal(bending, model.flex_bending):
+            raise SimulationError("mj_setConst changed the rod bending records", "mjModel.flex_bending",
+                                  "this MuJoCo version recomputes them; pin mujoco 4.0.x")
     return GripperModel(config, obj, settings, spec, model, rods, body, geom)

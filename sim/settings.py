@@ -27,10 +27,13 @@ class SimSettings:
     timestep: s. mass_scale: finger vertex masses are multiplied by this; it makes the soft edge
     and support constraints stiff (their compliance goes as 1 / mass) and slows the dynamics, so
     it is valid only for the quasi-static answers measured here (tests compare 1e4 and 1e5).
+    object_mass_scale: the same for the object while the grip settles (taken off for the pulls).
     drag: 1/s, a mass-proportional velocity drag on the finger vertices, twist joints and pinned
     supports that removes the kinetic energy while settling; it vanishes at rest.
     constraint_timeconst, contact_timeconst: solref time constants (s) of the equalities and of
-    finger-object contact (MuJoCo raises both to 2 timesteps). solimp_width: impedance 1 - this.
+    finger-object contact (MuJoCo raises both to at least 2 timesteps; at 2 timesteps the grip
+    contacts run a period-5 limit cycle around the right mean force, at 5 they are steady).
+    solimp_width: impedance 1 - this. measure_steps: steps over which forces are averaged.
     start_fraction: the simulation starts from the analytic load condition at the stroke
     d_min + start_fraction (d_first - d_min) (d_min: the smallest feasible stroke, d_first: the first
     target) and finds its own equilibrium from there; ramp_time: s per stroke ramp.
@@ -40,34 +43,38 @@ class SimSettings:
     max_edge_strain, max_support_error_L: limits on the inextensible-edge and support constraints.
     delta_c_L: contact tolerance (fraction of L) for the geometric contact length.
     clear_margin_L: the object is placed at a stroke where both surfaces clear it by this (L).
-    pull_z_rate: N/s of the out-of-plane pull (None: 0.5 mu N_total per s); slip_distance_L: the
-    object has slipped once it moved this far along z (L). pull_x_speed_L: L/s of the axial pull's
-    spring end; pull_x_stiffness: N/m of that spring (None: 20 N_total / L); pull_x_path_L: how far
-    the spring end travels (L; None: the object's extent along x plus 0.1 L).
+    Pull tests: the object is pulled through a spring (pull_stiffness N/m; None: 20 N_total / L)
+    whose end moves at constant speed. Along z the speed makes the force ramp at pull_z_rate N/s
+    (None: 0.5 mu N_total per s) and the object has slipped once it moved slip_distance_L (L);
+    MuJoCo's friction is regularised, so the measured force depends on this rate. Along -x the
+    end moves at pull_x_speed_L (L/s) over pull_x_path_L (L; None: the object's extent along x
+    plus 0.1 L) and the peak force is reported.
     """
 
     elements: int = 40
     timestep: float = 1e-3
     mass_scale: float = 1e5
+    object_mass_scale: float = 1e3
     drag: float = 10.0
     constraint_timeconst: float = 2e-4
-    contact_timeconst: float = 2e-4
+    contact_timeconst: float = 5e-3
     solimp_width: float = 1e-4
     start_fraction: float = 0.5
     ramp_time: float = 1.0
     settle_speed_L: float = 1e-5
     settle_steps: int = 50
+    measure_steps: int = 100
     settle_time_limit: float = 10.0
     max_penetration_t: float = 0.1
     max_edge_strain: float = 1e-4
     max_support_error_L: float = 1e-5
     delta_c_L: float = DELTA_C
     clear_margin_L: float = 2e-3
+    pull_stiffness: float | None = None
     pull_z_rate: float | None = None
     slip_distance_L: float = 5e-3
-    pull_z_time_limit: float = 6.0
+    pull_z_time_limit: float = 8.0
     pull_x_speed_L: float = 0.05
-    pull_x_stiffness: float | None = None
     pull_x_path_L: float | None = None
 
     def __post_init__(self):
@@ -75,7 +82,7 @@ class SimSettings:
             raise ParameterError("elements", self.elements, "an integer")
         if not MIN_ELEMENTS <= self.elements <= MAX_ELEMENTS:
             raise ParameterError("elements", self.elements, f"between {MIN_ELEMENTS} and {MAX_ELEMENTS}")
-        for name in ("timestep", "mass_scale", "constraint_timeconst", "contact_timeconst", "ramp_time",
+        for name in ("timestep", "mass_scale", "object_mass_scale", "constraint_timeconst", "contact_timeconst", "ramp_time",
                      "settle_speed_L", "settle_time_limit", "max_penetration_t", "max_edge_strain",
                      "max_support_error_L", "delta_c_L", "clear_margin_L", "slip_distance_L",
                      "pull_z_time_limit", "pull_x_speed_L"):
@@ -93,9 +100,10 @@ class SimSettings:
         f = require_finite("start_fraction", self.start_fraction)
         if not 0.0 <= f < 1.0:
             raise ParameterError("start_fraction", self.start_fraction, "in [0, 1)")
-        if not isinstance(self.settle_steps, int) or self.settle_steps < 1:
-            raise ParameterError("settle_steps", self.settle_steps, "an integer >= 1")
-        for name in ("pull_z_rate", "pull_x_stiffness", "pull_x_path_L"):
+        for name in ("settle_steps", "measure_steps"):
+            if not isinstance(getattr(self, name), int) or getattr(self, name) < 1:
+                raise ParameterError(name, getattr(self, name), "an integer >= 1")
+        for name in ("pull_z_rate", "pull_stiffness", "pull_x_path_L"):
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, _positive(name, getattr(self, name)))
 

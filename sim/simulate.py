@@ -16,9 +16,9 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from analytic.contact import Surface, inside_polygon, measure_contact
-from analytic.errors import ParameterError, require_finite
-from analytic.gripper import GripperConfig, bend_lines, close_zone, contact_surface
+from analytic.contact import Surface, finger_surfaces, inside_polygon, measure_contact, trim_at_crossings, zone_polygon
+from analytic.errors import ConvergenceError, ParameterError, require_finite
+from analytic.gripper import GripperConfig, bend_lines
 
 from .errors import SimulationError
 from .model import FingerRod, GripperModel, build_model
@@ -168,8 +168,9 @@ class GripperSim:
         if self.gm.object_body is not None:
             self.object_dofs = self.named.body_dofs(self.gm.object_body)
             b = m.body(self.gm.object_body).id
-            self.object_drag[self.object_dofs[:3]] = g * m.body_mass[b]
-            self.object_drag[self.object_dofs[3:]] = g * m.body_inertia[b]
+            arm = m.dof_armature[self.object_dofs]
+            own = np.array([m.body_mass[b]] * 3 + [m.body_inertia[b][2]])
+            self.object_drag[self.object_dofs] = g * (own + arm)
         self.drag = self.finger_drag.copy()
 
     # -- state -------------------------------------------------------------------------------
@@ -198,12 +199,20 @@ class GripperSim:
         nm.set_target("drive", -stroke)
         if self.gm.object_body is not None:
             self.set_object_contact(False)
-            c = self.gm.obj.center
-            nm.set_qpos("object", [c[0], c[1], 0.0, 1.0, 0.0, 0.0, 0.0])
+            for j in ("object_x", "object_y", "object_z", "object_yaw"):
+                nm.set_qpos(j, 0.0)
         mujoco.mj_forward(self.m, self.d)
 
     def set_object_contact(self, on: bool) -> None:
         self.m.geom_conaffinity[self.m.geom(self.gm.object_geom).id] = 1 if on else 0
+
+    def set_friction(self, on: bool) -> None:
+        """Finger-object Coulomb friction on (the object's mu) or off (the in-plane grip settles
+        frictionless: regularised friction never holds a tangential load, the object would creep)."""
+        mu = self.gm.obj.friction if on else 0.0
+        self.m.geom_friction[self.m.geom(self.gm.object_geom).id, 0] = mu
+        for rod in self.gm.fingers:
+            self.m.flex_friction[flex_id(self.m, rod.name), 0] = mu
 
     def snapshot(self) -> np.ndarray:
         spec = mujoco.mjtState.mjSTATE_INTEGRATION
@@ -254,48 +263,53 @@ class GripperSim:
                 self._report(phase, k / steps)
         self.check_warnings(phase)
 
-    def max_speed(self) -> float:
-        v = self.d.qvel
-        speed = np.abs(v[self.vertex_dofs_linear]).max() if len(self.vertex_dofs_linear) else 0.0
-        if len(self.object_dofs):
-            speed = max(speed, float(np.abs(v[self.object_dofs[:3]]).max()))
-        return float(speed)
-
-    @property
-    def vertex_dofs_linear(self) -> np.ndarray:
-        if not hasattr(self, "_vlin"):
-            dofs = []
-            for rod in self.gm.fingers:
-                for i in rod.free_vertices:
-                    dofs.extend(self.named.body_dofs(f"{rod.name}_{i}"))
-            self._vlin = np.asarray(dofs, dtype=int)
-        return self._vlin
+    def positions(self) -> np.ndarray:
+        """World positions of every finger vertex and of the object's centre (m), stacked."""
+        p = self.d.flexvert_xpos
+        if self.gm.object_body is not None:
+            p = np.vstack([p, self.d.xpos[self.m.body(self.gm.object_body).id]])
+        return p.copy()
 
     def settle(self, phase: str) -> float:
-        """Step until every vertex and the object are slower than settle_speed_L * L for settle_steps
-        steps; the simulated time it took (s)."""
+        """Step until no vertex and not the object moved faster than settle_speed_L * L on average
+        over a window of settle_steps steps; the simulated time it took (s). Speeds come from
+        positions over the window: a barely touching light object chatters by ~1e-8 m from step to
+        step without going anywhere, and the discrete integrator's qvel of a body held by
+        contacts can carry an offset that never moves it."""
         s = self.settings
         limit = s.settle_speed_L * self.L
+        window = s.settle_steps
         t0 = self.d.time
-        calm = 0
         max_steps = int(round(s.settle_time_limit / self.m.opt.timestep))
-        for k in range(max_steps):
+        previous = self.positions()
+        speed, where = np.inf, 0
+        for k in range(1, max_steps + 1):
             self.step()
-            calm = calm + 1 if self.max_speed() < limit else 0
-            if k % 200 == 0:
+            if k % window:
+                continue
+            now = self.positions()
+            moved = np.max(np.abs(now - previous), axis=1)
+            previous = now
+            where = int(np.argmax(moved))
+            speed = float(moved[where]) / (window * self.m.opt.timestep)
+            if k % (4 * window) == 0:
                 self.check_warnings(phase)
                 self._report(phase, k / max_steps)
-            if calm >= s.settle_steps:
+            if speed < limit:
                 self.check_warnings(phase)
                 return self.d.time - t0
         raise SimulationError(f"not settled after {s.settle_time_limit:g} s simulated during {phase}",
-                              self._fastest_body(), "raise settle_time_limit or drag, or loosen settle_speed_L",
-                              self.max_speed())
+                              self._point_name(where), "raise settle_time_limit or drag, or loosen settle_speed_L",
+                              speed)
 
-    def _fastest_body(self) -> str:
-        v = np.abs(self.d.qvel)
-        dof = int(np.argmax(v))
-        return f"body '{self.m.body(self.m.dof_bodyid[dof]).name}'"
+    def _point_name(self, index: int) -> str:
+        """The finger vertex or the object that row ``index`` of ``positions`` belongs to."""
+        for rod in self.gm.fingers:
+            fid = flex_id(self.m, rod.name)
+            adr, num = int(self.m.flex_vertadr[fid]), int(self.m.flex_vertnum[fid])
+            if adr <= index < adr + num:
+                return f"{rod.name} finger vertex {index - adr} (s = {rod.s[index - adr]:.4g} m)"
+        return f"body '{self.gm.object_body}'"
 
     def _report(self, phase, fraction):
         if self.progress is not None:
@@ -349,10 +363,9 @@ class GripperSim:
         return pts, s
 
     def object_pose(self) -> tuple[float, float, float]:
-        q = self.d.qpos[self.named.qpos_adr("object"): self.named.qpos_adr("object") + 7]
-        w, x, y, z = q[3:7]
-        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-        return float(q[0]), float(q[1]), yaw
+        """(x, y) of the object's centre (m) and its rotation from the placed pose (rad)."""
+        c, nm = self.gm.obj.center, self.named
+        return float(c[0] + nm.qpos("object_x")), float(c[1] + nm.qpos("object_y")), nm.qpos("object_yaw")
 
     def contacts(self) -> Contacts:
         m, d = self.m, self.d
@@ -390,8 +403,8 @@ class GripperSim:
         (pu, su), (pl, sl) = (self.centerline(r) for r in self.gm.fingers)
         t_u = self.gm.fingers[0].placement.finger.thickness
         t_l = self.gm.fingers[1].placement.finger.thickness
-        return (Surface.from_centerline(pu, su, pl, t_u, name="upper"),
-                Surface.from_centerline(pl, sl, pu, t_l, name="lower"))
+        return trim_at_crossings(Surface.from_centerline(pu, su, pl, t_u, name="upper"),
+                                 Surface.from_centerline(pl, sl, pu, t_l, name="lower"))
 
     def drive_force(self) -> float:
         return float(np.sum(self.named.eq_force("drive")))
@@ -409,29 +422,29 @@ def _wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def clear_stroke(config: GripperConfig, obj: GraspObject, margin: float) -> float:
-    """A stroke near ``config.stroke`` at which ``obj`` lies inside the gripping zone and both finger
-    surfaces clear it by at least ``margin`` (m): the stroke at which the object is placed."""
+def clear_stroke(config: GripperConfig, obj: GraspObject, margin: float) -> float | None:
+    """A stroke within 0.2 L of ``config.stroke`` at which ``obj`` lies inside the gripping zone and
+    both finger surfaces clear it by at least ``margin`` (m), the nearest found; None when there is
+    none (an ideal object that touches a finger in two places is pinched at every other stroke)."""
     L = config.finger.length
     d_min = smallest_stroke(config)
-    step = 0.005 * L
-    for k in range(1, 41):
+    step = 0.0025 * L
+    for k in range(1, 81):
         for sign in (+1, -1):
             d = config.stroke + sign * k * step
             if not d_min + 1e-3 * L < d < 0.9 * L:
                 continue
             try:
                 upper, lower = bend_lines(config.with_stroke(d))
-            except Exception:
+            except (ConvergenceError, ParameterError):
                 continue
-            cm = measure_contact(obj.shape, upper, lower, delta_c=margin)
+            su, sl = finger_surfaces(upper, lower)
+            cm = measure_contact(obj.shape, su, sl, delta_c=margin, length_scale=L)
             if cm.min_clearance < margin:
                 continue
-            zone = close_zone(contact_surface(upper, lower), contact_surface(lower, upper))
-            if np.all(inside_polygon(obj.outline_local() + obj.center, zone)):
+            if np.all(inside_polygon(obj.outline_local() + obj.center, zone_polygon(su, sl))):
                 return d
-    raise ParameterError("obj", obj.kind, f"an object that some stroke within 0.2 L of d = {config.stroke:g} "
-                         f"clears by {margin:g} m inside the gripping zone (none found)")
+    return None
 
 
 def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, settings: SimSettings = SimSettings(),
@@ -455,7 +468,12 @@ def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, setting
     sim = GripperSim(gm, progress)
     sim.frames = recorder
     d_min = smallest_stroke(config)
-    first = clear_stroke(config, obj, settings.clear_margin_L * L) if obj is not None else config.stroke
+    first = config.stroke
+    if obj is not None:
+        # MODEL.md's sequence: place the object where it is clear of both fingers; an object with
+        # no such stroke is placed at d, where the ideal object touches without force.
+        clear = clear_stroke(config, obj, settings.clear_margin_L * L)
+        first = config.stroke if clear is None else clear
     d_start = d_min + settings.start_fraction * (first - d_min)
     sim.start_from(config, d_start)
     if recorder is not None:
@@ -466,13 +484,19 @@ def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, setting
     sim.check_branch("the stroke ramp")
     if obj is None:
         return _measure(sim, config, settings, 0.0, diag)
-    diag["clear_stroke"] = first
+    diag["placement_stroke"] = first
+    diag["placed_clear"] = first != config.stroke
     sim.set_object_contact(True)
+    sim.set_friction(False)
     sim.drag = sim.finger_drag + sim.object_drag
+    diag["settle_time_placed"] = sim.settle("object placement settle")
     sim.ramp_drive(grip_stroke, settings.ramp_time, "grip ramp")
     diag["settle_time_grip"] = sim.settle("grip settle")
     result = _measure(sim, config, settings, preload, diag)
     if pulls and result.normal_force_total > 0.0:
+        sim.set_friction(True)
+        dofs = sim.object_dofs
+        sim.m.dof_armature[dofs] = 0.0
         state = sim.snapshot()
         sim.drag = sim.finger_drag.copy()
         result.pull_z = _pull_z(sim, result, settings)
@@ -488,8 +512,18 @@ def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, setting
 
 
 def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
+    """Measure the settled state; forces are averaged over measure_steps further steps."""
     L = sim.L
     diag = dict(diag)
+    drive_samples, normal_samples = [], []
+    for _ in range(settings.measure_steps):
+        sim.step()
+        drive_samples.append(sim.drive_force())
+        if sim.gm.obj is not None:
+            normal_samples.append(float(np.sum(sim.contacts().normal_force)))
+    sim.check_warnings("the measurement")
+    drive = float(np.mean(drive_samples))
+    diag["drive_force_std"] = float(np.std(drive_samples))
     diag.update(sim.check_constraints("the measurement"))
     lines = [sim.centerline(r) for r in sim.gm.fingers]
     contacts = sim.contacts()
@@ -503,7 +537,7 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
                               f"{sim.gm.fingers[contacts.finger[k]].name} finger at s = {contacts.s[k]:.4g} m",
                               "lower contact_timeconst or the timestep, or reduce the preload", penetration)
     result = GripResult(config, settings, preload, -sim.named.qpos("drive_x"),
-                        (lines[0][0], lines[1][0]), (lines[0][1], lines[1][1]), sim.drive_force(), contacts,
+                        (lines[0][0], lines[1][0]), (lines[0][1], lines[1][1]), drive, contacts,
                         delta_c=settings.delta_c_L * L, diagnostics=diag)
     result.diagnostics["steps"] = sim.steps
     result.diagnostics["wall_time"] = sim.wall
@@ -527,7 +561,8 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
         s = contacts.s[(contacts.finger == k) & loaded]
         ext.append(float(np.ptp(s)) if len(s) else 0.0)
     result.contact_extent = (ext[0], ext[1])
-    result.normal_force_total = float(np.sum(contacts.normal_force))
+    result.normal_force_total = float(np.mean(normal_samples))
+    result.diagnostics["normal_force_std"] = float(np.std(normal_samples))
     return result
 
 
@@ -535,74 +570,77 @@ def _object_push(sim: GripperSim, force: np.ndarray) -> None:
     sim.d.xfrc_applied[sim.m.body(sim.gm.object_body).id, :3] = force
 
 
-def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest:
-    """Ramp a force along +z on the object until it has moved slip_distance_L * L along z."""
-    mu = sim.gm.obj.friction
-    rate = settings.pull_z_rate or 0.5 * max(mu, 0.05) * grip.normal_force_total
-    slip = settings.slip_distance_L * sim.L
-    z0 = sim.named.xpos(sim.gm.object_body)[2]
+def _pull(sim: GripperSim, axis: int, sign: float, stiffness: float, speed: float, duration: float,
+          stop, phase: str):
+    """Pull the object's centre through a spring (N/m) whose end starts at the centre and moves
+    at ``speed`` (m/s) along ``sign`` * axis ``axis``; sampled every 10 steps until ``stop(moved)``
+    or ``duration`` (s). Returns (time, force along the pull, displacement along it, stopped)."""
+    body = sim.gm.object_body
+    x0 = sim.named.xpos(body)[axis]
     dt = sim.m.opt.timestep
+    steps = int(round(duration / dt))
     times, forces, disp = [], [], []
-    steps = int(round(settings.pull_z_time_limit / dt))
     t0 = sim.d.time
+    push = np.zeros(3)
+    stopped = False
     for k in range(steps):
-        f = rate * (sim.d.time - t0)
-        _object_push(sim, np.array([0.0, 0.0, f]))
+        moved = sign * (sim.named.xpos(body)[axis] - x0)
+        f = stiffness * (speed * (sim.d.time - t0) - moved)
+        push[axis] = sign * f
+        _object_push(sim, push)
         sim.step()
-        dz = sim.named.xpos(sim.gm.object_body)[2] - z0
         if k % 10 == 0:
             times.append(sim.d.time - t0)
             forces.append(f)
-            disp.append(dz)
+            disp.append(moved)
         if k % 200 == 0:
-            sim.check_warnings("the z pull")
-            sim._report("z pull", k / steps)
-        if dz > slip:
+            sim.check_warnings(phase)
+            sim._report(phase, k / steps)
+        if stop(moved):
             times.append(sim.d.time - t0)
             forces.append(f)
-            disp.append(dz)
-            _object_push(sim, np.zeros(3))
-            return PullTest("+z", np.array(times), np.array(forces), np.array(disp), float(f),
-                            f"object moved {slip:.3g} m along z", rate, True)
+            disp.append(moved)
+            stopped = True
+            break
     _object_push(sim, np.zeros(3))
-    raise SimulationError(f"the object did not slip along z within {settings.pull_z_time_limit:g} s "
-                          f"(force reached {forces[-1]:.3g} N)", "the z pull",
-                          "raise pull_z_time_limit or pull_z_rate", forces[-1])
+    return np.array(times), np.array(forces), np.array(disp), stopped
+
+
+def _pull_stiffness(sim: GripperSim, grip: GripResult) -> float:
+    return sim.settings.pull_stiffness or 20.0 * max(grip.normal_force_total, 1e-3) / sim.L
+
+
+def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest:
+    """Out-of-plane holding force: the spring force at which the object has slipped
+    slip_distance_L * L along +z."""
+    mu = sim.gm.obj.friction
+    rate = settings.pull_z_rate or 0.5 * max(mu, 0.05) * grip.normal_force_total
+    k = _pull_stiffness(sim, grip)
+    slip = settings.slip_distance_L * sim.L
+    t, f, x, stopped = _pull(sim, 2, +1.0, k, rate / k, settings.pull_z_time_limit, lambda moved: moved > slip,
+                             "z pull")
+    if not stopped:
+        raise SimulationError(f"the object did not slip along z within {settings.pull_z_time_limit:g} s "
+                              f"(force reached {f[-1]:.3g} N)", "the z pull",
+                              "raise pull_z_time_limit or pull_z_rate", float(f[-1]))
+    return PullTest("+z", t, f, x, float(f.max()), f"largest spring force until the object moved {slip:.3g} m "
+                    "along z", rate, True)
 
 
 def _pull_x(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest:
-    """Pull the object along -x through a spring whose end moves at pull_x_speed_L * L per s; the
-    peak spring force over the path is the pull-out force."""
-    L = sim.L
-    obj = sim.gm.obj
-    k_spring = settings.pull_x_stiffness or 20.0 * max(grip.normal_force_total, 1e-3) / L
+    """Axial pull-out force: the peak spring force while the spring end moves along -x over the
+    path, the object held at its z (the pull is in the plane); the object has left the grip once
+    its right edge is past the base (x < -0.02 L)."""
+    L, obj = sim.L, sim.gm.obj
     speed = settings.pull_x_speed_L * L
     path = (settings.pull_x_path_L * L) if settings.pull_x_path_L else obj.extent_x() + 0.1 * L
-    x0 = sim.named.xpos(sim.gm.object_body)[0]
-    dt = sim.m.opt.timestep
-    steps = int(round(path / speed / dt))
-    times, forces, disp = [], [], []
-    left = False
-    t0 = sim.d.time
-    half = 0.5 * obj.extent_x()
-    for k in range(steps):
-        target = x0 - speed * (sim.d.time - t0)
-        x = sim.named.xpos(sim.gm.object_body)[0]
-        f = k_spring * (target - x)
-        _object_push(sim, np.array([f, 0.0, 0.0]))
-        sim.step()
-        if k % 10 == 0:
-            times.append(sim.d.time - t0)
-            forces.append(-f)
-            disp.append(x - x0)
-        if k % 200 == 0:
-            sim.check_warnings("the x pull")
-            sim._report("x pull", k / steps)
-        if x + half < -0.02 * L:
-            left = True
-            break
-    _object_push(sim, np.zeros(3))
-    forces_a = np.array(forces)
-    return PullTest("-x", np.array(times), forces_a, np.array(disp), float(forces_a.max()) if len(forces_a) else 0.0,
+    right_edge = sim.named.xpos(sim.gm.object_body)[0] + 0.5 * obj.extent_x()
+    lock = sim.named.eq_id("object_z_lock")
+    sim.named.set_target("object_z_lock", sim.named.qpos("object_z"))
+    sim.d.eq_active[lock] = 1
+    t, f, x, left = _pull(sim, 0, -1.0, _pull_stiffness(sim, grip), speed, path / speed,
+                          lambda moved: right_edge - moved < -0.02 * L, "x pull")
+    sim.d.eq_active[lock] = 0
+    return PullTest("-x", t, f, x, float(f.max()) if len(f) else 0.0,
                     "peak spring force over the path" + ("" if left else " (object still held at the end)"),
-                    speed, left)
+                    speed, bool(left))
