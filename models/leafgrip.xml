@@ -45,7 +45,7 @@
     <material name="support" rgba="0.35 0.37 0.40 1"/>
     <material name="carriage" rgba="0.20 0.45 0.70 1"/>
     <material name="object" rgba="0.90 0.55 0.15 1"/>
-    <material name="finger" rgba="0.75 0.78 0.82 1"/>
+    <material name="finger" rgba="0.10 0.12 0.16 1"/>
   </asset>
 
   <worldbody>

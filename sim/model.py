@@ -277,9 +277,22 @@ def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: S
     lock.active = False
     kind = obj.kind
     geom = body.add_geom(default=spec.find_default("object"), name="object")
+    area = polygon_area(obj.outline_local())
     if kind == "circle":
         geom.type = mujoco.mjtGeom.mjGEOM_CYLINDER
         geom.size = [float(obj.shape.semi_axes[0]), 0.5 * depth, 0.0]
+    elif kind == "ellipse":
+        # The rod elements meet non-box geoms as capsules in their mid-plane z = 0, where an
+        # ellipsoid much deeper than the strip is exactly the ellipse, and smooth (a mesh prism's
+        # facets make the contact normals jump). Mass and inertia are those of the prism.
+        a, b = obj.shape.semi_axes
+        geom.type = mujoco.mjtGeom.mjGEOM_ELLIPSOID
+        geom.size = [float(a), float(b), ELLIPSOID_DEPTH * depth]
+        ang = float(obj.shape.angle)
+        geom.quat = [np.cos(0.5 * ang), 0.0, 0.0, np.sin(0.5 * ang)]
+        geom.group = 3
+        _prism_inertia(body, obj, depth, area)
+        _add_prism(spec, body, obj, depth, "object_visual", contype=0, conaffinity=0, density=0.0)
     elif kind == "rectangle":
         v = obj.outline_local()
         e0, e1 = v[1] - v[0], v[2] - v[1]
@@ -288,16 +301,53 @@ def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: S
         ang = float(np.arctan2(e0[1], e0[0]))
         geom.quat = [np.cos(0.5 * ang), 0.0, 0.0, np.sin(0.5 * ang)]
     else:
-        v = obj.outline_local()
-        prism = np.concatenate([np.column_stack([v, np.full(len(v), z)]) for z in (-0.5 * depth, 0.5 * depth)])
-        spec.add_mesh(name="object_prism", uservert=prism.ravel().tolist())
         geom.type = mujoco.mjtGeom.mjGEOM_MESH
-        geom.meshname = "object_prism"
-    geom.density = obj.density
+        geom.meshname = _prism_mesh(spec, obj, depth)
+    geom.density = 0.0 if kind == "ellipse" else obj.density
     geom.friction = [obj.friction, 0.005, 0.0001]
     geom.solref = [settings.contact_timeconst, 1.0]
     geom.solimp = settings.solimp
     return body.name, geom.name
+
+
+def _prism_mesh(spec: mujoco.MjSpec, obj: GraspObject, depth: float) -> str:
+    """A convex mesh of the object's cross-section extruded over ``depth`` (m), centred on z = 0."""
+    v = obj.outline_local()
+    prism = np.concatenate([np.column_stack([v, np.full(len(v), z)]) for z in (-0.5 * depth, 0.5 * depth)])
+    spec.add_mesh(name="object_prism", uservert=prism.ravel().tolist())
+    return "object_prism"
+
+
+def _add_prism(spec, body, obj, depth, name, **attrs):
+    """A visual-only prism geom of the object (what the camera shows of an ellipsoid collider)."""
+    g = body.add_geom(default=spec.find_default("object"), name=name)
+    g.type = mujoco.mjtGeom.mjGEOM_MESH
+    g.meshname = _prism_mesh(spec, obj, depth)
+    for key, value in attrs.items():
+        setattr(g, key, value)
+    return g
+
+
+ELLIPSOID_DEPTH = 10.0
+"""Semi-axis along z of an elliptic object's ellipsoid, in strip widths: a z-slip of 0.5 mm changes
+its mid-plane section of a 10 mm strip by (0.05 / 100)^2 / 2 = 1e-7 of the semi-axes."""
+
+
+def polygon_area(v: np.ndarray) -> float:
+    """Area of a polygon (K, 2) (m^2)."""
+    return 0.5 * abs(float(np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1])))
+
+
+def _prism_inertia(body, obj: GraspObject, depth: float, area: float) -> None:
+    """Explicit mass (kg) and inertia (kg m^2) of the object's prism of ``depth`` about its centre."""
+    a, b = obj.shape.semi_axes
+    mass = obj.density * area * depth
+    body.explicitinertial = True
+    body.mass = mass
+    c, s = np.cos(obj.shape.angle), np.sin(obj.shape.angle)
+    ixx_local, iyy_local = mass * (b * b / 4 + depth * depth / 12), mass * (a * a / 4 + depth * depth / 12)
+    body.fullinertia = [c * c * ixx_local + s * s * iyy_local, s * s * ixx_local + c * c * iyy_local,
+                        mass * (a * a + b * b) / 4, 0.0, 0.0, c * s * (ixx_local - iyy_local)]
 
 
 def object_armature(model: mujoco.MjModel, body: str, mass_scale: float) -> np.ndarray:
@@ -306,7 +356,15 @@ def object_armature(model: mujoco.MjModel, body: str, mass_scale: float) -> np.n
     only; the pull tests take it off to pull the real object)."""
     b = model.body(body).id
     m = model.body_mass[b]
-    return (mass_scale - 1.0) * np.array([m, m, m, model.body_inertia[b][2]])
+    return (mass_scale - 1.0) * np.array([m, m, m, inertia_about_z(model, b)])
+
+
+def inertia_about_z(model: mujoco.MjModel, body: int) -> float:
+    """Moment of inertia of a body about the world z axis through its centre of mass (kg m^2)."""
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, model.body_iquat[body])
+    z_in_principal = R.reshape(3, 3)[2, :]
+    return float(np.sum(model.body_inertia[body] * z_in_principal**2))
 
 
 def _scale_static_parts(spec: mujoco.MjSpec, L: float) -> None:

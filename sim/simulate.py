@@ -21,7 +21,7 @@ from analytic.errors import ConvergenceError, ParameterError, require_finite
 from analytic.gripper import GripperConfig, bend_lines
 
 from .errors import SimulationError
-from .model import FingerRod, GripperModel, build_model
+from .model import FingerRod, GripperModel, build_model, inertia_about_z
 from .named import Named, flex_id
 from .objects import GraspObject
 from .settings import SimSettings
@@ -169,7 +169,7 @@ class GripperSim:
             self.object_dofs = self.named.body_dofs(self.gm.object_body)
             b = m.body(self.gm.object_body).id
             arm = m.dof_armature[self.object_dofs]
-            own = np.array([m.body_mass[b]] * 3 + [m.body_inertia[b][2]])
+            own = np.array([m.body_mass[b]] * 3 + [inertia_about_z(m, b)])
             self.object_drag[self.object_dofs] = g * (own + arm)
         self.drag = self.finger_drag.copy()
 
