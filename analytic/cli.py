@@ -44,7 +44,8 @@ def _gripper_arguments() -> argparse.ArgumentParser:
     return g
 
 
-def _parser() -> argparse.ArgumentParser:
+def build_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]:
+    """The ``leafgrip`` parser with the analytic subcommands, and its subparsers for more."""
     p = argparse.ArgumentParser(prog="leafgrip", description="Leaf-spring gripper design and validation.")
     sub = p.add_subparsers(dest="command", required=True)
     common = _gripper_arguments()
@@ -61,7 +62,11 @@ def _parser() -> argparse.ArgumentParser:
                    help="ellipse/circle: max-contact (default) or thesis (chapter 4, ellipse only); "
                         "rectangle: segments (default) or range (thesis 5.3's two approaches)")
     f.add_argument("--out", default="fit.png", help="plot path (.png/.pdf/.svg); 'none' for no plot")
-    return p
+    return p, sub
+
+
+def _parser() -> argparse.ArgumentParser:
+    return build_parser()[0]
 
 
 def _config(args) -> GripperConfig:
@@ -126,7 +131,11 @@ def _print_bend(summary: dict, si: bool) -> None:
 
 
 def main(argv=None) -> int:
-    args = _parser().parse_args(argv)
+    return run(_parser().parse_args(argv))
+
+
+def run(args) -> int:
+    """Run a parsed analytic subcommand (bend, fit); the exit status."""
     try:
         if args.command == "bend":
             from .report import bend_report

@@ -33,7 +33,9 @@ class GraspObject:
             v = np.asarray(self.shape.vertices, dtype=float)
             if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3 or not np.all(np.isfinite(v)):
                 raise ParameterError("shape.vertices", np.shape(v), "(K, 2) finite vertices, K >= 3")
-            cross = np.cross(np.roll(v, -1, axis=0) - v, np.roll(v, -2, axis=0) - np.roll(v, -1, axis=0))
+            e0 = np.roll(v, -1, axis=0) - v
+            e1 = np.roll(v, -2, axis=0) - np.roll(v, -1, axis=0)
+            cross = e0[:, 0] * e1[:, 1] - e0[:, 1] * e1[:, 0]
             if not (np.all(cross > 0) or np.all(cross < 0)):
                 raise ParameterError("shape.vertices", "a non-convex polygon", "a convex polygon")
         elif not isinstance(self.shape, Ellipse):

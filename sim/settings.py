@@ -98,8 +98,8 @@ class SimSettings:
         if not 0.0 < w < 0.1:
             raise ParameterError("solimp_width", self.solimp_width, "in (0, 0.1)")
         f = require_finite("start_fraction", self.start_fraction)
-        if not 0.0 <= f < 1.0:
-            raise ParameterError("start_fraction", self.start_fraction, "in [0, 1)")
+        if not 0.0 < f < 1.0:
+            raise ParameterError("start_fraction", self.start_fraction, "in (0, 1)")
         for name in ("settle_steps", "measure_steps"):
             if not isinstance(getattr(self, name), int) or getattr(self, name) < 1:
                 raise ParameterError(name, getattr(self, name), "an integer >= 1")

@@ -349,7 +349,8 @@ class GripperSim:
             p = rod.placement
             pts, _ = self.centerline(rod)
             chord = pts[-1] - pts[0]
-            side = np.cross(chord, pts - pts[0]) / np.hypot(*chord)
+            rel = pts - pts[0]
+            side = (chord[0] * rel[:, 1] - chord[1] * rel[:, 0]) / np.hypot(*chord)
             bow = float(np.mean(side)) * (1.0 if p.direction > 0 else -1.0)
             if bow * p.bow < 0:
                 raise SimulationError(f"the {rod.name} finger buckled onto the other branch during {phase}",
@@ -448,14 +449,17 @@ def clear_stroke(config: GripperConfig, obj: GraspObject, margin: float) -> floa
 
 
 def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, settings: SimSettings = SimSettings(),
-                  preload: float = 0.0, pulls: bool = True, progress=None, recorder=None) -> GripResult:
+                  preload: float = 0.0, pulls=True, progress=None, recorder=None) -> GripResult:
     """Simulate the gripper of ``config`` (SI units): the load condition at ``config.stroke`` when
-    ``obj`` is None, else the grip of ``obj`` at the stroke ``config.stroke + preload`` (m) and, when
-    ``pulls``, the two pull tests. ``progress(phase, fraction)`` is called during long phases;
+    ``obj`` is None, else the grip of ``obj`` at the stroke ``config.stroke + preload`` (m) and the
+    pull tests ``pulls``: True for both, False for none, or a collection of "z" and "x". ``progress(phase, fraction)`` is called during long phases;
     ``recorder`` (sim.render.ClipRecorder) captures frames."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
     preload = require_finite("preload", preload)
+    wanted = {"z", "x"} if pulls is True else set() if pulls is False or pulls is None else set(pulls)
+    if not wanted <= {"z", "x"}:
+        raise ParameterError("pulls", pulls, 'True, False or a collection of "z" and "x"')
     L = config.finger.length
     grip_stroke = config.stroke + preload
     if obj is not None:
@@ -493,17 +497,18 @@ def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, setting
     sim.ramp_drive(grip_stroke, settings.ramp_time, "grip ramp")
     diag["settle_time_grip"] = sim.settle("grip settle")
     result = _measure(sim, config, settings, preload, diag)
-    if pulls and result.normal_force_total > 0.0:
+    if wanted and result.normal_force_total > 0.0:
         sim.set_friction(True)
-        dofs = sim.object_dofs
-        sim.m.dof_armature[dofs] = 0.0
-        state = sim.snapshot()
+        sim.m.dof_armature[sim.object_dofs] = 0.0
         sim.drag = sim.finger_drag.copy()
-        result.pull_z = _pull_z(sim, result, settings)
-        result.holding_force_z = result.pull_z.peak
-        sim.restore(state)
-        result.pull_x = _pull_x(sim, result, settings)
-        result.pullout_force_x = result.pull_x.peak
+        state = sim.snapshot()
+        if "z" in wanted:
+            result.pull_z = _pull_z(sim, result, settings)
+            result.holding_force_z = result.pull_z.peak
+            sim.restore(state)
+        if "x" in wanted:
+            result.pull_x = _pull_x(sim, result, settings)
+            result.pullout_force_x = result.pull_x.peak
     result.diagnostics["steps"] = sim.steps
     result.diagnostics["wall_time"] = sim.wall
     result.diagnostics["simulated_time"] = sim.steps * sim.m.opt.timestep

@@ -39,3 +39,32 @@ CONTACT_LENGTH_REL = 1e-4
 """Contact length against a closed form (a line tangent to a circle), relative, 1601 samples."""
 FIT_RECOVERY = 1e-4
 """A fit on surfaces built from a known ellipse arc recovers centre and axes to this, in L (issue 3)."""
+
+# Simulation (issue 4). The simulation's own discretisation error is what the first two bound;
+# the rest bound how much a speed-up option or the start may move the static answer.
+SIM_SHAPE_L = 5e-3
+"""Largest centreline distance, simulated (40 elements) vs analytic bend line, in L (the issue's 0.5%)."""
+SIM_DRIVE_FORCE_REL = 0.02
+"""Drive force, simulated (40 elements) vs analytic, relative (the issue's 2%)."""
+SIM_CONVERGENCE_ORDER = 1.7
+"""Least observed order of the centreline error between successive refinements (the rod model is
+second order: measured 1.98-2.02 over 10-160 elements)."""
+SIM_STATIC_SHAPE_L = 2e-5
+"""Largest centreline change from a speed-up option (mass scaling, drag, timestep) or another start,
+in L (measured up to 1e-5 L)."""
+SIM_STATIC_FORCE_REL = 2e-4
+"""Drive force change from the same, relative (measured up to 6e-5)."""
+SIM_GRIP_FORCE_REL = 3e-3
+"""Total normal force of a grip changed by mass scaling, drag, contact time constant or the start,
+relative (measured up to 8e-4: the grip is stiff, micrometres of shape move it)."""
+SIM_PENETRATION_T = 0.1
+"""Largest finger-object penetration, in strip thicknesses (the issue's 10% of t)."""
+SIM_OBJECT_BALANCE = 1e-3
+"""Resultant of the contact forces on a settled object, relative to the total normal force."""
+SIM_FRICTIONLESS = 1e-5
+"""Tangential contact force of the frictionless in-plane settle, relative to the total normal force
+(MuJoCo's regularisation leaves ~3e-6)."""
+SIM_MIRROR_L = 1e-9
+"""Upper against mirrored lower centreline in a symmetric gripper, in L."""
+SIM_FRICTION_SCALING = 0.1
+"""F_z(mu) / F_z(mu / 2) may differ from 2 by this (friction is Coulomb, regularised)."""

@@ -1,0 +1,120 @@
+"""The ``leafgrip`` command with the simulation: ``leafgrip simulate`` here, bend and fit from
+``analytic.cli``. Parse, call one library function, print."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from analytic.cli import _reinforcement, build_parser, run
+from analytic.errors import ConvergenceError, ParameterError
+from analytic.finger import Finger
+from analytic.gripper import ARRANGEMENTS, MODELS, GripperConfig
+
+from . import defaults
+from .errors import SimulationError
+
+
+def _add_simulate(sub) -> None:
+    s = sub.add_parser("simulate", help="the gripper simulated in MuJoCo (SI units)",
+                       description="Simulate the load condition, or the grip of an object and its pull tests, "
+                                   "in MuJoCo. Defaults: the embedded gripper (Model 2, y0 = 10 mm, phi0 = 23 deg, "
+                                   "d = 15 mm, 100 x 10 x 0.3 mm spring steel).")
+    s.add_argument("--model", choices=MODELS, default="clamped-clamped")
+    s.add_argument("--y0", type=float, default=0.1 * defaults.LENGTH, help="base offset from the axis (m)")
+    s.add_argument("--phi0", type=float, default=None, help="base clamp angle in DEGREES (Model 2; default 23)")
+    s.add_argument("--stroke", type=float, default=0.15 * defaults.LENGTH, help="stroke d (m)")
+    s.add_argument("--arrangement", choices=[a for a in ARRANGEMENTS if a != "custom"], default="symmetric")
+    s.add_argument("--length", type=float, default=defaults.LENGTH, help="finger length L (m)")
+    s.add_argument("--strip", nargs=3, type=float, metavar=("WIDTH", "THICKNESS", "E"),
+                   default=(defaults.WIDTH, defaults.THICKNESS, defaults.YOUNGS_MODULUS),
+                   help="strip width (m), thickness (m), Young's modulus (Pa)")
+    s.add_argument("--density", type=float, default=defaults.DENSITY, help="strip density (kg/m^3)")
+    s.add_argument("--reinforce", type=_reinforcement, action="append", default=[], metavar="START:END:FACTOR",
+                   help="reinforced segment (fractions of L) with stiffness factor; repeatable")
+    s.add_argument("--elements", type=int, default=40, help="bending cells per finger")
+    s.add_argument("--object", choices=("none", "circle", "ellipse", "rectangle", "triangle"), default="none",
+                   help="grip the ideal object of this shape (analytic fit at the stroke); none: load condition")
+    s.add_argument("--preload", type=float, default=None,
+                   help="grip stroke change delta_d (m); default -0.005 L (the return stroke closes on an "
+                        "object in the middle of the lens, MODEL.md)")
+    s.add_argument("--friction", type=float, default=0.5, help="finger-object Coulomb friction mu")
+    s.add_argument("--object-density", type=float, default=1200.0, help="object density (kg/m^3)")
+    s.add_argument("--no-pulls", action="store_true", help="skip the z and x pull tests")
+    s.add_argument("--clip", default=None, help="render the run to this MP4 (and a PNG of the final state)")
+    s.add_argument("--gif", default=None, help="also write the clip as this GIF")
+    s.add_argument("--json", action="store_true", help="print the results as JSON")
+    s.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def _config(args) -> GripperConfig:
+    w, t, E = args.strip
+    finger = Finger.from_strip(args.length, w, t, E, tuple(args.reinforce), density=args.density)
+    phi0 = None
+    if args.model == "clamped-clamped":
+        phi0 = math.radians(23.0 if args.phi0 is None else args.phi0)
+    elif args.phi0 is not None:
+        raise ParameterError("phi0", args.phi0, "unset for the clamped-pinned model (the base is pinned)")
+    return GripperConfig(model=args.model, y0=args.y0, stroke=args.stroke, finger=finger, phi0=phi0,
+                         arrangement=args.arrangement)
+
+
+def _progress(quiet: bool):
+    if quiet:
+        return None
+    state = {"phase": None}
+
+    def report(phase: str, fraction: float) -> None:
+        if phase != state["phase"]:
+            if state["phase"] is not None:
+                sys.stderr.write("\n")
+            state["phase"] = phase
+        sys.stderr.write(f"\r  {phase}: {100 * min(fraction, 1.0):3.0f}%")
+        sys.stderr.flush()
+
+    return report
+
+
+def _simulate(args) -> int:
+    from .report import simulate_report
+
+    from .settings import SimSettings
+
+    summary = simulate_report(_config(args), shape=None if args.object == "none" else args.object,
+                              settings=SimSettings(elements=args.elements), preload=args.preload,
+                              friction=args.friction, object_density=args.object_density,
+                              pulls=not args.no_pulls, clip=args.clip, gif=args.gif,
+                              progress=_progress(args.quiet))
+    if not args.quiet:
+        sys.stderr.write("\n")
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        for key, value in summary["table"]:
+            print(f"{key:<34} {value}")
+    return 0
+
+
+def main(argv=None) -> int:
+    parser, sub = build_parser()
+    _add_simulate(sub)
+    args = parser.parse_args(argv)
+    if args.command != "simulate":
+        return run(args)
+    try:
+        return _simulate(args)
+    except ParameterError as err:
+        print(f"leafgrip: error: {err}", file=sys.stderr)
+        return 2
+    except ConvergenceError as err:
+        print(f"leafgrip: solver failed: {err}", file=sys.stderr)
+        return 3
+    except SimulationError as err:
+        print(f"leafgrip: simulation failed: {err}", file=sys.stderr)
+        return 4
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,163 @@
+"""Grips and pull tests of the simulated gripper (issue 4): equilibrium of the held object,
+penetration, symmetry, contact measures, Coulomb scaling of the holding force, clear errors."""
+
+import numpy as np
+import pytest
+
+from analytic import Finger, GripperConfig, ParameterError, Polygon, bend_lines, measure_contact
+from sim import GraspObject, SimSettings, SimulationError, simulate_grip
+from sim.defaults import default_gripper
+from sim.report import ideal_object
+
+from simcases import L, config
+import tolerances as tol
+
+PRELOAD = -0.005 * L
+
+
+@pytest.fixture(scope="module")
+def circle_grip():
+    cfg = default_gripper()
+    obj, fit = ideal_object(cfg, "circle")
+    return cfg, obj, fit, simulate_grip(cfg, obj, preload=PRELOAD, pulls=False)
+
+
+def test_grip_holds_the_object_in_equilibrium(circle_grip):
+    cfg, obj, _, r = circle_grip
+    c = r.contacts
+    assert len(c) >= 2 and r.normal_force_total > 0
+    resultant = np.sum(c.normal_force[:, None] * c.normal, axis=0)
+    assert np.hypot(*resultant[:2]) <= tol.SIM_OBJECT_BALANCE * r.normal_force_total
+    assert np.all(c.friction_force <= tol.SIM_FRICTIONLESS * r.normal_force_total)  # settled frictionless
+    assert r.diagnostics["max_penetration"] <= tol.SIM_PENETRATION_T * cfg.finger.thickness
+
+
+def test_symmetric_grip_is_symmetric(circle_grip):
+    _, obj, _, r = circle_grip
+    x, y, angle = r.object_pose
+    assert abs(y) < 1e-9 * L and abs(angle) < 1e-6
+    assert r.contact_lengths[0] == pytest.approx(r.contact_lengths[1], rel=1e-6)
+    up = r.contacts.normal_force[r.contacts.finger == 0].sum()
+    lo = r.contacts.normal_force[r.contacts.finger == 1].sum()
+    assert up == pytest.approx(lo, rel=1e-6)
+
+
+def test_contact_measures_are_consistent(circle_grip):
+    _, _, _, r = circle_grip
+    c = r.contacts
+    for k in (0, 1):
+        s = c.s[c.finger == k]
+        assert np.all((s >= 0) & (s <= L))
+        intervals = r.contact_intervals[k]
+        assert intervals, "geometric contact on every finger"
+        # every force-carrying contact lies in (or within an element of) the geometric contact
+        h = L / r.settings.elements
+        for si in s:
+            assert any(a - h <= si <= b + h for a, b in intervals)
+    assert r.contact_length == pytest.approx(sum(r.contact_lengths))
+
+
+def test_grip_result_does_not_depend_on_speedups(circle_grip):
+    cfg, obj, _, ref = circle_grip
+    for option in ({"contact_timeconst": 1e-2}, {"object_mass_scale": 1e2}, {"mass_scale": 1e4}, {"start_fraction": 0.8}):
+        other = simulate_grip(cfg, obj, SimSettings(**option), preload=PRELOAD, pulls=False)
+        assert other.normal_force_total == pytest.approx(ref.normal_force_total, rel=tol.SIM_GRIP_FORCE_REL), option
+
+
+@pytest.mark.slow
+def test_holding_force_scales_with_friction():
+    cfg = default_gripper()
+    forces = {}
+    for mu in (0.25, 0.5):
+        obj, _ = ideal_object(cfg, "circle", friction=mu)
+        r = simulate_grip(cfg, obj, preload=PRELOAD, pulls={"z"})
+        assert r.pull_z is not None and r.pull_z.left_grip
+        assert r.pull_z.peak == pytest.approx(r.pull_z.force.max())
+        forces[mu] = r.holding_force_z / r.normal_force_total
+    assert forces[0.5] / forces[0.25] == pytest.approx(2.0, rel=tol.SIM_FRICTION_SCALING)
+
+
+@pytest.mark.slow
+def test_axial_pull_records_its_curve():
+    cfg = default_gripper()
+    obj, _ = ideal_object(cfg, "circle")
+    r = simulate_grip(cfg, obj, preload=PRELOAD, pulls={"x"})
+    p = r.pull_x
+    assert p.direction == "-x" and len(p.force) > 10
+    assert r.pullout_force_x == p.force.max() > 0
+    assert np.all(np.diff(p.time) > 0)
+    # the circle (diameter 2 r) is wider than the base opening 2 y0 - t: it cannot leave, and says so
+    assert 2 * obj.shape.semi_axes[0] > 2 * cfg.y0
+    assert not p.left_grip and "still held" in p.criterion
+
+
+def _touching(cfg, outline):
+    """The polygon ``outline`` (in L) scaled about its centroid until it touches a finger surface
+    of the analytic load condition (bisection on the scale)."""
+    upper, lower = bend_lines(cfg)
+    v = np.asarray(outline) * L
+    c = v.mean(axis=0)
+    lo, hi = 0.1, 3.0
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        clear = measure_contact(Polygon(c + mid * (v - c)), upper, lower).min_clearance
+        lo, hi = (mid, hi) if clear > 0 else (lo, mid)
+    return Polygon(c + lo * (v - c))
+
+
+@pytest.mark.parametrize("shape", ["ellipse", "rectangle"])
+def test_other_shapes_grip(shape):
+    """The ideal ellipse (an ellipsoid collider) and a touching box. (A triangle touching the curved
+    fingers with its corners slides out of a frictionless grip; triangles are held by reinforced
+    segments, issue 5's fig. 5.8 case. The smoke tests compile and step them.)"""
+    cfg = default_gripper()
+    if shape == "ellipse":
+        obj, _ = ideal_object(cfg, "ellipse")
+    else:
+        obj = GraspObject(_touching(cfg, [[0.25, -0.1], [0.45, -0.1], [0.45, 0.1], [0.25, 0.1]]))
+        assert obj.kind == shape
+    r = simulate_grip(cfg, obj, preload=PRELOAD, pulls=False)
+    assert r.normal_force_total > 0
+    assert r.diagnostics["max_penetration"] <= tol.SIM_PENETRATION_T * cfg.finger.thickness
+    c = r.contacts
+    resultant = np.sum(c.normal_force[:, None] * c.normal, axis=0)
+    assert np.hypot(*resultant[:2]) <= tol.SIM_OBJECT_BALANCE * r.normal_force_total
+
+
+def test_missing_strip_properties_are_named():
+    f = Finger(L, 1.0)
+    cfg = GripperConfig(model="clamped-pinned", y0=0.0, stroke=0.1 * L, finger=f)
+    with pytest.raises(ParameterError, match="finger.thickness"):
+        simulate_grip(cfg)
+    f = Finger.from_strip(L, 0.01, 3e-4, 2e11)
+    with pytest.raises(ParameterError, match="finger.density"):
+        simulate_grip(GripperConfig(model="clamped-pinned", y0=0.0, stroke=0.1 * L, finger=f))
+
+
+@pytest.mark.parametrize("kwargs, name", [({"elements": 2}, "elements"), ({"timestep": -1.0}, "timestep"),
+                                          ({"drag": 2000.0}, "drag"), ({"start_fraction": 0.0}, "start_fraction"),
+                                          ({"solimp_width": 0.5}, "solimp_width")])
+def test_bad_settings_name_the_parameter(kwargs, name):
+    with pytest.raises(ParameterError, match=name):
+        SimSettings(**kwargs)
+
+
+def test_bad_preload_and_object():
+    cfg = default_gripper()
+    with pytest.raises(ParameterError, match="preload"):
+        simulate_grip(cfg, preload=0.001)
+    obj, _ = ideal_object(cfg, "circle")
+    with pytest.raises(ParameterError, match="preload"):
+        simulate_grip(cfg, obj, preload=-0.2)
+    with pytest.raises(ParameterError, match="shape.vertices"):
+        GraspObject(Polygon(np.array([[0, 0], [1, 1], [1, 0], [0, 1]]) * 0.01))
+    with pytest.raises(ParameterError, match="friction"):
+        GraspObject(obj.shape, friction=-1)
+
+
+def test_no_settling_is_a_diagnosed_error():
+    cfg = default_gripper()
+    with pytest.raises(SimulationError) as err:
+        simulate_grip(cfg, settings=SimSettings(settle_time_limit=0.05))
+    e = err.value
+    assert "not settled" in e.what and "finger vertex" in e.where and "settle_time_limit" in e.advice

@@ -1,0 +1,52 @@
+"""Headless clips: frames from the fixed camera are not blank and show the fingers; files are complete."""
+
+import os
+
+import numpy as np
+import pytest
+
+from sim import SimSettings, simulate_grip
+from sim.defaults import default_gripper
+
+render = pytest.importorskip("sim.render")
+
+FINGER_RGB = np.array([0.10, 0.12, 0.16]) * 255  # material "finger" in models/leafgrip.xml
+
+
+@pytest.fixture(scope="module")
+def recorder():
+    rec = render.ClipRecorder(width=320, height=180, frame_time=0.5)
+    try:
+        simulate_grip(default_gripper(), settings=SimSettings(elements=20), recorder=rec)
+    except RuntimeError as err:
+        if "offscreen rendering failed" in str(err):
+            pytest.skip(f"no offscreen OpenGL here ({os.environ.get('MUJOCO_GL')}): {err}")
+        raise
+    yield rec
+    rec.close()
+
+
+def test_frames_are_not_blank_and_show_the_fingers(recorder):
+    assert len(recorder.frames) >= 3
+    last = recorder.frames[-1].astype(float)
+    assert last.shape == (180, 320, 3)
+    assert last.std() > 10.0
+    finger = np.all(np.abs(last - FINGER_RGB) < 40, axis=2)
+    # the fingers run across the middle of the picture, from the base plate to the drive plate
+    cols = np.flatnonzero(finger.any(axis=0))
+    assert finger.sum() > 100 and cols.max() - cols.min() > 0.3 * last.shape[1]
+    # and the picture changes while the stroke ramps
+    assert np.abs(recorder.frames[0].astype(float) - last).mean() > 0.5
+
+
+def test_clip_files_are_written_whole(recorder, tmp_path):
+    import imageio.v2 as imageio
+
+    paths = recorder.write(mp4=tmp_path / "grip.mp4", gif=tmp_path / "grip.gif", png=tmp_path / "grip.png")
+    assert [p.name for p in paths] == ["grip.mp4", "grip.gif", "grip.png"]
+    assert all(p.stat().st_size > 1000 for p in paths)
+    assert sorted(os.listdir(tmp_path)) == ["grip.gif", "grip.mp4", "grip.png"]  # no temporary leftovers
+    frames = imageio.mimread(tmp_path / "grip.mp4", memtest=False)
+    assert len(frames) == len(recorder.frames)
+    png = imageio.imread(tmp_path / "grip.png")
+    assert png.shape == (180, 320, 3)

@@ -1,0 +1,103 @@
+"""Menagerie-style smoke tests: every MJCF under models/ and every generated model of the test
+configurations compiles and steps without MuJoCo warnings."""
+
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from analytic import Ellipse, Polygon
+from sim import GraspObject, SimSettings
+from sim.model import build_model, models_dir
+from sim.simulate import GripperSim
+
+from simcases import L, config, custom_config
+
+STEPS = 50
+MJCF = sorted(Path(models_dir()).glob("*.xml"))
+
+
+def _no_warnings(data):
+    return {i: data.warning[i].number for i in range(len(data.warning)) if data.warning[i].number}
+
+
+def test_models_directory_has_the_scene():
+    assert {p.name for p in MJCF} >= {"scene.xml", "leafgrip.xml"}
+
+
+@pytest.mark.parametrize("path", MJCF, ids=lambda p: p.name)
+def test_mjcf_compiles_and_steps(path):
+    model = mujoco.MjModel.from_xml_path(str(path))
+    data = mujoco.MjData(model)
+    mujoco.mj_step(model, data, STEPS)
+    assert _no_warnings(data) == {}
+    assert np.all(np.isfinite(data.qpos))
+
+
+def _objects():
+    c = (0.4 * L, 0.0)
+    return {
+        "none": None,
+        "circle": GraspObject(Ellipse(c, (0.02 * L, 0.02 * L))),
+        "ellipse": GraspObject(Ellipse(c, (0.03 * L, 0.02 * L), 0.3)),
+        "rectangle": GraspObject(Polygon(np.array([[0.37, -0.02], [0.43, -0.02], [0.43, 0.02], [0.37, 0.02]]) * L)),
+        "triangle": GraspObject(Polygon(np.array([[0.36, -0.02], [0.44, -0.02], [0.40, 0.03]]) * L)),
+    }
+
+
+CONFIGS = {
+    "model1-symmetric": config("clamped-pinned", 0.1, 0.15),
+    "model2-symmetric": config("clamped-clamped", 0.1, 0.15, 23.0, "B"),
+    "model2-transposed": config("clamped-clamped", 0.1, 0.15, 10.0, arrangement="transposed"),
+    "custom": custom_config(),
+    "y0=0": config("clamped-pinned", 0.0, 0.1),
+}
+
+
+@pytest.mark.parametrize("shape", list(_objects()))
+@pytest.mark.parametrize("name", list(CONFIGS))
+def test_generated_model_compiles_and_steps(name, shape):
+    cfg = CONFIGS[name]
+    obj = _objects()[shape]
+    gm = build_model(cfg, obj, SimSettings(elements=20))
+    sim = GripperSim(gm)
+    sim.start_from(cfg, 0.5 * cfg.stroke)
+    if obj is not None:
+        sim.set_object_contact(True)
+    sim.step(STEPS)
+    assert _no_warnings(sim.d) == {}
+    assert np.all(np.isfinite(sim.d.qpos))
+    names = {gm.model.body(i).name for i in range(gm.model.nbody)}
+    assert {"frame", "drive", "upper_base", "lower_base"} <= names
+    assert ("object" in names) == (obj is not None)
+
+
+def test_clamped_edges_are_centred_on_the_supports():
+    cfg = config("clamped-clamped", 0.1, 0.15, 23.0)
+    gm = build_model(cfg, None, SimSettings(elements=20))
+    for rod in gm.fingers:
+        h = L / 20
+        np.testing.assert_allclose(rod.s[:2], [-h / 2, h / 2])
+        np.testing.assert_allclose(rod.s[-2:], [L - h / 2, L + h / 2])
+        assert rod.vertex_bodies[0] == rod.vertex_bodies[1] == rod.base_support
+        assert rod.vertex_bodies[-1] == rod.vertex_bodies[-2] == "drive"
+
+
+def test_reinforced_cells_are_stiffer_by_the_harmonic_factor():
+    from sim.model import RECORD
+    from sim.named import flex_id
+
+    plain = build_model(config("clamped-clamped", 0.1, 0.15), None, SimSettings(elements=20)).model
+    stiff = build_model(config("clamped-clamped", 0.1, 0.15, element="B"), None, SimSettings(elements=20)).model
+    fid = flex_id(plain, "upper")
+    adr = int(plain.flex_bendingadr[fid])
+    n = int(plain.flex_bending[adr])
+    k_plain = plain.flex_bending[adr + 1: adr + 1 + RECORD * n].reshape(n, RECORD)[:, 4]
+    k_stiff = stiff.flex_bending[adr + 1: adr + 1 + RECORD * n].reshape(n, RECORD)[:, 4]
+    ratio = k_stiff / k_plain
+    # 20 cells of L/20; cells 7..12 (s in [0.3, 0.6] L) lie inside the factor-10 segment.
+    expected = np.where((np.arange(1, n + 1) > 6) & (np.arange(1, n + 1) <= 12), 10.0, 1.0)
+    np.testing.assert_allclose(ratio, expected, rtol=1e-12)
+    assert math.isclose(k_plain[0], 200e9 * 0.01 * 0.3e-3**3 / 12 / (2 * L / 20), rel_tol=1e-9)
