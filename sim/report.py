@@ -115,10 +115,53 @@ def simulate_report(config: GripperConfig, shape: str | None = None, settings: S
         if result.pull_z is not None:
             rows += [("holding force F_z (N)", f"{result.holding_force_z:.4f} ({result.pull_z.criterion}, "
                                               f"{result.pull_z.rate:.3g} N/s)"),
-                     ("pull-out force F_x (N)", f"{result.pullout_force_x:.4f} ({result.pull_x.criterion})")]
+                     ("pull-out force F_x (N)", (f"{result.pullout_force_x:.4f}" if result.pull_x.left_grip else
+                                                 f">= {result.pullout_force_x:.4f} (a lower bound: the object "
+                                                 f"was still held at the end of the path)"))]
     d = result.diagnostics
     rows += [("max penetration (um)", f"{1e6 * d.get('max_penetration', 0.0):.3f}"),
              ("wall time (s) / real-time factor", f"{d['wall_time']:.2f} / {d['real_time_factor']:.2f}")]
     rows += [("file", f) for f in files]
     summary["table"] = rows
     return summary
+
+
+def _accuracy(cfg, settings):
+    upper, lower = bend_lines(cfg)
+    result = simulate_grip(cfg, settings=settings)
+    L = cfg.finger.length
+    return max(centerline_error(result, upper, lower)) / L, result.drive_force / carriage_force(cfg, upper, lower) - 1.0
+
+
+def accuracy_table(elements: int = 40, study_elements=(10, 20, 40, 80, 160)):
+    """The load condition against analytic over the test matrix of issue 4 (Models 1 and 2, y0 0 and
+    0.1 L, strokes 0.05/0.15/0.25 L, elements A and B = [0.3, 0.6] L x 10, default strip) at
+    ``elements``, and convergence studies of two of them: (rows, studies)."""
+    from analytic.finger import Reinforcement
+
+    from .defaults import LENGTH, default_finger
+
+    element_b = (Reinforcement(0.3, 0.6, 10.0),)
+    rows = []
+    settings = SimSettings(elements=elements)
+
+    def cfg(model, y0, d, element, phi0=0.0):
+        finger = default_finger(element_b if element == "B" else ())
+        return GripperConfig(model=model, y0=y0 * LENGTH, stroke=d * LENGTH, finger=finger,
+                             phi0=None if model == "clamped-pinned" else math.radians(phi0))
+
+    for model in ("clamped-pinned", "clamped-clamped"):
+        for y0 in (0.0, 0.1):
+            for d in (0.05, 0.15, 0.25):
+                for element in ("A", "B"):
+                    shape, force = _accuracy(cfg(model, y0, d, element), settings)
+                    rows.append({"case": f"{model}, y0 = {y0:g} L, d = {d:g} L, element {element}",
+                                 "shape_L": shape, "force_rel": force})
+    studies = {}
+    for name, c in (("Model 1, y0 = 0, d = 0.15 L, element A", cfg("clamped-pinned", 0.0, 0.15, "A")),
+                    ("Model 2, y0 = 0.1 L, phi0 = 23 deg, d = 0.15 L, element B",
+                     cfg("clamped-clamped", 0.1, 0.15, "B", 23.0))):
+        errs = [_accuracy(c, SimSettings(elements=n)) for n in study_elements]
+        studies[name] = {"elements": list(study_elements), "shape_L": [e[0] for e in errs],
+                         "force_rel": [e[1] for e in errs]}
+    return rows, studies

@@ -647,5 +647,6 @@ def _pull_x(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
                           lambda moved: right_edge - moved < -0.02 * L, "x pull")
     sim.d.eq_active[lock] = 0
     return PullTest("-x", t, f, x, float(f.max()) if len(f) else 0.0,
-                    "peak spring force over the path" + ("" if left else " (object still held at the end)"),
+                    "peak spring force over the path" + ("" if left else " (object still held at the end: "
+                                                          "a lower bound)"),
                     speed, bool(left))
