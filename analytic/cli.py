@@ -134,35 +134,46 @@ def main(argv=None) -> int:
     return run(_parser().parse_args(argv))
 
 
+ERRORS = ((ParameterError, 2, "error"), (ConvergenceError, 3, "solver failed"))
+"""Failures the command reports: exception class, exit status, label."""
+
+
+def guarded(action, errors=ERRORS) -> int:
+    """Run ``action()``; a failure in ``errors`` is printed with its label and gives its exit status."""
+    try:
+        action()
+    except tuple(kind for kind, _, _ in errors) as err:
+        code, label = next((c, lab) for kind, c, lab in errors if isinstance(err, kind))
+        print(f"leafgrip: {label}: {err}", file=sys.stderr)
+        return code
+    return 0
+
+
 def run(args) -> int:
     """Run a parsed analytic subcommand (bend, fit); the exit status."""
-    try:
-        if args.command == "bend":
-            from .report import bend_report
+    return guarded(lambda: _run(args))
 
-            summary = bend_report(_config(args), out=None if args.out.lower() == "none" else args.out)
-            if args.json:
-                print(json.dumps(summary, indent=2))
-            else:
-                _print_bend(summary, si=args.strip is not None)
-        elif args.command == "fit":
-            from .report import fit_report
 
-            allowed = {"rectangle": ("segments", "range"), "triangle": ("segments",)}.get(
-                args.shape, ("max-contact", "thesis"))
-            method = args.method or allowed[0]
-            if method not in allowed:
-                raise ParameterError("method", method, f"one of {allowed} for the {args.shape}")
-            summary = fit_report(_config(args), shape=args.shape, method=method,
-                                 out=None if args.out.lower() == "none" else args.out)
+def _run(args) -> None:
+    if args.command == "bend":
+        from .report import bend_report
+
+        summary = bend_report(_config(args), out=None if args.out.lower() == "none" else args.out)
+        if args.json:
             print(json.dumps(summary, indent=2))
-    except ParameterError as err:
-        print(f"leafgrip: error: {err}", file=sys.stderr)
-        return 2
-    except ConvergenceError as err:
-        print(f"leafgrip: solver failed: {err}", file=sys.stderr)
-        return 3
-    return 0
+        else:
+            _print_bend(summary, si=args.strip is not None)
+    elif args.command == "fit":
+        from .report import fit_report
+
+        allowed = {"rectangle": ("segments", "range"), "triangle": ("segments",)}.get(
+            args.shape, ("max-contact", "thesis"))
+        method = args.method or allowed[0]
+        if method not in allowed:
+            raise ParameterError("method", method, f"one of {allowed} for the {args.shape}")
+        summary = fit_report(_config(args), shape=args.shape, method=method,
+                             out=None if args.out.lower() == "none" else args.out)
+        print(json.dumps(summary, indent=2))
 
 
 if __name__ == "__main__":

@@ -8,8 +8,8 @@ import json
 import math
 import sys
 
-from analytic.cli import _reinforcement, build_parser, run
-from analytic.errors import ConvergenceError, ParameterError
+from analytic.cli import ERRORS, _reinforcement, build_parser, guarded, run
+from analytic.errors import ParameterError
 from analytic.finger import Finger
 from analytic.gripper import ARRANGEMENTS, MODELS, GripperConfig
 
@@ -77,7 +77,7 @@ def _progress(quiet: bool):
     return report
 
 
-def _simulate(args) -> int:
+def _simulate(args) -> None:
     from .report import simulate_report
 
     from .settings import SimSettings
@@ -94,7 +94,6 @@ def _simulate(args) -> int:
     else:
         for key, value in summary["table"]:
             print(f"{key:<34} {value}")
-    return 0
 
 
 def main(argv=None) -> int:
@@ -103,17 +102,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     if args.command != "simulate":
         return run(args)
-    try:
-        return _simulate(args)
-    except ParameterError as err:
-        print(f"leafgrip: error: {err}", file=sys.stderr)
-        return 2
-    except ConvergenceError as err:
-        print(f"leafgrip: solver failed: {err}", file=sys.stderr)
-        return 3
-    except SimulationError as err:
-        print(f"leafgrip: simulation failed: {err}", file=sys.stderr)
-        return 4
+    return guarded(lambda: _simulate(args), ERRORS + ((SimulationError, 4, "simulation failed"),))
 
 
 if __name__ == "__main__":
