@@ -163,7 +163,6 @@ class GripperSim:
                 mass[self.named.dof_adr(rod.base_angle_joint)] = m.body_inertia[b][2]
         self.finger_drag = g * mass
         self.object_drag = np.zeros(m.nv)
-        self.vertex_dofs = np.flatnonzero(mass > 0)
         self.object_dofs = np.arange(0)
         if self.gm.object_body is not None:
             self.object_dofs = self.named.body_dofs(self.gm.object_body)
@@ -184,7 +183,6 @@ class GripperSim:
             ref = rod.reference_xy()
             st = bend.at(np.clip(rod.s, 0.0, self.L))
             for i in rod.free_vertices:
-                nm.set_qpos_body = None
                 dofs = nm.body_dofs(f"{rod.name}_{i}")
                 q0 = self.m.jnt_qposadr[self.m.dof_jntid[dofs[0]]]
                 self.d.qpos[q0: q0 + 3] = [st.x[i] - ref[i, 0], st.y[i] - ref[i, 1], 0.0]

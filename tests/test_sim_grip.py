@@ -9,7 +9,7 @@ from sim import GraspObject, SimSettings, SimulationError, simulate_grip
 from sim.defaults import default_gripper
 from sim.report import ideal_object
 
-from simcases import L, config
+from simcases import L
 import tolerances as tol
 
 PRELOAD = -0.005 * L
