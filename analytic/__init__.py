@@ -5,6 +5,7 @@ from .contact import ContactMeasure, Ellipse, Polygon, measure_contact
 from .errors import BranchError, ConvergenceError, ParameterError
 from .fit import EllipseFit, fit_ellipse
 from .finger import Finger, Reinforcement, Support
+from .grip import GripPrediction, GripSettings, solve_grip
 from .gripper import ARRANGEMENTS, MODELS, GripperConfig, LowerFinger, bend_lines, stroke_sweep, upper_supports
 from .polygon_fit import RectangleFit, TriangleFit, fit_rectangle, fit_triangle
 from .rod import BendLine, RodState, solve_finger
@@ -12,6 +13,7 @@ from .rollover import ContactLoad, RolloverCheck, non_rollover
 from .thesis_fit import ThesisSettings
 
 __all__ = [
+    "GripPrediction", "GripSettings", "solve_grip",
     "ContactLoad", "RectangleFit", "RolloverCheck", "TriangleFit", "fit_rectangle", "fit_triangle", "non_rollover",
     "ContactMeasure", "Ellipse", "EllipseFit", "Polygon", "ThesisSettings", "fit_ellipse", "measure_contact",
     "ARRANGEMENTS", "MODELS", "GripperConfig", "LowerFinger", "bend_lines", "stroke_sweep", "upper_supports",

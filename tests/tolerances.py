@@ -68,3 +68,19 @@ SIM_MIRROR_L = 1e-9
 """Upper against mirrored lower centreline in a symmetric gripper, in L."""
 SIM_FRICTION_SCALING = 0.1
 """F_z(mu) / F_z(mu / 2) may differ from 2 by this (friction is Coulomb, regularised)."""
+
+# Analytic grip condition (issue 5).
+GRIP_BALANCE = 1e-6
+"""Resultant force on the held object relative to the total normal force (and moment relative to
+N_total times its size): the KKT multipliers balance to the solver's tolerance."""
+GRIP_ZERO_PRELOAD = 1e-3
+"""Force on the ideal object at delta_d = 0, relative to the delta_d = -0.005 L grip (measured: 0)."""
+GRIP_LOAD_SHAPE_L = 1e-4
+"""delta_d = 0 grip centrelines against the spectral load condition at 80 elements, in L (measured
+2.3e-4, 5.8e-5, 1.5e-5 L at 40, 80, 160: second order)."""
+GRIP_LOAD_FORCE_REL = 2e-3
+"""Its drive force against the load condition's at 80 elements (measured 5.9e-4)."""
+GRIP_ENERGY_REL = 1e-5
+"""dU/dd by central differences (step 1e-5 L) against the drive force (measured 3e-8)."""
+GRIP_CONVERGENCE_RATIO = 3.0
+"""Successive differences of N_total over 40, 80, 160 elements shrink at least this much (4 for h^2)."""

@@ -1,0 +1,381 @@
+"""The grip condition (MODEL.md): both fingers driven to the grip stroke ``d + preload`` against a
+rigid object that is free in the plane; unilateral, frictionless contact; the object's pose is an
+unknown and ends in equilibrium under the finger forces.
+
+Method: each finger is discretised into ``elements`` straight elements of length h = L/N with
+angles theta_i (the discrete elastica: bending energy EI_k (theta_k - theta_{k-1})^2 / (2 h) at
+every node, a half cell at a clamp, EI_k the harmonic mean over the node's cell), the drive point
+is an equality constraint per finger, and every node's surface point (centreline offset by t/2
+towards the other finger) must lie outside the object: (u/a)^2 + (v/b)^2 >= 1 in the ellipse's
+frame. The total strain energy is minimised over both fingers' angles and the object's pose with
+SLSQP; contact forces, drive forces and the object's balance come from the KKT multipliers,
+recovered by non-negative least squares on the active set. The method is second order in h.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import minimize, nnls
+
+from .contact import Ellipse, finger_surfaces, measure_contact
+from .errors import ConvergenceError, ParameterError, require_finite
+from .finger import Finger
+from .gripper import GripperConfig, bend_lines
+from .rod import BendLine
+
+
+@dataclass(frozen=True)
+class GripSettings:
+    """elements: straight elements per finger. max_iter: SLSQP iterations. ftol: SLSQP's objective
+    tolerance relative to the strain energy. active_gap: a node is in contact when its constraint
+    value is below this (dimensionless, ~ 2 gap / radius). kkt_tol: largest KKT residual accepted,
+    relative to the largest energy gradient."""
+
+    elements: int = 160
+    max_iter: int = 500
+    ftol: float = 1e-14
+    active_gap: float = 1e-7
+    kkt_tol: float = 1e-4
+
+    def __post_init__(self):
+        if not isinstance(self.elements, int) or not 8 <= self.elements <= 2000:
+            raise ParameterError("elements", self.elements, "an integer in 8..2000")
+        if not isinstance(self.max_iter, int) or self.max_iter < 1:
+            raise ParameterError("max_iter", self.max_iter, "an integer >= 1")
+        for name in ("ftol", "active_gap", "kkt_tol"):
+            v = require_finite(name, getattr(self, name))
+            if v <= 0:
+                raise ParameterError(name, v, "> 0")
+
+
+@dataclass
+class FingerGrip:
+    """One finger in the grip: ``s`` node arc lengths (length), ``points`` (N+1, 2) centreline,
+    ``theta`` tangent angle at the nodes, ``surface`` (N+1, 2) contact surface points,
+    ``contact_force`` (N+1, 2) force of the object on the finger at each node (force),
+    ``drive_force`` the force vector the drive support exerts on the finger."""
+
+    s: np.ndarray
+    points: np.ndarray
+    theta: np.ndarray
+    surface: np.ndarray
+    contact_force: np.ndarray
+    drive_force: np.ndarray
+    strain_energy: float
+
+    @property
+    def normal_force(self) -> np.ndarray:
+        """Magnitude of the contact force at each node (force); frictionless, so all normal."""
+        return np.hypot(*self.contact_force.T)
+
+
+@dataclass
+class GripPrediction:
+    """The analytic grip, with the result names of ``sim.simulate_grip``.
+
+    centerlines, arc_lengths (upper, lower); contact_length, contact_lengths, contact_intervals (the
+    geometric definition, delta_c); normal_force_total (sum over both fingers); holding_force_z =
+    mu * normal_force_total; object_pose (x, y, angle) of the object's centre; drive_force: x force of
+    the drive carriage on the fingers (as the simulation reports it); fingers: the per-node data;
+    loaded: whether the object carries any force; kkt_residual: relative stationarity residual."""
+
+    config: GripperConfig
+    shape: Ellipse
+    preload: float
+    stroke: float
+    fingers: tuple[FingerGrip, FingerGrip]
+    object_pose: tuple[float, float, float]
+    normal_force_total: float
+    holding_force_z: float
+    drive_force: float
+    contact_length: float
+    contact_lengths: tuple[float, float]
+    contact_intervals: tuple[list, list]
+    loaded: bool
+    kkt_residual: float
+    iterations: int
+    pullout_force_x: float | None = None
+    held_shape: Ellipse | None = field(default=None, repr=False)
+
+    @property
+    def centerlines(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.fingers[0].points, self.fingers[1].points
+
+    @property
+    def strain_energy(self) -> float:
+        """Strain energy of both fingers (force * length)."""
+        return self.fingers[0].strain_energy + self.fingers[1].strain_energy
+
+    def object_resultant(self) -> tuple[np.ndarray, float]:
+        """Resultant force (2,) and moment about the object's centre of the finger forces on the
+        object (force, force * length): zero in equilibrium."""
+        c = np.array(self.object_pose[:2])
+        force, moment = np.zeros(2), 0.0
+        for f in self.fingers:
+            on_object = -f.contact_force
+            force += on_object.sum(axis=0)
+            arm = f.surface - c
+            moment += float(np.sum(arm[:, 0] * on_object[:, 1] - arm[:, 1] * on_object[:, 0]))
+        return force, moment
+
+    @property
+    def arc_lengths(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.fingers[0].s, self.fingers[1].s
+
+
+class _Finger:
+    """The discrete finger between two supports, placed like a BendLine of the load condition."""
+
+    def __init__(self, bend: BendLine, elements: int, side: float):
+        f: Finger = bend.finger
+        self.finger = f
+        self.N = elements
+        self.L = f.length
+        self.h = self.L / elements
+        self.base = np.array([bend.base.x, bend.base.y])
+        self.drive = np.array([bend.drive.x, bend.drive.y])
+        self.base_angle = bend.base.angle
+        self.drive_angle = bend.drive.angle
+        self.side = side
+        self.s = np.arange(elements + 1) * self.h
+        mids = (np.arange(elements) + 0.5) * self.h
+        self.theta0 = _unwrap_like(np.asarray(bend.at(mids).theta, dtype=float), self.drive_angle)
+        # bending stiffness per node k = 0..N over its cell (half cells at the ends)
+        lo = np.clip(self.s - 0.5 * self.h, 0.0, self.L)
+        hi = np.clip(self.s + 0.5 * self.h, 0.0, self.L)
+        self.ei = np.array([_harmonic_ei(f, a, b) for a, b in zip(lo, hi)])
+        self.half = 0.5 * self.h
+
+    def positions(self, th):
+        e = np.column_stack([np.cos(th), np.sin(th)])
+        return self.base + np.vstack([np.zeros(2), np.cumsum(self.h * e, axis=0)])
+
+    def node_angles(self, th):
+        a0 = th[0] if self.base_angle is None else self.base_angle
+        a1 = th[-1] if self.drive_angle is None else self.drive_angle
+        return np.concatenate([[0.5 * (a0 + th[0]) if self.base_angle is not None else th[0]],
+                               0.5 * (th[:-1] + th[1:]),
+                               [0.5 * (th[-1] + a1)]])
+
+    def energy_and_grad(self, th):
+        d = np.diff(th)
+        k = self.ei[1:-1] / self.h
+        U = 0.5 * np.sum(k * d * d)
+        g = np.zeros_like(th)
+        g[1:] += k * d
+        g[:-1] -= k * d
+        if self.base_angle is not None:
+            kb = self.ei[0] / self.half
+            db = th[0] - self.base_angle
+            U += 0.5 * kb * db * db
+            g[0] += kb * db
+        if self.drive_angle is not None:
+            kd = self.ei[-1] / self.half
+            dd = self.drive_angle - th[-1]
+            U += 0.5 * kd * dd * dd
+            g[-1] -= kd * dd
+        return U, g
+
+    def end_residual(self, th):
+        return self.positions(th)[-1] - self.drive
+
+    def end_jacobian(self, th):
+        return self.h * np.vstack([-np.sin(th), np.cos(th)])
+
+    def surface(self, th):
+        """Surface points (N+1, 2) and their Jacobian (N+1, 2, N) with respect to theta."""
+        N, h = self.N, self.h
+        r = self.positions(th)
+        phi = self.node_angles(th)
+        off = self.side * 0.5 * self.finger.thickness
+        nrm = np.column_stack([-np.sin(phi), np.cos(phi)])
+        p = r + off * nrm
+        J = np.zeros((N + 1, 2, N))
+        dr = h * np.vstack([-np.sin(th), np.cos(th)])  # (2, N): d r_k / d theta_i for i < k
+        tri = np.tril(np.ones((N + 1, N)), -1)
+        J += tri[:, None, :] * dr[None, :, :]
+        dn = np.column_stack([-np.cos(phi), -np.sin(phi)]) * off  # d(off * nrm)/dphi
+        # phi_k depends on theta_{k-1}, theta_k (halves), the ends on theta_0 / theta_{N-1}
+        for k in range(N + 1):
+            if k == 0:
+                w = [(0, 0.5 if self.base_angle is not None else 1.0)]
+            elif k == N:
+                w = [(N - 1, 0.5 if self.drive_angle is not None else 1.0)]
+            else:
+                w = [(k - 1, 0.5), (k, 0.5)]
+            for i, c in w:
+                J[k, :, i] += c * dn[k]
+        return p, J
+
+
+def _unwrap_like(theta, reference):
+    ref = 0.0 if reference is None else reference
+    return theta + 2 * np.pi * np.round((ref - theta[-1]) / (2 * np.pi))
+
+
+def _harmonic_ei(f: Finger, lo: float, hi: float) -> float:
+    if hi <= lo:
+        return f.EI
+    compliance = 0.0
+    for a, b, z in f.pieces():
+        overlap = min(hi, b * f.length) - max(lo, a * f.length)
+        if overlap > 0:
+            compliance += overlap / z
+    return f.EI * (hi - lo) / compliance
+
+
+def _ellipse_constraint(p, J, pose, shape: Ellipse):
+    """g = (u/a)^2 + (v/b)^2 - 1 at points p (M, 2) for the ellipse moved by pose (dx, dy, dphi), and
+    its gradients with respect to theta (M, N) (from J (M, 2, N)), the pose (M, 3) and p (M, 2)."""
+    a, b = shape.semi_axes
+    c = np.asarray(shape.center) + pose[:2]
+    ang = shape.angle + pose[2]
+    ca, sa = math.cos(ang), math.sin(ang)
+    d = p - c
+    u = ca * d[:, 0] + sa * d[:, 1]
+    v = -sa * d[:, 0] + ca * d[:, 1]
+    g = (u / a) ** 2 + (v / b) ** 2 - 1.0
+    gu, gv = 2 * u / a**2, 2 * v / b**2
+    gp = np.column_stack([gu * ca - gv * sa, gu * sa + gv * ca])
+    du_dang = -sa * d[:, 0] + ca * d[:, 1]
+    dv_dang = -ca * d[:, 0] - sa * d[:, 1]
+    gpose = np.column_stack([-gp[:, 0], -gp[:, 1], gu * du_dang + gv * dv_dang])
+    gth = np.einsum("mj,mjn->mn", gp, J)
+    return g, gth, gpose, gp
+
+
+def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float = 0.5,
+               settings: GripSettings = GripSettings()) -> GripPrediction:
+    """The grip of the ellipse (or circle) ``shape``, placed at its pose, by the gripper ``config``
+    driven to ``config.stroke + preload`` (length units of the config; preload signed). ``mu``:
+    Coulomb friction for F_z = mu N_total (the in-plane grip itself is frictionless)."""
+    if not isinstance(config, GripperConfig):
+        raise ParameterError("config", config, "a GripperConfig")
+    if not isinstance(shape, Ellipse):
+        raise ParameterError("shape", type(shape).__name__, "an analytic Ellipse (circle: equal semi-axes)")
+    preload = require_finite("preload", preload)
+    mu = require_finite("mu", mu)
+    if mu < 0:
+        raise ParameterError("mu", mu, ">= 0")
+    stroke = config.stroke + preload
+    try:
+        grip_config = config.with_stroke(stroke)
+    except ParameterError as err:
+        raise ParameterError("preload", preload, f"a grip stroke d + preload that the gripper can reach ({err})") from None
+    upper, lower = bend_lines(grip_config)
+    L = config.finger.length
+    N = settings.elements
+    fingers = [_Finger(upper, N, -1.0), _Finger(lower, N, +1.0)]
+    # the surface faces the other finger: the upper finger's offset is towards -y for the usual lens
+    for fg, bend, other in ((fingers[0], upper, lower), (fingers[1], lower, upper)):
+        mid = bend.at(0.5 * L)
+        normal = np.array([-math.sin(float(mid.theta)), math.cos(float(mid.theta))])
+        towards = np.dot(normal, other.points.mean(axis=0) - np.array([float(mid.x), float(mid.y)]))
+        fg.side = 1.0 if towards >= 0 else -1.0
+    circle = abs(shape.semi_axes[0] - shape.semi_axes[1]) <= 1e-12 * max(shape.semi_axes)
+    nq = 2 if circle else 3
+    n = 2 * N + nq
+    scale_u = config.finger.EI / L
+    reg = 1e-12 * scale_u / L**2
+
+    def unpack(x):
+        pose = np.zeros(3)
+        pose[:nq] = x[2 * N:] * L if nq == 2 else x[2 * N:] * np.array([L, L, 1.0])
+        return x[:N], x[N:2 * N], pose
+
+    pose_scale = np.array([L, L, 1.0])[:nq]
+
+    def objective(x):
+        t0, t1, pose = unpack(x)
+        U0, g0 = fingers[0].energy_and_grad(t0)
+        U1, g1 = fingers[1].energy_and_grad(t1)
+        q = x[2 * N:] * pose_scale
+        U = (U0 + U1 + reg * np.sum(q * q)) / scale_u
+        grad = np.concatenate([g0, g1, 2 * reg * q * pose_scale]) / scale_u
+        return U, grad
+
+    def eq(x):
+        t0, t1, _ = unpack(x)
+        return np.concatenate([fingers[0].end_residual(t0), fingers[1].end_residual(t1)]) / L
+
+    def eq_jac(x):
+        t0, t1, _ = unpack(x)
+        J = np.zeros((4, n))
+        J[0:2, :N] = fingers[0].end_jacobian(t0)
+        J[2:4, N:2 * N] = fingers[1].end_jacobian(t1)
+        return J / L
+
+    def contact(x):
+        t0, t1, pose = unpack(x)
+        out = []
+        for fg, th in zip(fingers, (t0, t1)):
+            p, J = fg.surface(th)
+            out.append(_ellipse_constraint(p, J, pose, shape)[0])
+        return np.concatenate(out)
+
+    def contact_jac(x):
+        t0, t1, pose = unpack(x)
+        rows = []
+        for k, (fg, th) in enumerate(zip(fingers, (t0, t1))):
+            p, J = fg.surface(th)
+            _, gth, gpose, _ = _ellipse_constraint(p, J, pose, shape)
+            block = np.zeros((len(p), n))
+            block[:, k * N:(k + 1) * N] = gth
+            block[:, 2 * N:] = gpose[:, :nq] * pose_scale
+            rows.append(block)
+        return np.vstack(rows)
+
+    x0 = np.concatenate([fingers[0].theta0, fingers[1].theta0, np.zeros(nq)])
+    res = minimize(objective, x0, jac=True, method="SLSQP",
+                   constraints=[{"type": "eq", "fun": eq, "jac": eq_jac},
+                                {"type": "ineq", "fun": contact, "jac": contact_jac}],
+                   options={"maxiter": settings.max_iter, "ftol": settings.ftol})
+    x = res.x
+    if not np.all(np.isfinite(x)):
+        raise ConvergenceError("grip solve produced non-finite angles", float("inf"))
+    g = contact(x)
+    if np.min(g) < -1e3 * settings.active_gap:
+        raise ConvergenceError(f"grip solve ended with the object inside a finger ({res.message})", float(-np.min(g)))
+    # KKT multipliers on the active set: grad U = J_eq^T mu + J_act^T lambda, lambda >= 0
+    _, grad = objective(x)
+    Je, Jc = eq_jac(x), contact_jac(x)
+    active = np.flatnonzero(g < settings.active_gap)
+    A = np.hstack([Je.T, -Je.T, Jc[active].T])
+    coef, resid = nnls(A, grad, maxiter=50 * A.shape[1])
+    kkt = float(resid / max(np.linalg.norm(grad), 1e-300))
+    mu_eq = (coef[:4] - coef[4:8]) * scale_u / L
+    lam = np.zeros(len(g))
+    lam[active] = coef[8:] * scale_u
+    if not res.success and kkt > settings.kkt_tol:
+        raise ConvergenceError(f"grip solve did not converge: {res.message}", kkt)
+    t0, t1, pose = unpack(x)
+    out = []
+    for k, (fg, th) in enumerate(zip(fingers, (t0, t1))):
+        p, J = fg.surface(th)
+        _, _, _, gp = _ellipse_constraint(p, J, pose, shape)
+        lk = lam[k * (N + 1):(k + 1) * (N + 1)]
+        force = lk[:, None] * gp
+        U, _ = fg.energy_and_grad(th)
+        out.append(FingerGrip(fg.s, fg.positions(th), fg.node_angles(th), p, force,
+                              mu_eq[2 * k: 2 * k + 2].copy(), float(U)))
+    held = Ellipse((shape.center[0] + pose[0], shape.center[1] + pose[1]), shape.semi_axes, shape.angle + pose[2])
+    cm = measure_contact(held, *(_surface_from(o) for o in out), length_scale=L)
+    n_total = float(sum(o.normal_force.sum() for o in out))
+    carriage = 0.0
+    for fg, o in zip(fingers, out):
+        on_carriage_drive = abs(fg.drive[0] - (L - stroke)) < 1e-12 * L
+        carriage += float(o.drive_force[0]) if on_carriage_drive else float(-o.drive_force[0] - o.contact_force[:, 0].sum())
+    return GripPrediction(config, shape, preload, stroke, (out[0], out[1]),
+                          (float(held.center[0]), float(held.center[1]), float(pose[2])), n_total, mu * n_total,
+                          carriage, cm.contact_length, cm.contact_lengths, cm.contact_intervals,
+                          n_total > 0.0, kkt, int(res.nit), held_shape=held)
+
+
+def _surface_from(o: FingerGrip):
+    from .contact import Surface
+
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(o.surface, axis=0).T))])
+    return Surface(o.surface, o.s, arc)

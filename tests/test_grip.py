@@ -1,0 +1,82 @@
+"""The analytic grip condition (issue 5, first part): zero force at delta_d = 0 with the ideal object,
+the object's balance, the drive force as the stroke derivative of the stored energy, refinement."""
+
+import numpy as np
+import pytest
+
+from analytic import ParameterError, bend_lines, fit_ellipse
+from analytic.grip import GripSettings, solve_grip
+from sim.defaults import default_gripper
+
+import tolerances as tol
+
+CFG = default_gripper()
+L = CFG.finger.length
+PRELOAD = -0.005 * L
+
+
+@pytest.fixture(scope="module")
+def circle():
+    upper, lower = bend_lines(CFG)
+    return fit_ellipse(upper, lower, shape="circle").ellipse
+
+
+@pytest.fixture(scope="module")
+def grip(circle):
+    return solve_grip(CFG, circle, PRELOAD, settings=GripSettings(elements=80))
+
+
+def test_the_return_stroke_loads_the_circle(grip):
+    assert grip.loaded and grip.normal_force_total > 1.0
+    assert grip.kkt_residual <= GripSettings().kkt_tol
+    assert grip.holding_force_z == pytest.approx(0.5 * grip.normal_force_total)
+    assert grip.contact_lengths[0] == pytest.approx(grip.contact_lengths[1], rel=1e-6)
+    assert abs(grip.object_pose[1]) < 1e-9 * L
+
+
+def test_object_is_in_equilibrium(grip, circle):
+    force, moment = grip.object_resultant()
+    assert np.hypot(*force) <= tol.GRIP_BALANCE * grip.normal_force_total
+    assert abs(moment) <= tol.GRIP_BALANCE * grip.normal_force_total * circle.semi_axes[0]
+
+
+def test_ideal_object_at_zero_preload_touches_without_force(grip, circle):
+    """delta_d = 0: the load-condition bend lines (to the discretisation's O(h^2)), contact over the
+    ideal object's arc, no force, the load condition's drive force."""
+    upper, lower = bend_lines(CFG)
+    errors = []
+    for n in (40, 80):
+        g = solve_grip(CFG, circle, 0.0, settings=GripSettings(elements=n))
+        errors.append(max(np.max(np.hypot(*(pts - np.column_stack([b.at(s).x, b.at(s).y])).T))
+                          for pts, s, b in zip(g.centerlines, g.arc_lengths, (upper, lower))) / L)
+        assert g.normal_force_total <= tol.GRIP_ZERO_PRELOAD * grip.normal_force_total
+        assert g.contact_length > 0.25 * L  # most of the ideal circle's 0.29 L of contact
+    assert errors[1] <= tol.GRIP_LOAD_SHAPE_L and errors[0] / errors[1] >= tol.GRIP_CONVERGENCE_RATIO
+    assert g.drive_force == pytest.approx(upper.drive_force[0] + lower.drive_force[0], rel=tol.GRIP_LOAD_FORCE_REL)
+
+
+def test_drive_force_is_the_stroke_derivative_of_the_energy(grip, circle):
+    eps = 1e-5 * L
+    s = GripSettings(elements=80)
+    up = solve_grip(CFG, circle, PRELOAD + eps, settings=s)
+    down = solve_grip(CFG, circle, PRELOAD - eps, settings=s)
+    dU = (up.strain_energy - down.strain_energy) / (2 * eps)
+    assert dU == pytest.approx(-grip.drive_force, rel=tol.GRIP_ENERGY_REL)
+
+
+@pytest.mark.slow
+def test_normal_force_converges_at_second_order(circle):
+    n = [solve_grip(CFG, circle, PRELOAD, settings=GripSettings(elements=k)).normal_force_total for k in (40, 80, 160)]
+    ratio = (n[1] - n[0]) / (n[2] - n[1])
+    assert ratio >= tol.GRIP_CONVERGENCE_RATIO, n
+
+
+def test_bad_input_is_named(circle):
+    with pytest.raises(ParameterError, match="shape"):
+        solve_grip(CFG, "circle", PRELOAD)
+    with pytest.raises(ParameterError, match="preload"):
+        solve_grip(CFG, circle, -0.2)
+    with pytest.raises(ParameterError, match="mu"):
+        solve_grip(CFG, circle, PRELOAD, mu=-1)
+    with pytest.raises(ParameterError, match="elements"):
+        GripSettings(elements=2)
