@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import minimize, nnls
 
-from .contact import Ellipse, finger_surfaces, measure_contact
+from .contact import Ellipse, measure_contact
 from .errors import ConvergenceError, ParameterError, require_finite
 from .finger import Finger
 from .gripper import GripperConfig, bend_lines

@@ -165,3 +165,27 @@ def accuracy_table(elements: int = 40, study_elements=(10, 20, 40, 80, 160)):
         studies[name] = {"elements": list(study_elements), "shape_L": [e[0] for e in errs],
                          "force_rel": [e[1] for e in errs]}
     return rows, studies
+
+
+def grip_convergence(config: GripperConfig, shape, preload: float, elements=(40, 80, 160)) -> dict:
+    """The same grip (an analytic Ellipse ``shape`` at its pose, stroke d + preload) by the analytic
+    solver and by the simulation at each element count: normal force, drive force, object x,
+    contact lengths (SI), and the wall time of each."""
+    import time
+
+    from analytic.grip import GripSettings, solve_grip
+
+    rows = {"analytic": [], "sim": []}
+    for n in elements:
+        t = time.perf_counter()
+        g = solve_grip(config, shape, preload, settings=GripSettings(elements=n))
+        rows["analytic"].append({"elements": n, "normal_force_total": g.normal_force_total, "drive_force": g.drive_force,
+                                 "object_x": g.object_pose[0], "contact_lengths": list(g.contact_lengths),
+                                 "wall_s": time.perf_counter() - t})
+    for n in elements:
+        t = time.perf_counter()
+        r = simulate_grip(config, GraspObject(shape), SimSettings(elements=n), preload=preload, pulls=False)
+        rows["sim"].append({"elements": n, "normal_force_total": r.normal_force_total, "drive_force": r.drive_force,
+                            "object_x": r.object_pose[0], "contact_lengths": list(r.contact_lengths),
+                            "wall_s": time.perf_counter() - t})
+    return rows
