@@ -248,10 +248,13 @@ def _ellipse_constraint(p, J, pose, shape: Ellipse):
 
 
 def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float = 0.5,
-               settings: GripSettings = GripSettings()) -> GripPrediction:
+               settings: GripSettings = GripSettings(), hold_angle: bool = False) -> GripPrediction:
     """The grip of the ellipse (or circle) ``shape``, placed at its pose, by the gripper ``config``
     driven to ``config.stroke + preload`` (length units of the config; preload signed). ``mu``:
-    Coulomb friction for F_z = mu N_total (the in-plane grip itself is frictionless)."""
+    Coulomb friction for F_z = mu N_total (the in-plane grip itself is frictionless). hold_angle:
+    keep the object's angle (an object whose rotation is prevented; a circle's never matters).
+    Polygons are not supported yet: their corners would need constraints against the finger
+    segments between nodes, not only nodes outside the polygon."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
     if not isinstance(shape, Ellipse):
@@ -276,7 +279,7 @@ def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float 
         towards = np.dot(normal, other.points.mean(axis=0) - np.array([float(mid.x), float(mid.y)]))
         fg.side = 1.0 if towards >= 0 else -1.0
     circle = abs(shape.semi_axes[0] - shape.semi_axes[1]) <= 1e-12 * max(shape.semi_axes)
-    nq = 2 if circle else 3
+    nq = 2 if circle or hold_angle else 3
     n = 2 * N + nq
     scale_u = config.finger.EI / L
     reg = 1e-12 * scale_u / L**2

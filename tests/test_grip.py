@@ -80,3 +80,16 @@ def test_bad_input_is_named(circle):
         solve_grip(CFG, circle, PRELOAD, mu=-1)
     with pytest.raises(ParameterError, match="elements"):
         GripSettings(elements=2)
+
+
+def test_the_ideal_ellipse_turns_out_of_a_preloaded_grip():
+    """The max-contact ellipse of the default gripper (taller than wide) is held at angle 0 only as
+    an unstable equilibrium: free to turn, it rotates to a state of lower energy and much less force."""
+    upper, lower = bend_lines(CFG)
+    ellipse = fit_ellipse(upper, lower, shape="ellipse").ellipse
+    s = GripSettings(elements=40)
+    held = solve_grip(CFG, ellipse, PRELOAD, settings=s, hold_angle=True)
+    free = solve_grip(CFG, ellipse, PRELOAD, settings=s)
+    assert held.object_pose[2] == 0.0 and abs(free.object_pose[2]) > 0.1
+    assert free.strain_energy < held.strain_energy
+    assert free.normal_force_total < 0.5 * held.normal_force_total
