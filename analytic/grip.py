@@ -248,13 +248,16 @@ def _ellipse_constraint(p, J, pose, shape: Ellipse):
 
 
 def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float = 0.5,
-               settings: GripSettings = GripSettings(), hold_angle: bool = False) -> GripPrediction:
+               settings: GripSettings = GripSettings(), hold_angle: bool = False,
+               object_shift_x: float | None = None, guess: GripPrediction | None = None) -> GripPrediction:
     """The grip of the ellipse (or circle) ``shape``, placed at its pose, by the gripper ``config``
     driven to ``config.stroke + preload`` (length units of the config; preload signed). ``mu``:
     Coulomb friction for F_z = mu N_total (the in-plane grip itself is frictionless). hold_angle:
     keep the object's angle (an object whose rotation is prevented; a circle's never matters).
-    Polygons are not supported yet: their corners would need constraints against the finger
-    segments between nodes, not only nodes outside the polygon."""
+    object_shift_x: prescribe the object's x displacement from its placed pose (length; the pull-out
+    path) instead of leaving it free. guess: a grip of the same gripper and object (same elements)
+    to start from. Polygons are not supported yet: their corners would need constraints against the
+    finger segments between nodes, not only nodes outside the polygon."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
     if not isinstance(shape, Ellipse):
@@ -279,17 +282,24 @@ def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float 
         towards = np.dot(normal, other.points.mean(axis=0) - np.array([float(mid.x), float(mid.y)]))
         fg.side = 1.0 if towards >= 0 else -1.0
     circle = abs(shape.semi_axes[0] - shape.semi_axes[1]) <= 1e-12 * max(shape.semi_axes)
-    nq = 2 if circle or hold_angle else 3
+    base_pose = np.zeros(3)
+    free = [0, 1, 2]
+    if circle or hold_angle:
+        free.remove(2)
+    if object_shift_x is not None:
+        base_pose[0] = require_finite("object_shift_x", object_shift_x)
+        free.remove(0)
+    free = np.array(free, dtype=int)
+    nq = len(free)
     n = 2 * N + nq
     scale_u = config.finger.EI / L
     reg = 1e-12 * scale_u / L**2
+    pose_scale = np.array([L, L, 1.0])[free]
 
     def unpack(x):
-        pose = np.zeros(3)
-        pose[:nq] = x[2 * N:] * L if nq == 2 else x[2 * N:] * np.array([L, L, 1.0])
+        pose = base_pose.copy()
+        pose[free] = x[2 * N:] * pose_scale
         return x[:N], x[N:2 * N], pose
-
-    pose_scale = np.array([L, L, 1.0])[:nq]
 
     def objective(x):
         t0, t1, pose = unpack(x)
@@ -327,11 +337,19 @@ def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float 
             _, gth, gpose, _ = _ellipse_constraint(p, J, pose, shape)
             block = np.zeros((len(p), n))
             block[:, k * N:(k + 1) * N] = gth
-            block[:, 2 * N:] = gpose[:, :nq] * pose_scale
+            block[:, 2 * N:] = gpose[:, free] * pose_scale
             rows.append(block)
         return np.vstack(rows)
 
-    x0 = np.concatenate([fingers[0].theta0, fingers[1].theta0, np.zeros(nq)])
+    if guess is not None:
+        if len(guess.fingers[0].s) != N + 1:
+            raise ParameterError("guess", len(guess.fingers[0].s) - 1, f"a grip with {N} elements per finger")
+        thetas = [_element_angles(fg) for fg in guess.fingers]
+        start_pose = np.array([guess.object_pose[0] - shape.center[0], guess.object_pose[1] - shape.center[1],
+                               guess.object_pose[2]])
+        x0 = np.concatenate([thetas[0], thetas[1], start_pose[free] / pose_scale])
+    else:
+        x0 = np.concatenate([fingers[0].theta0, fingers[1].theta0, np.zeros(nq)])
     res = minimize(objective, x0, jac=True, method="SLSQP",
                    constraints=[{"type": "eq", "fun": eq, "jac": eq_jac},
                                 {"type": "ineq", "fun": contact, "jac": contact_jac}],
@@ -377,8 +395,113 @@ def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float 
                           n_total > 0.0, kkt, int(res.nit), held_shape=held)
 
 
+def _element_angles(f: FingerGrip) -> np.ndarray:
+    """Element angles of a solved finger from its node positions."""
+    d = np.diff(f.points, axis=0)
+    return np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+
+
 def _surface_from(o: FingerGrip):
     from .contact import Surface
 
     arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(o.surface, axis=0).T))])
     return Surface(o.surface, o.s, arc)
+
+
+@dataclass
+class PulloutCurve:
+    """The axial pull-out prediction: the object moved quasi-statically along -x by ``displacement``
+    (length, >= 0) from its grip pose, its y (and angle) free. ``form_force``: the x force the
+    frictionless fingers exert against the motion; ``friction_force``: mu times the normal forces'
+    components along the motion (Coulomb sliding at every contact, evaluated on the frictionless
+    equilibrium); ``force`` the sum (force needed to pull), ``normal_force`` N_total along the path.
+    ``peak`` = max(force) = F_x. ``outcome``: "path end", "released" (the contact faded out), "base"
+    (the object reached the base supports: it cannot leave through an opening narrower than itself),
+    "jump" (all contact lost at once under load: the fingers snapped to another equilibrium) or
+    "solver" (the grip could not be followed); ``reason`` says why."""
+
+    displacement: np.ndarray
+    form_force: np.ndarray
+    friction_force: np.ndarray
+    normal_force: np.ndarray
+    mu: float
+    outcome: str
+    reason: str = ""
+
+    @property
+    def force(self) -> np.ndarray:
+        return self.form_force + self.friction_force
+
+    @property
+    def peak(self) -> float:
+        return float(self.force.max()) if len(self.force) else 0.0
+
+    def to_dict(self) -> dict:
+        return {"displacement": self.displacement.tolist(), "form_force": self.form_force.tolist(),
+                "friction_force": self.friction_force.tolist(), "force": self.force.tolist(),
+                "normal_force": self.normal_force.tolist(), "mu": self.mu, "peak": self.peak,
+                "outcome": self.outcome, "reason": self.reason}
+
+
+def _pull_forces(grip: GripPrediction, mu: float) -> tuple[float, float]:
+    form = friction = 0.0
+    for f in grip.fingers:
+        on_object = -f.contact_force
+        form += float(on_object[:, 0].sum())
+        n = np.hypot(*on_object.T)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            tx = np.where(n > 0, np.abs(on_object[:, 1]) / np.where(n > 0, n, 1.0), 0.0)  # |t_x| = |n_y|
+        friction += mu * float(np.sum(n * tx))
+    return form, friction
+
+
+def pullout(config: GripperConfig, shape: Ellipse, preload: float, mu: float = 0.5,
+            settings: GripSettings = GripSettings(), steps: int = 20, path: float | None = None,
+            grip: GripPrediction | None = None, back: bool = False) -> PulloutCurve:
+    """Pull the gripped ``shape`` along -x over ``path`` (default its width along x) in ``steps``
+    quasi-static steps, solving the grip at each (``solve_grip`` with the object's x prescribed).
+    ``back``: then return along the same steps (for the reversibility check; the curve holds both)."""
+    if not isinstance(steps, int) or steps < 1:
+        raise ParameterError("steps", steps, "an integer >= 1")
+    mu = require_finite("mu", mu)
+    if mu < 0:
+        raise ParameterError("mu", mu, ">= 0")
+    if grip is None:
+        grip = solve_grip(config, shape, preload, mu, settings)
+    a, b = shape.semi_axes
+    width = 2.0 * math.hypot(a * math.cos(shape.angle), b * math.sin(shape.angle))
+    path = width if path is None else require_finite("path", path)
+    if path <= 0:
+        raise ParameterError("path", path, "> 0")
+    shift0 = grip.object_pose[0] - shape.center[0]
+    us = np.linspace(0.0, path, steps + 1)
+    if back:
+        us = np.concatenate([us, us[-2::-1]])
+    disp, forms, frictions, normals = [], [], [], []
+    outcome, reason, prev = "path end", "", grip
+    bases = [np.array([f.points[0, 0], f.points[0, 1]]) for f in grip.fingers]
+    for u in us:
+        if u > 0 or disp:
+            try:
+                prev = solve_grip(config, shape, preload, mu, settings, object_shift_x=shift0 - u, guess=prev)
+            except ConvergenceError as err:
+                outcome, reason = "solver", str(err)
+                break
+        form, friction = _pull_forces(prev, mu)
+        disp.append(u)
+        forms.append(form)
+        frictions.append(friction)
+        normals.append(prev.normal_force_total)
+        if len(disp) > 1 and not prev.loaded:
+            if normals[-2] > 0.05 * max(normals):
+                outcome = "jump"
+                reason = (f"all contact lost at once after N_total = {normals[-2]:.4g}: the fingers jumped to "
+                          "another equilibrium, which a quasi-static pull cannot follow")
+            else:
+                outcome = "released"
+            break
+        held = prev.held_shape
+        if min(float(held.signed_distance(p[None, :])[0]) for p in bases) <= 0.0:
+            outcome, reason = "base", "the object reached the base supports"
+            break
+    return PulloutCurve(np.array(disp), np.array(forms), np.array(frictions), np.array(normals), mu, outcome, reason)

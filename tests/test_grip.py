@@ -93,3 +93,27 @@ def test_the_ideal_ellipse_turns_out_of_a_preloaded_grip():
     assert held.object_pose[2] == 0.0 and abs(free.object_pose[2]) > 0.1
     assert free.strain_energy < held.strain_energy
     assert free.normal_force_total < 0.5 * held.normal_force_total
+
+
+def test_frictionless_pullout_is_reversible(circle):
+    from analytic.grip import pullout
+
+    curve = pullout(CFG, circle, PRELOAD, mu=0.0, settings=GripSettings(elements=40), steps=6, path=0.02 * L,
+                    back=True)
+    assert curve.outcome == "path end" and len(curve.displacement) == 13
+    forward, backward = curve.force[:7], curve.force[6:][::-1]
+    np.testing.assert_allclose(backward, forward, rtol=tol.GRIP_REVERSIBLE, atol=tol.GRIP_REVERSIBLE * forward.max())
+    assert np.all(np.diff(forward) > 0)  # the lens resists the circle's way out
+    assert np.all(curve.friction_force == 0.0)
+
+
+@pytest.mark.slow
+def test_pullout_of_a_circle_wider_than_the_opening_says_it_jams(circle):
+    """The ideal circle (diameter 53 mm) cannot leave through the 20 mm base opening: the force
+    climbs steeply and the curve ends with the reason instead of extrapolating."""
+    from analytic.grip import pullout
+
+    curve = pullout(CFG, circle, PRELOAD, mu=0.5, settings=GripSettings(elements=40), steps=40, path=0.1 * L)
+    assert curve.outcome in ("solver", "base", "jump") and curve.reason
+    assert curve.peak > 10 * curve.force[0] and curve.peak == curve.force.max()
+    assert np.all(curve.friction_force > 0)

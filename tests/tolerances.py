@@ -84,3 +84,5 @@ GRIP_ENERGY_REL = 1e-5
 """dU/dd by central differences (step 1e-5 L) against the drive force (measured 3e-8)."""
 GRIP_CONVERGENCE_RATIO = 3.0
 """Successive differences of N_total over 40, 80, 160 elements shrink at least this much (4 for h^2)."""
+GRIP_REVERSIBLE = 1e-4
+"""Frictionless pull-out: force at the same displacement forward and back, relative (to the peak)."""
