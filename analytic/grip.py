@@ -497,6 +497,8 @@ def pullout(config: GripperConfig, shape: Ellipse, preload: float, mu: float = 0
                 outcome = "jump"
                 reason = (f"all contact lost at once after N_total = {normals[-2]:.4g}: the fingers jumped to "
                           "another equilibrium, which a quasi-static pull cannot follow")
+                for values in (disp, forms, frictions, normals):
+                    values.pop()
             else:
                 outcome = "released"
             break
