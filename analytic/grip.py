@@ -249,14 +249,16 @@ def _ellipse_constraint(p, J, pose, shape: Ellipse):
 
 def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float = 0.5,
                settings: GripSettings = GripSettings(), hold_angle: bool = False,
-               object_shift_x: float | None = None, guess: GripPrediction | None = None) -> GripPrediction:
+               object_shift_x: float | None = None, guess: GripPrediction | None = None,
+               start_rotation: float = 0.0) -> GripPrediction:
     """The grip of the ellipse (or circle) ``shape``, placed at its pose, by the gripper ``config``
     driven to ``config.stroke + preload`` (length units of the config; preload signed). ``mu``:
     Coulomb friction for F_z = mu N_total (the in-plane grip itself is frictionless). hold_angle:
     keep the object's angle (an object whose rotation is prevented; a circle's never matters).
     object_shift_x: prescribe the object's x displacement from its placed pose (length; the pull-out
     path) instead of leaving it free. guess: a grip of the same gripper and object (same elements)
-    to start from. Polygons are not supported yet: their corners would need constraints against the
+    to start from. start_rotation: the object's angle the search starts from (rad; a small tilt lets
+    an object leave a symmetric pose that is an unstable equilibrium). Polygons are not supported yet: their corners would need constraints against the
     finger segments between nodes, not only nodes outside the polygon."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
@@ -349,7 +351,9 @@ def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float 
                                guess.object_pose[2]])
         x0 = np.concatenate([thetas[0], thetas[1], start_pose[free] / pose_scale])
     else:
-        x0 = np.concatenate([fingers[0].theta0, fingers[1].theta0, np.zeros(nq)])
+        start_pose = np.array([0.0, 0.0, require_finite("start_rotation", start_rotation)])
+        start_pose[0] = base_pose[0]
+        x0 = np.concatenate([fingers[0].theta0, fingers[1].theta0, start_pose[free] / pose_scale])
     res = minimize(objective, x0, jac=True, method="SLSQP",
                    constraints=[{"type": "eq", "fun": eq, "jac": eq_jac},
                                 {"type": "ineq", "fun": contact, "jac": contact_jac}],

@@ -48,6 +48,31 @@ def _add_simulate(sub) -> None:
     s.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
+def _add_validate(sub) -> None:
+    v = sub.add_parser("validate", help="analytic prediction vs MuJoCo over a study of cases",
+                       description="Run a validation study (the embedded default, or --config FILE.toml): for each "
+                                   "case the bend lines, the ideal object, the analytic grip and pull-out, the MuJoCo "
+                                   "grip with both pull tests and a convergence study, compared with the targets. "
+                                   "Exit status 1 when a case is outside its targets.")
+    v.add_argument("--config", default=None, help="a study TOML file (default: the embedded study)")
+    v.add_argument("--out", default="validation-report", help="report directory (replaced whole when complete)")
+    v.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def _validate(args) -> int:
+    from .study import load_study
+    from .validate import run_study, table
+
+    study = load_study(args.config)
+    say = None if args.quiet else (lambda message: (sys.stderr.write(f"\r\033[K  {message}"), sys.stderr.flush()))
+    report = run_study(study, args.out, progress=say)
+    if not args.quiet:
+        sys.stderr.write("\n")
+    print("\n".join(table(report["results"])))
+    print(f"report: {args.out}/summary.md, {args.out}/report.json")
+    return 0 if report["pass"] else 1
+
+
 def _config(args) -> GripperConfig:
     w, t, E = args.strip
     finger = Finger.from_strip(args.length, w, t, E, tuple(args.reinforce), density=args.density)
@@ -98,10 +123,16 @@ def _simulate(args) -> None:
 def main(argv=None) -> int:
     parser, sub = build_parser()
     _add_simulate(sub)
+    _add_validate(sub)
     args = parser.parse_args(argv)
-    if args.command != "simulate":
-        return run(args)
-    return guarded(lambda: _simulate(args), ERRORS + ((SimulationError, 4, "simulation failed"),))
+    errors = ERRORS + ((SimulationError, 4, "simulation failed"),)
+    if args.command == "simulate":
+        return guarded(lambda: _simulate(args), errors)
+    if args.command == "validate":
+        status = []
+        code = guarded(lambda: status.append(_validate(args)), errors)
+        return code if code else status[0]
+    return run(args)
 
 
 if __name__ == "__main__":

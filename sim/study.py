@@ -1,0 +1,221 @@
+"""Validation studies as TOML: the cases, strips and targets, validated on load (every error names
+its key and the problem before anything runs)."""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from analytic.errors import ParameterError
+from analytic.finger import Finger, Reinforcement
+from analytic.gripper import GripperConfig
+
+ELEMENTS = {
+    "A": (),
+    "B": ((0.4, 0.6, 50.0),),
+    "C": ((0.2, 0.4, 50.0), (0.6, 0.8, 50.0)),
+    "D": ((0.1, 0.3, 50.0), (0.4, 0.6, 50.0), (0.7, 0.9, 50.0)),
+}
+"""The thesis's elements with default segment positions (fractions of L) and stiffness factor."""
+SHAPES = ("circle", "ellipse")
+"""Object shapes the analytic grip solves (polygons need corner constraints, not there yet)."""
+DEFAULT_STUDY = Path(__file__).resolve().parent / "studies" / "default.toml"
+
+
+@dataclass(frozen=True)
+class Strip:
+    """A strip material and section: width, thickness, length (m), youngs_modulus (Pa), density
+    (kg/m^3), yield_strength (Pa)."""
+
+    name: str
+    width: float
+    thickness: float
+    length: float
+    youngs_modulus: float
+    density: float
+    yield_strength: float
+
+    def finger(self, reinforcements=()) -> Finger:
+        return Finger.from_strip(self.length, self.width, self.thickness, self.youngs_modulus,
+                                 tuple(reinforcements), density=self.density)
+
+
+@dataclass(frozen=True)
+class Targets:
+    """Agreement targets: shape in L, the rest relative."""
+
+    shape_L: float = 0.005
+    contact_length_rel: float = 0.05
+    normal_force_rel: float = 0.05
+    holding_force_rel: float = 0.05
+    pullout_force_rel: float = 0.10
+
+
+@dataclass(frozen=True)
+class Case:
+    """One validation case: a gripper, its ideal object and the preloads (fractions of L)."""
+
+    name: str
+    config: GripperConfig
+    shape: str
+    preloads: tuple[float, ...]
+    strip: Strip
+    friction: float = 0.5
+    object_density: float = 1200.0
+
+
+@dataclass(frozen=True)
+class Study:
+    cases: tuple[Case, ...]
+    elements: int = 40
+    convergence_elements: tuple[int, ...] = (80, 160)
+    analytic_elements: tuple[int, ...] = (80, 160)
+    pullout_steps: int = 20
+    clips: bool = True
+    targets: Targets = field(default_factory=Targets)
+    source: str = ""
+
+
+_STUDY_KEYS = {"elements", "convergence_elements", "analytic_elements", "pullout_steps", "clips"}
+_STRIP_KEYS = {"width", "thickness", "length", "youngs_modulus", "density", "yield_strength"}
+_CASE_KEYS = {"name", "model", "y0", "phi0", "stroke", "element", "reinforcements", "arrangement", "shape",
+              "preloads", "strip", "friction", "object_density"}
+_REQUIRED_CASE = {"name", "model", "y0", "stroke", "shape", "preloads", "strip"}
+
+
+def _unknown(table: dict, allowed: set, where: str) -> None:
+    for key in table:
+        if key not in allowed:
+            raise ParameterError(f"{where}.{key}" if where else key, table[key],
+                                 f"one of the known keys {sorted(allowed)}", "unknown key")
+
+
+def _number(table, key, where, lo=None, hi=None, integer=False, lo_open=False):
+    return _check(table[key], f"{where}.{key}", lo, hi, integer, lo_open)
+
+
+def _check(value, name, lo=None, hi=None, integer=False, lo_open=False):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or (integer and not isinstance(value, int)):
+        raise ParameterError(name, value, "an integer" if integer else "a number")
+    if not math.isfinite(value):
+        raise ParameterError(name, value, "finite")
+    if lo is not None and (value <= lo if lo_open else value < lo):
+        raise ParameterError(name, value, f"{'>' if lo_open else '>='} {lo:g}")
+    if hi is not None and value > hi:
+        raise ParameterError(name, value, f"<= {hi:g}")
+    return value
+
+
+def parse_study(data: dict, source: str = "") -> Study:
+    """A Study from a parsed TOML document; ParameterError naming the key on any problem."""
+    _unknown(data, {"study", "targets", "strips", "cases"}, "")
+    st = data.get("study", {})
+    _unknown(st, _STUDY_KEYS, "study")
+    elements = _number(st, "elements", "study", 4, 400, integer=True) if "elements" in st else 40
+    conv = tuple(st.get("convergence_elements", (80, 160)))
+    for i, n in enumerate(conv):
+        _check(n, f"study.convergence_elements[{i}]", 4, 400, integer=True)
+    ana = tuple(st.get("analytic_elements", (80, 160)))
+    if not ana:
+        raise ParameterError("study.analytic_elements", ana, "at least one resolution")
+    for i, n in enumerate(ana):
+        _check(n, f"study.analytic_elements[{i}]", 8, 2000, integer=True)
+    steps = _number(st, "pullout_steps", "study", 1, 1000, integer=True) if "pullout_steps" in st else 20
+    clips = st.get("clips", True)
+    if not isinstance(clips, bool):
+        raise ParameterError("study.clips", clips, "true or false")
+    tg = data.get("targets", {})
+    _unknown(tg, set(Targets.__dataclass_fields__), "targets")
+    targets = Targets(**{k: _number(tg, k, "targets", 0, None, lo_open=True) for k in tg})
+    strips = {}
+    for name, table in data.get("strips", {}).items():
+        where = f"strips.{name}"
+        if not isinstance(table, dict):
+            raise ParameterError(where, table, "a table of strip properties")
+        _unknown(table, _STRIP_KEYS, where)
+        missing = _STRIP_KEYS - set(table)
+        if missing:
+            raise ParameterError(f"{where}.{sorted(missing)[0]}", None, "given", "missing value")
+        values = {k: _number(table, k, where, 0, None, lo_open=True) for k in _STRIP_KEYS}
+        if values["thickness"] >= values["width"]:
+            raise ParameterError(f"{where}.thickness", values["thickness"], f"< width {values['width']:g}")
+        strips[name] = Strip(name, **values)
+    cases_data = data.get("cases", [])
+    if not cases_data:
+        raise ParameterError("cases", cases_data, "at least one [[cases]] table")
+    cases, names = [], set()
+    for i, c in enumerate(cases_data):
+        where = f"cases[{i}]"
+        _unknown(c, _CASE_KEYS, where)
+        missing = _REQUIRED_CASE - set(c)
+        if missing:
+            raise ParameterError(f"{where}.{sorted(missing)[0]}", None, "given", "missing value")
+        name = c["name"]
+        if not isinstance(name, str) or not name or not all(ch.isalnum() or ch in "-_." for ch in name):
+            raise ParameterError(f"{where}.name", name, "a non-empty name of letters, digits, '-', '_', '.'")
+        if name in names:
+            raise ParameterError(f"{where}.name", name, "unique among the cases")
+        names.add(name)
+        if c["strip"] not in strips:
+            raise ParameterError(f"{where}.strip", c["strip"], f"one of the [strips] {sorted(strips)}")
+        strip = strips[c["strip"]]
+        if c["shape"] not in SHAPES:
+            raise ParameterError(f"{where}.shape", c["shape"], f"one of {SHAPES} (polygon grips are not solved yet)")
+        if "element" in c and "reinforcements" in c:
+            raise ParameterError(f"{where}.reinforcements", c["reinforcements"], "absent when element is given")
+        if "reinforcements" in c:
+            try:
+                segs = tuple(Reinforcement(*r) for r in c["reinforcements"])
+            except (TypeError, ParameterError) as err:
+                raise ParameterError(f"{where}.reinforcements", c["reinforcements"],
+                                     "a list of [start, end, factor]", str(err)) from None
+        else:
+            element = c.get("element", "A")
+            if element not in ELEMENTS:
+                raise ParameterError(f"{where}.element", element, f"one of {sorted(ELEMENTS)}")
+            segs = tuple(Reinforcement(*r) for r in ELEMENTS[element])
+        y0 = _number(c, "y0", where, 0.0, 0.5)
+        stroke = _number(c, "stroke", where, 0.0, 0.6, lo_open=True)
+        preloads = c["preloads"]
+        if not isinstance(preloads, list) or not preloads:
+            raise ParameterError(f"{where}.preloads", preloads, "a non-empty list of fractions of L")
+        for j, p in enumerate(preloads):
+            _check(p, f"{where}.preloads[{j}]", -0.1, 0.1)
+        phi0 = None
+        if c["model"] == "clamped-clamped":
+            phi0 = math.radians(_number(c, "phi0", where, -60.0, 60.0) if "phi0" in c else 0.0)
+        elif "phi0" in c:
+            raise ParameterError(f"{where}.phi0", c["phi0"], "absent for the clamped-pinned model")
+        friction = _number(c, "friction", where, 0.0, 2.0) if "friction" in c else 0.5
+        density = _number(c, "object_density", where, 0.0, None, lo_open=True) if "object_density" in c else 1200.0
+        L = strip.length
+        try:
+            config = GripperConfig(model=c["model"], y0=y0 * L, stroke=stroke * L, finger=strip.finger(segs),
+                                   phi0=phi0, arrangement=c.get("arrangement", "symmetric"))
+            for p in preloads:
+                config.with_stroke(config.stroke + p * L)
+        except ParameterError as err:
+            raise ParameterError(f"{where}.{_case_key(err.parameter)}", err.value, err.bound,
+                                 "infeasible geometry") from None
+        cases.append(Case(name, config, c["shape"], tuple(p * L for p in preloads), strip, friction, density))
+    return Study(tuple(cases), elements, conv, ana, steps, clips, targets, source)
+
+
+def _case_key(parameter: str) -> str:
+    return {"stroke": "stroke", "y0": "y0", "phi0": "phi0", "model": "model", "arrangement": "arrangement"}.get(
+        parameter, parameter)
+
+
+def load_study(path: str | Path | None = None) -> Study:
+    """Read and validate a study file (None: the embedded default)."""
+    path = DEFAULT_STUDY if path is None else Path(path)
+    try:
+        with open(path, "rb") as fh:
+            data = tomllib.load(fh)
+    except FileNotFoundError:
+        raise ParameterError("config", str(path), "an existing TOML file") from None
+    except tomllib.TOMLDecodeError as err:
+        raise ParameterError("config", str(path), "valid TOML", str(err)) from None
+    return parse_study(data, str(path))

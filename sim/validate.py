@@ -1,0 +1,360 @@
+"""``leafgrip validate``: for each case of a study, the bend lines, the ideal object, the analytic
+grip (and pull-out), the MuJoCo grip with both pull tests and a convergence study over elements,
+compared against the study's targets; a report directory written whole or not at all."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from analytic.contact import Ellipse
+from analytic.fit import fit_ellipse
+from analytic.grip import GripSettings, pullout, solve_grip
+from analytic.gripper import bend_lines
+from analytic.strength import bend_line_strength, strength_check
+
+from .objects import GraspObject
+from .settings import SimSettings
+from .simulate import simulate_grip
+from .study import Case, Study
+
+TILT = 0.02
+"""rad: non-circular objects start this far turned, in both solvers, so that neither stays on a
+symmetric pose that is an unstable equilibrium (the ideal ellipse of a preloaded grip turns)."""
+
+
+def _rel(a, b) -> float | None:
+    if a is None or b is None:
+        return None
+    return float(a) / float(b) - 1.0 if b != 0 else (0.0 if a == 0 else float("inf"))
+
+
+def _extrapolate(values, elements) -> float:
+    """Richardson extrapolation of an O(h^2) quantity from its two finest resolutions."""
+    if len(values) < 2:
+        return float(values[-1])
+    r = elements[-1] / elements[-2]
+    return float(values[-1] + (values[-1] - values[-2]) / (r * r - 1.0))
+
+
+def _centerline_distance(sim_lines, sim_s, grip) -> float:
+    out = 0.0
+    for pts, s, f in zip(sim_lines, sim_s, grip.fingers):
+        x = np.interp(s, f.s, f.points[:, 0])
+        y = np.interp(s, f.s, f.points[:, 1])
+        out = max(out, float(np.max(np.hypot(pts[:, 0] - x, pts[:, 1] - y))))
+    return out
+
+
+def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, progress=None) -> dict:
+    """One case at one preload (m): every number of the comparison (SI), and its plots and clip
+    written into ``out_dir``."""
+    cfg, L = case.config, case.config.finger.length
+    t0 = time.perf_counter()
+
+    def say(what):
+        if progress is not None:
+            progress(f"{case.name} preload {preload / L:+.4f} L: {what}")
+
+    say("bend lines and ideal object")
+    upper, lower = bend_lines(cfg)
+    fit = fit_ellipse(upper, lower, shape=case.shape)
+    tilt = 0.0 if case.shape == "circle" else TILT
+    shape = Ellipse(fit.center, fit.semi_axes, fit.angle + tilt)
+    say("analytic grip")
+    grips = [solve_grip(cfg, shape, preload, case.friction, GripSettings(elements=n)) for n in study.analytic_elements]
+    fine = grips[-1]
+    n_an = _extrapolate([g.normal_force_total for g in grips], study.analytic_elements)
+    cl_an = [_extrapolate([g.contact_lengths[k] for g in grips], study.analytic_elements) for k in (0, 1)]
+    say("analytic pull-out")
+    pull_an = pullout(cfg, shape, preload, case.friction, GripSettings(elements=study.analytic_elements[0]),
+                      steps=study.pullout_steps, grip=grips[0])
+    obj = GraspObject(shape, density=case.object_density, friction=case.friction)
+    recorder = None
+    if study.clips and out_dir is not None:
+        from .render import ClipRecorder
+
+        recorder = ClipRecorder()
+    say(f"simulation, {study.elements} elements, both pulls")
+    try:
+        sim = simulate_grip(cfg, obj, SimSettings(elements=study.elements), preload=preload, recorder=recorder,
+                            progress=(lambda phase, f: say(f"simulation: {phase} {100 * f:.0f}%")) if progress else None)
+        clip = []
+        if recorder is not None:
+            clip = [str(p.name) for p in recorder.write(mp4=out_dir / "clip.mp4", png=out_dir / "final.png")]
+    finally:
+        if recorder is not None:
+            recorder.close()
+    conv = [sim]
+    for i, n in enumerate(study.convergence_elements):
+        last = i == len(study.convergence_elements) - 1
+        say(f"simulation, {n} elements" + (", z pull" if last else ""))
+        conv.append(simulate_grip(cfg, obj, SimSettings(elements=n), preload=preload, pulls={"z"} if last else False))
+    finest = conv[-1]
+    elements_sim = [study.elements, *study.convergence_elements]
+    strength = {
+        "load_upper": bend_line_strength(upper, case.strip.yield_strength, f"{case.name} upper").to_dict(),
+        "load_lower": bend_line_strength(lower, case.strip.yield_strength, f"{case.name} lower").to_dict(),
+    }
+    for k, f in enumerate(fine.fingers):
+        kappa = np.gradient(f.theta, f.s)
+        strength[f"grip_{'upper' if k == 0 else 'lower'}"] = strength_check(
+            cfg.finger, f.s, kappa, case.strip.yield_strength, f"{case.name} grip").to_dict()
+    fz_an = case.friction * n_an
+    t = study.targets
+    metrics = {
+        "shape_L": {"value": _centerline_distance(finest.centerlines, finest.arc_lengths, fine) / L,
+                    "target": t.shape_L, "at": f"sim {elements_sim[-1]} vs analytic {study.analytic_elements[-1]}"},
+        "contact_length_upper": {"value": _rel(finest.contact_lengths[0], cl_an[0]), "target": t.contact_length_rel},
+        "contact_length_lower": {"value": _rel(finest.contact_lengths[1], cl_an[1]), "target": t.contact_length_rel},
+        "normal_force_total": {"value": _rel(finest.normal_force_total, n_an), "target": t.normal_force_rel},
+        "holding_force_z": {"value": _rel(finest.holding_force_z, fz_an), "target": t.holding_force_rel,
+                            "at": f"sim {elements_sim[-1]} (z pull) vs mu N analytic"},
+    }
+    for m in metrics.values():
+        m["pass"] = m["value"] is not None and math.isfinite(m["value"]) and abs(m["value"]) <= m["target"]
+    # F_x is a number to compare only when both say the object came out; an object that neither can
+    # pull through the base opening agrees in kind, and its "peak" is just where each stopped.
+    sim_out = sim.pull_x is not None and sim.pull_x.left_grip
+    an_out = pull_an.outcome in ("path end", "released")
+    note = (f"sim: {sim.pull_x.criterion if sim.pull_x else 'no pull'}; analytic: {pull_an.outcome}"
+            + (f" ({pull_an.reason})" if pull_an.reason else ""))
+    if sim_out and an_out:
+        value = _rel(sim.pullout_force_x, pull_an.peak)
+        ok = value is not None and abs(value) <= t.pullout_force_rel
+    else:
+        value, ok = None, sim_out == an_out
+        note += "; not compared: " + ("both keep the object (it cannot leave through the base opening)" if ok
+                                      else "one solver lets the object out, the other does not")
+    metrics["pullout_force_x"] = {"value": value, "target": t.pullout_force_rel, "pass": bool(ok), "note": note,
+                                  "at": f"sim {study.elements} vs analytic {study.analytic_elements[0]}",
+                                  "sim": sim.pullout_force_x, "analytic": pull_an.peak}
+    result = {
+        "case": case.name, "preload": preload, "shape": case.shape, "friction": case.friction, "strip": case.strip.name,
+        "object": {"center": list(shape.center), "semi_axes": list(shape.semi_axes), "angle": shape.angle,
+                   "fit_contact_length": fit.contact_length},
+        "analytic": {
+            "elements": list(study.analytic_elements),
+            "normal_force_total": [g.normal_force_total for g in grips], "normal_force_extrapolated": n_an,
+            "contact_lengths": [list(g.contact_lengths) for g in grips], "contact_lengths_extrapolated": cl_an,
+            "drive_force": [g.drive_force for g in grips], "object_pose": [list(g.object_pose) for g in grips],
+            "holding_force_z": fz_an, "pullout": pull_an.to_dict(), "kkt_residual": [g.kkt_residual for g in grips],
+        },
+        "simulation": {
+            "elements": elements_sim,
+            "normal_force_total": [r.normal_force_total for r in conv],
+            "contact_lengths": [list(r.contact_lengths) for r in conv],
+            "drive_force": [r.drive_force for r in conv], "object_pose": [list(r.object_pose) for r in conv],
+            "holding_force_z": sim.holding_force_z, "pullout_force_x": sim.pullout_force_x,
+            "pull_z": None if sim.pull_z is None else sim.pull_z.to_dict(),
+            "pull_x": None if sim.pull_x is None else sim.pull_x.to_dict(),
+            "diagnostics": sim.diagnostics,
+        },
+        "drive_force_cross_check": {"analytic": fine.drive_force, "simulation": finest.drive_force,
+                                    "rel": _rel(finest.drive_force, fine.drive_force)},
+        "strength": strength,
+        "metrics": metrics,
+        "pass": all(m["pass"] for m in metrics.values()),
+        "files": clip,
+        "wall_s": time.perf_counter() - t0,
+    }
+    if out_dir is not None:
+        say("plots")
+        result["files"] += _plots(case, preload, fine, finest, sim, pull_an, grips, conv, study, out_dir)
+    return result
+
+
+def _plots(case, preload, fine, finest, sim, pull_an, grips, conv, study, out_dir) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from analytic.plot import save_figure
+
+    files = []
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for k, (f, pts) in enumerate(zip(fine.fingers, finest.centerlines)):
+        ax.plot(1e3 * f.points[:, 0], 1e3 * f.points[:, 1], "-", color="C0", lw=1.5,
+                label="analytic" if k == 0 else None)
+        ax.plot(1e3 * pts[:, 0], 1e3 * pts[:, 1], "--", color="C3", lw=1.2,
+                label=f"MuJoCo ({study.convergence_elements[-1] if study.convergence_elements else study.elements} el.)" if k == 0 else None)
+    b = fine.held_shape.boundary(360)
+    ax.fill(1e3 * b[:, 0], 1e3 * b[:, 1], color="C1", alpha=0.3, label="object (analytic pose)")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_title(f"{case.name}, preload {1e3 * preload:+.2f} mm: grip")
+    ax.legend(loc="best", fontsize=8)
+    files.append(save_figure(fig, out_dir / "grip.png").name)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+    for k, (ax, name) in enumerate(zip(axes, ("upper", "lower"))):
+        f = fine.fingers[k]
+        n = f.normal_force
+        on = n > 0
+        ax.plot(1e3 * f.s[on], n[on], "o", ms=4, color="C0", label=f"analytic (per node, {len(f.s) - 1} el.)")
+        c = finest.contacts
+        sel = c.finger == k
+        ax.plot(1e3 * c.s[sel], c.normal_force[sel], "x", ms=7, color="C3", label="MuJoCo (per contact)")
+        ax.set_ylabel(f"{name}: normal force (N)")
+        ax.legend(fontsize=8)
+    axes[0].set_title("contact force along the fingers")
+    axes[1].set_xlabel("arc length s (mm)")
+    files.append(save_figure(fig, out_dir / "contact_force.png").name)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(1e3 * pull_an.displacement, pull_an.force, "-o", ms=3, label=f"analytic ({pull_an.outcome})")
+    if sim.pull_x is not None:
+        ax.plot(1e3 * sim.pull_x.displacement, sim.pull_x.force, "-", label="MuJoCo pull along -x")
+    ax.set_xlabel("object displacement along -x (mm)")
+    ax.set_ylabel("pull force (N)")
+    ax.set_yscale("symlog", linthresh=1.0)
+    ax.set_title("axial pull-out")
+    ax.legend(fontsize=8)
+    files.append(save_figure(fig, out_dir / "pullout.png").name)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(study.analytic_elements, [g.normal_force_total for g in grips], "o-", label="analytic")
+    ax.plot([study.elements, *study.convergence_elements], [r.normal_force_total for r in conv], "s-", label="MuJoCo")
+    ax.set_xscale("log")
+    ax.set_xlabel("elements per finger")
+    ax.set_ylabel("total normal force (N)")
+    ax.set_title("convergence")
+    ax.legend(fontsize=8)
+    files.append(save_figure(fig, out_dir / "convergence.png").name)
+    plt.close(fig)
+    return files
+
+
+def _versions() -> dict:
+    import matplotlib
+    import mujoco
+    import scipy
+
+    return {"python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__,
+            "matplotlib": matplotlib.__version__, "mujoco": mujoco.__version__, "machine": platform.machine(),
+            "cpus": os.cpu_count()}
+
+
+def _fmt(v) -> str:
+    return "n/a" if v is None else f"{100 * v:+.2f}%"
+
+
+def table(results: list[dict]) -> list[str]:
+    """The terminal table: one row per case and preload, relative differences sim vs analytic."""
+    head = f"{'case':32s} {'preload':>8s} {'shape':>9s} {'contact up':>11s} {'contact lo':>11s} {'N_total':>9s} {'F_z':>9s} {'F_x':>9s}  ok"
+    rows = [head, "-" * len(head)]
+    for r in results:
+        m = r["metrics"]
+        mark = lambda k: " " if m[k]["pass"] else "*"  # noqa: E731
+        rows.append(f"{r['case']:32s} {1e3 * r['preload']:+7.2f}m "
+                    f"{100 * m['shape_L']['value']:8.3f}%{mark('shape_L')}"
+                    f"{_fmt(m['contact_length_upper']['value']):>10s}{mark('contact_length_upper')}"
+                    f"{_fmt(m['contact_length_lower']['value']):>10s}{mark('contact_length_lower')}"
+                    f"{_fmt(m['normal_force_total']['value']):>8s}{mark('normal_force_total')}"
+                    f"{_fmt(m['holding_force_z']['value']):>8s}{mark('holding_force_z')}"
+                    f"{_fmt(m['pullout_force_x']['value']):>8s}{mark('pullout_force_x')}"
+                    f"  {'yes' if r['pass'] else 'NO'}")
+    rows.append("(* outside its target; shape in % of L; the rest sim / analytic - 1)")
+    return rows
+
+
+def _markdown(report: dict) -> str:
+    lines = ["# leafgrip validation report", "", f"Study: `{report['study']['source']}`; {len(report['results'])} runs; "
+             f"all within targets: **{'yes' if report['pass'] else 'no'}**.", "",
+             "How to read it: each row compares the MuJoCo grip with the analytic prediction of the same grip "
+             "(same stroke, the object's pose found by both). Shape, contact lengths and N_total use the finest "
+             "simulation run against the analytic values extrapolated from its two finest resolutions; F_z and "
+             "F_x come from the pull tests of the reported simulation run. Plots and the clip of each run are in "
+             "its folder.", "", "```", *table(report["results"]), "```", ""]
+    for r in report["results"]:
+        lines += [f"## {r['case']}, preload {1e3 * r['preload']:+.3f} mm", "",
+                  "| metric | sim vs analytic | target | within |", "|---|---|---|---|"]
+        for k, m in r["metrics"].items():
+            v = "n/a" if m["value"] is None else (f"{100 * m['value']:.3f}% of L" if k == "shape_L" else f"{100 * m['value']:+.2f}%")
+            lines.append(f"| {k} | {v} | {100 * m['target']:g}% | {'yes' if m['pass'] else 'no'} |")
+        a, s = r["analytic"], r["simulation"]
+        lines += ["", f"N_total analytic {', '.join(f'{v:.4g}' for v in a['normal_force_total'])} N at "
+                  f"{a['elements']} elements (extrapolated {a['normal_force_extrapolated']:.4g} N); MuJoCo "
+                  f"{', '.join(f'{v:.4g}' for v in s['normal_force_total'])} N at {s['elements']} elements.",
+                  f"Pull-out: {r['metrics']['pullout_force_x'].get('note', '')}.",
+                  "Strength: " + ", ".join(f"{k} {v['max_stress'] / 1e6:.0f} MPa (margin {v['margin']:.2f})"
+                                           for k, v in r["strength"].items()) + ".", ""]
+        folder = r["folder"]
+        lines += [f"![grip]({folder}/grip.png) ![contact force]({folder}/contact_force.png)",
+                  f"![pull-out]({folder}/pullout.png) ![convergence]({folder}/convergence.png)", ""]
+    return "\n".join(lines)
+
+
+def run_study(study: Study, out: str | Path | None, progress=None) -> dict:
+    """Run every case and preload of ``study``; write the report directory ``out`` (None: no files).
+    The report is built in a temporary directory beside ``out`` and renamed into place only when
+    complete, so an interrupted run never leaves a half-written report in place of a good one."""
+    tmp = None
+    if out is not None:
+        out = Path(out).resolve()
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        results = []
+        for case in study.cases:
+            for preload in case.preloads:
+                folder = f"{case.name}/preload{1e3 * preload:+.3f}mm"
+                case_dir = None
+                if tmp is not None:
+                    case_dir = tmp / folder
+                    case_dir.mkdir(parents=True)
+                r = run_case(case, preload, study, case_dir, progress)
+                r["folder"] = folder
+                results.append(r)
+        report = {"study": {"source": study.source, "elements": study.elements,
+                            "convergence_elements": list(study.convergence_elements),
+                            "analytic_elements": list(study.analytic_elements), "pullout_steps": study.pullout_steps,
+                            "targets": study.targets.__dict__,
+                            "cases": [_case_inputs(c) for c in study.cases]},
+                  "versions": _versions(), "settings": SimSettings().__dict__, "results": results,
+                  "pass": all(r["pass"] for r in results)}
+        if tmp is not None:
+            (tmp / "report.json").write_text(json.dumps(report, indent=2, default=_json_default))
+            (tmp / "summary.md").write_text(_markdown(report))
+            old = None
+            if out.exists():
+                old = out.parent / f".{out.name}.old.{os.getpid()}"
+                os.replace(out, old)
+            os.replace(tmp, out)
+            tmp = None
+            if old is not None:
+                shutil.rmtree(old, ignore_errors=True)
+        return report
+    finally:
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _case_inputs(c: Case) -> dict:
+    cfg = c.config
+    return {"name": c.name, "model": cfg.model, "y0": cfg.y0, "stroke": cfg.stroke,
+            "phi0_deg": None if cfg.phi0 is None else math.degrees(cfg.phi0), "arrangement": cfg.arrangement,
+            "reinforcements": [[r.start, r.end, r.factor] for r in cfg.finger.reinforcements],
+            "shape": c.shape, "preloads": list(c.preloads), "friction": c.friction,
+            "object_density": c.object_density, "strip": c.strip.__dict__}
+
+
+def _json_default(o):
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    raise TypeError(type(o).__name__)

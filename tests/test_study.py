@@ -1,0 +1,67 @@
+"""Study files: the embedded default loads; every error names its key and the problem before anything runs."""
+
+import copy
+import tomllib
+
+import pytest
+
+from analytic import ParameterError
+from sim.study import DEFAULT_STUDY, load_study, parse_study
+
+
+def _default():
+    with open(DEFAULT_STUDY, "rb") as fh:
+        return tomllib.load(fh)
+
+
+def test_embedded_default_loads():
+    study = load_study()
+    assert len(study.cases) >= 4
+    models = {c.config.model for c in study.cases}
+    assert models == {"clamped-pinned", "clamped-clamped"}
+    assert {round(c.config.y0, 12) for c in study.cases} == {0.0, 0.01}
+    assert {c.strip.name for c in study.cases} == {"steel", "polyester"}
+    assert any(len(c.preloads) >= 2 for c in study.cases)
+    assert all(p < 0 for c in study.cases for p in c.preloads)  # the closing direction (MODEL.md)
+
+
+@pytest.mark.parametrize("edit, key", [
+    (lambda d: d["cases"][0].update(colour="red"), "cases[0].colour"),
+    (lambda d: d["cases"][1].pop("stroke"), "cases[1].stroke"),
+    (lambda d: d["cases"][0].update(stroke=-0.1), "cases[0].stroke"),
+    (lambda d: d["cases"][0].update(y0=0.6), "cases[0].y0"),
+    (lambda d: d["cases"][0].update(strip="titanium"), "cases[0].strip"),
+    (lambda d: d["cases"][0].update(shape="triangle"), "cases[0].shape"),
+    (lambda d: d["cases"][1].update(phi0=10.0), "cases[1].phi0"),
+    (lambda d: d["cases"][0].update(preloads=[0.5]), "cases[0].preloads[0]"),
+    (lambda d: d["strips"]["steel"].update(youngs_modulus=-1.0), "strips.steel.youngs_modulus"),
+    (lambda d: d["strips"]["steel"].pop("density"), "strips.steel.density"),
+    (lambda d: d["study"].update(elements=1), "study.elements"),
+    (lambda d: d["targets"].update(shape_L=0.0), "targets.shape_L"),
+    (lambda d: d.update(extra={}), "extra"),
+    (lambda d: d["cases"][1].update(name=d["cases"][0]["name"]), "cases[1].name"),
+    (lambda d: d["cases"][0].update(element="E"), "cases[0].element"),
+], ids=lambda x: x if isinstance(x, str) else "")
+def test_errors_name_the_key(edit, key):
+    data = copy.deepcopy(_default())
+    edit(data)
+    with pytest.raises(ParameterError) as err:
+        parse_study(data)
+    assert err.value.parameter == key
+
+
+def test_infeasible_geometry_is_named():
+    data = copy.deepcopy(_default())
+    data["cases"][0].update(y0=0.4, stroke=0.05)  # supports further apart than the finger is long
+    with pytest.raises(ParameterError) as err:
+        parse_study(data)
+    assert err.value.parameter.startswith("cases[0].") and "infeasible" in str(err.value)
+
+
+def test_missing_and_broken_files(tmp_path):
+    with pytest.raises(ParameterError, match="config"):
+        load_study(tmp_path / "none.toml")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[study\nelements = 4")
+    with pytest.raises(ParameterError, match="valid TOML"):
+        load_study(bad)

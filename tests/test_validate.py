@@ -1,0 +1,90 @@
+"""``leafgrip validate`` end to end on a tiny study: the table, the report directory (JSON, Markdown,
+plots, clip), the exit status, and a crash that leaves the previous report in place."""
+
+import json
+
+import pytest
+
+import sim.validate as validate
+from sim.cli import main
+
+TINY = """
+[study]
+elements = 12
+convergence_elements = [16]
+analytic_elements = [20, 40]
+pullout_steps = 2
+clips = {clips}
+
+[targets]
+shape_L = {shape}
+
+[strips.steel]
+width = 0.010
+thickness = 0.3e-3
+length = 0.100
+youngs_modulus = 200e9
+density = 7850.0
+yield_strength = 1.6e9
+
+[[cases]]
+name = "tiny"
+model = "clamped-clamped"
+y0 = 0.1
+phi0 = 23.0
+stroke = 0.15
+shape = "circle"
+preloads = [-0.005]
+strip = "steel"
+"""
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    base = tmp_path_factory.mktemp("validate")
+    cfg = base / "tiny.toml"
+    cfg.write_text(TINY.format(clips="true", shape=0.5))
+    out = base / "report"
+    code = main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"])
+    return code, out, cfg
+
+
+@pytest.mark.slow
+def test_report_is_complete(report, capsys):
+    code, out, _ = report
+    data = json.loads((out / "report.json").read_text())
+    r = data["results"][0]
+    assert set(r["metrics"]) == {"shape_L", "contact_length_upper", "contact_length_lower", "normal_force_total",
+                                 "holding_force_z", "pullout_force_x"}
+    assert data["versions"]["mujoco"] and data["study"]["cases"][0]["name"] == "tiny"
+    assert r["analytic"]["elements"] == [20, 40] and r["simulation"]["elements"] == [12, 16]
+    folder = out / r["folder"]
+    for name in ("grip.png", "contact_force.png", "pullout.png", "convergence.png", "clip.mp4", "final.png"):
+        assert (folder / name).stat().st_size > 0, name
+    assert "| normal_force_total |" in (out / "summary.md").read_text()
+    # 12 elements are far from converged forces: outside the 5% targets, so the exit status says so
+    assert code == (0 if data["pass"] else 1)
+    assert not data["pass"]
+
+
+@pytest.mark.slow
+def test_crash_leaves_the_previous_report(report, monkeypatch):
+    _, out, cfg = report
+    before = (out / "report.json").read_text()
+
+    def boom(*args, **kwargs):
+        raise RuntimeError("interrupted")
+
+    monkeypatch.setattr(validate, "run_case", boom)
+    with pytest.raises(RuntimeError):
+        main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"])
+    assert (out / "report.json").read_text() == before
+    assert sorted(p.name for p in out.parent.iterdir()) == sorted(["report", "tiny.toml"])
+
+
+def test_bad_config_exits_2_before_running(tmp_path, capsys):
+    cfg = tmp_path / "bad.toml"
+    cfg.write_text(TINY.format(clips="true", shape=0.5).replace('shape = "circle"', 'shape = "square"'))
+    assert main(["validate", "--config", str(cfg), "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert "cases[0].shape" in capsys.readouterr().err
+    assert not (tmp_path / "r").exists()
