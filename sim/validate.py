@@ -21,6 +21,9 @@ from analytic.grip import GripSettings, pullout, solve_grip
 from analytic.gripper import bend_lines
 from analytic.strength import bend_line_strength, strength_check
 
+from analytic.errors import ConvergenceError, ParameterError
+
+from .errors import SimulationError
 from .objects import GraspObject
 from .settings import SimSettings
 from .simulate import simulate_grip
@@ -257,6 +260,9 @@ def table(results: list[dict]) -> list[str]:
     head = f"{'case':32s} {'preload':>8s} {'shape':>9s} {'contact up':>11s} {'contact lo':>11s} {'N_total':>9s} {'F_z':>9s} {'F_x':>9s}  ok"
     rows = [head, "-" * len(head)]
     for r in results:
+        if "error" in r:
+            rows.append(f"{r['case']:32s} {1e3 * r['preload']:+7.2f}m  failed: {r['error']}")
+            continue
         m = r["metrics"]
         mark = lambda k: " " if m[k]["pass"] else "*"  # noqa: E731
         rows.append(f"{r['case']:32s} {1e3 * r['preload']:+7.2f}m "
@@ -280,6 +286,9 @@ def _markdown(report: dict) -> str:
              "F_x come from the pull tests of the reported simulation run. Plots and the clip of each run are in "
              "its folder.", "", "```", *table(report["results"]), "```", ""]
     for r in report["results"]:
+        if "error" in r:
+            lines += [f"## {r['case']}, preload {1e3 * r['preload']:+.3f} mm", "", f"Failed: {r['error']}", ""]
+            continue
         lines += [f"## {r['case']}, preload {1e3 * r['preload']:+.3f} mm", "",
                   "| metric | sim vs analytic | target | within |", "|---|---|---|---|"]
         for k, m in r["metrics"].items():
@@ -316,7 +325,11 @@ def run_study(study: Study, out: str | Path | None, progress=None) -> dict:
                 if tmp is not None:
                     case_dir = tmp / folder
                     case_dir.mkdir(parents=True)
-                r = run_case(case, preload, study, case_dir, progress)
+                try:
+                    r = run_case(case, preload, study, case_dir, progress)
+                except (SimulationError, ConvergenceError, ParameterError) as err:
+                    r = {"case": case.name, "preload": preload, "error": f"{type(err).__name__}: {err}",
+                         "metrics": {}, "pass": False, "files": []}
                 r["folder"] = folder
                 results.append(r)
         report = {"study": {"source": study.source, "elements": study.elements,

@@ -86,3 +86,17 @@ GRIP_CONVERGENCE_RATIO = 3.0
 """Successive differences of N_total over 40, 80, 160 elements shrink at least this much (4 for h^2)."""
 GRIP_REVERSIBLE = 1e-4
 """Frictionless pull-out: force at the same displacement forward and back, relative (to the peak)."""
+
+# Regression (issue 5): golden numbers and the converged agreement of the two methods.
+GOLDEN_REL = 1e-6
+"""Relative drift of a golden number (both sides are deterministic; this leaves room for BLAS and
+platform rounding)."""
+AGREE_FORCE_REL = 0.05
+"""Total normal force, MuJoCo at 160 elements vs the extrapolated analytic grip (issue 5's 5%;
+measured +1.13%: 9.216 N against 9.113 N)."""
+AGREE_CONTACT_REL = 0.05
+"""Contact length per finger, the same comparison (issue 5's 5%; measured +0.05%)."""
+AGREE_POSE_L = 1e-3
+"""Object position, MuJoCo vs analytic at 160 elements, in L (measured 2e-5 L)."""
+AGREE_DRIVE_REL = 0.02
+"""Drive force of the grip, MuJoCo vs analytic at 160 elements (measured 0.35%)."""

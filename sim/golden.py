@@ -1,0 +1,62 @@
+"""Golden numbers: a small, fast matrix of analytic and simulated results whose drift the tests
+catch (tests/data/golden.json; ``python scripts/regenerate_golden.py`` rewrites it and says what
+changed)."""
+
+from __future__ import annotations
+
+import math
+
+from analytic.fit import fit_ellipse
+from analytic.grip import GripSettings, solve_grip
+from analytic.gripper import GripperConfig, bend_lines
+
+from .defaults import default_finger
+from .objects import GraspObject
+from .settings import SimSettings
+from .simulate import simulate_grip
+
+L = 0.1
+
+
+def _cases():
+    yield "model2-y0.1-23deg", GripperConfig("clamped-clamped", 0.1 * L, 0.15 * L, default_finger(), phi0=math.radians(23))
+    yield "model1-y0.1", GripperConfig("clamped-pinned", 0.1 * L, 0.15 * L, default_finger())
+
+
+def golden_numbers() -> dict:
+    """Per case: the load condition's drive force and deflection (analytic and simulated at 20
+    elements), the ideal circle, and its grip at preload -0.005 L (analytic at 40 elements,
+    simulated at 20)."""
+    out = {}
+    for name, cfg in _cases():
+        upper, lower = bend_lines(cfg)
+        load = simulate_grip(cfg, settings=SimSettings(elements=20))
+        circle = fit_ellipse(upper, lower, shape="circle").ellipse
+        grip = solve_grip(cfg, circle, -0.005 * L, settings=GripSettings(elements=40))
+        sim = simulate_grip(cfg, GraspObject(circle), SimSettings(elements=20), preload=-0.005 * L, pulls=False)
+        out[name] = {
+            "analytic_drive_force_x": float(upper.drive_force[0] + lower.drive_force[0]),
+            "analytic_max_deflection": float(upper.max_deflection),
+            "sim_load_drive_force": load.drive_force,
+            "circle_radius": float(circle.semi_axes[0]), "circle_x": float(circle.center[0]),
+            "analytic_grip_normal_force": grip.normal_force_total, "analytic_grip_drive_force": grip.drive_force,
+            "analytic_grip_object_x": grip.object_pose[0],
+            "sim_grip_normal_force": sim.normal_force_total, "sim_grip_drive_force": sim.drive_force,
+            "sim_grip_object_x": sim.object_pose[0], "sim_grip_contact_length": sim.contact_length,
+        }
+    return out
+
+
+def compare(new: dict, old: dict, rel: float) -> list[str]:
+    """Lines describing every number that moved by more than ``rel`` (relative), or appeared/vanished."""
+    lines = []
+    for case in sorted(set(new) | set(old)):
+        a, b = new.get(case, {}), old.get(case, {})
+        for key in sorted(set(a) | set(b)):
+            if key not in a or key not in b:
+                lines.append(f"{case}.{key}: {'new' if key in a else 'removed'}")
+                continue
+            scale = max(abs(b[key]), 1e-300)
+            if abs(a[key] - b[key]) > rel * scale:
+                lines.append(f"{case}.{key}: {b[key]:.10g} -> {a[key]:.10g} ({a[key] / b[key] - 1:+.3e})")
+    return lines
