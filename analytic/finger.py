@@ -119,6 +119,18 @@ class Finger:
             out.append((s, 1.0, 1.0))
         return tuple(out)
 
+    def cell_stiffness(self, lo: float, hi: float) -> float:
+        """Bending stiffness of the stretch [lo, hi] of the finger (length) as one cell: the harmonic
+        mean of EI(s), which gives the cell's rotation under a uniform moment exactly."""
+        if hi <= lo:
+            return float(self.stiffness_at(lo))
+        compliance = 0.0
+        for a, b, z in self.pieces():
+            overlap = min(hi, b * self.length) - max(lo, a * self.length)
+            if overlap > 0:
+                compliance += overlap / z
+        return self.EI * (hi - lo) / compliance
+
     def stiffness_at(self, s) -> np.ndarray:
         """Bending stiffness EI(s) at arc length(s) s (length unit); at a segment edge the plain value."""
         frac = np.asarray(s, dtype=float) / self.length

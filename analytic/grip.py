@@ -146,7 +146,7 @@ class _Finger:
         # bending stiffness per node k = 0..N over its cell (half cells at the ends)
         lo = np.clip(self.s - 0.5 * self.h, 0.0, self.L)
         hi = np.clip(self.s + 0.5 * self.h, 0.0, self.L)
-        self.ei = np.array([_harmonic_ei(f, a, b) for a, b in zip(lo, hi)])
+        self.ei = np.array([f.cell_stiffness(a, b) for a, b in zip(lo, hi)])
         self.half = 0.5 * self.h
 
     def positions(self, th):
@@ -214,17 +214,6 @@ class _Finger:
 def _unwrap_like(theta, reference):
     ref = 0.0 if reference is None else reference
     return theta + 2 * np.pi * np.round((ref - theta[-1]) / (2 * np.pi))
-
-
-def _harmonic_ei(f: Finger, lo: float, hi: float) -> float:
-    if hi <= lo:
-        return f.EI
-    compliance = 0.0
-    for a, b, z in f.pieces():
-        overlap = min(hi, b * f.length) - max(lo, a * f.length)
-        if overlap > 0:
-            compliance += overlap / z
-    return f.EI * (hi - lo) / compliance
 
 
 def _ellipse_constraint(p, J, pose, shape: Ellipse):

@@ -406,22 +406,10 @@ def apply_reinforcements(model: mujoco.MjModel, rod: FingerRod) -> None:
         v = int(round(records[j, 1]))
         lo = 0.5 * (s[v - 1] + s[v])
         hi = 0.5 * (s[v] + s[v + 1])
-        factor = _harmonic_factor(f, lo, hi)
+        factor = f.cell_stiffness(lo, hi) / f.EI
         base = adr + 1 + RECORD * j
         for k in (4, 5, 8):
             model.flex_bending[base + k] *= factor
-
-
-def _harmonic_factor(f: Finger, lo: float, hi: float) -> float:
-    """(hi - lo) / integral of EI / EI(s) ds over [lo, hi] (lengths in m)."""
-    L = f.length
-    compliance = 0.0
-    for a, b, z in f.pieces():
-        a, b = a * L, b * L
-        overlap = min(hi, b) - max(lo, a)
-        if overlap > 0:
-            compliance += overlap / z
-    return (hi - lo) / compliance
 
 
 def build_model(config: GripperConfig, obj: GraspObject | None = None,
