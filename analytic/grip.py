@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import minimize, nnls
 
-from .contact import Ellipse, measure_contact
+from .contact import Ellipse, Polygon, measure_contact
 from .errors import ConvergenceError, ParameterError, require_finite
 from .finger import Finger
 from .gripper import GripperConfig, bend_lines
@@ -83,7 +83,7 @@ class GripPrediction:
     loaded: whether the object carries any force; kkt_residual: relative stationarity residual."""
 
     config: GripperConfig
-    shape: Ellipse
+    shape: Ellipse | Polygon
     preload: float
     stroke: float
     fingers: tuple[FingerGrip, FingerGrip]
@@ -98,7 +98,7 @@ class GripPrediction:
     kkt_residual: float
     iterations: int
     pullout_force_x: float | None = None
-    held_shape: Ellipse | None = field(default=None, repr=False)
+    held_shape: Ellipse | Polygon | None = field(default=None, repr=False)
 
     @property
     def centerlines(self) -> tuple[np.ndarray, np.ndarray]:
@@ -236,23 +236,128 @@ def _ellipse_constraint(p, J, pose, shape: Ellipse):
     return g, gth, gpose, gp
 
 
-def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float = 0.5,
+class _EllipseObject:
+    """An ellipse at a pose (dx, dy, dphi): node constraints only (smooth, convex)."""
+
+    corners = 0
+
+    def __init__(self, shape: Ellipse, length: float):
+        self.shape, self.length = shape, length
+        self.center0 = np.asarray(shape.center, dtype=float)
+
+    def nodes(self, p, J, pose):
+        return _ellipse_constraint(p, J, pose, self.shape)
+
+    def corner_rows(self, p, J, pose, side):
+        return np.zeros(0), np.zeros((0, J.shape[2])), np.zeros((0, 3)), []
+
+    def held(self, pose):
+        s = self.shape
+        return Ellipse((s.center[0] + pose[0], s.center[1] + pose[1]), s.semi_axes, s.angle + pose[2])
+
+    def center(self, pose):
+        return self.center0 + pose[:2]
+
+
+class _PolygonObject:
+    """A convex polygon at a pose (dx, dy, dphi about its centroid): every finger node outside it
+    (the largest edge-plane distance >= 0) and every corner on the zone side of the finger surface
+    segment nearest to it (corners must not slip through between nodes)."""
+
+    def __init__(self, shape: Polygon, length: float):
+        v = np.asarray(shape.vertices, dtype=float)
+        self.length = length
+        self.center0 = _centroid(v)
+        self.local = v - self.center0
+        e = np.roll(v, -1, axis=0) - v
+        area2 = np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1])
+        self.normals = np.sign(area2) * np.column_stack([e[:, 1], -e[:, 0]]) / np.hypot(*e.T)[:, None]
+        self.corners = len(v)
+
+    def _rot(self, phi):
+        c, s = math.cos(phi), math.sin(phi)
+        return np.array([[c, -s], [s, c]]), np.array([[-s, -c], [c, -s]])
+
+    def vertices(self, pose):
+        R, _ = self._rot(pose[2])
+        return self.local @ R.T + self.center0 + pose[:2]
+
+    def nodes(self, p, J, pose):
+        R, dR = self._rot(pose[2])
+        d = p - self.center0 - pose[:2]
+        w = d @ R  # R^T d, the points in the polygon's frame
+        values = np.einsum("mkj,kj->mk", w[:, None, :] - self.local[None, :, :], self.normals)
+        k = np.argmax(values, axis=1)
+        g = values[np.arange(len(p)), k] / self.length
+        nk = self.normals[k]
+        gp = nk @ R.T / self.length
+        gang = np.einsum("mj,mj->m", nk, d @ dR) / self.length  # d/dphi of n . R^T d
+        gpose = np.column_stack([-gp[:, 0], -gp[:, 1], gang])
+        return g, np.einsum("mj,mjn->mn", gp, J), gpose, gp
+
+    def corner_rows(self, p, J, pose, side):
+        R, dR = self._rot(pose[2])
+        V = self.local @ R.T + self.center0 + pose[:2]
+        dV_dphi = self.local @ dR.T
+        a, b = p[:-1], p[1:]
+        d = b - a
+        ell = np.hypot(*d.T)
+        tau = d / ell[:, None]
+        g, gth, gpose, info = [], [], [], []
+        for j, v in enumerate(V):
+            u = np.clip(np.sum((v - a) * tau, axis=1) / ell, 0.0, 1.0)
+            foot = a + u[:, None] * d
+            k = int(np.argmin(np.hypot(*(v - foot).T)))
+            t = tau[k]
+            nu = side * np.array([-t[1], t[0]])
+            w = v - a[k]
+            P = np.eye(2) - np.outer(t, t)
+            R90t = np.array([[0.0, 1.0], [-1.0, 0.0]])  # R90^T
+            grad_b = side * P @ (R90t @ w) / ell[k]
+            grad_a = -grad_b - nu
+            g.append(float(nu @ w) / self.length)
+            gth.append((grad_a @ J[k] + grad_b @ J[k + 1]) / self.length)
+            gpose.append(np.array([nu[0], nu[1], float(nu @ dV_dphi[j])]) / self.length)
+            info.append((k, float(u[k]), nu))
+        return np.array(g), np.array(gth), np.array(gpose), info
+
+    def held(self, pose):
+        return Polygon(self.vertices(pose))
+
+    def center(self, pose):
+        return self.center0 + pose[:2]
+
+
+def _centroid(v):
+    x, y = v[:, 0], v[:, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    c = x * yn - xn * y
+    return np.array([np.sum((x + xn) * c), np.sum((y + yn) * c)]) / (3.0 * np.sum(c))
+
+
+def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu: float = 0.5,
                settings: GripSettings = GripSettings(), hold_angle: bool = False,
                object_shift_x: float | None = None, guess: GripPrediction | None = None,
                start_rotation: float = 0.0) -> GripPrediction:
-    """The grip of the ellipse (or circle) ``shape``, placed at its pose, by the gripper ``config``
+    """The grip of the ellipse (or circle) or convex polygon ``shape``, placed at its pose, by ``config``
     driven to ``config.stroke + preload`` (length units of the config; preload signed). ``mu``:
     Coulomb friction for F_z = mu N_total (the in-plane grip itself is frictionless). hold_angle:
     keep the object's angle (an object whose rotation is prevented; a circle's never matters).
     object_shift_x: prescribe the object's x displacement from its placed pose (length; the pull-out
     path) instead of leaving it free. guess: a grip of the same gripper and object (same elements)
     to start from. start_rotation: the object's angle the search starts from (rad; a small tilt lets
-    an object leave a symmetric pose that is an unstable equilibrium). Polygons are not supported yet: their corners would need constraints against the
-    finger segments between nodes, not only nodes outside the polygon."""
+    an object leave a symmetric pose that is an unstable equilibrium). A polygon's corners are kept
+    on the zone side of the finger surfaces too, so that they cannot slip between nodes."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
-    if not isinstance(shape, Ellipse):
-        raise ParameterError("shape", type(shape).__name__, "an analytic Ellipse (circle: equal semi-axes)")
+    if isinstance(shape, Polygon):
+        v = np.asarray(shape.vertices, dtype=float)
+        e0, e1 = np.roll(v, -1, axis=0) - v, np.roll(v, -2, axis=0) - np.roll(v, -1, axis=0)
+        cross = e0[:, 0] * e1[:, 1] - e0[:, 1] * e1[:, 0]
+        if v.ndim != 2 or len(v) < 3 or not (np.all(cross > 0) or np.all(cross < 0)):
+            raise ParameterError("shape", "a non-convex polygon", "a convex Polygon")
+    elif not isinstance(shape, Ellipse):
+        raise ParameterError("shape", type(shape).__name__, "an analytic Ellipse (circle: equal semi-axes) or a convex Polygon")
     preload = require_finite("preload", preload)
     mu = require_finite("mu", mu)
     if mu < 0:
@@ -272,7 +377,9 @@ def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float 
         normal = np.array([-math.sin(float(mid.theta)), math.cos(float(mid.theta))])
         towards = np.dot(normal, other.points.mean(axis=0) - np.array([float(mid.x), float(mid.y)]))
         fg.side = 1.0 if towards >= 0 else -1.0
-    circle = abs(shape.semi_axes[0] - shape.semi_axes[1]) <= 1e-12 * max(shape.semi_axes)
+
+    body = _EllipseObject(shape, L) if isinstance(shape, Ellipse) else _PolygonObject(shape, L)
+    circle = isinstance(shape, Ellipse) and abs(shape.semi_axes[0] - shape.semi_axes[1]) <= 1e-12 * max(shape.semi_axes)
     base_pose = np.zeros(3)
     free = [0, 1, 2]
     if circle or hold_angle:
@@ -312,31 +419,36 @@ def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float 
         J[2:4, N:2 * N] = fingers[1].end_jacobian(t1)
         return J / L
 
-    def contact(x):
+    def rows(x):
+        """Constraint values and Jacobian rows: both fingers' nodes, then both fingers' corner rows."""
         t0, t1, pose = unpack(x)
-        out = []
-        for fg, th in zip(fingers, (t0, t1)):
-            p, J = fg.surface(th)
-            out.append(_ellipse_constraint(p, J, pose, shape)[0])
-        return np.concatenate(out)
+        values, blocks = [], []
+        surfaces = [fg.surface(th) for fg, th in zip(fingers, (t0, t1))]
+        for kind in ("nodes", "corners"):
+            for k, (fg, (p, J)) in enumerate(zip(fingers, surfaces)):
+                if kind == "nodes":
+                    g, gth, gpose, _ = body.nodes(p, J, pose)
+                else:
+                    g, gth, gpose, _ = body.corner_rows(p, J, pose, fg.side)
+                block = np.zeros((len(g), n))
+                if len(g):
+                    block[:, k * N:(k + 1) * N] = gth
+                    block[:, 2 * N:] = gpose[:, free] * pose_scale
+                values.append(g)
+                blocks.append(block)
+        return np.concatenate(values), np.vstack(blocks)
+
+    def contact(x):
+        return rows(x)[0]
 
     def contact_jac(x):
-        t0, t1, pose = unpack(x)
-        rows = []
-        for k, (fg, th) in enumerate(zip(fingers, (t0, t1))):
-            p, J = fg.surface(th)
-            _, gth, gpose, _ = _ellipse_constraint(p, J, pose, shape)
-            block = np.zeros((len(p), n))
-            block[:, k * N:(k + 1) * N] = gth
-            block[:, 2 * N:] = gpose[:, free] * pose_scale
-            rows.append(block)
-        return np.vstack(rows)
+        return rows(x)[1]
 
     if guess is not None:
         if len(guess.fingers[0].s) != N + 1:
             raise ParameterError("guess", len(guess.fingers[0].s) - 1, f"a grip with {N} elements per finger")
         thetas = [_element_angles(fg) for fg in guess.fingers]
-        start_pose = np.array([guess.object_pose[0] - shape.center[0], guess.object_pose[1] - shape.center[1],
+        start_pose = np.array([guess.object_pose[0] - body.center0[0], guess.object_pose[1] - body.center0[1],
                                guess.object_pose[2]])
         x0 = np.concatenate([thetas[0], thetas[1], start_pose[free] / pose_scale])
     else:
@@ -367,15 +479,24 @@ def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float 
         raise ConvergenceError(f"grip solve did not converge: {res.message}", kkt)
     t0, t1, pose = unpack(x)
     out = []
+    corner_start = 2 * (N + 1)
     for k, (fg, th) in enumerate(zip(fingers, (t0, t1))):
         p, J = fg.surface(th)
-        _, _, _, gp = _ellipse_constraint(p, J, pose, shape)
+        _, _, _, gp = body.nodes(p, J, pose)
         lk = lam[k * (N + 1):(k + 1) * (N + 1)]
         force = lk[:, None] * gp
+        # a corner pressing on segment (i, i+1) at fraction u: its force, shared by the two nodes
+        _, _, _, info = body.corner_rows(p, J, pose, fg.side)
+        lc = lam[corner_start + k * body.corners: corner_start + (k + 1) * body.corners]
+        for (i, u, nu), lj in zip(info, lc):
+            f = -lj * nu / L
+            force[i] += (1.0 - u) * f
+            force[i + 1] += u * f
         U, _ = fg.energy_and_grad(th)
         out.append(FingerGrip(fg.s, fg.positions(th), fg.node_angles(th), p, force,
                               mu_eq[2 * k: 2 * k + 2].copy(), float(U)))
-    held = Ellipse((shape.center[0] + pose[0], shape.center[1] + pose[1]), shape.semi_axes, shape.angle + pose[2])
+    held = body.held(pose)
+    centre = body.center(pose)
     cm = measure_contact(held, *(_surface_from(o) for o in out), length_scale=L)
     n_total = float(sum(o.normal_force.sum() for o in out))
     carriage = 0.0
@@ -383,7 +504,7 @@ def solve_grip(config: GripperConfig, shape: Ellipse, preload: float, mu: float 
         on_carriage_drive = abs(fg.drive[0] - (L - stroke)) < 1e-12 * L
         carriage += float(o.drive_force[0]) if on_carriage_drive else float(-o.drive_force[0] - o.contact_force[:, 0].sum())
     return GripPrediction(config, shape, preload, stroke, (out[0], out[1]),
-                          (float(held.center[0]), float(held.center[1]), float(pose[2])), n_total, mu * n_total,
+                          (float(centre[0]), float(centre[1]), float(pose[2])), n_total, mu * n_total,
                           carriage, cm.contact_length, cm.contact_lengths, cm.contact_intervals,
                           n_total > 0.0, kkt, int(res.nit), held_shape=held)
 
@@ -448,7 +569,7 @@ def _pull_forces(grip: GripPrediction, mu: float) -> tuple[float, float]:
     return form, friction
 
 
-def pullout(config: GripperConfig, shape: Ellipse, preload: float, mu: float = 0.5,
+def pullout(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu: float = 0.5,
             settings: GripSettings = GripSettings(), steps: int = 20, path: float | None = None,
             grip: GripPrediction | None = None, back: bool = False) -> PulloutCurve:
     """Pull the gripped ``shape`` along -x over ``path`` (default its width along x) in ``steps``
@@ -461,12 +582,17 @@ def pullout(config: GripperConfig, shape: Ellipse, preload: float, mu: float = 0
         raise ParameterError("mu", mu, ">= 0")
     if grip is None:
         grip = solve_grip(config, shape, preload, mu, settings)
-    a, b = shape.semi_axes
-    width = 2.0 * math.hypot(a * math.cos(shape.angle), b * math.sin(shape.angle))
+    if isinstance(shape, Ellipse):
+        a, b = shape.semi_axes
+        width = 2.0 * math.hypot(a * math.cos(shape.angle), b * math.sin(shape.angle))
+    else:
+        width = float(np.ptp(np.asarray(shape.vertices, dtype=float)[:, 0]))
     path = width if path is None else require_finite("path", path)
     if path <= 0:
         raise ParameterError("path", path, "> 0")
-    shift0 = grip.object_pose[0] - shape.center[0]
+    centre0 = np.asarray(shape.center, dtype=float) if isinstance(shape, Ellipse) else \
+        _centroid(np.asarray(shape.vertices, dtype=float))
+    shift0 = grip.object_pose[0] - centre0[0]
     us = np.linspace(0.0, path, steps + 1)
     if back:
         us = np.concatenate([us, us[-2::-1]])

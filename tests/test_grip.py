@@ -4,7 +4,7 @@ the object's balance, the drive force as the stroke derivative of the stored ene
 import numpy as np
 import pytest
 
-from analytic import ParameterError, bend_lines, fit_ellipse
+from analytic import ParameterError, bend_lines, fit_ellipse, measure_contact
 from analytic.grip import GripSettings, solve_grip
 from sim.defaults import default_gripper
 
@@ -117,3 +117,35 @@ def test_pullout_of_a_circle_wider_than_the_opening_says_it_jams(circle):
     assert curve.outcome in ("solver", "base", "jump") and curve.reason
     assert curve.peak > 10 * curve.force[0] and curve.peak == curve.force.max()
     assert np.all(curve.friction_force > 0)
+
+
+@pytest.fixture(scope="module")
+def box():
+    """A box scaled until it touches the load-condition fingers (its corners press on the lens)."""
+    from test_sim_grip import _touching
+
+    return _touching(CFG, [[0.25, -0.1], [0.45, -0.1], [0.45, 0.1], [0.25, 0.1]])
+
+
+def test_polygon_grip_balances_and_its_energy_gives_the_drive_force(box):
+    s = GripSettings(elements=40)
+    g = solve_grip(CFG, box, PRELOAD, settings=s)
+    assert g.loaded and g.kkt_residual <= s.kkt_tol
+    force, moment = g.object_resultant()
+    assert np.hypot(*force) <= tol.GRIP_BALANCE * g.normal_force_total
+    assert abs(moment) <= tol.GRIP_BALANCE * g.normal_force_total * L
+    eps = 1e-5 * L
+    up, down = (solve_grip(CFG, box, PRELOAD + e, settings=s) for e in (eps, -eps))
+    assert (up.strain_energy - down.strain_energy) / (2 * eps) == pytest.approx(-g.drive_force, rel=tol.GRIP_ENERGY_REL)
+    # the corners may not slip between the nodes: no corner lies beyond a finger surface polyline
+    from analytic.contact import Surface
+
+    surfaces = [Surface.from_points(f.surface) for f in g.fingers]
+    assert not measure_contact(g.held_shape, *surfaces, length_scale=L).penetrates
+
+
+def test_non_convex_polygons_are_refused():
+    from analytic import Polygon
+
+    with pytest.raises(ParameterError, match="convex"):
+        solve_grip(CFG, Polygon(np.array([[0, 0], [0.02, 0.02], [0.02, 0], [0, 0.02]])), PRELOAD)

@@ -40,3 +40,20 @@ def test_converged_simulation_agrees_with_the_analytic_grip():
         assert sim.contact_lengths[k] == pytest.approx(contact[k], rel=tol.AGREE_CONTACT_REL)
     assert sim.object_pose[0] == pytest.approx(fine.object_pose[0], abs=tol.AGREE_POSE_L * L)
     assert sim.drive_force == pytest.approx(fine.drive_force, rel=tol.AGREE_DRIVE_REL)
+
+
+@pytest.mark.slow
+def test_converged_simulation_agrees_with_the_analytic_box_grip():
+    """A box whose corners press on the lens: MuJoCo at 160 elements against the analytic grip
+    extrapolated from 80 and 160 elements (measured +1.7%; object x within 2e-5 L)."""
+    from test_sim_grip import _touching
+
+    cfg = default_gripper()
+    L = cfg.finger.length
+    box = _touching(cfg, [[0.25, -0.1], [0.45, -0.1], [0.45, 0.1], [0.25, 0.1]])
+    coarse, fine = (solve_grip(cfg, box, -0.005 * L, settings=GripSettings(elements=n)) for n in (80, 160))
+    n_analytic = fine.normal_force_total + (fine.normal_force_total - coarse.normal_force_total) / 3
+    sim = simulate_grip(cfg, GraspObject(box), SimSettings(elements=160), preload=-0.005 * L, pulls=False)
+    assert sim.normal_force_total == pytest.approx(n_analytic, rel=tol.AGREE_FORCE_REL)
+    assert sim.object_pose[0] == pytest.approx(fine.object_pose[0], abs=tol.AGREE_POSE_L * L)
+    assert sim.drive_force == pytest.approx(fine.drive_force, rel=tol.AGREE_DRIVE_REL)
