@@ -20,7 +20,8 @@ ELEMENTS = {
 }
 """The thesis's elements with default segment positions (fractions of L) and stiffness factor."""
 SHAPES = ("circle", "ellipse")
-"""Object shapes the analytic grip solves (polygons need corner constraints, not there yet)."""
+"""Object shapes a study takes. solve_grip handles convex polygons too, but the ideal rectangle of
+element D (flush on stiff segments) is not converged at the study's resolutions yet."""
 DEFAULT_STUDY = Path(__file__).resolve().parent / "studies" / "default.toml"
 
 
@@ -162,7 +163,7 @@ def parse_study(data: dict, source: str = "") -> Study:
             raise ParameterError(f"{where}.strip", c["strip"], f"one of the [strips] {sorted(strips)}")
         strip = strips[c["strip"]]
         if c["shape"] not in SHAPES:
-            raise ParameterError(f"{where}.shape", c["shape"], f"one of {SHAPES} (polygon grips are not solved yet)")
+            raise ParameterError(f"{where}.shape", c["shape"], f"one of {SHAPES} (no polygons in studies yet)")
         if "element" in c and "reinforcements" in c:
             raise ParameterError(f"{where}.reinforcements", c["reinforcements"], "absent when element is given")
         if "reinforcements" in c:
