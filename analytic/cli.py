@@ -139,14 +139,15 @@ ERRORS = ((ParameterError, 2, "error"), (ConvergenceError, 3, "solver failed"))
 
 
 def guarded(action, errors=ERRORS) -> int:
-    """Run ``action()``; a failure in ``errors`` is printed with its label and gives its exit status."""
+    """Run ``action()`` and return its exit status (None: 0); a failure in ``errors`` is printed
+    with its label and gives that failure's status."""
     try:
-        action()
+        status = action()
     except tuple(kind for kind, _, _ in errors) as err:
         code, label = next((c, lab) for kind, c, lab in errors if isinstance(err, kind))
         print(f"leafgrip: {label}: {err}", file=sys.stderr)
         return code
-    return 0
+    return 0 if status is None else int(status)
 
 
 def run(args) -> int:

@@ -337,6 +337,25 @@ class Polygon:
         closed = np.vstack([self.vertices, self.vertices[:1]])
         return polyline_signed_distance(points, closed)
 
+    @property
+    def centroid(self) -> np.ndarray:
+        """Area centroid (2,) (length)."""
+        v = np.asarray(self.vertices, dtype=float)
+        x, y = v[:, 0], v[:, 1]
+        xn, yn = np.roll(x, -1), np.roll(y, -1)
+        c = x * yn - xn * y
+        return np.array([np.sum((x + xn) * c), np.sum((y + yn) * c)]) / (3.0 * np.sum(c))
+
+    def is_convex(self) -> bool:
+        """Whether the vertices form a strictly convex polygon (K >= 3, finite, turning one way)."""
+        v = np.asarray(self.vertices, dtype=float)
+        if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3 or not np.all(np.isfinite(v)):
+            return False
+        e0 = np.roll(v, -1, axis=0) - v
+        e1 = np.roll(v, -2, axis=0) - np.roll(v, -1, axis=0)
+        cross = e0[:, 0] * e1[:, 1] - e0[:, 1] * e1[:, 0]
+        return bool(np.all(cross > 0) or np.all(cross < 0))
+
 
 def polyline_signed_distance(points, closed) -> np.ndarray:
     """Distance from points (M, 2) to the closed polyline (K, 2) (first = last vertex); negative inside."""

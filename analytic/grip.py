@@ -267,7 +267,7 @@ class _PolygonObject:
     def __init__(self, shape: Polygon, length: float):
         v = np.asarray(shape.vertices, dtype=float)
         self.length = length
-        self.center0 = _centroid(v)
+        self.center0 = shape.centroid
         self.local = v - self.center0
         e = np.roll(v, -1, axis=0) - v
         area2 = np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1])
@@ -328,13 +328,6 @@ class _PolygonObject:
         return self.center0 + pose[:2]
 
 
-def _centroid(v):
-    x, y = v[:, 0], v[:, 1]
-    xn, yn = np.roll(x, -1), np.roll(y, -1)
-    c = x * yn - xn * y
-    return np.array([np.sum((x + xn) * c), np.sum((y + yn) * c)]) / (3.0 * np.sum(c))
-
-
 def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu: float = 0.5,
                settings: GripSettings = GripSettings(), hold_angle: bool = False,
                object_shift_x: float | None = None, guess: GripPrediction | None = None,
@@ -351,10 +344,7 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
     if isinstance(shape, Polygon):
-        v = np.asarray(shape.vertices, dtype=float)
-        e0, e1 = np.roll(v, -1, axis=0) - v, np.roll(v, -2, axis=0) - np.roll(v, -1, axis=0)
-        cross = e0[:, 0] * e1[:, 1] - e0[:, 1] * e1[:, 0]
-        if v.ndim != 2 or len(v) < 3 or not (np.all(cross > 0) or np.all(cross < 0)):
+        if not shape.is_convex():
             raise ParameterError("shape", "a non-convex polygon", "a convex Polygon")
     elif not isinstance(shape, Ellipse):
         raise ParameterError("shape", type(shape).__name__, "an analytic Ellipse (circle: equal semi-axes) or a convex Polygon")
@@ -590,8 +580,7 @@ def pullout(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu:
     path = width if path is None else require_finite("path", path)
     if path <= 0:
         raise ParameterError("path", path, "> 0")
-    centre0 = np.asarray(shape.center, dtype=float) if isinstance(shape, Ellipse) else \
-        _centroid(np.asarray(shape.vertices, dtype=float))
+    centre0 = np.asarray(shape.center, dtype=float) if isinstance(shape, Ellipse) else shape.centroid
     shift0 = grip.object_pose[0] - centre0[0]
     us = np.linspace(0.0, path, steps + 1)
     if back:

@@ -129,9 +129,7 @@ def main(argv=None) -> int:
     if args.command == "simulate":
         return guarded(lambda: _simulate(args), errors)
     if args.command == "validate":
-        status = []
-        code = guarded(lambda: status.append(_validate(args)), errors)
-        return code if code else status[0]
+        return guarded(lambda: _validate(args), errors)
     return run(args)
 
 

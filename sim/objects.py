@@ -33,10 +33,7 @@ class GraspObject:
             v = np.asarray(self.shape.vertices, dtype=float)
             if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3 or not np.all(np.isfinite(v)):
                 raise ParameterError("shape.vertices", np.shape(v), "(K, 2) finite vertices, K >= 3")
-            e0 = np.roll(v, -1, axis=0) - v
-            e1 = np.roll(v, -2, axis=0) - np.roll(v, -1, axis=0)
-            cross = e0[:, 0] * e1[:, 1] - e0[:, 1] * e1[:, 0]
-            if not (np.all(cross > 0) or np.all(cross < 0)):
+            if not self.shape.is_convex():
                 raise ParameterError("shape.vertices", "a non-convex polygon", "a convex polygon")
         elif not isinstance(self.shape, Ellipse):
             raise ParameterError("shape", type(self.shape).__name__, "an analytic Ellipse or Polygon")
@@ -76,12 +73,7 @@ class GraspObject:
         """Centre of the cross-section (area centroid), m."""
         if isinstance(self.shape, Ellipse):
             return np.asarray(self.shape.center, dtype=float)
-        v = np.asarray(self.shape.vertices, dtype=float)
-        x, y = v[:, 0], v[:, 1]
-        xn, yn = np.roll(x, -1), np.roll(y, -1)
-        c = x * yn - xn * y
-        area = 0.5 * np.sum(c)
-        return np.array([np.sum((x + xn) * c), np.sum((y + yn) * c)]) / (6.0 * area)
+        return self.shape.centroid
 
     def outline_local(self) -> np.ndarray:
         """Cross-section vertices (K, 2) relative to ``center``, m (the ellipse as its mesh polygon)."""

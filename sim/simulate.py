@@ -309,6 +309,12 @@ class GripperSim:
                 return f"{rod.name} finger vertex {index - adr} (s = {rod.s[index - adr]:.4g} m)"
         return f"body '{self.gm.object_body}'"
 
+    def timing(self) -> dict:
+        """Steps taken, wall time spent stepping (s), simulated time (s) and their ratio."""
+        simulated = self.steps * self.m.opt.timestep
+        return {"steps": self.steps, "wall_time": self.wall, "simulated_time": simulated,
+                "real_time_factor": simulated / max(self.wall, 1e-12)}
+
     def _report(self, phase, fraction):
         if self.progress is not None:
             self.progress(phase, fraction)
@@ -507,10 +513,7 @@ def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, setting
         if "x" in wanted:
             result.pull_x = _pull_x(sim, result, settings)
             result.pullout_force_x = result.pull_x.peak
-    result.diagnostics["steps"] = sim.steps
-    result.diagnostics["wall_time"] = sim.wall
-    result.diagnostics["simulated_time"] = sim.steps * sim.m.opt.timestep
-    result.diagnostics["real_time_factor"] = result.diagnostics["simulated_time"] / max(sim.wall, 1e-12)
+    result.diagnostics.update(sim.timing())
     return result
 
 
@@ -542,10 +545,7 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
     result = GripResult(config, settings, preload, -sim.named.qpos("drive_x"),
                         (lines[0][0], lines[1][0]), (lines[0][1], lines[1][1]), drive, contacts,
                         delta_c=settings.delta_c_L * L, diagnostics=diag)
-    result.diagnostics["steps"] = sim.steps
-    result.diagnostics["wall_time"] = sim.wall
-    result.diagnostics["simulated_time"] = sim.steps * sim.m.opt.timestep
-    result.diagnostics["real_time_factor"] = result.diagnostics["simulated_time"] / max(sim.wall, 1e-12)
+    result.diagnostics.update(sim.timing())
     if sim.gm.obj is None:
         return result
     pose = sim.object_pose()
@@ -578,8 +578,8 @@ def _pull(sim: GripperSim, axis: int, sign: float, stiffness: float, speed: floa
     """Pull the object's centre through a spring (N/m) whose end starts at the centre and moves
     at ``speed`` (m/s) along ``sign`` * axis ``axis``; sampled every 10 steps until ``stop(moved)``
     or ``duration`` (s). Returns (time, force along the pull, displacement along it, stopped)."""
-    body = sim.gm.object_body
-    x0 = sim.named.xpos(body)[axis]
+    body = sim.m.body(sim.gm.object_body).id
+    x0 = sim.d.xpos[body, axis]
     dt = sim.m.opt.timestep
     steps = int(round(duration / dt))
     times, forces, disp = [], [], []
@@ -587,7 +587,7 @@ def _pull(sim: GripperSim, axis: int, sign: float, stiffness: float, speed: floa
     push = np.zeros(3)
     stopped = False
     for k in range(steps):
-        moved = sign * (sim.named.xpos(body)[axis] - x0)
+        moved = sign * (sim.d.xpos[body, axis] - x0)
         f = stiffness * (speed * (sim.d.time - t0) - moved)
         push[axis] = sign * f
         _object_push(sim, push)
