@@ -312,11 +312,27 @@ def _intersect(p, d, q, e):
     return p + t * d
 
 
+def _far_vertex(v0, line, clearance, zone, tries: int = 200):
+    """The far vertex of a side on ``line`` from ``v0``: the projection of the segment's farthest
+    surface point onto the line, a clearance short of it, moved towards ``v0`` until it lies in the
+    zone (a curved segment's end can lie inside its own line); None when no point does."""
+    t = (line["points"] - v0) @ line["dir"]
+    k = int(np.argmax(np.abs(t)))
+    length = abs(t[k]) - clearance
+    sign = 1.0 if t[k] > 0 else -1.0
+    for f in np.linspace(1.0, 0.0, tries, endpoint=False):
+        v = v0 + sign * f * length * line["dir"]
+        if inside_polygon(v[None, :], zone)[0]:
+            return v
+    return None
+
+
 def fit_triangle(upper: BendLine, lower: BendLine, segments=(None, None), corner_clearance: float | None = None,
                  delta_c: float | None = None, delta_p: float | None = None) -> TriangleFit:
     """The triangle of thesis 5.4 (fig. 5.8-5.9): side L1 along a reinforced segment of the upper
     finger, side L2 along a straight (reinforced) segment of the lower finger, both least-squares lines
-    (eq. 29); V0 where they meet, V1 and V2 a corner clearance short of the far ends of the segments.
+    (eq. 29) moved onto the zone side of their segments' points; V0 where they meet, V1 and V2 on those lines a corner clearance short of the segments'
+    far ends (nearer V0 where a curved segment's end would leave the zone).
     Every pair of segments is tried (or the given ones); the triangle in the zone that crosses no
     finger and has the most contact is returned."""
     if not (isinstance(upper, BendLine) and isinstance(lower, BendLine)):
@@ -328,7 +344,7 @@ def fit_triangle(upper: BendLine, lower: BendLine, segments=(None, None), corner
         raise ParameterError("corner_clearance", clearance, ">= 0")
     zone = check_zone(up, lo)
     lines = []
-    for name, bend, surf, idx in (("upper", upper, up, segments[0]), ("lower", lower, lo, segments[1])):
+    for name, bend, surf, other, idx in (("upper", upper, up, lo, segments[0]), ("lower", lower, lo, up, segments[1])):
         segs = bend.finger.reinforcements
         if not segs:
             raise ParameterError(f"{name}.finger.reinforcements", (), "at least one reinforced segment for a "
@@ -343,7 +359,14 @@ def fit_triangle(upper: BendLine, lower: BendLine, segments=(None, None), corner
             d = pts[-1] - pts[0]
             d = d / np.hypot(*d)
             m, _ = _line_fit(pts)
-            found.append({"index": i, "points": pts, "dir": d, "m": m, "centre": pts.mean(axis=0)})
+            # The side is the segment's supporting line on the zone side: the least-squares line
+            # moved towards the zone until no point of a (slightly curved) segment lies beyond it.
+            centre = pts.mean(axis=0)
+            normal = np.array([-d[1], d[0]])
+            if np.dot(other.points.mean(axis=0) - centre, normal) < 0:
+                normal = -normal
+            centre = centre + max(0.0, float(np.max((pts - centre) @ normal))) * normal
+            found.append({"index": i, "points": pts, "dir": d, "m": m, "centre": centre})
         lines.append(found)
     history, best = [], None
     for a in lines[0]:
@@ -353,17 +376,14 @@ def fit_triangle(upper: BendLine, lower: BendLine, segments=(None, None), corner
             if v0 is None:
                 history.append({**entry, "rejected": "parallel lines"})
                 continue
-            verts = []
-            for ln in (a, b):
-                t = (ln["points"] - v0) @ ln["dir"]
-                far = ln["points"][np.argmax(np.abs(t))]
-                away = (far - v0) / np.hypot(*(far - v0))
-                verts.append(far - clearance * away)
-            tri = np.array([v0, verts[0], verts[1]])
-            probe = tri + (tri.mean(axis=0) - tri) * 1e-6
-            if not np.all(inside_polygon(probe, zone)):
-                history.append({**entry, "rejected": "a vertex outside the gripping zone"})
+            if not inside_polygon(v0[None, :], zone)[0]:
+                history.append({**entry, "rejected": "the lines meet outside the gripping zone"})
                 continue
+            verts = [_far_vertex(v0, ln, clearance, zone) for ln in (a, b)]
+            if verts[0] is None or verts[1] is None:
+                history.append({**entry, "rejected": "no side along the segment fits inside the gripping zone"})
+                continue
+            tri = np.array([v0, verts[0], verts[1]])
             m = measure_contact(Polygon(tri), up, lo, delta_c, delta_p)
             entry.update(contact_length=m.contact_length, min_clearance=m.min_clearance)
             if m.penetrates:
@@ -373,8 +393,9 @@ def fit_triangle(upper: BendLine, lower: BendLine, segments=(None, None), corner
             if best is None or m.contact_length > best[1].contact_length:
                 best = (tri, m, a, b)
     if best is None:
+        tried = "; ".join(f"segments {h['segments']}: {h['rejected']}" for h in history)
         raise ParameterError("upper/lower", "no triangle", "reinforced segments whose lines meet inside the zone "
-                             "and bound a triangle that crosses no finger")
+                             f"and bound a triangle that crosses no finger (tried {tried})")
     tri, m, a, b = best
     G = tri.mean(axis=0)
     slopes = {"L1": a["m"], "L2": b["m"]}
