@@ -331,7 +331,7 @@ class _PolygonObject:
 def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu: float = 0.5,
                settings: GripSettings = GripSettings(), hold_angle: bool = False,
                object_shift_x: float | None = None, guess: GripPrediction | None = None,
-               start_rotation: float = 0.0) -> GripPrediction:
+               start_rotation: float = 0.0, hold_pose: bool = False) -> GripPrediction:
     """The grip of the ellipse (or circle) or convex polygon ``shape``, placed at its pose, by ``config``
     driven to ``config.stroke + preload`` (length units of the config; preload signed). ``mu``:
     Coulomb friction for F_z = mu N_total (the in-plane grip itself is frictionless). hold_angle:
@@ -339,8 +339,11 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
     object_shift_x: prescribe the object's x displacement from its placed pose (length; the pull-out
     path) instead of leaving it free. guess: a grip of the same gripper and object (same elements)
     to start from. start_rotation: the object's angle the search starts from (rad; a small tilt lets
-    an object leave a symmetric pose that is an unstable equilibrium). A polygon's corners are kept
-    on the zone side of the finger surfaces too, so that they cannot slip between nodes."""
+    an object leave a symmetric pose that is an unstable equilibrium). hold_pose: keep the object at
+    its placed pose (x, y and angle; with object_shift_x, x follows that): the object held by
+    friction or a fixture, the finger forces then leave a resultant that the holder supplies
+    (``object_resultant``). A polygon's corners are kept on the zone side of the finger surfaces
+    too, so that they cannot slip between nodes."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
     if isinstance(shape, Polygon):
@@ -371,12 +374,13 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
     body = _EllipseObject(shape, L) if isinstance(shape, Ellipse) else _PolygonObject(shape, L)
     circle = isinstance(shape, Ellipse) and abs(shape.semi_axes[0] - shape.semi_axes[1]) <= 1e-12 * max(shape.semi_axes)
     base_pose = np.zeros(3)
-    free = [0, 1, 2]
-    if circle or hold_angle:
+    free = [] if hold_pose else [0, 1, 2]
+    if (circle or hold_angle) and 2 in free:
         free.remove(2)
     if object_shift_x is not None:
         base_pose[0] = require_finite("object_shift_x", object_shift_x)
-        free.remove(0)
+        if 0 in free:
+            free.remove(0)
     free = np.array(free, dtype=int)
     nq = len(free)
     n = 2 * N + nq
@@ -499,6 +503,11 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
                           n_total > 0.0, kkt, int(res.nit), held_shape=held)
 
 
+def _shape_change(a: GripPrediction, b: GripPrediction) -> float:
+    """Largest node displacement between two grips of the same fingers (length)."""
+    return max(float(np.max(np.hypot(*(fa.points - fb.points).T))) for fa, fb in zip(a.fingers, b.fingers))
+
+
 def _element_angles(f: FingerGrip) -> np.ndarray:
     """Element angles of a solved finger from its node positions."""
     d = np.diff(f.points, axis=0)
@@ -519,9 +528,10 @@ class PulloutCurve:
     frictionless fingers exert against the motion; ``friction_force``: mu times the normal forces'
     components along the motion (Coulomb sliding at every contact, evaluated on the frictionless
     equilibrium); ``force`` the sum (force needed to pull), ``normal_force`` N_total along the path.
-    ``peak`` = max(force) = F_x. ``outcome``: "path end", "released" (the contact faded out), "base"
-    (the object reached the base supports: it cannot leave through an opening narrower than itself),
-    "jump" (all contact lost at once under load: the fingers snapped to another equilibrium) or
+    ``peak`` = max(force) = F_x. ``outcome``: "path end", "released" (the contact faded out, or the
+    object came free while the fingers moved less than two steps), "base" (the object reached the
+    base supports: it cannot leave through an opening narrower than itself), "jump" (all contact lost
+    at once under load and the fingers moved more: they snapped to another equilibrium) or
     "solver" (the grip could not be followed); ``reason`` says why."""
 
     displacement: np.ndarray
@@ -561,17 +571,18 @@ def _pull_forces(grip: GripPrediction, mu: float) -> tuple[float, float]:
 
 def pullout(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu: float = 0.5,
             settings: GripSettings = GripSettings(), steps: int = 20, path: float | None = None,
-            grip: GripPrediction | None = None, back: bool = False) -> PulloutCurve:
+            grip: GripPrediction | None = None, back: bool = False, hold_pose: bool = False) -> PulloutCurve:
     """Pull the gripped ``shape`` along -x over ``path`` (default its width along x) in ``steps``
     quasi-static steps, solving the grip at each (``solve_grip`` with the object's x prescribed).
-    ``back``: then return along the same steps (for the reversibility check; the curve holds both)."""
+    ``back``: then return along the same steps (for the reversibility check; the curve holds both).
+    ``hold_pose``: the object's y and angle stay at the placed pose (an object held by a fixture)."""
     if not isinstance(steps, int) or steps < 1:
         raise ParameterError("steps", steps, "an integer >= 1")
     mu = require_finite("mu", mu)
     if mu < 0:
         raise ParameterError("mu", mu, ">= 0")
     if grip is None:
-        grip = solve_grip(config, shape, preload, mu, settings)
+        grip = solve_grip(config, shape, preload, mu, settings, hold_pose=hold_pose)
     if isinstance(shape, Ellipse):
         a, b = shape.semi_axes
         width = 2.0 * math.hypot(a * math.cos(shape.angle), b * math.sin(shape.angle))
@@ -587,11 +598,13 @@ def pullout(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu:
         us = np.concatenate([us, us[-2::-1]])
     disp, forms, frictions, normals = [], [], [], []
     outcome, reason, prev = "path end", "", grip
+    last = grip
     bases = [np.array([f.points[0, 0], f.points[0, 1]]) for f in grip.fingers]
     for u in us:
         if u > 0 or disp:
             try:
-                prev = solve_grip(config, shape, preload, mu, settings, object_shift_x=shift0 - u, guess=prev)
+                prev = solve_grip(config, shape, preload, mu, settings, object_shift_x=shift0 - u, guess=prev,
+                                  hold_pose=hold_pose)
             except ConvergenceError as err:
                 outcome, reason = "solver", str(err)
                 break
@@ -601,7 +614,7 @@ def pullout(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu:
         frictions.append(friction)
         normals.append(prev.normal_force_total)
         if len(disp) > 1 and not prev.loaded:
-            if normals[-2] > 0.05 * max(normals):
+            if normals[-2] > 0.05 * max(normals) and _shape_change(last, prev) > 2.0 * (us[1] - us[0]):
                 outcome = "jump"
                 reason = (f"all contact lost at once after N_total = {normals[-2]:.4g}: the fingers jumped to "
                           "another equilibrium, which a quasi-static pull cannot follow")
@@ -610,6 +623,7 @@ def pullout(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu:
             else:
                 outcome = "released"
             break
+        last = prev
         held = prev.held_shape
         if min(float(held.signed_distance(p[None, :])[0]) for p in bases) <= 0.0:
             outcome, reason = "base", "the object reached the base supports"

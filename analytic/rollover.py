@@ -116,3 +116,47 @@ def non_rollover(vertices, loads, base_load: int, mu: float) -> RolloverCheck:
     balance = moment + applied * arm
     return RolloverCheck(G, moment, lever, needed, available, available - abs(needed), balance,
                          [q.center_of_pressure for q in loads], available - abs(needed) >= 0.0)
+
+
+def _distance_to_side(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    ab = b - a
+    u = np.clip(((points - a) @ ab) / float(ab @ ab), 0.0, 1.0)
+    return np.hypot(*(points - (a + u[:, None] * ab)).T)
+
+
+def triangle_rollover(vertices, loads, base_load: int, mu: float) -> RolloverCheck:
+    """Eq. 33 for a held triangle whose base is the side that the load ``loads[base_load]`` presses
+    on (the side nearest its points, weighted by force): ``non_rollover`` with the vertices ordered
+    so that the base comes first."""
+    v = np.asarray(vertices, dtype=float)
+    if v.shape != (3, 2):
+        raise ParameterError("vertices", v.shape, "three (x, y) vertices")
+    loads = list(loads)
+    if not 0 <= base_load < len(loads) or not isinstance(loads[base_load], ContactLoad):
+        raise ParameterError("base_load", base_load, f"the index of a ContactLoad below {len(loads)}")
+    q = loads[base_load]
+    w = np.hypot(*q.forces.T)
+    w = w if w.sum() > 0 else np.ones(len(w))
+    cost = [float(np.sum(w * _distance_to_side(q.points, v[i], v[(i + 1) % 3]))) for i in range(3)]
+    i = int(np.argmin(cost))
+    return non_rollover(v[[i, (i + 1) % 3, (i + 2) % 3]], loads, base_load, mu)
+
+
+def grip_rollover(grip, mu: float, base_finger: int = 1) -> RolloverCheck:
+    """Eq. 33 on the contact forces of an analytic grip (``analytic.solve_grip`` of a triangle; use
+    ``hold_pose=True``: a free, frictionless triangle turns until its moment vanishes). The base is
+    the side on finger ``base_finger`` (1: the lower finger, the thesis's straight one)."""
+    shape = getattr(grip, "held_shape", None)
+    vertices = np.asarray(getattr(shape, "vertices", np.zeros((0, 2))), dtype=float)
+    if vertices.shape != (3, 2):
+        raise ParameterError("grip", type(shape).__name__, "the grip of a triangle (a Polygon of 3 vertices)")
+    if base_finger not in (0, 1):
+        raise ParameterError("base_finger", base_finger, "0 (upper) or 1 (lower)")
+    loads = []
+    for f in grip.fingers:
+        on = f.normal_force > 0.0
+        if np.any(on):
+            loads.append(ContactLoad(f.surface[on], -f.contact_force[on]))
+        else:
+            loads.append(ContactLoad(f.surface[:1], np.zeros((1, 2))))
+    return triangle_rollover(vertices, loads, base_finger, mu)

@@ -163,6 +163,10 @@ class GripperModel:
         return self.config.finger.length
 
 
+HELD_JOINTS = ("object_x", "object_y", "object_yaw")
+"""The object's in-plane joints, locked at their placed values when the grip holds its pose."""
+
+
 def _slide(body, name, axis):
     return body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis)
 
@@ -273,8 +277,10 @@ def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: S
     for name, axis in (("object_x", [1, 0, 0]), ("object_y", [0, 1, 0]), ("object_z", [0, 0, 1])):
         _slide(body, name, axis)
     body.add_joint(name="object_yaw", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
-    lock = _joint_equality(spec, "object_z_lock", "object_z", settings)
-    lock.active = False
+    # Locks, off unless used: z while pulling along -x; x, y and yaw hold the object at its placed
+    # pose (a fixture, or friction the in-plane model leaves out) when the grip is solved so.
+    for joint in ("object_z", *HELD_JOINTS):
+        _joint_equality(spec, f"{joint}_lock", joint, settings).active = False
     kind = obj.kind
     geom = body.add_geom(default=spec.find_default("object"), name="object")
     area = polygon_area(obj.outline_local())

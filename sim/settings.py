@@ -6,6 +6,7 @@ says ``_L`` (so one set of settings serves every strip size), everything else SI
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from analytic.contact import DELTA_C
@@ -45,8 +46,10 @@ class SimSettings:
     clear_margin_L: the object is placed at a stroke where both surfaces clear it by this (L).
     Pull tests: the object is pulled through a spring (pull_stiffness N/m; None: 20 N_total / L)
     whose end moves at constant speed. Along z the speed makes the force ramp at pull_z_rate N/s
-    (None: 0.5 mu N_total per s) and the object has slipped once it moved slip_distance_L (L);
-    MuJoCo's friction is regularised, so the measured force depends on this rate. Along -x the
+    (None: 0.5 mu N_total per s) until the object has slid slide_window_L[1] (L); F_z is the
+    time-mean pull force while it slides through slide_window_L (L): MuJoCo's friction is
+    regularised, so the object creeps before it slides and the force at any one slip distance
+    depends on the rate, while the steady sliding force is the friction capacity. Along -x the
     end moves at pull_x_speed_L (L/s) over pull_x_path_L (L; None: the object's extent along x
     plus 0.1 L) and the peak force is reported.
     """
@@ -72,7 +75,7 @@ class SimSettings:
     clear_margin_L: float = 2e-3
     pull_stiffness: float | None = None
     pull_z_rate: float | None = None
-    slip_distance_L: float = 5e-3
+    slide_window_L: tuple[float, float] = (0.01, 0.02)
     pull_z_time_limit: float = 8.0
     pull_x_speed_L: float = 0.05
     pull_x_path_L: float | None = None
@@ -84,7 +87,7 @@ class SimSettings:
             raise ParameterError("elements", self.elements, f"between {MIN_ELEMENTS} and {MAX_ELEMENTS}")
         for name in ("timestep", "mass_scale", "object_mass_scale", "constraint_timeconst", "contact_timeconst", "ramp_time",
                      "settle_speed_L", "settle_time_limit", "max_penetration_t", "max_edge_strain",
-                     "max_support_error_L", "delta_c_L", "clear_margin_L", "slip_distance_L",
+                     "max_support_error_L", "delta_c_L", "clear_margin_L",
                      "pull_z_time_limit", "pull_x_speed_L"):
             object.__setattr__(self, name, _positive(name, getattr(self, name)))
         if self.timestep > 1e-2:
@@ -103,6 +106,11 @@ class SimSettings:
         for name in ("settle_steps", "measure_steps"):
             if not isinstance(getattr(self, name), int) or getattr(self, name) < 1:
                 raise ParameterError(name, getattr(self, name), "an integer >= 1")
+        window = tuple(self.slide_window_L) if isinstance(self.slide_window_L, (tuple, list)) else ()
+        window = tuple(float(v) for v in window if isinstance(v, (int, float)) and not isinstance(v, bool))
+        if len(window) != 2 or not all(map(math.isfinite, window)) or not 0.0 < window[0] < window[1] <= 0.1:
+            raise ParameterError("slide_window_L", self.slide_window_L, "(start, end) with 0 < start < end <= 0.1")
+        object.__setattr__(self, "slide_window_L", window)
         for name in ("pull_z_rate", "pull_stiffness", "pull_x_path_L"):
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, _positive(name, getattr(self, name)))

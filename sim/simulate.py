@@ -21,7 +21,7 @@ from analytic.errors import ConvergenceError, ParameterError, require_finite
 from analytic.gripper import GripperConfig, bend_lines
 
 from .errors import SimulationError
-from .model import FingerRod, GripperModel, build_model, inertia_about_z
+from .model import HELD_JOINTS, FingerRod, GripperModel, build_model, inertia_about_z
 from .named import Named, flex_id
 from .objects import GraspObject
 from .settings import SimSettings
@@ -59,19 +59,20 @@ class Contacts:
 @dataclass
 class PullTest:
     """A pull test: ``force`` (N) against ``displacement`` of the object (m) at ``time`` (s simulated);
-    ``peak``: the reported force (N); ``criterion``: how it was found; ``rate``: N/s or m/s of the ramp."""
+    ``value``: the reported force (N; F_z: the mean sliding force, F_x: the peak); ``criterion``: how
+    it was found; ``rate``: N/s or m/s of the ramp; ``left_grip``: the object slid (z) or came out (x)."""
 
     direction: str
     time: np.ndarray
     force: np.ndarray
     displacement: np.ndarray
-    peak: float
+    value: float
     criterion: str
     rate: float
     left_grip: bool
 
     def to_dict(self) -> dict:
-        return {"direction": self.direction, "peak": self.peak, "criterion": self.criterion, "rate": self.rate,
+        return {"direction": self.direction, "value": self.value, "criterion": self.criterion, "rate": self.rate,
                 "left_grip": self.left_grip, "time": self.time.tolist(), "force": self.force.tolist(),
                 "displacement": self.displacement.tolist()}
 
@@ -87,8 +88,12 @@ class GripResult:
     contact of the simulated surfaces (centreline offset by t/2, interpolated between vertices)
     within ``delta_c`` of the object at its simulated pose. contact_extent: per finger, the arc-length
     extent of the force-carrying contacts. normal_force_total: sum of the contact normal forces.
-    holding_force_z, pullout_force_x: the pull tests' peaks (None without an object or when not run).
-    object_pose: (x, y, angle) of the object's centre (None without one). diagnostics: constraint
+    holding_force_z: the z pull's mean sliding force (the largest force, a lower bound, when
+    pull_z.left_grip is False: it did not slide in time); pullout_force_x: the -x pull's peak (None
+    without an object or when not run).
+    object_pose: (x, y, angle) of the object's centre (None without one). holder_force: (Fx, Fy, Mz)
+    (N, N m about the object's centre) that the locks exert on an object whose pose is held
+    (None when it is free). diagnostics: constraint
     errors, penetration, settling, wall time and real-time factor.
     """
 
@@ -110,6 +115,7 @@ class GripResult:
     pull_z: PullTest | None = None
     pull_x: PullTest | None = None
     object_pose: tuple[float, float, float] | None = None
+    holder_force: tuple[float, float, float] | None = None
     delta_c: float = 0.0
     diagnostics: dict = field(default_factory=dict)
 
@@ -121,6 +127,7 @@ class GripResult:
             "contact_extent": list(self.contact_extent), "normal_force_total": self.normal_force_total,
             "holding_force_z": self.holding_force_z, "pullout_force_x": self.pullout_force_x,
             "object_pose": None if self.object_pose is None else list(self.object_pose),
+            "holder_force": None if self.holder_force is None else list(self.holder_force),
             "contacts": len(self.contacts), "delta_c": self.delta_c, "diagnostics": self.diagnostics,
         }
 
@@ -171,6 +178,7 @@ class GripperSim:
             own = np.array([m.body_mass[b]] * 3 + [inertia_about_z(m, b)])
             self.object_drag[self.object_dofs] = g * (own + arm)
         self.drag = self.finger_drag.copy()
+        self.held = False
 
     # -- state -------------------------------------------------------------------------------
     def start_from(self, config: GripperConfig, stroke: float) -> None:
@@ -200,6 +208,13 @@ class GripperSim:
             for j in ("object_x", "object_y", "object_z", "object_yaw"):
                 nm.set_qpos(j, 0.0)
         mujoco.mj_forward(self.m, self.d)
+
+    def hold_object(self, on: bool) -> None:
+        """Lock (or free) the object's x, y and yaw at their current values."""
+        self.held = on
+        for j in HELD_JOINTS:
+            self.named.set_target(f"{j}_lock", self.named.qpos(j))
+            self.d.eq_active[self.named.eq_id(f"{j}_lock")] = int(on)
 
     def set_object_contact(self, on: bool) -> None:
         self.m.geom_conaffinity[self.m.geom(self.gm.object_geom).id] = 1 if on else 0
@@ -372,6 +387,16 @@ class GripperSim:
         c, nm = self.gm.obj.center, self.named
         return float(c[0] + nm.qpos("object_x")), float(c[1] + nm.qpos("object_y")), nm.qpos("object_yaw")
 
+    def touching(self) -> bool:
+        """Whether any finger touches the object (a contact at or below zero distance)."""
+        if self.gm.object_geom is None:
+            return False
+        og = self.m.geom(self.gm.object_geom).id
+        c = self.d.contact
+        if self.d.ncon == 0:
+            return False
+        return bool(np.any(((c.geom[:, 0] == og) | (c.geom[:, 1] == og)) & (c.dist <= 0.0)))
+
     def contacts(self) -> Contacts:
         m, d = self.m, self.d
         if self.gm.object_geom is None:
@@ -453,11 +478,13 @@ def clear_stroke(config: GripperConfig, obj: GraspObject, margin: float) -> floa
 
 
 def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, settings: SimSettings = SimSettings(),
-                  preload: float = 0.0, pulls=True, progress=None, recorder=None) -> GripResult:
+                  preload: float = 0.0, pulls=True, progress=None, recorder=None, hold_pose: bool = False) -> GripResult:
     """Simulate the gripper of ``config`` (SI units): the load condition at ``config.stroke`` when
     ``obj`` is None, else the grip of ``obj`` at the stroke ``config.stroke + preload`` (m) and the
     pull tests ``pulls``: True for both, False for none, or a collection of "z" and "x". ``progress(phase, fraction)`` is called during long phases;
-    ``recorder`` (sim.render.ClipRecorder) captures frames."""
+    ``recorder`` (sim.render.ClipRecorder) captures frames. ``hold_pose``: lock the object's x, y
+    and yaw at its placed pose through the grip and the z pull (the -x pull frees x): the grip of an
+    object held by a fixture or by friction, compared with ``analytic.solve_grip(hold_pose=True)``."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
     preload = require_finite("preload", preload)
@@ -491,7 +518,10 @@ def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, setting
     diag["settle_time_load"] = sim.settle("load-condition settle")
     sim.check_branch("the stroke ramp")
     if obj is None:
+        if hold_pose:
+            raise ParameterError("hold_pose", hold_pose, "False without an object")
         return _measure(sim, config, settings, 0.0, diag)
+    sim.hold_object(bool(hold_pose))
     diag["placement_stroke"] = first
     diag["placed_clear"] = first != config.stroke
     sim.set_object_contact(True)
@@ -508,11 +538,11 @@ def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, setting
         state = sim.snapshot()
         if "z" in wanted:
             result.pull_z = _pull_z(sim, result, settings)
-            result.holding_force_z = result.pull_z.peak
+            result.holding_force_z = result.pull_z.value
             sim.restore(state)
         if "x" in wanted:
-            result.pull_x = _pull_x(sim, result, settings)
-            result.pullout_force_x = result.pull_x.peak
+            result.pull_x = (_pull_x_held if sim.held else _pull_x)(sim, result, settings)
+            result.pullout_force_x = result.pull_x.value
     result.diagnostics.update(sim.timing())
     return result
 
@@ -550,6 +580,8 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
         return result
     pose = sim.object_pose()
     result.object_pose = pose
+    if sim.held:
+        result.holder_force = tuple(float(sim.named.eq_force(f"{j}_lock").sum()) for j in HELD_JOINTS)
     c = sim.gm.obj.center
     placed = sim.gm.obj.placed(pose[0] - c[0], pose[1] - c[1], pose[2])
     up, lo = sim.surfaces()
@@ -567,6 +599,14 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
     result.normal_force_total = float(np.mean(normal_samples))
     result.diagnostics["normal_force_std"] = float(np.std(normal_samples))
     return result
+
+
+RELEASE_STEPS = 50
+"""Steps without any finger-object contact after which a pulled object counts as released."""
+JAM_FORCE = 10.0
+"""A held object's x pull stops once its force passes this many times the grip's N_total: the
+object is jammed (pushing a prescribed pose on into the fingers only builds force until they
+buckle away, which the quasi-static comparison cannot follow)."""
 
 
 def _object_push(sim: GripperSim, force: np.ndarray) -> None:
@@ -614,26 +654,29 @@ def _pull_stiffness(sim: GripperSim, grip: GripResult) -> float:
 
 
 def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest:
-    """Out-of-plane holding force: the spring force at which the object has slipped
-    slip_distance_L * L along +z."""
+    """Out-of-plane holding force: the time-mean spring force while the object slides through
+    slide_window_L along +z (the sliding force equals the friction capacity; the force before it,
+    while the object creeps, depends on the ramp rate)."""
     mu = sim.gm.obj.friction
     rate = settings.pull_z_rate or 0.5 * max(mu, 0.05) * grip.normal_force_total
     k = _pull_stiffness(sim, grip)
-    slip = settings.slip_distance_L * sim.L
-    t, f, x, stopped = _pull(sim, 2, +1.0, k, rate / k, settings.pull_z_time_limit, lambda moved: moved > slip,
+    start, end = (w * sim.L for w in settings.slide_window_L)
+    t, f, x, stopped = _pull(sim, 2, +1.0, k, rate / k, settings.pull_z_time_limit, lambda moved: moved > end,
                              "z pull")
-    if not stopped:
-        raise SimulationError(f"the object did not slip along z within {settings.pull_z_time_limit:g} s "
-                              f"(force reached {f[-1]:.3g} N)", "the z pull",
-                              "raise pull_z_time_limit or pull_z_rate", float(f[-1]))
-    return PullTest("+z", t, f, x, float(f.max()), f"largest spring force until the object moved {slip:.3g} m "
-                    "along z", rate, True)
+    sliding = (x > start) & (x <= end)
+    if not stopped or np.count_nonzero(sliding) < 2:
+        return PullTest("+z", t, f, x, float(f.max()), f"did not slide {end:.3g} m along z within "
+                        f"{settings.pull_z_time_limit:g} s: the largest force, a lower bound (raise pull_z_time_limit "
+                        "or pull_z_rate)", rate, False)
+    return PullTest("+z", t, f, x, float(np.mean(f[sliding])),
+                    f"mean spring force while the object slid from {start:.3g} to {end:.3g} m along z", rate, True)
 
 
 def _pull_x(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest:
     """Axial pull-out force: the peak spring force while the spring end moves along -x over the
     path, the object held at its z (the pull is in the plane); the object has left the grip once
-    its right edge is past the base (x < -0.02 L)."""
+    its right edge is past the base (x < -0.02 L) or once no finger has touched it for
+    RELEASE_STEPS steps (released inside the lens)."""
     L, obj = sim.L, sim.gm.obj
     speed = settings.pull_x_speed_L * L
     path = (settings.pull_x_path_L * L) if settings.pull_x_path_L else obj.extent_x() + 0.1 * L
@@ -641,10 +684,60 @@ def _pull_x(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
     lock = sim.named.eq_id("object_z_lock")
     sim.named.set_target("object_z_lock", sim.named.qpos("object_z"))
     sim.d.eq_active[lock] = 1
-    t, f, x, left = _pull(sim, 0, -1.0, _pull_stiffness(sim, grip), speed, path / speed,
-                          lambda moved: right_edge - moved < -0.02 * L, "x pull")
+    untouched = [0]
+    how = {"out": "its right edge passed the base"}
+
+    def stop(moved):
+        untouched[0] = 0 if sim.touching() else untouched[0] + 1
+        if untouched[0] >= RELEASE_STEPS:
+            how["out"] = "released: no finger touched it"
+            return True
+        return right_edge - moved < -0.02 * L
+
+    t, f, x, left = _pull(sim, 0, -1.0, _pull_stiffness(sim, grip), speed, path / speed, stop, "x pull")
     sim.d.eq_active[lock] = 0
     return PullTest("-x", t, f, x, float(f.max()) if len(f) else 0.0,
-                    "peak spring force over the path" + ("" if left else " (object still held at the end: "
-                                                          "a lower bound)"),
+                    "peak spring force over the path" + (f" ({how['out']})" if left else " (object still held at "
+                                                          "the end: a lower bound)"),
                     speed, bool(left))
+
+
+def _pull_x_held(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest:
+    """Axial pull-out of an object whose pose is held: the x lock's target moves along -x at the
+    pull speed over the path (y, yaw and z stay locked) and the pull force is the lock's force
+    along -x; the object has left once its right edge is past the base or no finger has touched
+    it for RELEASE_STEPS steps."""
+    L, obj = sim.L, sim.gm.obj
+    speed = settings.pull_x_speed_L * L
+    path = (settings.pull_x_path_L * L) if settings.pull_x_path_L else obj.extent_x() + 0.1 * L
+    right_edge = sim.named.xpos(sim.gm.object_body)[0] + 0.5 * obj.extent_x()
+    dt = sim.m.opt.timestep
+    steps = int(round(path / speed / dt))
+    q0 = sim.named.target("object_x_lock")
+    times, forces, disp = [], [], []
+    untouched, left, how = 0, False, ""
+    for k in range(steps):
+        moved = speed * (k + 1) * dt
+        sim.named.set_target("object_x_lock", q0 - moved)
+        sim.step()
+        untouched = 0 if sim.touching() else untouched + 1
+        if k % 10 == 0:
+            times.append((k + 1) * dt)
+            forces.append(-float(sim.named.eq_force("object_x_lock").sum()))
+            disp.append(q0 - sim.named.qpos("object_x"))
+        if k % 200 == 0:
+            sim.check_warnings("x pull")
+            sim._report("x pull", k / steps)
+        if untouched >= RELEASE_STEPS or right_edge - moved < -0.02 * L:
+            left = True
+            how = "released: no finger touched it" if untouched >= RELEASE_STEPS else "its right edge passed the base"
+            break
+        if forces and forces[-1] > JAM_FORCE * grip.normal_force_total:
+            how = f"jammed: the pull force passed {JAM_FORCE:g} N_total, a lower bound"
+            break
+    sim.check_warnings("x pull")
+    f = np.array(forces)
+    return PullTest("-x", np.array(times), f, np.array(disp), float(max(f.max(), 0.0)) if len(f) else 0.0,
+                    "peak lock force along -x over the path, x prescribed" + (f" ({how})" if how else
+                                                                              " (object still held at the end)"),
+                    speed, left)

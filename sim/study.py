@@ -10,7 +10,7 @@ from pathlib import Path
 
 from analytic.errors import ParameterError
 from analytic.finger import Finger, Reinforcement
-from analytic.gripper import GripperConfig
+from analytic.gripper import GripperConfig, LowerFinger
 
 ELEMENTS = {
     "A": (),
@@ -19,9 +19,14 @@ ELEMENTS = {
     "D": ((0.1, 0.3, 50.0), (0.4, 0.6, 50.0), (0.7, 0.9, 50.0)),
 }
 """The thesis's elements with default segment positions (fractions of L) and stiffness factor."""
-SHAPES = ("circle", "ellipse")
-"""Object shapes a study takes. solve_grip handles convex polygons too, but the ideal rectangle of
-element D (flush on stiff segments) is not converged at the study's resolutions yet."""
+SHAPES = ("circle", "ellipse", "rectangle", "triangle")
+"""Object shapes a study takes: the ideal object of each family (analytic.fit_ellipse,
+fit_rectangle, fit_triangle)."""
+POSES = ("free", "held")
+"""How the object sits in the grip: "free" in the plane (its pose found by both solvers) or "held"
+at its fitted pose (by a fixture, or by the friction that the in-plane grip leaves out; both
+solvers then report the force the holder supplies)."""
+RECTANGLE_GRIPS = ("transposed", "symmetric", "parallel")
 DEFAULT_STUDY = Path(__file__).resolve().parent / "studies" / "default.toml"
 
 
@@ -65,6 +70,8 @@ class Case:
     strip: Strip
     friction: float = 0.5
     object_density: float = 1200.0
+    pose: str = "free"
+    rectangle_grip: str = "symmetric"
 
 
 @dataclass(frozen=True)
@@ -82,7 +89,8 @@ class Study:
 _STUDY_KEYS = {"elements", "convergence_elements", "analytic_elements", "pullout_steps", "clips"}
 _STRIP_KEYS = {"width", "thickness", "length", "youngs_modulus", "density", "yield_strength"}
 _CASE_KEYS = {"name", "model", "y0", "phi0", "stroke", "element", "reinforcements", "arrangement", "shape",
-              "preloads", "strip", "friction", "object_density"}
+              "preloads", "strip", "friction", "object_density", "pose", "rectangle_grip", "lower"}
+_LOWER_KEYS = {"model", "y0", "phi0", "element", "reinforcements", "branch", "base_side"}
 _REQUIRED_CASE = {"name", "model", "y0", "stroke", "shape", "preloads", "strip"}
 
 
@@ -164,19 +172,7 @@ def parse_study(data: dict, source: str = "") -> Study:
         strip = strips[c["strip"]]
         if c["shape"] not in SHAPES:
             raise ParameterError(f"{where}.shape", c["shape"], f"one of {SHAPES} (no polygons in studies yet)")
-        if "element" in c and "reinforcements" in c:
-            raise ParameterError(f"{where}.reinforcements", c["reinforcements"], "absent when element is given")
-        if "reinforcements" in c:
-            try:
-                segs = tuple(Reinforcement(*r) for r in c["reinforcements"])
-            except (TypeError, ParameterError) as err:
-                raise ParameterError(f"{where}.reinforcements", c["reinforcements"],
-                                     "a list of [start, end, factor]", str(err)) from None
-        else:
-            element = c.get("element", "A")
-            if element not in ELEMENTS:
-                raise ParameterError(f"{where}.element", element, f"one of {sorted(ELEMENTS)}")
-            segs = tuple(Reinforcement(*r) for r in ELEMENTS[element])
+        segs = _segments(c, where)
         y0 = _number(c, "y0", where, 0.0, 0.5)
         stroke = _number(c, "stroke", where, 0.0, 0.6, lo_open=True)
         preloads = c["preloads"]
@@ -191,17 +187,70 @@ def parse_study(data: dict, source: str = "") -> Study:
             raise ParameterError(f"{where}.phi0", c["phi0"], "absent for the clamped-pinned model")
         friction = _number(c, "friction", where, 0.0, 2.0) if "friction" in c else 0.5
         density = _number(c, "object_density", where, 0.0, None, lo_open=True) if "object_density" in c else 1200.0
+        pose = c.get("pose", "free")
+        if pose not in POSES:
+            raise ParameterError(f"{where}.pose", pose, f"one of {POSES}")
+        rect_grip = c.get("rectangle_grip", "symmetric")
+        if rect_grip not in RECTANGLE_GRIPS:
+            raise ParameterError(f"{where}.rectangle_grip", rect_grip, f"one of {RECTANGLE_GRIPS}")
+        if "rectangle_grip" in c and c["shape"] != "rectangle":
+            raise ParameterError(f"{where}.rectangle_grip", rect_grip, "absent unless shape = \"rectangle\"")
         L = strip.length
+        arrangement = c.get("arrangement", "symmetric")
+        lower = None
+        if ("lower" in c) != (arrangement == "custom"):
+            raise ParameterError(f"{where}.lower", c.get("lower"), "a [cases.lower] table exactly when "
+                                 "arrangement = \"custom\"")
+        if "lower" in c:
+            lower = _lower_finger(c["lower"], f"{where}.lower", strip)
         try:
             config = GripperConfig(model=c["model"], y0=y0 * L, stroke=stroke * L, finger=strip.finger(segs),
-                                   phi0=phi0, arrangement=c.get("arrangement", "symmetric"))
+                                   phi0=phi0, arrangement=arrangement, lower=lower)
             for p in preloads:
                 config.with_stroke(config.stroke + p * L)
         except ParameterError as err:
             raise ParameterError(f"{where}.{_case_key(err.parameter)}", err.value, err.bound,
                                  "infeasible geometry") from None
-        cases.append(Case(name, config, c["shape"], tuple(p * L for p in preloads), strip, friction, density))
+        cases.append(Case(name, config, c["shape"], tuple(p * L for p in preloads), strip, friction, density, pose,
+                          rect_grip))
     return Study(tuple(cases), elements, conv, ana, steps, clips, targets, source)
+
+
+def _segments(c: dict, where: str) -> tuple[Reinforcement, ...]:
+    """The reinforced segments of a case or lower-finger table: ``element`` (A-D) or ``reinforcements``."""
+    if "element" in c and "reinforcements" in c:
+        raise ParameterError(f"{where}.reinforcements", c["reinforcements"], "absent when element is given")
+    if "reinforcements" in c:
+        try:
+            return tuple(Reinforcement(*r) for r in c["reinforcements"])
+        except (TypeError, ParameterError) as err:
+            raise ParameterError(f"{where}.reinforcements", c["reinforcements"],
+                                 "a list of [start, end, factor]", str(err)) from None
+    element = c.get("element", "A")
+    if element not in ELEMENTS:
+        raise ParameterError(f"{where}.element", element, f"one of {sorted(ELEMENTS)}")
+    return tuple(Reinforcement(*r) for r in ELEMENTS[element])
+
+
+def _lower_finger(table, where: str, strip: Strip) -> LowerFinger:
+    """The lower finger of a custom arrangement, on the case's strip (y0 in L, phi0 in degrees)."""
+    if not isinstance(table, dict):
+        raise ParameterError(where, table, "a table of the lower finger's model, y0, phi0, element")
+    _unknown(table, _LOWER_KEYS, where)
+    for key in ("model", "y0"):
+        if key not in table:
+            raise ParameterError(f"{where}.{key}", None, "given", "missing value")
+    y0 = _number(table, "y0", where, 0.0, 0.5)
+    phi0 = None
+    if table["model"] == "clamped-clamped":
+        phi0 = math.radians(_number(table, "phi0", where, -60.0, 60.0) if "phi0" in table else 0.0)
+    elif "phi0" in table:
+        raise ParameterError(f"{where}.phi0", table["phi0"], "absent for the clamped-pinned model")
+    try:
+        return LowerFinger(strip.finger(_segments(table, where)), table["model"], y0 * strip.length, phi0,
+                           table.get("branch", 1), table.get("base_side", "left"))
+    except ParameterError as err:
+        raise ParameterError(f"{where}.{err.parameter.removeprefix('lower.')}", err.value, err.bound) from None
 
 
 def _case_key(parameter: str) -> str:

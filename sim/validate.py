@@ -17,6 +17,8 @@ import numpy as np
 
 from analytic.contact import Ellipse
 from analytic.fit import fit_ellipse
+from analytic.polygon_fit import fit_rectangle, fit_triangle
+from analytic.rollover import ContactLoad, grip_rollover, triangle_rollover
 from analytic.grip import GripSettings, pullout, solve_grip
 from analytic.gripper import bend_lines
 from analytic.strength import bend_line_strength, strength_check
@@ -40,12 +42,23 @@ def _rel(a, b) -> float | None:
     return float(a) / float(b) - 1.0 if b != 0 else (0.0 if a == 0 else float("inf"))
 
 
-def _extrapolate(values, elements) -> float:
-    """Richardson extrapolation of an O(h^2) quantity from its two finest resolutions."""
-    if len(values) < 2:
-        return float(values[-1])
+def _extrapolate(values, elements) -> tuple[float, float | None]:
+    """Richardson extrapolation of a discretised quantity to infinitely many elements, and the order
+    used: with three or more resolutions refined by a constant ratio, the order observed on the
+    finest three (when the differences keep their sign and the order lies in [0.5, 4]), else order
+    2 from the finest two; one resolution gives its value (order None)."""
+    v = [float(x) for x in values]
+    if len(v) < 2:
+        return v[-1], None
     r = elements[-1] / elements[-2]
-    return float(values[-1] + (values[-1] - values[-2]) / (r * r - 1.0))
+    order = 2.0
+    if len(v) >= 3 and abs(elements[-2] / elements[-3] - r) < 1e-9:
+        d1, d2 = v[-2] - v[-3], v[-1] - v[-2]
+        if d1 != 0.0 and d2 != 0.0 and (d1 > 0) == (d2 > 0):
+            p = math.log(d1 / d2) / math.log(r)
+            if 0.5 <= p <= 4.0:
+                order = p
+    return v[-1] + (v[-1] - v[-2]) / (r**order - 1.0), order
 
 
 def _centerline_distance(sim_lines, sim_s, grip) -> float:
@@ -57,10 +70,39 @@ def _centerline_distance(sim_lines, sim_s, grip) -> float:
     return out
 
 
+def ideal_shape(case: Case, upper, lower):
+    """The case's ideal object (the fit of its shape family) and the shape both solvers grip: a free
+    ellipse starts TILT turned."""
+    if case.shape in ("circle", "ellipse"):
+        fit = fit_ellipse(upper, lower, shape=case.shape)
+        tilt = TILT if case.shape == "ellipse" and case.pose == "free" else 0.0
+        return fit, Ellipse(fit.center, fit.semi_axes, fit.angle + tilt)
+    fit = fit_rectangle(upper, lower, grip=case.rectangle_grip) if case.shape == "rectangle" else fit_triangle(upper, lower)
+    return fit, fit.geometry
+
+
+def _sim_loads(result) -> list[ContactLoad]:
+    """The simulated contact forces on the object per finger, as rollover loads."""
+    c, loads = result.contacts, []
+    for k in (0, 1):
+        sel = (c.finger == k) & (c.normal_force > 0)
+        if np.any(sel):
+            loads.append(ContactLoad(c.point[sel, :2], c.normal[sel, :2] * c.normal_force[sel, None]))
+        else:
+            loads.append(ContactLoad(np.zeros((1, 2)), np.zeros((1, 2))))
+    return loads
+
+
+def _compare(value, target) -> dict:
+    return {"value": value, "target": target,
+            "pass": value is not None and math.isfinite(value) and abs(value) <= target}
+
+
 def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, progress=None) -> dict:
     """One case at one preload (m): every number of the comparison (SI), and its plots and clip
     written into ``out_dir``."""
     cfg, L = case.config, case.config.finger.length
+    held = case.pose == "held"
     t0 = time.perf_counter()
 
     def say(what):
@@ -69,17 +111,16 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
 
     say("bend lines and ideal object")
     upper, lower = bend_lines(cfg)
-    fit = fit_ellipse(upper, lower, shape=case.shape)
-    tilt = 0.0 if case.shape == "circle" else TILT
-    shape = Ellipse(fit.center, fit.semi_axes, fit.angle + tilt)
+    fit, shape = ideal_shape(case, upper, lower)
     say("analytic grip")
-    grips = [solve_grip(cfg, shape, preload, case.friction, GripSettings(elements=n)) for n in study.analytic_elements]
+    grips = [solve_grip(cfg, shape, preload, case.friction, GripSettings(elements=n), hold_pose=held)
+             for n in study.analytic_elements]
     fine = grips[-1]
-    n_an = _extrapolate([g.normal_force_total for g in grips], study.analytic_elements)
-    cl_an = [_extrapolate([g.contact_lengths[k] for g in grips], study.analytic_elements) for k in (0, 1)]
+    n_an, order_an = _extrapolate([g.normal_force_total for g in grips], study.analytic_elements)
+    cl_an = [_extrapolate([g.contact_lengths[k] for g in grips], study.analytic_elements)[0] for k in (0, 1)]
     say("analytic pull-out")
     pull_an = pullout(cfg, shape, preload, case.friction, GripSettings(elements=study.analytic_elements[0]),
-                      steps=study.pullout_steps, grip=grips[0])
+                      steps=study.pullout_steps, grip=grips[0], hold_pose=held)
     obj = GraspObject(shape, density=case.object_density, friction=case.friction)
     recorder = None
     if study.clips and out_dir is not None:
@@ -89,6 +130,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     say(f"simulation, {study.elements} elements, both pulls")
     try:
         sim = simulate_grip(cfg, obj, SimSettings(elements=study.elements), preload=preload, recorder=recorder,
+                            hold_pose=held,
                             progress=(lambda phase, f: say(f"simulation: {phase} {100 * f:.0f}%")) if progress else None)
         clip = []
         if recorder is not None:
@@ -100,9 +142,12 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     for i, n in enumerate(study.convergence_elements):
         last = i == len(study.convergence_elements) - 1
         say(f"simulation, {n} elements" + (", z pull" if last else ""))
-        conv.append(simulate_grip(cfg, obj, SimSettings(elements=n), preload=preload, pulls={"z"} if last else False))
+        conv.append(simulate_grip(cfg, obj, SimSettings(elements=n), preload=preload, pulls={"z"} if last else False,
+                                  hold_pose=held))
     finest = conv[-1]
     elements_sim = [study.elements, *study.convergence_elements]
+    n_sim, order_sim = _extrapolate([r.normal_force_total for r in conv], elements_sim)
+    cl_sim = [_extrapolate([r.contact_lengths[k] for r in conv], elements_sim)[0] for k in (0, 1)]
     strength = {
         "load_upper": bend_line_strength(upper, case.strip.yield_strength, f"{case.name} upper").to_dict(),
         "load_lower": bend_line_strength(lower, case.strip.yield_strength, f"{case.name} lower").to_dict(),
@@ -110,54 +155,53 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     for k, f in enumerate(fine.fingers):
         kappa = np.gradient(f.theta, f.s)
         strength[f"grip_{'upper' if k == 0 else 'lower'}"] = strength_check(
-            cfg.finger, f.s, kappa, case.strip.yield_strength, f"{case.name} grip").to_dict()
+            cfg.finger if k == 0 or cfg.lower is None else cfg.lower.finger, f.s, kappa, case.strip.yield_strength,
+            f"{case.name} grip").to_dict()
     fz_an = case.friction * n_an
+    # F_z is measured (z pull) on the finest run; Coulomb's F_z = mu N carries it to the extrapolated N.
+    sliding_ratio = None
+    fz_sim = None
+    slid = finest.pull_z is not None and finest.pull_z.left_grip
+    if slid and finest.normal_force_total > 0:
+        sliding_ratio = finest.holding_force_z / (case.friction * finest.normal_force_total)
+        fz_sim = finest.holding_force_z * n_sim / finest.normal_force_total
     t = study.targets
+    converged = f"sim {elements_sim} vs analytic {list(study.analytic_elements)}, both extrapolated"
     metrics = {
-        "shape_L": {"value": _centerline_distance(finest.centerlines, finest.arc_lengths, fine) / L,
-                    "target": t.shape_L, "at": f"sim {elements_sim[-1]} vs analytic {study.analytic_elements[-1]}"},
-        "contact_length_upper": {"value": _rel(finest.contact_lengths[0], cl_an[0]), "target": t.contact_length_rel},
-        "contact_length_lower": {"value": _rel(finest.contact_lengths[1], cl_an[1]), "target": t.contact_length_rel},
-        "normal_force_total": {"value": _rel(finest.normal_force_total, n_an), "target": t.normal_force_rel},
-        "holding_force_z": {"value": _rel(finest.holding_force_z, fz_an), "target": t.holding_force_rel,
-                            "at": f"sim {elements_sim[-1]} (z pull) vs mu N analytic"},
+        "shape_L": {**_compare(_centerline_distance(finest.centerlines, finest.arc_lengths, fine) / L, t.shape_L),
+                    "at": f"sim {elements_sim[-1]} vs analytic {study.analytic_elements[-1]}"},
+        "contact_length_upper": {**_compare(_rel(cl_sim[0], cl_an[0]), t.contact_length_rel), "at": converged},
+        "contact_length_lower": {**_compare(_rel(cl_sim[1], cl_an[1]), t.contact_length_rel), "at": converged},
+        "normal_force_total": {**_compare(_rel(n_sim, n_an), t.normal_force_rel), "at": converged,
+                               "sim": n_sim, "analytic": n_an, "order_sim": order_sim, "order_analytic": order_an},
+        "holding_force_z": {**_compare(_rel(fz_sim, fz_an), t.holding_force_rel), "sim": fz_sim, "analytic": fz_an,
+                            "sliding_ratio": sliding_ratio,
+                            **({} if slid or finest.pull_z is None else {"note": finest.pull_z.criterion}),
+                            "at": f"sim {elements_sim[-1]} (z pull, sliding force / (mu N) = "
+                                  f"{'n/a' if sliding_ratio is None else f'{sliding_ratio:.3f}'}) times extrapolated N, "
+                                  "vs mu N analytic extrapolated"},
     }
-    for m in metrics.values():
-        m["pass"] = m["value"] is not None and math.isfinite(m["value"]) and abs(m["value"]) <= m["target"]
-    # F_x is a number to compare only when both say the object came out; an object that neither can
-    # pull through the base opening agrees in kind, and its "peak" is just where each stopped.
-    sim_out = sim.pull_x is not None and sim.pull_x.left_grip
-    an_out = pull_an.outcome in ("path end", "released")
-    note = (f"sim: {sim.pull_x.criterion if sim.pull_x else 'no pull'}; analytic: {pull_an.outcome}"
-            + (f" ({pull_an.reason})" if pull_an.reason else ""))
-    if sim_out and an_out:
-        value = _rel(sim.pullout_force_x, pull_an.peak)
-        ok = value is not None and abs(value) <= t.pullout_force_rel
-    else:
-        value, ok = None, sim_out == an_out
-        note += "; not compared: " + ("both keep the object (it cannot leave through the base opening)" if ok
-                                      else "one solver lets the object out, the other does not")
-    metrics["pullout_force_x"] = {"value": value, "target": t.pullout_force_rel, "pass": bool(ok), "note": note,
-                                  "at": f"sim {study.elements} vs analytic {study.analytic_elements[0]}",
-                                  "sim": sim.pullout_force_x, "analytic": pull_an.peak}
+    metrics["pullout_force_x"] = _pullout_metric(sim, pull_an, case.friction * fine.normal_force_total, t, study)
     result = {
-        "case": case.name, "preload": preload, "shape": case.shape, "friction": case.friction, "strip": case.strip.name,
-        "object": {"center": list(shape.center), "semi_axes": list(shape.semi_axes), "angle": shape.angle,
-                   "fit_contact_length": fit.contact_length},
+        "case": case.name, "preload": preload, "shape": case.shape, "pose": case.pose, "friction": case.friction,
+        "strip": case.strip.name, "object": _object_dict(shape, fit),
         "analytic": {
             "elements": list(study.analytic_elements),
             "normal_force_total": [g.normal_force_total for g in grips], "normal_force_extrapolated": n_an,
+            "order": order_an,
             "contact_lengths": [list(g.contact_lengths) for g in grips], "contact_lengths_extrapolated": cl_an,
             "drive_force": [g.drive_force for g in grips], "object_pose": [list(g.object_pose) for g in grips],
             "holding_force_z": fz_an, "pullout": pull_an.to_dict(), "kkt_residual": [g.kkt_residual for g in grips],
         },
         "simulation": {
             "elements": elements_sim,
-            "normal_force_total": [r.normal_force_total for r in conv],
-            "contact_lengths": [list(r.contact_lengths) for r in conv],
+            "normal_force_total": [r.normal_force_total for r in conv], "normal_force_extrapolated": n_sim,
+            "order": order_sim,
+            "contact_lengths": [list(r.contact_lengths) for r in conv], "contact_lengths_extrapolated": cl_sim,
             "drive_force": [r.drive_force for r in conv], "object_pose": [list(r.object_pose) for r in conv],
-            "holding_force_z": sim.holding_force_z, "pullout_force_x": sim.pullout_force_x,
-            "pull_z": None if sim.pull_z is None else sim.pull_z.to_dict(),
+            "holding_force_z": finest.holding_force_z, "holding_force_z_40": sim.holding_force_z,
+            "pullout_force_x": sim.pullout_force_x,
+            "pull_z": None if finest.pull_z is None else finest.pull_z.to_dict(),
             "pull_x": None if sim.pull_x is None else sim.pull_x.to_dict(),
             "diagnostics": sim.diagnostics,
         },
@@ -165,14 +209,70 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
                                     "rel": _rel(finest.drive_force, fine.drive_force)},
         "strength": strength,
         "metrics": metrics,
-        "pass": all(m["pass"] for m in metrics.values()),
         "files": clip,
-        "wall_s": time.perf_counter() - t0,
     }
+    if held:
+        force, moment = fine.object_resultant()
+        holder_an = [-float(force[0]), -float(force[1]), -float(moment)]
+        result["holder"] = {
+            "analytic": holder_an, "simulation": list(finest.holder_force),
+            "mu_needed_analytic": math.hypot(*holder_an[:2]) / fine.normal_force_total if fine.loaded else None,
+            "mu_needed_simulation": (math.hypot(*finest.holder_force[:2]) / finest.normal_force_total
+                                     if finest.normal_force_total > 0 else None)}
+    if case.shape == "triangle":
+        base = fine if held else solve_grip(cfg, shape, preload, case.friction,
+                                            GripSettings(elements=study.analytic_elements[-1]), hold_pose=True)
+        roll_an = grip_rollover(base, case.friction) if base.loaded else None
+        roll_sim = None
+        if held and finest.normal_force_total > 0:
+            pose, c = finest.object_pose, obj.center
+            vertices = obj.placed(pose[0] - c[0], pose[1] - c[1], pose[2]).vertices
+            roll_sim = triangle_rollover(vertices, _sim_loads(finest), 1, case.friction)
+        result["rollover"] = {"analytic": _rollover_dict(roll_an), "simulation": _rollover_dict(roll_sim)}
+    result["pass"] = all(m["pass"] for m in metrics.values())
+    result["wall_s"] = time.perf_counter() - t0
     if out_dir is not None:
         say("plots")
         result["files"] += _plots(case, preload, fine, finest, sim, pull_an, grips, conv, study, out_dir)
     return result
+
+
+def _rollover_dict(r) -> dict | None:
+    if r is None:
+        return None
+    return {"holds": bool(r.holds), "margin": r.margin, "friction_needed": r.friction_needed,
+            "friction_available": r.friction_available, "moment_about_G": r.moment_about_G,
+            "centroid": list(r.centroid)}
+
+
+def _object_dict(shape, fit) -> dict:
+    base = {"fit_contact_length": fit.contact_length}
+    if isinstance(shape, Ellipse):
+        return {**base, "center": list(shape.center), "semi_axes": list(shape.semi_axes), "angle": shape.angle}
+    return {**base, "vertices": np.asarray(shape.vertices).tolist()}
+
+
+def _pullout_metric(sim, pull_an, mu_n, t, study) -> dict:
+    """F_x is a number to compare only when both say the object came out; an object that neither can
+    pull through the base opening agrees in kind, and its "peak" is just where each stopped. An object
+    that the fingers push out by themselves (both peaks below 1% of mu N) has F_x = 0 in both."""
+    sim_out = sim.pull_x is not None and sim.pull_x.left_grip
+    an_out = pull_an.outcome in ("path end", "released")
+    note = (f"sim: {sim.pull_x.criterion if sim.pull_x else 'no pull'}; analytic: {pull_an.outcome}"
+            + (f" ({pull_an.reason})" if pull_an.reason else ""))
+    if sim_out and an_out and max(sim.pullout_force_x, pull_an.peak) <= 0.01 * mu_n:
+        value, ok = None, True
+        note += "; both near 0 (below 1% of mu N): the fingers push the object out, it needs no pull"
+    elif sim_out and an_out:
+        value = _rel(sim.pullout_force_x, pull_an.peak)
+        ok = value is not None and abs(value) <= t.pullout_force_rel
+    else:
+        value, ok = None, sim_out == an_out
+        note += "; not compared: " + ("both keep the object (it cannot leave through the base opening)" if ok
+                                      else "one solver lets the object out, the other does not")
+    return {"value": value, "target": t.pullout_force_rel, "pass": bool(ok), "note": note,
+            "at": f"sim {study.elements} vs analytic {study.analytic_elements[0]}",
+            "sim": sim.pullout_force_x, "analytic": pull_an.peak}
 
 
 def _plots(case, preload, fine, finest, sim, pull_an, grips, conv, study, out_dir) -> list[str]:
@@ -274,7 +374,24 @@ def table(results: list[dict]) -> list[str]:
                     f"{_fmt(m['pullout_force_x']['value']):>8s}{mark('pullout_force_x')}"
                     f"  {'yes' if r['pass'] else 'NO'}")
     rows.append("(* outside its target; shape in % of L; the rest sim / analytic - 1)")
+    rows += [line for r in results for line in held_lines(r)]
     return rows
+
+
+def held_lines(r: dict) -> list[str]:
+    """What a held object needs from its holder, and the triangle's non-rollover check (eq. 33)."""
+    out = []
+    h = r.get("holder")
+    if h and h["mu_needed_analytic"] is not None and h["mu_needed_simulation"] is not None:
+        out.append(f"{r['case']}: held at its pose; the holder pushes ({h['analytic'][0]:+.3g}, {h['analytic'][1]:+.3g}) N "
+                   f"analytic, ({h['simulation'][0]:+.3g}, {h['simulation'][1]:+.3g}) N sim: friction alone holds it "
+                   f"only for mu >= {h['mu_needed_analytic']:.3f} / {h['mu_needed_simulation']:.3f} (case mu {r['friction']:g})")
+    roll = r.get("rollover")
+    if roll:
+        parts = [f"{who} margin {v['margin']:+.3g} N ({'holds' if v['holds'] else 'ROLLS'})"
+                 for who, v in (("analytic", roll["analytic"]), ("sim", roll["simulation"])) if v]
+        out.append(f"{r['case']}: non-rollover (thesis eq. 33): " + ("; ".join(parts) if parts else "no load"))
+    return out
 
 
 def _markdown(report: dict) -> str:
@@ -299,6 +416,7 @@ def _markdown(report: dict) -> str:
                   f"{a['elements']} elements (extrapolated {a['normal_force_extrapolated']:.4g} N); MuJoCo "
                   f"{', '.join(f'{v:.4g}' for v in s['normal_force_total'])} N at {s['elements']} elements.",
                   f"Pull-out: {r['metrics']['pullout_force_x'].get('note', '')}.",
+                  *[f"{line}." for line in held_lines(r)],
                   "Strength: " + ", ".join(f"{k} {v['max_stress'] / 1e6:.0f} MPa (margin {v['margin']:.2f})"
                                            for k, v in r["strength"].items()) + ".", ""]
         folder = r["folder"]
@@ -361,7 +479,12 @@ def _case_inputs(c: Case) -> dict:
     return {"name": c.name, "model": cfg.model, "y0": cfg.y0, "stroke": cfg.stroke,
             "phi0_deg": None if cfg.phi0 is None else math.degrees(cfg.phi0), "arrangement": cfg.arrangement,
             "reinforcements": [[r.start, r.end, r.factor] for r in cfg.finger.reinforcements],
-            "shape": c.shape, "preloads": list(c.preloads), "friction": c.friction,
+            "shape": c.shape, "pose": c.pose, "rectangle_grip": c.rectangle_grip,
+            "lower": None if cfg.lower is None else {"model": cfg.lower.model, "y0": cfg.lower.y0,
+                                                     "phi0_deg": None if cfg.lower.phi0 is None else math.degrees(cfg.lower.phi0),
+                                                     "reinforcements": [[r.start, r.end, r.factor]
+                                                                        for r in cfg.lower.finger.reinforcements]},
+            "preloads": list(c.preloads), "friction": c.friction,
             "object_density": c.object_density, "strip": c.strip.__dict__}
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from analytic import ParameterError, bend_lines, fit_ellipse, measure_contact
-from analytic.grip import GripSettings, solve_grip
+from analytic.grip import GripSettings, pullout, solve_grip
 from sim.defaults import default_gripper
 
 import tolerances as tol
@@ -149,3 +149,38 @@ def test_non_convex_polygons_are_refused():
 
     with pytest.raises(ParameterError, match="convex"):
         solve_grip(CFG, Polygon(np.array([[0, 0], [0.02, 0.02], [0.02, 0], [0, 0.02]])), PRELOAD)
+
+
+@pytest.fixture(scope="module")
+def fig58():
+    """The default study's fig. 5.8 case: two different element-D fingers and their ideal triangle."""
+    from analytic.polygon_fit import fit_triangle
+    from sim.study import load_study
+
+    case = next(c for c in load_study().cases if c.shape == "triangle")
+    return case.config, fit_triangle(*bend_lines(case.config)).geometry, case.preloads[0]
+
+
+def test_held_triangle_keeps_its_pose_and_the_holder_takes_the_rest(fig58):
+    from analytic.rollover import grip_rollover
+
+    cfg, tri, preload = fig58
+    s = GripSettings(elements=40)
+    g = solve_grip(cfg, tri, preload, settings=s, hold_pose=True)
+    assert g.loaded and g.kkt_residual <= s.kkt_tol
+    assert g.object_pose == pytest.approx((*tri.centroid, 0.0), abs=1e-15)
+    eps = 1e-5 * cfg.finger.length
+    up, down = (solve_grip(cfg, tri, preload + e, settings=s, hold_pose=True) for e in (eps, -eps))
+    assert (up.strain_energy - down.strain_energy) / (2 * eps) == pytest.approx(-g.drive_force, rel=tol.GRIP_ENERGY_REL)
+    # the fingers push the blunt wedge out of the lens (towards -x): the holder supplies the rest
+    force, moment = g.object_resultant()
+    assert force[0] < -0.5 * g.normal_force_total
+    check = grip_rollover(g, 0.5)
+    assert check.moment_about_G == pytest.approx(moment, rel=1e-12)  # the object's centre is G (eq. 32)
+    assert check.centroid == pytest.approx(tri.centroid, abs=1e-15)
+    assert check.margin == pytest.approx(check.friction_available - abs(check.friction_needed))
+    # pulled along -x it comes free at once without the fingers snapping: released, not a jump
+    curve = pullout(cfg, tri, preload, 0.5, s, steps=4, grip=g, hold_pose=True)
+    assert curve.outcome == "released"
+    free = solve_grip(cfg, tri, preload, settings=s)  # frictionless and free, nothing holds it
+    assert not free.loaded

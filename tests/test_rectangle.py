@@ -73,6 +73,7 @@ def test_rectangle_input_errors():
 
 # ----- triangles (thesis 5.4)
 from analytic import LowerFinger  # noqa: E402
+from analytic.contact import finger_surfaces  # noqa: E402
 from analytic.polygon_fit import fit_triangle  # noqa: E402
 
 
@@ -108,3 +109,19 @@ def test_triangle_errors_are_named():
     with pytest.raises(ParameterError) as info:
         fit_triangle(*bend_lines(cfg))
     assert "no triangle" in str(info.value)
+
+
+def test_triangle_on_curved_factor_50_segments_of_a_real_strip():
+    """The default study's fig. 5.8 pair (100 x 10 x 0.3 mm steel, element D x50): the segments bend
+    a little, so the sides lie on their supporting lines and the far vertices stay in the zone."""
+    from sim.study import load_study
+
+    case = next(c for c in load_study().cases if c.shape == "triangle")
+    upper, lower = bend_lines(case.config)
+    tri = fit_triangle(upper, lower)
+    L = case.config.finger.length
+    assert tri.segments == (2, 2)  # the last segment of each finger, meeting near the drive
+    assert tri.min_clearance >= -tri.delta_p
+    assert not measure_contact(tri.geometry, *finger_surfaces(upper, lower), length_scale=L).penetrates
+    for k in (0, 1):  # each side lies along (nearly) its whole 0.2 L segment
+        assert tri.contact_lengths[k] >= 0.2 * L - 4 * tri.delta_c

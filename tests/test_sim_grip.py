@@ -72,7 +72,10 @@ def test_holding_force_scales_with_friction():
         obj, _ = ideal_object(cfg, "circle", friction=mu)
         r = simulate_grip(cfg, obj, preload=PRELOAD, pulls={"z"})
         assert r.pull_z is not None and r.pull_z.left_grip
-        assert r.pull_z.peak == pytest.approx(r.pull_z.force.max())
+        start, end = (w * cfg.finger.length for w in r.settings.slide_window_L)
+        sliding = (r.pull_z.displacement > start) & (r.pull_z.displacement <= end)
+        assert r.pull_z.value == pytest.approx(np.mean(r.pull_z.force[sliding]))
+        assert r.holding_force_z == pytest.approx(mu * r.normal_force_total, rel=tol.SIM_SLIDING_FORCE_REL)
         forces[mu] = r.holding_force_z / r.normal_force_total
     assert forces[0.5] / forces[0.25] == pytest.approx(2.0, rel=tol.SIM_FRICTION_SCALING)
 
@@ -161,3 +164,28 @@ def test_no_settling_is_a_diagnosed_error():
         simulate_grip(cfg, settings=SimSettings(settle_time_limit=0.05))
     e = err.value
     assert "not settled" in e.what and "finger vertex" in e.where and "settle_time_limit" in e.advice
+
+
+@pytest.mark.slow
+def test_held_pose_locks_report_the_holder_force_and_a_released_wedge():
+    """The default study's fig. 5.8 triangle held at its fitted pose: the locks keep the pose, their
+    force balances the finger contacts (force and moment about the centre), and the wedge, which
+    the fingers push out of the lens, is released by the -x pull at once."""
+    from analytic.polygon_fit import fit_triangle
+    from sim.study import load_study
+
+    case = next(c for c in load_study().cases if c.shape == "triangle")
+    obj = GraspObject(fit_triangle(*bend_lines(case.config)).geometry)
+    r = simulate_grip(case.config, obj, preload=case.preloads[0], pulls={"x"}, hold_pose=True)
+    assert r.normal_force_total > 0 and r.holder_force is not None
+    assert np.hypot(*(np.array(r.object_pose[:2]) - obj.center)) <= tol.SIM_HELD_POSE_L * L
+    c = r.contacts
+    on_object = c.normal_force[:, None] * c.normal[:, :2]
+    arm = c.point[:, :2] - np.array(r.object_pose[:2])
+    moment = np.sum(arm[:, 0] * on_object[:, 1] - arm[:, 1] * on_object[:, 0])
+    holder = np.array(r.holder_force)
+    assert np.hypot(*(holder[:2] + on_object.sum(axis=0))) <= tol.SIM_OBJECT_BALANCE * r.normal_force_total
+    assert abs(holder[2] + moment) <= tol.SIM_OBJECT_BALANCE * r.normal_force_total * L
+    assert holder[0] > 0.5 * r.normal_force_total  # the fingers push it towards -x
+    assert r.pull_x.left_grip and "released" in r.pull_x.criterion
+    assert r.pullout_force_x <= 0.01 * r.normal_force_total

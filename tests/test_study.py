@@ -22,7 +22,15 @@ def test_embedded_default_loads():
     assert {round(c.config.y0, 12) for c in study.cases} == {0.0, 0.01}
     assert {c.strip.name for c in study.cases} == {"steel", "polyester"}
     assert any(len(c.preloads) >= 2 for c in study.cases)
-    assert all(p < 0 for c in study.cases for p in c.preloads)  # the closing direction (MODEL.md)
+    shapes = {c.shape: c for c in study.cases}
+    assert set(shapes) == {"circle", "ellipse", "rectangle", "triangle"}
+    assert len(shapes["rectangle"].config.finger.reinforcements) == 3  # element D
+    tri = shapes["triangle"]
+    assert tri.config.arrangement == "custom" and tri.config.lower.finger != tri.config.finger  # fig. 5.8
+    # the closing direction (MODEL.md): the return stroke for objects held in the left and middle of
+    # the lens, a further stroke for the triangle wedged at the drive end
+    assert all(p < 0 for c in study.cases if c is not tri for p in c.preloads)
+    assert all(p > 0 for p in tri.preloads)
 
 
 @pytest.mark.parametrize("edit, key", [
@@ -31,7 +39,13 @@ def test_embedded_default_loads():
     (lambda d: d["cases"][0].update(stroke=-0.1), "cases[0].stroke"),
     (lambda d: d["cases"][0].update(y0=0.6), "cases[0].y0"),
     (lambda d: d["cases"][0].update(strip="titanium"), "cases[0].strip"),
-    (lambda d: d["cases"][0].update(shape="triangle"), "cases[0].shape"),
+    (lambda d: d["cases"][0].update(shape="square"), "cases[0].shape"),
+    (lambda d: d["cases"][0].update(pose="glued"), "cases[0].pose"),
+    (lambda d: d["cases"][0].update(rectangle_grip="symmetric"), "cases[0].rectangle_grip"),
+    (lambda d: d["cases"][0].update(arrangement="custom"), "cases[0].lower"),
+    (lambda d: d["cases"][-1]["lower"].update(colour="red"), "cases[-1].lower.colour"),
+    (lambda d: d["cases"][-1]["lower"].pop("y0"), "cases[-1].lower.y0"),
+    (lambda d: d["cases"][-1]["lower"].update(branch=2), "cases[-1].lower.branch"),
     (lambda d: d["cases"][1].update(phi0=10.0), "cases[1].phi0"),
     (lambda d: d["cases"][0].update(preloads=[0.5]), "cases[0].preloads[0]"),
     (lambda d: d["strips"]["steel"].update(youngs_modulus=-1.0), "strips.steel.youngs_modulus"),
@@ -47,7 +61,7 @@ def test_errors_name_the_key(edit, key):
     edit(data)
     with pytest.raises(ParameterError) as err:
         parse_study(data)
-    assert err.value.parameter == key
+    assert err.value.parameter == key.replace("[-1]", f"[{len(data['cases']) - 1}]")
 
 
 def test_infeasible_geometry_is_named():

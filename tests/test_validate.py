@@ -36,6 +36,24 @@ stroke = 0.15
 shape = "circle"
 preloads = [-0.005]
 strip = "steel"
+
+[[cases]]
+name = "tiny-triangle"
+model = "clamped-clamped"
+y0 = 0.1
+phi0 = 23.0
+stroke = 0.15
+element = "D"
+arrangement = "custom"
+shape = "triangle"
+pose = "held"
+preloads = [0.002]
+strip = "steel"
+
+[cases.lower]
+model = "clamped-clamped"
+y0 = 0.0
+reinforcements = [[0.1, 0.3, 50.0], [0.35, 0.65, 50.0], [0.7, 0.9, 50.0]]
 """
 
 
@@ -61,7 +79,13 @@ def test_report_is_complete(report, capsys):
     folder = out / r["folder"]
     for name in ("grip.png", "contact_force.png", "pullout.png", "convergence.png", "clip.mp4", "final.png"):
         assert (folder / name).stat().st_size > 0, name
-    assert "| normal_force_total |" in (out / "summary.md").read_text()
+    summary = (out / "summary.md").read_text()
+    assert "| normal_force_total |" in summary
+    tri = data["results"][1]
+    assert tri["pose"] == "held" and len(tri["object"]["vertices"]) == 3
+    assert set(tri["holder"]) == {"analytic", "simulation", "mu_needed_analytic", "mu_needed_simulation"}
+    assert {"holds", "margin", "friction_needed", "friction_available"} <= set(tri["rollover"]["analytic"])
+    assert "non-rollover (thesis eq. 33)" in summary
     # 12 elements are far from converged forces: outside the 5% targets, so the exit status says so
     assert code == (0 if data["pass"] else 1)
     assert not data["pass"]
@@ -88,3 +112,15 @@ def test_bad_config_exits_2_before_running(tmp_path, capsys):
     assert main(["validate", "--config", str(cfg), "--out", str(tmp_path / "r"), "--quiet"]) == 2
     assert "cases[0].shape" in capsys.readouterr().err
     assert not (tmp_path / "r").exists()
+
+
+def test_extrapolation_recovers_the_limit_and_reports_its_order():
+    elements = [40, 80, 160]
+    for order in (1.2, 1.7, 2.0, 3.0):
+        values = [9.0 + 5.0 * (1.0 / n) ** order for n in elements]
+        limit, used = validate._extrapolate(values, elements)
+        assert limit == pytest.approx(9.0, rel=1e-12) and used == pytest.approx(order, rel=1e-9)
+    # differences that change sign say nothing of an order: second order from the finest two
+    limit, used = validate._extrapolate([9.5, 8.9, 9.1], elements)
+    assert used == 2.0 and limit == pytest.approx(9.1 + 0.2 / 3.0)
+    assert validate._extrapolate([7.0], [40]) == (7.0, None)
