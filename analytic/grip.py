@@ -56,7 +56,8 @@ class FingerGrip:
     """One finger in the grip: ``s`` node arc lengths (length), ``points`` (N+1, 2) centreline,
     ``theta`` tangent angle at the nodes, ``surface`` (N+1, 2) contact surface points,
     ``contact_force`` (N+1, 2) force of the object on the finger at each node (force),
-    ``drive_force`` the force vector the drive support exerts on the finger."""
+    ``drive_force`` the force vector the drive support exerts on the finger; ``surface_load`` (N+1, 2)
+    the further (friction) forces of the object on the nodes (``solve_grip(surface_loads=...)``)."""
 
     s: np.ndarray
     points: np.ndarray
@@ -65,6 +66,7 @@ class FingerGrip:
     contact_force: np.ndarray
     drive_force: np.ndarray
     strain_energy: float
+    surface_load: np.ndarray | None = None
 
     @property
     def normal_force(self) -> np.ndarray:
@@ -111,11 +113,12 @@ class GripPrediction:
 
     def object_resultant(self) -> tuple[np.ndarray, float]:
         """Resultant force (2,) and moment about the object's centre of the finger forces on the
-        object (force, force * length): zero in equilibrium."""
+        object, contact pressure and surface loads (force, force * length): zero in equilibrium
+        unless the pose is held."""
         c = np.array(self.object_pose[:2])
         force, moment = np.zeros(2), 0.0
         for f in self.fingers:
-            on_object = -f.contact_force
+            on_object = -f.contact_force - (0.0 if f.surface_load is None else f.surface_load)
             force += on_object.sum(axis=0)
             arm = f.surface - c
             moment += float(np.sum(arm[:, 0] * on_object[:, 1] - arm[:, 1] * on_object[:, 0]))
@@ -331,7 +334,8 @@ class _PolygonObject:
 def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu: float = 0.5,
                settings: GripSettings = GripSettings(), hold_angle: bool = False,
                object_shift_x: float | None = None, guess: GripPrediction | None = None,
-               start_rotation: float = 0.0, hold_pose: bool = False) -> GripPrediction:
+               start_rotation: float = 0.0, hold_pose: bool = False,
+               surface_loads: tuple[np.ndarray, np.ndarray] | None = None) -> GripPrediction:
     """The grip of the ellipse (or circle) or convex polygon ``shape``, placed at its pose, by ``config``
     driven to ``config.stroke + preload`` (length units of the config; preload signed). ``mu``:
     Coulomb friction for F_z = mu N_total (the in-plane grip itself is frictionless). hold_angle:
@@ -342,8 +346,10 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
     an object leave a symmetric pose that is an unstable equilibrium). hold_pose: keep the object at
     its placed pose (x, y and angle; with object_shift_x, x follows that): the object held by
     friction or a fixture, the finger forces then leave a resultant that the holder supplies
-    (``object_resultant``). A polygon's corners are kept on the zone side of the finger surfaces
-    too, so that they cannot slip between nodes."""
+    (``object_resultant``). surface_loads: dead forces (N+1, 2) per finger that the object applies to
+    the finger's surface nodes besides the contact pressure (friction; force), with the opposite
+    forces on the object (its moment taken about the centre at the start pose). A polygon's corners
+    are kept on the zone side of the finger surfaces too, so that they cannot slip between nodes."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
     if isinstance(shape, Polygon):
@@ -371,6 +377,11 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
         towards = np.dot(normal, other.points.mean(axis=0) - np.array([float(mid.x), float(mid.y)]))
         fg.side = 1.0 if towards >= 0 else -1.0
 
+    loads = [np.zeros((N + 1, 2)), np.zeros((N + 1, 2))]
+    if surface_loads is not None:
+        loads = [np.asarray(q, dtype=float) for q in surface_loads]
+        if len(loads) != 2 or any(q.shape != (N + 1, 2) or not np.all(np.isfinite(q)) for q in loads):
+            raise ParameterError("surface_loads", [np.shape(q) for q in loads], f"two finite ({N + 1}, 2) arrays")
     body = _EllipseObject(shape, L) if isinstance(shape, Ellipse) else _PolygonObject(shape, L)
     circle = isinstance(shape, Ellipse) and abs(shape.semi_axes[0] - shape.semi_axes[1]) <= 1e-12 * max(shape.semi_axes)
     base_pose = np.zeros(3)
@@ -393,14 +404,40 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
         pose[free] = x[2 * N:] * pose_scale
         return x[:N], x[N:2 * N], pose
 
+    # Dead surface loads: potential -f . p(theta) on the fingers, +f . u on the object (its
+    # translation u and, about the centre, the moment of the reactions times the rotation).
+    loaded_surface = surface_loads is not None and any(np.any(q) for q in loads)
+    load_pose = np.zeros(3)
+    if loaded_surface:
+        if guess is not None and len(guess.fingers[0].s) == N + 1:
+            ref = [f.surface for f in guess.fingers]
+        else:
+            ref = [fg.surface(fg.theta0)[0] for fg in fingers]
+        centre0 = body.center(base_pose)
+        load_pose[:2] = sum(q.sum(axis=0) for q in loads)
+        load_pose[2] = sum(float(np.sum((p[:, 0] - centre0[0]) * q[:, 1] - (p[:, 1] - centre0[1]) * q[:, 0]))
+                           for p, q in zip(ref, loads))
+    load_pose_free = load_pose[free] * pose_scale
+
     def objective(x):
         t0, t1, pose = unpack(x)
         U0, g0 = fingers[0].energy_and_grad(t0)
         U1, g1 = fingers[1].energy_and_grad(t1)
         q = x[2 * N:] * pose_scale
-        U = (U0 + U1 + reg * np.sum(q * q)) / scale_u
-        grad = np.concatenate([g0, g1, 2 * reg * q * pose_scale]) / scale_u
-        return U, grad
+        U = U0 + U1 + reg * np.sum(q * q)
+        grad_pose = 2 * reg * q * pose_scale
+        if loaded_surface:
+            for k, th in enumerate((t0, t1)):
+                p, J = fingers[k].surface(th)
+                U -= float(np.sum(loads[k] * p))
+                gk = -np.einsum("ij,ijn->n", loads[k], J)
+                if k == 0:
+                    g0 = g0 + gk
+                else:
+                    g1 = g1 + gk
+            U += float(np.dot(load_pose_free, x[2 * N:]))
+            grad_pose = grad_pose + load_pose_free
+        return U / scale_u, np.concatenate([g0, g1, grad_pose]) / scale_u
 
     def eq(x):
         t0, t1, _ = unpack(x)
@@ -488,7 +525,7 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
             force[i + 1] += u * f
         U, _ = fg.energy_and_grad(th)
         out.append(FingerGrip(fg.s, fg.positions(th), fg.node_angles(th), p, force,
-                              mu_eq[2 * k: 2 * k + 2].copy(), float(U)))
+                              mu_eq[2 * k: 2 * k + 2].copy(), float(U), loads[k].copy()))
     held = body.held(pose)
     centre = body.center(pose)
     cm = measure_contact(held, *(_surface_from(o) for o in out), length_scale=L)
@@ -496,7 +533,8 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
     carriage = 0.0
     for fg, o in zip(fingers, out):
         on_carriage_drive = abs(fg.drive[0] - (L - stroke)) < 1e-12 * L
-        carriage += float(o.drive_force[0]) if on_carriage_drive else float(-o.drive_force[0] - o.contact_force[:, 0].sum())
+        carriage += (float(o.drive_force[0]) if on_carriage_drive else
+                     float(-o.drive_force[0] - o.contact_force[:, 0].sum() - o.surface_load[:, 0].sum()))
     return GripPrediction(config, shape, preload, stroke, (out[0], out[1]),
                           (float(centre[0]), float(centre[1]), float(pose[2])), n_total, mu * n_total,
                           carriage, cm.contact_length, cm.contact_lengths, cm.contact_intervals,
@@ -524,10 +562,11 @@ def _surface_from(o: FingerGrip):
 @dataclass
 class PulloutCurve:
     """The axial pull-out prediction: the object moved quasi-statically along -x by ``displacement``
-    (length, >= 0) from its grip pose, its y (and angle) free. ``form_force``: the x force the
-    frictionless fingers exert against the motion; ``friction_force``: mu times the normal forces'
-    components along the motion (Coulomb sliding at every contact, evaluated on the frictionless
-    equilibrium); ``force`` the sum (force needed to pull), ``normal_force`` N_total along the path.
+    (length, >= 0) from its grip pose, its y (and angle) free. ``form_force``: the x force of the
+    contact pressure against the motion; ``friction_force``: the x force of Coulomb sliding friction
+    (mu times the pressure at every contact, along the surface, opposing the slip), fed back into
+    the grip at each step until it settles; ``force`` the sum (force needed to pull),
+    ``normal_force`` N_total along the path.
     ``peak`` = max(force) = F_x. ``outcome``: "path end", "released" (the contact faded out, or the
     object came free while the fingers moved less than two steps), "base" (the object reached the
     base supports: it cannot leave through an opening narrower than itself), "jump" (all contact lost
@@ -557,16 +596,65 @@ class PulloutCurve:
                 "outcome": self.outcome, "reason": self.reason}
 
 
-def _pull_forces(grip: GripPrediction, mu: float) -> tuple[float, float]:
+def _pull_forces(grip: GripPrediction) -> tuple[float, float]:
+    """x force of the fingers on the object: (contact pressure, friction surface loads)."""
     form = friction = 0.0
     for f in grip.fingers:
-        on_object = -f.contact_force
-        form += float(on_object[:, 0].sum())
-        n = np.hypot(*on_object.T)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            tx = np.where(n > 0, np.abs(on_object[:, 1]) / np.where(n > 0, n, 1.0), 0.0)  # |t_x| = |n_y|
-        friction += mu * float(np.sum(n * tx))
+        form -= float(f.contact_force[:, 0].sum())
+        if f.surface_load is not None:
+            friction -= float(f.surface_load[:, 0].sum())
     return form, friction
+
+
+def _friction_loads(grip: GripPrediction, mu: float, motion: float) -> tuple[np.ndarray, np.ndarray]:
+    """Coulomb sliding friction at every loaded node while the object moves along ``motion`` * x
+    (-1: pulled out): mu times the contact pressure, along the surface tangent, opposing the object's
+    slip; returned as the forces on the fingers (the object gets the opposite)."""
+    out = []
+    for f in grip.fingers:
+        on_object = -f.contact_force
+        n = np.hypot(*on_object.T)
+        safe = np.where(n > 0, n, 1.0)
+        tangent = np.column_stack([-on_object[:, 1], on_object[:, 0]]) / safe[:, None]
+        against = -np.sign(motion) * np.sign(tangent[:, 0])  # the tangent's sense that opposes the slip
+        out.append(-(mu * n * against)[:, None] * tangent)
+    return out[0], out[1]
+
+
+FRICTION_ITERATIONS = 40
+"""Fixed-point iterations of the sliding friction loads per pull-out step."""
+FRICTION_TOL = 1e-4
+"""The friction loads have converged when they change by less than this times mu N_total."""
+
+
+def _sliding_grip(config, shape, preload, mu, settings, shift, guess, hold_pose, motion) -> GripPrediction:
+    """The grip at the prescribed shift with Coulomb sliding friction fed back: the friction loads of
+    one solution are the dead loads of the next until they stop changing."""
+    loads = None if guess is None or len(guess.fingers[0].s) != settings.elements + 1 else (
+        _friction_loads(guess, mu, motion) if mu > 0 else None)
+    def solve(loads, guess):
+        return solve_grip(config, shape, preload, mu, settings, object_shift_x=shift, guess=guess,
+                          hold_pose=hold_pose, surface_loads=loads)
+
+    for _ in range(FRICTION_ITERATIONS):
+        try:
+            grip = solve(loads, guess)
+        except ConvergenceError:
+            if loads is None:
+                raise
+            # a large change of the loads at once: apply it in quarters from the last solution
+            for f in (0.25, 0.5, 0.75):
+                guess = solve(tuple(f * q for q in loads), guess)
+            grip = solve(loads, guess)
+        if mu == 0.0:
+            return grip
+        new = _friction_loads(grip, mu, motion)
+        change = max(float(np.max(np.abs(a - b))) for a, b in zip(new, loads)) if loads is not None else np.inf
+        if change <= FRICTION_TOL * mu * max(grip.normal_force_total, 1e-300):
+            return grip
+        loads, guess = new, grip
+    raise ConvergenceError(f"the sliding friction loads did not settle in {FRICTION_ITERATIONS} iterations "
+                           f"(last change {change:.3g})", change)
 
 
 def pullout(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu: float = 0.5,
@@ -600,15 +688,15 @@ def pullout(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu:
     outcome, reason, prev = "path end", "", grip
     last = grip
     bases = [np.array([f.points[0, 0], f.points[0, 1]]) for f in grip.fingers]
-    for u in us:
-        if u > 0 or disp:
+    for i, u in enumerate(us):
+        motion = -1.0 if i == 0 or u >= us[i - 1] else 1.0
+        if u > 0 or disp or mu > 0:
             try:
-                prev = solve_grip(config, shape, preload, mu, settings, object_shift_x=shift0 - u, guess=prev,
-                                  hold_pose=hold_pose)
+                prev = _sliding_grip(config, shape, preload, mu, settings, shift0 - u, prev, hold_pose, motion)
             except ConvergenceError as err:
                 outcome, reason = "solver", str(err)
                 break
-        form, friction = _pull_forces(prev, mu)
+        form, friction = _pull_forces(prev)
         disp.append(u)
         forms.append(form)
         frictions.append(friction)

@@ -665,6 +665,11 @@ def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
                              "z pull")
     sliding = (x > start) & (x <= end)
     if not stopped or np.count_nonzero(sliding) < 2:
+        slipped = np.flatnonzero(x > start)
+        if len(slipped):  # it slipped past the window's start and stuck again: stick-slip
+            first = int(slipped[0])
+            return PullTest("+z", t, f, x, float(f[:first].max()), f"stick-slip: the largest force before the "
+                            f"object first slipped past {start:.3g} m along z (it stuck again)", rate, True)
         return PullTest("+z", t, f, x, float(f.max()), f"did not slide {end:.3g} m along z within "
                         f"{settings.pull_z_time_limit:g} s: the largest force, a lower bound (raise pull_z_time_limit "
                         "or pull_z_rate)", rate, False)

@@ -31,6 +31,8 @@ from .settings import SimSettings
 from .simulate import simulate_grip
 from .study import Case, Study
 
+CLIP_FRAME_TIME = 0.1
+"""s of simulated time between a study clip's frames (software rendering costs ~50 ms a frame)."""
 TILT = 0.02
 """rad: non-circular objects start this far turned, in both solvers, so that neither stays on a
 symmetric pose that is an unstable equilibrium (the ideal ellipse of a preloaded grip turns)."""
@@ -126,7 +128,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     if study.clips and out_dir is not None:
         from .render import ClipRecorder
 
-        recorder = ClipRecorder()
+        recorder = ClipRecorder(frame_time=CLIP_FRAME_TIME, fps=20)
     say(f"simulation, {study.elements} elements, both pulls")
     try:
         sim = simulate_grip(cfg, obj, SimSettings(elements=study.elements), preload=preload, recorder=recorder,
@@ -255,11 +257,21 @@ def _object_dict(shape, fit) -> dict:
 def _pullout_metric(sim, pull_an, mu_n, t, study) -> dict:
     """F_x is a number to compare only when both say the object came out; an object that neither can
     pull through the base opening agrees in kind, and its "peak" is just where each stopped. An object
-    that the fingers push out by themselves (both peaks below 1% of mu N) has F_x = 0 in both."""
+    that the fingers push out by themselves (both peaks below 1% of mu N) has F_x = 0 in both. A jam
+    is an analytic curve that ends at the base or in a jump, or whose solver gave up after the force
+    climbed tenfold; an analytic curve that ends otherwise is a failure, not an agreement."""
     sim_out = sim.pull_x is not None and sim.pull_x.left_grip
     an_out = pull_an.outcome in ("path end", "released")
     note = (f"sim: {sim.pull_x.criterion if sim.pull_x else 'no pull'}; analytic: {pull_an.outcome}"
             + (f" ({pull_an.reason})" if pull_an.reason else ""))
+    f = pull_an.force
+    jammed = pull_an.outcome in ("base", "jump") or (pull_an.outcome == "solver" and len(f) >= 3
+                                                     and pull_an.peak >= 10.0 * max(f[0], mu_n))
+    if not an_out and not jammed:
+        return {"value": None, "target": t.pullout_force_rel, "pass": False,
+                "note": note + "; not compared: the analytic pull-out could not follow the grip before any jam",
+                "at": f"sim {study.elements} vs analytic {study.analytic_elements[0]}",
+                "sim": sim.pullout_force_x, "analytic": pull_an.peak}
     if sim_out and an_out and max(sim.pullout_force_x, pull_an.peak) <= 0.01 * mu_n:
         value, ok = None, True
         note += "; both near 0 (below 1% of mu N): the fingers push the object out, it needs no pull"

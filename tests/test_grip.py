@@ -107,6 +107,34 @@ def test_frictionless_pullout_is_reversible(circle):
     assert np.all(curve.friction_force == 0.0)
 
 
+def test_pullout_friction_is_coulomb_sliding_and_fed_back(circle):
+    """One pull-out step with mu = 0.5: the friction loads are mu times the contact pressure,
+    tangential, opposing the object's slip along -x; the object (y free, x prescribed) balances
+    in y with them; the fingers' shapes and N change against the frictionless step."""
+    from analytic.grip import FRICTION_TOL, _pull_forces, _sliding_grip
+
+    s = GripSettings(elements=40)
+    shift = -0.005 * L
+    g = _sliding_grip(CFG, circle, PRELOAD, 0.5, s, shift, None, False, -1.0)
+    dry = solve_grip(CFG, circle, PRELOAD, 0.5, s, object_shift_x=shift)
+    assert g.loaded and g.kkt_residual <= s.kkt_tol
+    for f in g.fingers:
+        pressure = np.hypot(*f.contact_force.T)
+        on = pressure > 0
+        friction = np.hypot(*f.surface_load.T)
+        assert friction[on] == pytest.approx(0.5 * pressure[on], rel=FRICTION_TOL * 10, abs=1e-9 * pressure.max())
+        assert np.all(friction[~on] <= FRICTION_TOL * g.normal_force_total)
+        cos = np.sum(f.surface_load[on] * f.contact_force[on], axis=1) / (friction[on] * pressure[on])
+        assert np.all(np.abs(cos) <= 10 * FRICTION_TOL)  # tangential (to the fixed point's tolerance)
+        assert np.all(-f.surface_load[on, 0] >= 0)  # on the object: along +x, against the pull
+    force, _ = g.object_resultant()
+    assert abs(force[1]) <= tol.GRIP_BALANCE * g.normal_force_total
+    form, friction_x = _pull_forces(g)
+    assert force[0] == pytest.approx(form + friction_x)
+    assert friction_x > 0.1 * g.normal_force_total
+    assert abs(g.normal_force_total / dry.normal_force_total - 1.0) > 0.01  # friction feeds back
+
+
 @pytest.mark.slow
 def test_pullout_of_a_circle_wider_than_the_opening_says_it_jams(circle):
     """The ideal circle (diameter 53 mm) cannot leave through the 20 mm base opening: the force
