@@ -14,6 +14,7 @@ recovered by non-negative least squares on the active set. The method is second 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -623,6 +624,9 @@ def _friction_loads(grip: GripPrediction, mu: float, motion: float) -> tuple[np.
 
 FRICTION_ITERATIONS = 40
 """Fixed-point iterations of the sliding friction loads per pull-out step."""
+FRICTION_MAX_ITER = 2000
+"""SLSQP iterations allowed to a pull-out step with friction loads (the rotated ellipse of the
+default study needed more than the grip's 500)."""
 FRICTION_TOL = 1e-4
 """The friction loads have converged when they change by less than this times mu N_total."""
 
@@ -632,8 +636,11 @@ def _sliding_grip(config, shape, preload, mu, settings, shift, guess, hold_pose,
     one solution are the dead loads of the next until they stop changing."""
     loads = None if guess is None or len(guess.fingers[0].s) != settings.elements + 1 else (
         _friction_loads(guess, mu, motion) if mu > 0 else None)
+    # the friction loads turn and shift the object: SLSQP may need more iterations than a grip
+    patient = dataclasses.replace(settings, max_iter=max(settings.max_iter, FRICTION_MAX_ITER))
+
     def solve(loads, guess):
-        return solve_grip(config, shape, preload, mu, settings, object_shift_x=shift, guess=guess,
+        return solve_grip(config, shape, preload, mu, patient, object_shift_x=shift, guess=guess,
                           hold_pose=hold_pose, surface_loads=loads)
 
     for _ in range(FRICTION_ITERATIONS):
