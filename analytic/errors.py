@@ -25,6 +25,7 @@ class ConvergenceError(RuntimeError):
 
     def __init__(self, message: str, residual: float):
         self.residual = float(residual)
+        self.message = message
         super().__init__(f"{message} (residual {self.residual:.3e})")
 
 

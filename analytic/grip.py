@@ -631,6 +631,22 @@ FRICTION_TOL = 1e-4
 """The friction loads have converged when they change by less than this times mu N_total."""
 
 
+def _loads_in_quarters(solve, loads, guess: GripPrediction, err: ConvergenceError) -> GripPrediction:
+    """A large change of the friction loads at once: apply it in quarters from the last solution.
+    If that fails too, the error says how far the loads got and what they did to the grip."""
+    reached = guess
+    for f in (0.25, 0.5, 0.75, 1.0):
+        try:
+            reached = solve(tuple(f * q for q in loads), reached)
+        except ConvergenceError as again:
+            raise ConvergenceError(
+                f"{err.message}; applied in quarters the friction loads got to {f - 0.25:.2f} of their value, where they "
+                f"had moved N_total from {guess.normal_force_total:.4g} to {reached.normal_force_total:.4g} and the "
+                f"object's angle from {guess.object_pose[2]:.4g} to {reached.object_pose[2]:.4g} rad, then: {again.message}",
+                again.residual) from again
+    return reached
+
+
 def _sliding_grip(config, shape, preload, mu, settings, shift, guess, hold_pose, motion) -> GripPrediction:
     """The grip at the prescribed shift with Coulomb sliding friction fed back: the friction loads of
     one solution are the dead loads of the next until they stop changing."""
@@ -646,13 +662,10 @@ def _sliding_grip(config, shape, preload, mu, settings, shift, guess, hold_pose,
     for _ in range(FRICTION_ITERATIONS):
         try:
             grip = solve(loads, guess)
-        except ConvergenceError:
+        except ConvergenceError as err:
             if loads is None:
                 raise
-            # a large change of the loads at once: apply it in quarters from the last solution
-            for f in (0.25, 0.5, 0.75):
-                guess = solve(tuple(f * q for q in loads), guess)
-            grip = solve(loads, guess)
+            grip = _loads_in_quarters(solve, loads, guess, err)
         if mu == 0.0:
             return grip
         new = _friction_loads(grip, mu, motion)
