@@ -410,10 +410,12 @@ def _markdown(report: dict) -> str:
     lines = ["# leafgrip validation report", "", f"Study: `{report['study']['source']}`; {len(report['results'])} runs; "
              f"all within targets: **{'yes' if report['pass'] else 'no'}**.", "",
              "How to read it: each row compares the MuJoCo grip with the analytic prediction of the same grip "
-             "(same stroke, the object's pose found by both). Shape, contact lengths and N_total use the finest "
-             "simulation run against the analytic values extrapolated from its two finest resolutions; F_z and "
-             "F_x come from the pull tests of the reported simulation run. Plots and the clip of each run are in "
-             "its folder.", "", "```", *table(report["results"]), "```", ""]
+             "(same stroke, the object's pose found by both). Shape compares the finest runs of both; contact "
+             "lengths and N_total compare both sides extrapolated to infinitely many elements (Richardson, the "
+             "order observed over the resolutions). F_z is the finest simulation run's sliding force along z, "
+             "carried to the extrapolated N by Coulomb's law, against mu N of the extrapolated analytic grip; F_x "
+             "compares the pull-outs of the reported (coarsest) runs, and only where both let the object out. "
+             "Plots and the clip of each run are in its folder.", "", "```", *table(report["results"]), "```", ""]
     for r in report["results"]:
         if "error" in r:
             lines += [f"## {r['case']}, preload {1e3 * r['preload']:+.3f} mm", "", f"Failed: {r['error']}", ""]
