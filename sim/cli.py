@@ -54,7 +54,8 @@ def _add_validate(sub) -> None:
                                    "case the bend lines, the ideal object, the analytic grip and pull-out, the MuJoCo "
                                    "grip with both pull tests and a convergence study, compared with the targets. "
                                    "Exit status 1 when a case is outside its targets.")
-    v.add_argument("--config", default=None, help="a study TOML file (default: the embedded study)")
+    v.add_argument("--config", default=None, help="a study TOML file, or the name of a shipped study "
+                   "(model2-y0-circle; default: the embedded default study)")
     v.add_argument("--out", default="validation-report", help="report directory (replaced whole when complete)")
     v.add_argument("--quiet", action="store_true", help="no progress on stderr")
 

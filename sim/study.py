@@ -27,7 +27,9 @@ POSES = ("free", "held")
 at its fitted pose (by a fixture, or by the friction that the in-plane grip leaves out; both
 solvers then report the force the holder supplies)."""
 RECTANGLE_GRIPS = ("transposed", "symmetric", "parallel")
-DEFAULT_STUDY = Path(__file__).resolve().parent / "studies" / "default.toml"
+STUDIES = Path(__file__).resolve().parent / "studies"
+"""The studies shipped with leafgrip (package data), found by name."""
+DEFAULT_STUDY = STUDIES / "default.toml"
 
 
 @dataclass(frozen=True)
@@ -259,13 +261,17 @@ def _case_key(parameter: str) -> str:
 
 
 def load_study(path: str | Path | None = None) -> Study:
-    """Read and validate a study file (None: the embedded default)."""
+    """Read and validate a study file (None: the embedded default; a bare name such as
+    "model2-y0-circle" that is not a file: the shipped study of that name)."""
     path = DEFAULT_STUDY if path is None else Path(path)
+    if not path.exists() and path.parent == Path(".") and not path.suffix:
+        path = STUDIES / f"{path.name}.toml"
     try:
         with open(path, "rb") as fh:
             data = tomllib.load(fh)
     except FileNotFoundError:
-        raise ParameterError("config", str(path), "an existing TOML file") from None
+        shipped = ", ".join(sorted(p.stem for p in STUDIES.glob("*.toml")))
+        raise ParameterError("config", str(path), f"an existing TOML file or a shipped study ({shipped})") from None
     except tomllib.TOMLDecodeError as err:
         raise ParameterError("config", str(path), "valid TOML", str(err)) from None
     return parse_study(data, str(path))

@@ -79,3 +79,10 @@ def test_missing_and_broken_files(tmp_path):
     bad.write_text("[study\nelements = 4")
     with pytest.raises(ParameterError, match="valid TOML"):
         load_study(bad)
+
+
+def test_shipped_studies_by_name():
+    study = load_study("model2-y0-circle")
+    assert [c.name for c in study.cases] == ["model2-y0-circle"]
+    with pytest.raises(ParameterError, match="shipped study .*model2-y0-circle"):
+        load_study("no-such-study")
