@@ -677,6 +677,12 @@ def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
                     f"mean spring force while the object slid from {start:.3g} to {end:.3g} m along z", rate, True)
 
 
+def _lock_z(sim: GripperSim, on: bool) -> None:
+    """Hold the object at its z during an in-plane pull (a free body escaped along z without it)."""
+    sim.named.set_target("object_z_lock", sim.named.qpos("object_z"))
+    sim.d.eq_active[sim.named.eq_id("object_z_lock")] = int(on)
+
+
 def _pull_x(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest:
     """Axial pull-out force: the peak spring force while the spring end moves along -x over the
     path, the object held at its z (the pull is in the plane); the object has left the grip once
@@ -686,9 +692,7 @@ def _pull_x(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
     speed = settings.pull_x_speed_L * L
     path = (settings.pull_x_path_L * L) if settings.pull_x_path_L else obj.extent_x() + 0.1 * L
     right_edge = sim.named.xpos(sim.gm.object_body)[0] + 0.5 * obj.extent_x()
-    lock = sim.named.eq_id("object_z_lock")
-    sim.named.set_target("object_z_lock", sim.named.qpos("object_z"))
-    sim.d.eq_active[lock] = 1
+    _lock_z(sim, True)
     untouched = [0]
     how = {"out": "its right edge passed the base"}
 
@@ -700,7 +704,7 @@ def _pull_x(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
         return right_edge - moved < -0.02 * L
 
     t, f, x, left = _pull(sim, 0, -1.0, _pull_stiffness(sim, grip), speed, path / speed, stop, "x pull")
-    sim.d.eq_active[lock] = 0
+    _lock_z(sim, False)
     return PullTest("-x", t, f, x, float(f.max()) if len(f) else 0.0,
                     "peak spring force over the path" + (f" ({how['out']})" if left else " (object still held at "
                                                           "the end: a lower bound)"),
@@ -721,6 +725,7 @@ def _pull_x_held(sim: GripperSim, grip: GripResult, settings: SimSettings) -> Pu
     q0 = sim.named.target("object_x_lock")
     times, forces, disp = [], [], []
     untouched, left, how = 0, False, ""
+    _lock_z(sim, True)
     for k in range(steps):
         moved = speed * (k + 1) * dt
         sim.named.set_target("object_x_lock", q0 - moved)
@@ -740,6 +745,7 @@ def _pull_x_held(sim: GripperSim, grip: GripResult, settings: SimSettings) -> Pu
         if forces and forces[-1] > JAM_FORCE * grip.normal_force_total:
             how = f"jammed: the pull force passed {JAM_FORCE:g} N_total, a lower bound"
             break
+    _lock_z(sim, False)
     sim.check_warnings("x pull")
     f = np.array(forces)
     return PullTest("-x", np.array(times), f, np.array(disp), float(max(f.max(), 0.0)) if len(f) else 0.0,

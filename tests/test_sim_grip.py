@@ -189,3 +189,20 @@ def test_held_pose_locks_report_the_holder_force_and_a_released_wedge():
     assert holder[0] > 0.5 * r.normal_force_total  # the fingers push it towards -x
     assert r.pull_x.left_grip and "released" in r.pull_x.criterion
     assert r.pullout_force_x <= 0.01 * r.normal_force_total
+
+
+@pytest.mark.slow
+def test_held_rectangle_jams_in_the_axial_pull():
+    """The default study's element-D rectangle, held flush on the stiff segments: pushing its x on
+    along -x only presses it into the fingers' curved parts, so the pull stops as jammed once the
+    lock force passes JAM_FORCE times N_total, and says it is a lower bound."""
+    from analytic.polygon_fit import fit_rectangle
+    from sim.simulate import JAM_FORCE
+    from sim.study import load_study
+
+    case = next(c for c in load_study().cases if c.shape == "rectangle")
+    obj = GraspObject(fit_rectangle(*bend_lines(case.config), grip=case.rectangle_grip).geometry)
+    r = simulate_grip(case.config, obj, preload=case.preloads[0], pulls={"x"}, hold_pose=True)
+    assert not r.pull_x.left_grip and "jammed" in r.pull_x.criterion
+    assert r.pullout_force_x > JAM_FORCE * r.normal_force_total
+    assert np.all(np.diff(r.pull_x.displacement) >= -1e-12)  # the prescribed x only moves along -x
