@@ -609,6 +609,11 @@ object is jammed (pushing a prescribed pose on into the fingers only builds forc
 buckle away, which the quasi-static comparison cannot follow)."""
 
 
+JUMP_SPEED = 10.0
+"""A z-pulled object moving faster than this many times the pull spring's end has slipped at once
+(stick-slip), not slid steadily."""
+
+
 def _object_push(sim: GripperSim, force: np.ndarray) -> None:
     sim.d.xfrc_applied[sim.m.body(sim.gm.object_body).id, :3] = force
 
@@ -656,7 +661,9 @@ def _pull_stiffness(sim: GripperSim, grip: GripResult) -> float:
 def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest:
     """Out-of-plane holding force: the time-mean spring force while the object slides through
     slide_window_L along +z (the sliding force equals the friction capacity; the force before it,
-    while the object creeps, depends on the ramp rate)."""
+    while the object creeps, depends on the ramp rate). An object that sticks and slips (it jumps at
+    over JUMP_SPEED times the pull speed, or stops again inside the window) reports the largest
+    force before its first slip, the least force that made it slide."""
     mu = sim.gm.obj.friction
     rate = settings.pull_z_rate or 0.5 * max(mu, 0.05) * grip.normal_force_total
     k = _pull_stiffness(sim, grip)
@@ -664,6 +671,16 @@ def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
     t, f, x, stopped = _pull(sim, 2, +1.0, k, rate / k, settings.pull_z_time_limit, lambda moved: moved > end,
                              "z pull")
     sliding = (x > start) & (x <= end)
+    # steady sliding follows the spring's end (measured: at most 2.1 times its speed); an object that
+    # outruns it by JUMP_SPEED has lost friction: it sticks and slips, and the window's mean is a transient
+    speed = np.diff(x) / np.maximum(np.diff(t), 1e-300)
+    before_end = speed[: int(np.argmax(x > end))] if stopped else speed
+    jumps = np.flatnonzero(before_end > JUMP_SPEED * rate / k)
+    if len(jumps):
+        first = int(jumps[0])
+        return PullTest("+z", t, f, x, float(f[: first + 1].max()), f"stick-slip: the largest force before the "
+                        f"object first jumped along z (at over {JUMP_SPEED:g} times the pull speed, from "
+                        f"{x[first]:.3g} m)", rate, True)
     if not stopped or np.count_nonzero(sliding) < 2:
         slipped = np.flatnonzero(x > start)
         if len(slipped):  # it slipped past the window's start and stuck again: stick-slip

@@ -206,3 +206,25 @@ def test_held_rectangle_jams_in_the_axial_pull():
     assert not r.pull_x.left_grip and "jammed" in r.pull_x.criterion
     assert r.pullout_force_x > JAM_FORCE * r.normal_force_total
     assert np.all(np.diff(r.pull_x.displacement) >= -1e-12)  # the prescribed x only moves along -x
+
+
+@pytest.mark.slow
+def test_a_jump_along_z_is_reported_as_stick_slip():
+    """The default study's turned ellipse sticks while its contacts share the pull unevenly, then
+    jumps along z: the pull says stick-slip and reports the force just before the jump, not the
+    mean over the transient that crossed the sliding window."""
+    from sim.simulate import JUMP_SPEED
+    from sim.study import load_study
+    from sim.validate import ideal_shape
+
+    case = next(c for c in load_study().cases if c.shape == "ellipse")
+    _, shape = ideal_shape(case, *bend_lines(case.config))
+    r = simulate_grip(case.config, GraspObject(shape, friction=case.friction), preload=case.preloads[0],
+                      pulls={"z"})
+    p = r.pull_z
+    assert p.left_grip and "stick-slip" in p.criterion
+    speed = np.diff(p.displacement) / np.diff(p.time)
+    pull_speed = p.rate / (20.0 * r.normal_force_total / L)
+    first = int(np.flatnonzero(speed > JUMP_SPEED * pull_speed)[0])
+    assert p.value == pytest.approx(p.force[: first + 1].max())
+    assert p.displacement[first] < r.settings.slide_window_L[0] * L < p.displacement[first + 1]
