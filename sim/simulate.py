@@ -60,7 +60,11 @@ class Contacts:
 class PullTest:
     """A pull test: ``force`` (N) against ``displacement`` of the object (m) at ``time`` (s simulated);
     ``value``: the reported force (N; F_z: the mean sliding force, F_x: the peak); ``criterion``: how
-    it was found; ``rate``: N/s or m/s of the ramp; ``left_grip``: the object slid (z) or came out (x)."""
+    it was found; ``rate``: N/s or m/s of the ramp; ``left_grip``: the object slid (z) or came out (x).
+    z pull only: ``normal_force``, the total contact normal force (N) at each sample, and
+    ``normal_force_at_value``, that force where ``value`` was read (its mean over the sliding
+    window, or at the largest force before a slip): friction pulls the fingers along z with the
+    object, which changes N, so value / (mu normal_force_at_value) checks Coulomb's law apart from that."""
 
     direction: str
     time: np.ndarray
@@ -70,11 +74,14 @@ class PullTest:
     criterion: str
     rate: float
     left_grip: bool
+    normal_force: np.ndarray | None = None
+    normal_force_at_value: float | None = None
 
     def to_dict(self) -> dict:
         return {"direction": self.direction, "value": self.value, "criterion": self.criterion, "rate": self.rate,
-                "left_grip": self.left_grip, "time": self.time.tolist(), "force": self.force.tolist(),
-                "displacement": self.displacement.tolist()}
+                "left_grip": self.left_grip, "normal_force_at_value": self.normal_force_at_value,
+                "time": self.time.tolist(), "force": self.force.tolist(), "displacement": self.displacement.tolist(),
+                "normal_force": None if self.normal_force is None else self.normal_force.tolist()}
 
 
 @dataclass
@@ -619,10 +626,12 @@ def _object_push(sim: GripperSim, force: np.ndarray) -> None:
 
 
 def _pull(sim: GripperSim, axis: int, sign: float, stiffness: float, speed: float, duration: float,
-          stop, phase: str):
+          stop, phase: str, normals: list | None = None):
     """Pull the object's centre through a spring (N/m) whose end starts at the centre and moves
     at ``speed`` (m/s) along ``sign`` * axis ``axis``; sampled every 10 steps until ``stop(moved)``
-    or ``duration`` (s). Returns (time, force along the pull, displacement along it, stopped)."""
+    or ``duration`` (s). Returns (time, force along the pull, displacement along it, stopped);
+    ``normals``, when given, receives the total contact normal force at each sample (its mean over
+    the steps since the last sample: the contacts of a sliding object chatter from step to step)."""
     body = sim.m.body(sim.gm.object_body).id
     x0 = sim.d.xpos[body, axis]
     dt = sim.m.opt.timestep
@@ -631,23 +640,27 @@ def _pull(sim: GripperSim, axis: int, sign: float, stiffness: float, speed: floa
     t0 = sim.d.time
     push = np.zeros(3)
     stopped = False
+    block: list[float] = []
     for k in range(steps):
         moved = sign * (sim.d.xpos[body, axis] - x0)
         f = stiffness * (speed * (sim.d.time - t0) - moved)
         push[axis] = sign * f
         _object_push(sim, push)
         sim.step()
-        if k % 10 == 0:
+        if normals is not None:
+            block.append(float(np.sum(sim.contacts().normal_force)))
+        last = stop(moved)
+        if k % 10 == 0 or last:
             times.append(sim.d.time - t0)
             forces.append(f)
             disp.append(moved)
+            if normals is not None:
+                normals.append(float(np.mean(block)))
+                block = []
         if k % 200 == 0:
             sim.check_warnings(phase)
             sim._report(phase, k / steps)
-        if stop(moved):
-            times.append(sim.d.time - t0)
-            forces.append(f)
-            disp.append(moved)
+        if last:
             stopped = True
             break
     _object_push(sim, np.zeros(3))
@@ -668,8 +681,20 @@ def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
     rate = settings.pull_z_rate or 0.5 * max(mu, 0.05) * grip.normal_force_total
     k = _pull_stiffness(sim, grip)
     start, end = (w * sim.L for w in settings.slide_window_L)
+    normals: list = []
     t, f, x, stopped = _pull(sim, 2, +1.0, k, rate / k, settings.pull_z_time_limit, lambda moved: moved > end,
-                             "z pull")
+                             "z pull", normals)
+    n = np.array(normals)
+
+    def result(value_at, criterion, slid=True):
+        """value_at: the samples to average (the sliding window) or the index range whose largest force counts."""
+        if isinstance(value_at, slice):
+            i = int(np.argmax(f[value_at])) + (value_at.start or 0)
+            value, n_at = float(f[i]), float(n[i])
+        else:
+            value, n_at = float(np.mean(f[value_at])), float(np.mean(n[value_at]))
+        return PullTest("+z", t, f, x, value, criterion, rate, slid, n, n_at)
+
     sliding = (x > start) & (x <= end)
     # steady sliding follows the spring's end (measured: at most 2.1 times its speed); an object that
     # outruns it by JUMP_SPEED has lost friction: it sticks and slips, and the window's mean is a transient
@@ -678,20 +703,16 @@ def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
     jumps = np.flatnonzero(before_end > JUMP_SPEED * rate / k)
     if len(jumps):
         first = int(jumps[0])
-        return PullTest("+z", t, f, x, float(f[: first + 1].max()), f"stick-slip: the largest force before the "
-                        f"object first jumped along z (at over {JUMP_SPEED:g} times the pull speed, from "
-                        f"{x[first]:.3g} m)", rate, True)
+        return result(slice(0, first + 1), f"stick-slip: the largest force before the object first jumped along z "
+                      f"(at over {JUMP_SPEED:g} times the pull speed, from {x[first]:.3g} m)")
     if not stopped or np.count_nonzero(sliding) < 2:
         slipped = np.flatnonzero(x > start)
-        if len(slipped):  # it slipped past the window's start and stuck again: stick-slip
-            first = int(slipped[0])
-            return PullTest("+z", t, f, x, float(f[:first].max()), f"stick-slip: the largest force before the "
-                            f"object first slipped past {start:.3g} m along z (it stuck again)", rate, True)
-        return PullTest("+z", t, f, x, float(f.max()), f"did not slide {end:.3g} m along z within "
-                        f"{settings.pull_z_time_limit:g} s: the largest force, a lower bound (raise pull_z_time_limit "
-                        "or pull_z_rate)", rate, False)
-    return PullTest("+z", t, f, x, float(np.mean(f[sliding])),
-                    f"mean spring force while the object slid from {start:.3g} to {end:.3g} m along z", rate, True)
+        if len(slipped) and int(slipped[0]) > 0:  # it slipped past the window's start and stuck again
+            return result(slice(0, int(slipped[0])), f"stick-slip: the largest force before the object first "
+                          f"slipped past {start:.3g} m along z (it stuck again)")
+        return result(slice(0, len(f)), f"did not slide {end:.3g} m along z within {settings.pull_z_time_limit:g} s: "
+                      "the largest force, a lower bound (raise pull_z_time_limit or pull_z_rate)", slid=False)
+    return result(sliding, f"mean spring force while the object slid from {start:.3g} to {end:.3g} m along z")
 
 
 def _lock_z(sim: GripperSim, on: bool) -> None:

@@ -164,9 +164,14 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     sliding_ratio = None
     fz_sim = None
     slid = finest.pull_z is not None and finest.pull_z.left_grip
+    coulomb_ratio = normal_change = None
     if slid and finest.normal_force_total > 0:
         sliding_ratio = finest.holding_force_z / (case.friction * finest.normal_force_total)
         fz_sim = finest.holding_force_z * n_sim / finest.normal_force_total
+        n_at = finest.pull_z.normal_force_at_value
+        if n_at:  # where the force was read: Coulomb's law in MuJoCo, apart from the change of N during the pull
+            coulomb_ratio = finest.holding_force_z / (case.friction * n_at)
+            normal_change = n_at / finest.normal_force_total - 1.0
     t = study.targets
     converged = f"sim {elements_sim} vs analytic {list(study.analytic_elements)}, both extrapolated"
     metrics = {
@@ -177,7 +182,9 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         "normal_force_total": {**_compare(_rel(n_sim, n_an), t.normal_force_rel), "at": converged,
                                "sim": n_sim, "analytic": n_an, "order_sim": order_sim, "order_analytic": order_an},
         "holding_force_z": {**_compare(_rel(fz_sim, fz_an), t.holding_force_rel), "sim": fz_sim, "analytic": fz_an,
-                            "sliding_ratio": sliding_ratio,
+                            "sliding_ratio": sliding_ratio, "coulomb_ratio": coulomb_ratio,
+                            "normal_force_change": normal_change, "criterion": finest.pull_z.criterion if finest.pull_z
+                            else None,
                             **({} if slid or finest.pull_z is None else {"note": finest.pull_z.criterion}),
                             "at": f"sim {elements_sim[-1]} (z pull, sliding force / (mu N) = "
                                   f"{'n/a' if sliding_ratio is None else f'{sliding_ratio:.3f}'}) times extrapolated N, "
@@ -265,13 +272,18 @@ def _pullout_metric(sim, pull_an, mu_n, t, study) -> dict:
     note = (f"sim: {sim.pull_x.criterion if sim.pull_x else 'no pull'}; analytic: {pull_an.outcome}"
             + (f" ({pull_an.reason})" if pull_an.reason else ""))
     f = pull_an.force
+    curve = _pull_curves(sim, pull_an)
+    curve_note = ("; the curves at equal displacement, sim / analytic - 1: " + ", ".join(
+        f"{r:+.0%} at {1e3 * u:.3g} mm" for u, r in zip(curve["displacement"], curve["rel"]))
+        if curve["displacement"] else "")
     jammed = pull_an.outcome in ("base", "jump") or (pull_an.outcome == "solver" and len(f) >= 3
                                                      and pull_an.peak >= 10.0 * max(f[0], mu_n))
     if not an_out and not jammed:
         return {"value": None, "target": t.pullout_force_rel, "pass": False,
-                "note": note + "; not compared: the analytic pull-out could not follow the grip before any jam",
+                "note": note + "; not compared: the analytic pull-out could not follow the grip before any jam"
+                        + curve_note,
                 "at": f"sim {study.elements} vs analytic {study.analytic_elements[0]}",
-                "sim": sim.pullout_force_x, "analytic": pull_an.peak}
+                "sim": sim.pullout_force_x, "analytic": pull_an.peak, "curves": curve}
     if sim_out and an_out and max(sim.pullout_force_x, pull_an.peak) <= 0.01 * mu_n:
         value, ok = None, True
         note += "; both near 0 (below 1% of mu N): the fingers push the object out, it needs no pull"
@@ -282,9 +294,41 @@ def _pullout_metric(sim, pull_an, mu_n, t, study) -> dict:
         value, ok = None, sim_out == an_out
         note += "; not compared: " + ("both keep the object (it cannot leave through the base opening)" if ok
                                       else "one solver lets the object out, the other does not")
-    return {"value": value, "target": t.pullout_force_rel, "pass": bool(ok), "note": note,
+    return {"value": value, "target": t.pullout_force_rel, "pass": bool(ok), "note": note + curve_note,
             "at": f"sim {study.elements} vs analytic {study.analytic_elements[0]}",
-            "sim": sim.pullout_force_x, "analytic": pull_an.peak}
+            "sim": sim.pullout_force_x, "analytic": pull_an.peak, "curves": curve}
+
+
+def _fz_line(m: dict, elements: int) -> list[str]:
+    """How the simulated F_z came about: the z pull's criterion, the force against mu N of the grip,
+    and against mu N where it was read (the pull drags the fingers along z, which changes N)."""
+    if m.get("sliding_ratio") is None:
+        return [f"F_z: MuJoCo ({elements} elements): {m.get('criterion') or m.get('note') or 'no z pull'}."]
+    line = (f"F_z: MuJoCo ({elements} elements), {m['criterion']}: {m['sliding_ratio']:.3f} mu N of the grip")
+    if m.get("coulomb_ratio") is not None:
+        line += (f"; N there was {m['normal_force_change']:+.1%} off the grip's, so the force is "
+                 f"{m['coulomb_ratio']:.3f} mu N at that moment")
+    return [line + "."]
+
+
+def _pull_curves(sim, pull_an) -> dict:
+    """Both pull-out curves at the analytic steps past the start that the simulated pull reached
+    (the simulated force interpolated at the analytic displacement): how far apart the curves are
+    where both followed the object, whether or not it came out."""
+    out = {"displacement": [], "sim": [], "analytic": [], "rel": []}
+    p = sim.pull_x
+    if p is None or len(p.displacement) < 2:
+        return out
+    reach = float(np.max(p.displacement))
+    order = np.argsort(p.displacement, kind="stable")
+    for u, fa in zip(pull_an.displacement, pull_an.force):
+        if 0.0 < u <= reach and fa > 0.0:
+            fs = float(np.interp(u, p.displacement[order], p.force[order]))
+            out["displacement"].append(float(u))
+            out["sim"].append(fs)
+            out["analytic"].append(float(fa))
+            out["rel"].append(fs / float(fa) - 1.0)
+    return out
 
 
 def _plots(case, preload, fine, finest, sim, pull_an, grips, conv, study, out_dir) -> list[str]:
@@ -429,6 +473,7 @@ def _markdown(report: dict) -> str:
         lines += ["", f"N_total analytic {', '.join(f'{v:.4g}' for v in a['normal_force_total'])} N at "
                   f"{a['elements']} elements (extrapolated {a['normal_force_extrapolated']:.4g} N); MuJoCo "
                   f"{', '.join(f'{v:.4g}' for v in s['normal_force_total'])} N at {s['elements']} elements.",
+                  *_fz_line(r["metrics"]["holding_force_z"], s["elements"][-1]),
                   f"Pull-out: {r['metrics']['pullout_force_x'].get('note', '')}.",
                   *[f"{line}." for line in held_lines(r)],
                   "Strength: " + ", ".join(f"{k} {v['max_stress'] / 1e6:.0f} MPa (margin {v['margin']:.2f})"

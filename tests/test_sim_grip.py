@@ -76,6 +76,10 @@ def test_holding_force_scales_with_friction():
         sliding = (r.pull_z.displacement > start) & (r.pull_z.displacement <= end)
         assert r.pull_z.value == pytest.approx(np.mean(r.pull_z.force[sliding]))
         assert r.holding_force_z == pytest.approx(mu * r.normal_force_total, rel=tol.SIM_SLIDING_FORCE_REL)
+        # Coulomb's law where the force was read, with the normal force measured there
+        assert len(r.pull_z.normal_force) == len(r.pull_z.force)
+        assert r.pull_z.normal_force_at_value == pytest.approx(np.mean(r.pull_z.normal_force[sliding]))
+        assert r.holding_force_z == pytest.approx(mu * r.pull_z.normal_force_at_value, rel=tol.SIM_SLIDING_FORCE_REL)
         forces[mu] = r.holding_force_z / r.normal_force_total
     assert forces[0.5] / forces[0.25] == pytest.approx(2.0, rel=tol.SIM_FRICTION_SCALING)
 
@@ -227,4 +231,5 @@ def test_a_jump_along_z_is_reported_as_stick_slip():
     pull_speed = p.rate / (20.0 * r.normal_force_total / L)
     first = int(np.flatnonzero(speed > JUMP_SPEED * pull_speed)[0])
     assert p.value == pytest.approx(p.force[: first + 1].max())
+    assert p.normal_force_at_value == p.normal_force[int(np.argmax(p.force[: first + 1]))]
     assert p.displacement[first] < r.settings.slide_window_L[0] * L < p.displacement[first + 1]

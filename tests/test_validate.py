@@ -81,6 +81,11 @@ def test_report_is_complete(report, capsys):
         assert (folder / name).stat().st_size > 0, name
     summary = (out / "summary.md").read_text()
     assert "| normal_force_total |" in summary
+    fz, fx = r["metrics"]["holding_force_z"], r["metrics"]["pullout_force_x"]
+    # the z pull says how its force relates to mu N where it was read
+    assert fz["coulomb_ratio"] == pytest.approx(fz["sliding_ratio"] / (1.0 + fz["normal_force_change"]))
+    assert "F_z: MuJoCo (16 elements)" in summary
+    assert set(fx["curves"]) == {"displacement", "sim", "analytic", "rel"}
     tri = data["results"][1]
     assert tri["pose"] == "held" and len(tri["object"]["vertices"]) == 3
     assert set(tri["holder"]) == {"analytic", "simulation", "mu_needed_analytic", "mu_needed_simulation"}
