@@ -639,11 +639,12 @@ def _loads_in_quarters(solve, loads, guess: GripPrediction, err: ConvergenceErro
         try:
             reached = solve(tuple(f * q for q in loads), reached)
         except ConvergenceError as again:
-            raise ConvergenceError(
-                f"{err.message}; applied in quarters the friction loads got to {f - 0.25:.2f} of their value, where they "
-                f"had moved N_total from {guess.normal_force_total:.4g} to {reached.normal_force_total:.4g} and the "
-                f"object's angle from {guess.object_pose[2]:.4g} to {reached.object_pose[2]:.4g} rad, then: {again.message}",
-                again.residual) from again
+            got = ("not even a quarter of them could be applied" if f == 0.25 else
+                   f"applied in quarters they got to {f - 0.25:.2f} of their value, where they had moved N_total from "
+                   f"{guess.normal_force_total:.4g} to {reached.normal_force_total:.4g} and the object's angle from "
+                   f"{guess.object_pose[2]:.4g} to {reached.object_pose[2]:.4g} rad")
+            raise ConvergenceError(f"{err.message}; of the friction loads {got}; then: {again.message}",
+                                   again.residual) from again
     return reached
 
 
