@@ -404,6 +404,18 @@ class GripperSim:
             return False
         return bool(np.any(((c.geom[:, 0] == og) | (c.geom[:, 1] == og)) & (c.dist <= 0.0)))
 
+    def normal_force_total(self) -> float:
+        """Sum of the finger-object contact normal forces now (N); what ``contacts()`` sums, cheaper."""
+        if self.gm.object_geom is None or self.d.ncon == 0:
+            return 0.0
+        og = self.m.geom(self.gm.object_geom).id
+        c = self.d.contact
+        f6, total = np.zeros(6), 0.0
+        for i in np.flatnonzero(((c.geom[:, 0] == og) | (c.geom[:, 1] == og)) & (np.max(c.flex, axis=1) >= 0)):
+            mujoco.mj_contactForce(self.m, self.d, int(i), f6)
+            total += f6[0]
+        return float(total)
+
     def contacts(self) -> Contacts:
         m, d = self.m, self.d
         if self.gm.object_geom is None:
@@ -563,7 +575,7 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
         sim.step()
         drive_samples.append(sim.drive_force())
         if sim.gm.obj is not None:
-            normal_samples.append(float(np.sum(sim.contacts().normal_force)))
+            normal_samples.append(sim.normal_force_total())
     sim.check_warnings("the measurement")
     drive = float(np.mean(drive_samples))
     diag["drive_force_std"] = float(np.std(drive_samples))
@@ -648,7 +660,7 @@ def _pull(sim: GripperSim, axis: int, sign: float, stiffness: float, speed: floa
         _object_push(sim, push)
         sim.step()
         if normals is not None:
-            block.append(float(np.sum(sim.contacts().normal_force)))
+            block.append(sim.normal_force_total())
         last = stop(moved)
         if k % 10 == 0 or last:
             times.append(sim.d.time - t0)

@@ -78,6 +78,8 @@ def test_holding_force_scales_with_friction():
         assert r.holding_force_z == pytest.approx(mu * r.normal_force_total, rel=tol.SIM_SLIDING_FORCE_REL)
         # Coulomb's law where the force was read, with the normal force measured there
         assert len(r.pull_z.normal_force) == len(r.pull_z.force)
+        # the pull's cheap normal-force sum starts where the grip's contacts() sum left it
+        assert r.pull_z.normal_force[0] == pytest.approx(r.normal_force_total, rel=tol.SIM_GRIP_FORCE_REL)
         assert r.pull_z.normal_force_at_value == pytest.approx(np.mean(r.pull_z.normal_force[sliding]))
         assert r.holding_force_z == pytest.approx(mu * r.pull_z.normal_force_at_value, rel=tol.SIM_SLIDING_FORCE_REL)
         forces[mu] = r.holding_force_z / r.normal_force_total
