@@ -630,7 +630,7 @@ buckle away, which the quasi-static comparison cannot follow)."""
 
 JUMP_SPEED = 10.0
 """A z-pulled object moving faster than this many times the pull spring's end has slipped at once
-(stick-slip), not slid steadily."""
+(stick-slip), not slid steadily (steady slides of the study circles peaked at 2.1-3.4 times it)."""
 
 
 def _object_push(sim: GripperSim, force: np.ndarray) -> None:
@@ -708,7 +708,7 @@ def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
         return PullTest("+z", t, f, x, value, criterion, rate, slid, n, n_at)
 
     sliding = (x > start) & (x <= end)
-    # steady sliding follows the spring's end (measured: at most 2.1 times its speed); an object that
+    # steady sliding follows the spring's end (measured: 2.1-3.4 times its speed at most); an object that
     # outruns it by JUMP_SPEED has lost friction: it sticks and slips, and the window's mean is a transient
     speed = np.diff(x) / np.maximum(np.diff(t), 1e-300)
     before_end = speed[: int(np.argmax(x > end))] if stopped else speed

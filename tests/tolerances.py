@@ -71,9 +71,10 @@ SIM_HELD_POSE_L = 1e-6
 SIM_FRICTION_SCALING = 0.03
 """F_z(mu) / F_z(mu / 2) may differ from 2 by this (friction is Coulomb, regularised)."""
 SIM_SLIDING_FORCE_REL = 0.03
-"""The simulated sliding force F_z against Coulomb's mu N_total (measured 0.985 at 40 elements,
-0.982 at 160: MuJoCo's regularised cone saturates just below mu N, and the spring-mass pull
-oscillates by +-6% around its mean while sliding)."""
+"""The simulated sliding force F_z against Coulomb's mu N_total, N of the grip or N measured while
+it slides (default circle, measured 0.985 at 40 elements, 0.982 at 160, N unchanged while sliding:
+MuJoCo's regularised cone saturates just below mu N, and the spring-mass pull oscillates by +-6%
+around its mean while sliding)."""
 
 # Analytic grip condition (issue 5).
 GRIP_BALANCE = 1e-6
