@@ -11,7 +11,10 @@ from sim.benchmarks import validate_study
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--repeats", type=int, default=3)
-    r = validate_study(max(1, p.parse_args().repeats))
+    repeats = p.parse_args().repeats
+    if repeats < 1:
+        p.error(f"--repeats must be >= 1, got {repeats}")
+    r = validate_study(repeats)
     print(f"default validation study, {os.cpu_count()} CPUs, median of {len(r['all_study_s'])} runs")
     print(f"  baseline: default circle grip + pulls   {r['baseline_grip_s']:8.2f} s; runs "
           + ", ".join(f"{w:.2f}" for w in r["all_baseline_grip_s"]))

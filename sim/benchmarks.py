@@ -11,6 +11,7 @@ import time
 
 import numpy as np
 
+from analytic.errors import ParameterError
 from analytic.gripper import bend_lines
 
 from .defaults import default_gripper
@@ -70,6 +71,8 @@ def validate_study(repeats: int = 3) -> dict:
     cfg = default_gripper()
     obj, _ = ideal_object(cfg, "circle")
     study = load_study()
+    if not isinstance(repeats, int) or repeats < 1:
+        raise ParameterError("repeats", repeats, "an integer >= 1")
     walls, baselines, cases = [], [], {}
     for _ in range(repeats):
         t = time.perf_counter()
@@ -83,4 +86,4 @@ def validate_study(repeats: int = 3) -> dict:
             cases.setdefault(f"{r['case']} {1e3 * r['preload']:+.2f} mm", []).append(r["wall_s"])
     return {"study_s": float(np.median(walls)), "all_study_s": walls, "baseline_grip_s": float(np.median(baselines)),
             "all_baseline_grip_s": baselines, "cases_s": {k: float(np.median(v)) for k, v in cases.items()},
-            "runs": sum(len(c.preloads) for c in study.cases), "target_s": STUDY_TARGET_S}
+            "target_s": STUDY_TARGET_S}

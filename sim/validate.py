@@ -183,9 +183,8 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
                                "sim": n_sim, "analytic": n_an, "order_sim": order_sim, "order_analytic": order_an},
         "holding_force_z": {**_compare(_rel(fz_sim, fz_an), t.holding_force_rel), "sim": fz_sim, "analytic": fz_an,
                             "sliding_ratio": sliding_ratio, "coulomb_ratio": coulomb_ratio,
-                            "normal_force_change": normal_change, "criterion": finest.pull_z.criterion if finest.pull_z
-                            else None,
-                            **({} if slid or finest.pull_z is None else {"note": finest.pull_z.criterion}),
+                            "normal_force_change": normal_change,
+                            "criterion": finest.pull_z.criterion if finest.pull_z else None,
                             "at": f"sim {elements_sim[-1]} (z pull, sliding force / (mu N) = "
                                   f"{'n/a' if sliding_ratio is None else f'{sliding_ratio:.3f}'}) times extrapolated N, "
                                   "vs mu N analytic extrapolated"},
@@ -303,7 +302,7 @@ def _fz_line(m: dict, elements: int) -> list[str]:
     """How the simulated F_z came about: the z pull's criterion, the force against mu N of the grip,
     and against mu N where it was read (the pull drags the fingers along z, which changes N)."""
     if m.get("sliding_ratio") is None:
-        return [f"F_z: MuJoCo ({elements} elements): {m.get('criterion') or m.get('note') or 'no z pull'}."]
+        return [f"F_z: MuJoCo ({elements} elements): {m['criterion'] or 'no z pull'}."]
     line = (f"F_z: MuJoCo ({elements} elements), {m['criterion']}: {m['sliding_ratio']:.3f} mu N of the grip")
     if m.get("coulomb_ratio") is not None:
         line += (f"; N there was {m['normal_force_change']:+.1%} off the grip's, so the force is "
