@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import signal
 import sys
+import traceback
 
 import numpy as np
 
-from .errors import ConvergenceError, ParameterError
+from .errors import ConvergenceError, EnvironmentProblem, ParameterError
 from .finger import Finger, Reinforcement
 from .gripper import ARRANGEMENTS, MODELS, GripperConfig
 
@@ -44,17 +47,40 @@ def _gripper_arguments() -> argparse.ArgumentParser:
     return g
 
 
+def every_command() -> argparse.ArgumentParser:
+    """The options every subcommand has."""
+    g = argparse.ArgumentParser(add_help=False)
+    g.add_argument("--debug", action="store_true", help="on a failure, print the Python traceback too")
+    return g
+
+
+EXIT_CODES = (
+    (0, "ok"),
+    (1, "targets missed (validate only): the run is complete, some comparison is outside its target"),
+    (2, "bad input: the message names the parameter or option and its bound"),
+    (3, "the analytic solver failed"),
+    (4, "the simulation failed (the message says what happened and what to change)"),
+    (5, "an environment problem: an output folder that cannot be written, no offscreen renderer, a report "
+        "folder another run is writing"),
+    (70, "an internal error (a bug): rerun with --debug and report the traceback"),
+    (130, "interrupted (Ctrl-C); 143: terminated (SIGTERM); an earlier report is left as it was"),
+)
+"""Exit status of every ``leafgrip`` subcommand, with what it means (README: exit codes)."""
+
+
 def build_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]:
     """The ``leafgrip`` parser with the analytic subcommands, and its subparsers for more."""
-    p = argparse.ArgumentParser(prog="leafgrip", description="Leaf-spring gripper design and validation.")
+    p = argparse.ArgumentParser(prog="leafgrip", description="Leaf-spring gripper design and validation.",
+                                epilog="exit status: " + "; ".join(f"{c} {m.split(':')[0]}" for c, m in EXIT_CODES),
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
     common = _gripper_arguments()
-    b = sub.add_parser("bend", parents=[common], help="bend lines of both fingers in the load condition",
+    b = sub.add_parser("bend", parents=[common, every_command()], help="bend lines of both fingers in the load condition",
                        description="Solve and plot the load-condition bend lines. Defaults: the thesis's "
                                    "Model 2 geometry, nondimensional (L = 1, EI = 1).")
     b.add_argument("--out", default="bend.png", help="plot path (.png/.pdf/.svg); 'none' for no plot")
     b.add_argument("--json", action="store_true", help="print the summary as JSON")
-    f = sub.add_parser("fit", parents=[common], help="the ideal object the bent fingers hold best",
+    f = sub.add_parser("fit", parents=[common, every_command()], help="the ideal object the bent fingers hold best",
                        description="Fit the object with the largest contact length in the gripping zone of "
                                    "the load condition and print it as JSON.")
     f.add_argument("--shape", choices=("ellipse", "circle", "rectangle", "triangle"), default="ellipse")
@@ -80,12 +106,25 @@ def _config(args) -> GripperConfig:
     else:
         finger = Finger(args.length, 1.0 if args.EI is None else args.EI, tuple(args.reinforce),
                         thickness=0.0 if args.thickness is None else args.thickness)
-    phi0 = args.phi0
-    if phi0 is None and args.model == "clamped-clamped":
-        phi0 = 23.0
+    phi0 = degrees_option("phi0", args.phi0, args.model)
     return GripperConfig(args.model, args.y0, args.stroke, finger,
                          phi0=None if phi0 is None else np.radians(phi0),
                          arrangement=args.arrangement, branch=args.branch)
+
+
+def degrees_option(name: str, value: float | None, model: str, default: float = 23.0) -> float | None:
+    """A clamp angle given in degrees on the command line, checked in degrees (its bound said in the
+    unit it was given in): the default for Model 2, refused for Model 1."""
+    if model == "clamped-pinned":
+        if value is not None:
+            raise ParameterError(f"--{name}", value, "unset for the clamped-pinned model (its base is pinned)")
+        return None
+    value = default if value is None else value
+    if not math.isfinite(value):
+        raise ParameterError(f"--{name}", value, "a finite angle in degrees")
+    if not -90.0 < value < 90.0:
+        raise ParameterError(f"--{name}", value, "in (-90, 90) degrees")
+    return value
 
 
 def _clean(v: float) -> float:
@@ -123,9 +162,14 @@ def _print_bend(summary: dict, si: bool) -> None:
         print(f"{label:32s}{vals[0]:>26s}{vals[1]:>26s}")
     g = summary["gripper"]
     fx, fy = (_clean(-v) for v in g["drive_force_total"])
-    x0, x1 = (_clean(v) for v in g["zone_x_range"])
-    print(f"total force on the drive body: ({fx:.6g}, {fy:.6g})   gripping zone height {g['zone_height']:.6f}, "
-          f"x in [{x0:.4f}, {x1:.4f}]")
+    if g["finger_crossings"]:
+        x, y = g["finger_crossings"][0]
+        zone = (f"the fingers cross each other at ({x:.4g}, {y:.4g}): NO gripping zone "
+                f"({len(g['finger_crossings'])} crossing{'s' if len(g['finger_crossings']) > 1 else ''})")
+    else:
+        x0, x1 = (_clean(v) for v in g["zone_x_range"])
+        zone = f"gripping zone height {g['zone_height']:.6f}, x in [{x0:.4f}, {x1:.4f}]"
+    print(f"total force on the drive body: ({fx:.6g}, {fy:.6g})   {zone}")
     if "plot" in summary:
         print(f"plot: {summary['plot']}")
 
@@ -134,32 +178,76 @@ def main(argv=None) -> int:
     return run(_parser().parse_args(argv))
 
 
-ERRORS = ((ParameterError, 2, "error"), (ConvergenceError, 3, "solver failed"))
-"""Failures the command reports: exception class, exit status, label."""
+ERRORS = ((ParameterError, 2, "error"), (ConvergenceError, 3, "solver failed"),
+          (EnvironmentProblem, 5, "environment problem"), (OSError, 5, "environment problem"))
+"""Failures the command reports: exception class, exit status, label (the first that matches)."""
 
 
-def guarded(action, errors=ERRORS) -> int:
-    """Run ``action()`` and return its exit status (None: 0); a failure in ``errors`` is printed
-    with its label and gives that failure's status."""
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread so that every ``finally`` runs (temporary files go)."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
+def guarded(action, errors=ERRORS, debug: bool = False) -> int:
+    """Run ``action()`` and return its exit status (None: 0). A failure in ``errors`` is printed as
+    one line with its label and gives that failure's status; an interruption gives 130 (SIGTERM:
+    143); any other exception is a bug (70). ``debug``: print the traceback as well."""
+    previous = None
+    try:
+        previous = signal.signal(signal.SIGTERM, _terminate)
+    except ValueError:  # not the main thread: leave SIGTERM alone
+        pass
     try:
         status = action()
+    except KeyboardInterrupt as err:
+        if debug:
+            traceback.print_exc()
+        terminated = isinstance(err, Terminated)
+        print(f"leafgrip: {'terminated' if terminated else 'interrupted'}; nothing was left half-written",
+              file=sys.stderr)
+        return 143 if terminated else 130
     except tuple(kind for kind, _, _ in errors) as err:
+        if debug:
+            traceback.print_exc()
         code, label = next((c, lab) for kind, c, lab in errors if isinstance(err, kind))
         print(f"leafgrip: {label}: {err}", file=sys.stderr)
         return code
+    except Exception as err:
+        if debug:
+            traceback.print_exc()
+        print(f"leafgrip: internal error (a bug): {type(err).__name__}: {err}; rerun with --debug for the "
+              "traceback and report it", file=sys.stderr)
+        return 70
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     return 0 if status is None else int(status)
 
 
 def run(args) -> int:
     """Run a parsed analytic subcommand (bend, fit); the exit status."""
-    return guarded(lambda: _run(args))
+    return guarded(lambda: _run(args), debug=args.debug)
+
+
+def plot_path(value: str, name: str = "--out"):
+    """The plot path of an ``--out`` option (None for 'none'), checked writable before any work."""
+    from .outputs import check_output_file
+    from .plot import PLOT_SUFFIXES
+
+    if value.lower() == "none":
+        return None
+    return check_output_file(value, name, PLOT_SUFFIXES)
 
 
 def _run(args) -> None:
     if args.command == "bend":
         from .report import bend_report
 
-        summary = bend_report(_config(args), out=None if args.out.lower() == "none" else args.out)
+        out = plot_path(args.out)
+        summary = bend_report(_config(args), out=out)
         if args.json:
             print(json.dumps(summary, indent=2))
         else:
@@ -172,8 +260,8 @@ def _run(args) -> None:
         method = args.method or allowed[0]
         if method not in allowed:
             raise ParameterError("method", method, f"one of {allowed} for the {args.shape}")
-        summary = fit_report(_config(args), shape=args.shape, method=method,
-                             out=None if args.out.lower() == "none" else args.out)
+        out = plot_path(args.out)
+        summary = fit_report(_config(args), shape=args.shape, method=method, out=out)
         print(json.dumps(summary, indent=2))
 
 

@@ -14,10 +14,39 @@ class ParameterError(ValueError):
         self.parameter = parameter
         self.value = value
         self.bound = bound
-        message = f"{parameter} = {value!r} is invalid: must be {bound}"
+        message = f"{parameter} = {show(value)} is invalid: must be {bound}"
         if detail:
             message += f" ({detail})"
         super().__init__(message)
+
+
+def show(value) -> str:
+    """``value`` as a user reads it: numpy scalars and arrays as plain Python numbers and lists
+    (``nan``, not ``np.float64(nan)``), strings quoted, everything else by its repr."""
+    try:
+        import numpy as np
+    except ImportError:  # pragma: no cover - numpy is a dependency
+        return repr(value)
+    if isinstance(value, np.ndarray):
+        return repr(value.tolist()) if value.size <= 8 else f"array of shape {value.shape}"
+    if isinstance(value, np.generic):
+        return repr(value.item())
+    if isinstance(value, (tuple, list)):
+        inner = ", ".join(show(v) for v in value)
+        return f"({inner}{',' if len(value) == 1 else ''})" if isinstance(value, tuple) else f"[{inner}]"
+    return repr(value)
+
+
+class EnvironmentProblem(RuntimeError):
+    """What was asked is fine, but this machine cannot do it: an output folder that cannot be
+    written, no offscreen renderer, a report folder another run is writing. ``what`` names the
+    thing (a path, a renderer), ``advice`` what to do about it."""
+
+    def __init__(self, what: str, problem: str, advice: str = ""):
+        self.what = what
+        self.problem = problem
+        self.advice = advice
+        super().__init__(f"{what}: {problem}" + (f" ({advice})" if advice else ""))
 
 
 class ConvergenceError(RuntimeError):

@@ -8,7 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import ParameterError
+from .outputs import check_output_file
+
+PLOT_SUFFIXES = (".png", ".pdf", ".svg")
 
 
 def _pyplot():
@@ -23,11 +25,7 @@ def _pyplot():
 def save_figure(fig, path) -> Path:
     """Write ``fig`` to ``path`` through a temporary file in the same folder, so an interrupted or
     failed write never leaves a half-written file behind."""
-    path = Path(path)
-    if path.suffix.lower() not in (".png", ".pdf", ".svg"):
-        raise ParameterError("out", str(path), "a .png, .pdf or .svg path")
-    if not path.parent.exists():
-        raise ParameterError("out", str(path), "in an existing folder")
+    path = check_output_file(path, "out", PLOT_SUFFIXES)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
     os.close(fd)
     try:
@@ -52,10 +50,15 @@ def _draw_support(ax, support, color):
 
 
 def _draw_gripper(ax, upper, lower):
-    from .gripper import gripping_zone
+    from .gripper import finger_crossings, gripping_zone
 
-    zone = gripping_zone(upper, lower)
-    ax.fill(zone[:, 0], zone[:, 1], color="#dbe9f6", lw=0, label="gripping zone", zorder=1)
+    crossings = finger_crossings(upper, lower)
+    if crossings:
+        c = np.asarray(crossings)
+        ax.plot(c[:, 0], c[:, 1], "x", color="k", ms=9, mew=2, label="fingers cross: no gripping zone", zorder=6)
+    else:
+        zone = gripping_zone(upper, lower)
+        ax.fill(zone[:, 0], zone[:, 1], color="#dbe9f6", lw=0, label="gripping zone", zorder=1)
     for bend, color, name in ((upper, "#1f4e9a", "upper finger"), (lower, "#b3402e", "lower finger")):
         ax.plot(bend.x, bend.y, color=color, lw=1.8, label=name, zorder=3)
         for r in bend.finger.reinforcements:
