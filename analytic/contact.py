@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ParameterError
-from .gripper import close_zone, contact_surface
+from .gripper import check_fingers_apart, close_zone, contact_surface
 from .rod import BendLine
 
 DELTA_C = 1e-3
@@ -104,9 +104,14 @@ def finger_surfaces(upper, lower, samples: int = SURFACE_SAMPLES) -> tuple[Surfa
     if isinstance(upper, BendLine) != isinstance(lower, BendLine):
         raise ParameterError("lower", type(lower).__name__, "the same kind as upper (BendLine or array)")
     if isinstance(upper, BendLine):
+        check_fingers_apart(upper, lower)
         return trim_at_crossings(Surface.from_bendline(upper, lower, samples, "upper"),
                                  Surface.from_bendline(lower, upper, samples, "lower"))
-    return Surface.from_points(upper, "upper"), Surface.from_points(lower, "lower")
+    up, lo = Surface.from_points(upper, "upper"), Surface.from_points(lower, "lower")
+    if np.mean(up.points[:, 1]) <= np.mean(lo.points[:, 1]):
+        raise ParameterError("upper/lower", "the upper surface below the lower one",
+                             "the upper surface first, the lower one second (swapped arguments?)")
+    return up, lo
 
 
 def _crossings(p, q) -> list[tuple[float, float, np.ndarray]]:
@@ -243,9 +248,14 @@ class Ellipse:
     angle: float = 0.0
 
     def __post_init__(self):
-        a, b = self.semi_axes
-        if not (a > 0 and b > 0 and np.isfinite(a) and np.isfinite(b)):
+        c = np.asarray(self.center, dtype=float) if np.ndim(self.center) == 1 else np.zeros(0)
+        if c.shape != (2,) or not np.all(np.isfinite(c)):
+            raise ParameterError("center", self.center, "two finite coordinates (x, y)")
+        axes = np.asarray(self.semi_axes, dtype=float) if np.ndim(self.semi_axes) == 1 else np.zeros(0)
+        if axes.shape != (2,) or not (axes[0] > 0 and axes[1] > 0 and np.all(np.isfinite(axes))):
             raise ParameterError("semi_axes", self.semi_axes, "two positive finite lengths")
+        if not np.isfinite(self.angle):
+            raise ParameterError("angle", self.angle, "a finite angle (rad)")
 
     def local(self, points):
         c, s = np.cos(self.angle), np.sin(self.angle)
@@ -329,6 +339,14 @@ class Polygon:
     """A convex or simple polygon object with vertices (K, 2) in counter-clockwise or clockwise order."""
 
     vertices: np.ndarray
+
+    def __post_init__(self):
+        try:
+            v = np.asarray(self.vertices, dtype=float)
+        except (TypeError, ValueError):
+            v = np.zeros(0)
+        if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3 or not np.all(np.isfinite(v)):
+            raise ParameterError("vertices", self.vertices, "(K, 2) finite vertices, K >= 3")
 
     def boundary(self, n: int = 0) -> np.ndarray:
         return np.asarray(self.vertices, dtype=float)

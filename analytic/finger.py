@@ -12,6 +12,9 @@ import numpy as np
 from .errors import ParameterError, require_finite, require_positive
 
 
+MIN_SCALE, MAX_SCALE = 1e-100, 1e100
+"""Bounds on the finger length (any unit) and, squared, on the force scale EI / L^2: inside them the
+solver's squares, cubes and products stay finite in double precision."""
 MIN_PIECE = 1e-6
 """Shortest uniform piece of a finger (fraction of L) that the rod solver resolves."""
 
@@ -64,6 +67,14 @@ class Finger:
     def __post_init__(self):
         object.__setattr__(self, "length", require_positive("length", self.length))
         object.__setattr__(self, "EI", require_positive("EI", self.EI))
+        if not MIN_SCALE <= self.length <= MAX_SCALE:
+            raise ParameterError("length", self.length, f"in [{MIN_SCALE:g}, {MAX_SCALE:g}]",
+                                 "its squares and cubes must stay finite in double precision")
+        force_scale = self.EI / self.length**2
+        if not MIN_SCALE**2 <= force_scale <= MAX_SCALE**2:
+            raise ParameterError("EI", self.EI, f"such that EI / L^2 (here {force_scale:.3g}) is in "
+                                 f"[{MIN_SCALE**2:g}, {MAX_SCALE**2:g}]",
+                                 "forces and energies must stay finite in double precision")
         t = require_finite("thickness", self.thickness)
         if t < 0.0:
             raise ParameterError("thickness", self.thickness, ">= 0")
@@ -103,8 +114,14 @@ class Finger:
         w = require_positive("width", width)
         t = require_positive("thickness", thickness)
         E = require_positive("youngs_modulus", youngs_modulus)
-        return cls(length=length, EI=E * w * t**3 / 12.0, reinforcements=tuple(reinforcements),
-                   thickness=t, width=w, youngs_modulus=E, density=density)
+        try:
+            return cls(length=length, EI=E * w * t**3 / 12.0, reinforcements=tuple(reinforcements),
+                       thickness=t, width=w, youngs_modulus=E, density=density)
+        except ParameterError as err:
+            if err.parameter != "EI":
+                raise
+            raise ParameterError("youngs_modulus", youngs_modulus, err.bound.replace("EI / L^2", "E w t^3 / (12 L^2)"),
+                                 err.args[0].split("(")[-1].rstrip(")")) from None
 
     def pieces(self) -> tuple[tuple[float, float, float], ...]:
         """The finger as uniform pieces ``(s_start, s_end, stiffness factor)`` in fractions of L."""

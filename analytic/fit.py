@@ -171,7 +171,8 @@ def _is_mirror(up: Surface, lo: Surface, scale: float) -> bool:
     if up.points.shape != lo.points.shape:
         return False
     mirrored = up.points * np.array([1.0, -1.0])
-    return bool(np.max(np.abs(mirrored - lo.points)) < 1e-9 * scale)
+    # either direction: the image of a surface given the other way round is the same surface
+    return bool(min(np.max(np.abs(mirrored - lo.points)), np.max(np.abs(mirrored[::-1] - lo.points))) < 1e-9 * scale)
 
 
 def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse", symmetric: bool | None = None,

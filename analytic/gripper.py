@@ -46,7 +46,8 @@ def _check_span(finger: Finger, y0: float, stroke: float, span_length: float, na
         raise ParameterError(name_y0, y0, f"< finger length {finger.length:g} (the supports must be closer than L)")
     dist = float(np.hypot(span_length - stroke, y0))
     if not dist < finger.length:
-        d_min = span_length - np.sqrt(max(finger.length**2 - y0**2, 0.0))
+        r = y0 / finger.length
+        d_min = span_length - finger.length * np.sqrt(max((1.0 - r) * (1.0 + r), 0.0))
         raise ParameterError("stroke", stroke,
                              f"> {d_min:.6g} so that the supports are closer than the finger length "
                              f"{finger.length:g} (distance {dist:.6g} with {name_y0} = {y0:g})")
@@ -214,9 +215,40 @@ def contact_surface(bend: BendLine, other: BendLine, s=None) -> np.ndarray:
     return pts + sign * 0.5 * bend.finger.thickness * normal
 
 
+def finger_crossings(upper: BendLine, lower: BendLine) -> list[tuple[float, float]]:
+    """Points (length) where the two centrelines cross each other away from the supports they may
+    share (y0 = 0 puts both bases on the axis, the drive holds both ends): fingers that cross
+    enclose no gripping zone (a branch -1 finger that bows across the axis, say)."""
+    from .contact import _crossings
+
+    ends = np.array([upper.points[0], upper.points[-1], lower.points[0], lower.points[-1]])
+    near = 1e-6 * max(upper.length, lower.length)
+    out = []
+    for _, _, point in _crossings(upper.points, lower.points):
+        if np.min(np.hypot(*(ends - point).T)) > near:
+            out.append((float(point[0]), float(point[1])))
+    return out
+
+
+def check_fingers_apart(upper: BendLine, lower: BendLine) -> None:
+    """ParameterError when the fingers cross each other (``finger_crossings``): every gripping-zone
+    answer would be wrong, not just inexact."""
+    crossings = finger_crossings(upper, lower)
+    if crossings:
+        x, y = crossings[0]
+        raise ParameterError("upper/lower", f"fingers crossing at ({x:.6g}, {y:.6g})",
+                             "fingers that do not cross each other: they enclose no gripping zone",
+                             "branch -1 bows a finger towards the axis; raise y0 or use branch +1")
+    if np.mean(upper.y) <= np.mean(lower.y):
+        raise ParameterError("upper/lower", "the upper finger below the lower one",
+                             "the upper finger first, the lower one second (swapped arguments?)")
+
+
 def gripping_zone(upper: BendLine, lower: BendLine) -> np.ndarray:
     """Closed polygon (N, 2) of the region between the two contact surfaces (MODEL.md gripping zone),
-    from the upper surface's base end along it, back along the lower surface."""
+    from the upper surface's base end along it, back along the lower surface. ParameterError when
+    the fingers cross or are given swapped (``check_fingers_apart``)."""
+    check_fingers_apart(upper, lower)
     return close_zone(contact_surface(upper, lower), contact_surface(lower, upper))
 
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .gripper import GripperConfig, bend_lines, gripping_zone
+from .errors import ConvergenceError
+from .gripper import GripperConfig, bend_lines, finger_crossings, gripping_zone
 from .rod import BendLine
 
 
@@ -33,6 +34,20 @@ def finger_summary(bend: BendLine) -> dict:
     return out
 
 
+def require_finite_summary(summary, where: str = "") -> None:
+    """ConvergenceError naming the first number of ``summary`` (nested dicts and lists) that is not
+    finite: a result is printed only when every number in it is a number."""
+    if isinstance(summary, dict):
+        for key, value in summary.items():
+            require_finite_summary(value, f"{where}.{key}" if where else str(key))
+    elif isinstance(summary, (list, tuple)):
+        for i, value in enumerate(summary):
+            require_finite_summary(value, f"{where}[{i}]")
+    elif isinstance(summary, float) and not np.isfinite(summary):
+        raise ConvergenceError(f"{where} came out {summary} (the inputs' scale overflows double precision)",
+                               float("inf"))
+
+
 def bend_report_config(config: GripperConfig) -> dict:
     """The inputs of a gripper as plain numbers (angles in degrees)."""
     return {
@@ -47,17 +62,17 @@ def bend_report_config(config: GripperConfig) -> dict:
 def bend_report(config: GripperConfig, out=None) -> dict:
     """Solve the load condition of ``config``, plot it to ``out`` (if given) and summarise it."""
     upper, lower = bend_lines(config)
-    zone = gripping_zone(upper, lower)
-    summary = {
-        "config": bend_report_config(config),
-        "upper": finger_summary(upper),
-        "lower": finger_summary(lower),
-        "gripper": {
-            "drive_force_total": (upper.drive_force + lower.drive_force).tolist(),
-            "zone_height": float(zone[:, 1].max() - zone[:, 1].min()),
-            "zone_x_range": [float(zone[:, 0].min()), float(zone[:, 0].max())],
-        },
-    }
+    crossings = finger_crossings(upper, lower)
+    gripper = {"drive_force_total": (upper.drive_force + lower.drive_force).tolist(), "finger_crossings": crossings}
+    if crossings:  # each bend line is an equilibrium, but the fingers pass through each other: no zone
+        gripper.update(zone_height=None, zone_x_range=None)
+    else:
+        zone = gripping_zone(upper, lower)
+        gripper.update(zone_height=float(zone[:, 1].max() - zone[:, 1].min()),
+                       zone_x_range=[float(zone[:, 0].min()), float(zone[:, 0].max())])
+    summary = {"config": bend_report_config(config), "upper": finger_summary(upper), "lower": finger_summary(lower),
+               "gripper": gripper}
+    require_finite_summary(summary)
     if out is not None:
         from .plot import plot_bend_lines
 
@@ -86,6 +101,7 @@ def fit_report(config: GripperConfig, shape: str = "ellipse", method: str = "max
     else:
         fit = fit_ellipse(upper, lower, method=method, shape=shape)
     summary = {"config": bend_report_config(config), "fit": fit.to_dict()}
+    require_finite_summary(summary)
     if out is not None:
         from .plot import plot_fit
 

@@ -189,7 +189,7 @@ class BendLine:
         for p in self._pieces:
             x, _, w, _ = cheb.lobatto(max(p.coef.shape[1] + 2, 8))
             m = C.chebval(x, p.coef[3])
-            total += 0.5 * (p.s1 - p.s0) * float(w @ (m * m)) / (2.0 * p.EI)
+            total += 0.5 * (p.s1 - p.s0) * float(w @ (m * (m / p.EI))) / 2.0  # M (M / EI): no overflow for huge EI
         return total
 
     # ----- geometry
