@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
 from analytic.errors import ParameterError
 from analytic.finger import Finger, Reinforcement
-from analytic.gripper import GripperConfig, LowerFinger
+from analytic.gripper import MODELS, GripperConfig, LowerFinger
+
+from .settings import SimSettings
 
 ELEMENTS = {
     "A": (),
@@ -30,6 +32,15 @@ RECTANGLE_GRIPS = ("transposed", "symmetric", "parallel")
 STUDIES = Path(__file__).resolve().parent / "studies"
 """The studies shipped with leafgrip (package data), found by name."""
 DEFAULT_STUDY = STUDIES / "default.toml"
+MAX_NAME = 64
+"""Longest case name: it names a folder of the report."""
+MAX_RUNS = 100
+"""Most runs (cases x preloads) one study may have: about two hours here at the default resolutions."""
+SECONDS_PER_RUN = 75.0
+"""Measured wall time of one run of the default study on this project's 2-core machine (525 s for its 7
+runs, scripts/benchmark_validate.py), at its resolutions: simulation 40 + 80 + 160 elements, analytic
+40 + 80 + 160. Estimates scale it by the elements a study simulates and solves."""
+DEFAULT_RESOLUTION = (40 + 80 + 160, 40 + 80 + 160)
 
 
 @dataclass(frozen=True)
@@ -76,8 +87,17 @@ class Case:
     rectangle_grip: str = "symmetric"
 
 
+def run_folder(case_name: str, preload: float) -> str:
+    """The report folder of one run: the case's name, then the preload in mm (3 decimals)."""
+    return f"{case_name}/preload{1e3 * preload:+.3f}mm"
+
+
 @dataclass(frozen=True)
 class Study:
+    """A validation study: its cases, the resolutions of both sides (elements per finger), whether
+    clips are rendered, the targets, and ``simulation``: the SimSettings every run starts from (its
+    ``elements`` replaced by each resolution)."""
+
     cases: tuple[Case, ...]
     elements: int = 40
     convergence_elements: tuple[int, ...] = (80, 160)
@@ -86,14 +106,62 @@ class Study:
     clips: bool = True
     targets: Targets = field(default_factory=Targets)
     source: str = ""
+    simulation: SimSettings = field(default_factory=SimSettings)
+
+    @property
+    def runs(self) -> int:
+        """Cases x preloads."""
+        return sum(len(c.preloads) for c in self.cases)
+
+    def estimated_seconds(self) -> float:
+        """A rough wall time of the whole study on this project's 2-core machine (SECONDS_PER_RUN
+        scaled by the elements simulated and solved per run)."""
+        return self.runs * run_seconds(self.elements, self.convergence_elements, self.analytic_elements)
+
+
+def run_seconds(elements: int, convergence_elements, analytic_elements) -> float:
+    """Rough wall time of one run (s): SECONDS_PER_RUN scaled by the elements it simulates and solves."""
+    sim = (elements + sum(convergence_elements)) / DEFAULT_RESOLUTION[0]
+    ana = sum(analytic_elements) / DEFAULT_RESOLUTION[1]
+    return SECONDS_PER_RUN * 0.5 * (sim + ana)
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 2 * 3600:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
 
 
 _STUDY_KEYS = {"elements", "convergence_elements", "analytic_elements", "pullout_steps", "clips"}
+_SIM_KEYS = {f.name for f in fields(SimSettings)} - {"elements"}
 _STRIP_KEYS = {"width", "thickness", "length", "youngs_modulus", "density", "yield_strength"}
 _CASE_KEYS = {"name", "model", "y0", "phi0", "stroke", "element", "reinforcements", "arrangement", "shape",
               "preloads", "strip", "friction", "object_density", "pose", "rectangle_grip", "lower"}
 _LOWER_KEYS = {"model", "y0", "phi0", "element", "reinforcements", "branch", "base_side"}
 _REQUIRED_CASE = {"name", "model", "y0", "stroke", "shape", "preloads", "strip"}
+
+
+def _table(value, where: str, what: str) -> dict:
+    """``value`` if it is a TOML table, else a ParameterError naming ``where``."""
+    if not isinstance(value, dict):
+        raise ParameterError(where, value, f"a table ({what})")
+    return value
+
+
+def _string(value, where: str, choices=None) -> str:
+    if not isinstance(value, str):
+        raise ParameterError(where, value, "a string" + (f", one of {choices}" if choices else ""))
+    if choices is not None and value not in choices:
+        raise ParameterError(where, value, f"one of {choices}")
+    return value
+
+
+def _integers(value, where: str, lo: int, hi: int) -> tuple[int, ...]:
+    if not isinstance(value, list):
+        raise ParameterError(where, value, f"a list of integers in [{lo}, {hi}], e.g. [80, 160]")
+    return tuple(_check(n, f"{where}[{i}]", lo, hi, integer=True) for i, n in enumerate(value))
 
 
 def _unknown(table: dict, allowed: set, where: str) -> None:
@@ -120,31 +188,31 @@ def _check(value, name, lo=None, hi=None, integer=False, lo_open=False):
 
 
 def parse_study(data: dict, source: str = "") -> Study:
-    """A Study from a parsed TOML document; ParameterError naming the key on any problem."""
-    _unknown(data, {"study", "targets", "strips", "cases"}, "")
-    st = data.get("study", {})
+    """A Study from a parsed TOML document; ParameterError naming the key on any problem, found
+    before anything runs: unknown keys, values of the wrong type or shape, bounds, infeasible
+    geometry, case names that would not make distinct folders, too many runs."""
+    _unknown(data, {"study", "targets", "strips", "cases", "simulation"}, "")
+    st = _table(data.get("study", {}), "study", "[study] with elements, convergence_elements, ...")
     _unknown(st, _STUDY_KEYS, "study")
     elements = _number(st, "elements", "study", 4, 400, integer=True) if "elements" in st else 40
-    conv = tuple(st.get("convergence_elements", (80, 160)))
-    for i, n in enumerate(conv):
-        _check(n, f"study.convergence_elements[{i}]", 4, 400, integer=True)
-    ana = tuple(st.get("analytic_elements", (80, 160)))
+    conv = _integers(st["convergence_elements"], "study.convergence_elements", 4, 400) \
+        if "convergence_elements" in st else (80, 160)
+    ana = _integers(st["analytic_elements"], "study.analytic_elements", 8, 2000) \
+        if "analytic_elements" in st else (80, 160)
     if not ana:
-        raise ParameterError("study.analytic_elements", ana, "at least one resolution")
-    for i, n in enumerate(ana):
-        _check(n, f"study.analytic_elements[{i}]", 8, 2000, integer=True)
+        raise ParameterError("study.analytic_elements", list(ana), "at least one resolution")
     steps = _number(st, "pullout_steps", "study", 1, 1000, integer=True) if "pullout_steps" in st else 20
     clips = st.get("clips", True)
     if not isinstance(clips, bool):
         raise ParameterError("study.clips", clips, "true or false")
-    tg = data.get("targets", {})
+    tg = _table(data.get("targets", {}), "targets", "[targets] with shape_L, normal_force_rel, ...")
     _unknown(tg, set(Targets.__dataclass_fields__), "targets")
     targets = Targets(**{k: _number(tg, k, "targets", 0, None, lo_open=True) for k in tg})
+    simulation = _simulation(data.get("simulation", {}))
     strips = {}
-    for name, table in data.get("strips", {}).items():
+    for name, table in _table(data.get("strips", {}), "strips", "[strips.NAME] tables").items():
         where = f"strips.{name}"
-        if not isinstance(table, dict):
-            raise ParameterError(where, table, "a table of strip properties")
+        _table(table, where, "of strip properties")
         _unknown(table, _STRIP_KEYS, where)
         missing = _STRIP_KEYS - set(table)
         if missing:
@@ -154,51 +222,56 @@ def parse_study(data: dict, source: str = "") -> Study:
             raise ParameterError(f"{where}.thickness", values["thickness"], f"< width {values['width']:g}")
         strips[name] = Strip(name, **values)
     cases_data = data.get("cases", [])
+    if not isinstance(cases_data, list) or not all(isinstance(c, dict) for c in cases_data):
+        raise ParameterError("cases", cases_data, "a list of [[cases]] tables")
     if not cases_data:
         raise ParameterError("cases", cases_data, "at least one [[cases]] table")
-    cases, names = [], set()
+    cases, names = [], {}
     for i, c in enumerate(cases_data):
         where = f"cases[{i}]"
         _unknown(c, _CASE_KEYS, where)
         missing = _REQUIRED_CASE - set(c)
         if missing:
             raise ParameterError(f"{where}.{sorted(missing)[0]}", None, "given", "missing value")
-        name = c["name"]
-        if not isinstance(name, str) or not name or not all(ch.isalnum() or ch in "-_." for ch in name):
-            raise ParameterError(f"{where}.name", name, "a non-empty name of letters, digits, '-', '_', '.'")
-        if name in names:
-            raise ParameterError(f"{where}.name", name, "unique among the cases")
-        names.add(name)
-        if c["strip"] not in strips:
+        name = _case_name(c["name"], f"{where}.name")
+        if name.lower() in names:
+            raise ParameterError(f"{where}.name", name, f"unique among the cases (cases[{names[name.lower()]}] has it; "
+                                 "names that differ only in case would share a folder)")
+        names[name.lower()] = i
+        model = _string(c["model"], f"{where}.model", MODELS)
+        strip = strips.get(_string(c["strip"], f"{where}.strip"))
+        if strip is None:
             raise ParameterError(f"{where}.strip", c["strip"], f"one of the [strips] {sorted(strips)}")
-        strip = strips[c["strip"]]
-        if c["shape"] not in SHAPES:
-            raise ParameterError(f"{where}.shape", c["shape"], f"one of {SHAPES} (no polygons in studies yet)")
+        shape = _string(c["shape"], f"{where}.shape", SHAPES)
         segs = _segments(c, where)
         y0 = _number(c, "y0", where, 0.0, 0.5)
         stroke = _number(c, "stroke", where, 0.0, 0.6, lo_open=True)
         preloads = c["preloads"]
         if not isinstance(preloads, list) or not preloads:
             raise ParameterError(f"{where}.preloads", preloads, "a non-empty list of fractions of L")
+        folders = {}
         for j, p in enumerate(preloads):
             _check(p, f"{where}.preloads[{j}]", -0.1, 0.1)
+            folder = run_folder(name, p * strip.length)
+            if folder in folders:
+                raise ParameterError(f"{where}.preloads[{j}]", p, f"at least 0.001 mm (in L: "
+                                     f"{1e-6 / strip.length:.3g}) from preloads[{folders[folder]}] = "
+                                     f"{preloads[folders[folder]]!r}", f"both would be reported in {folder}")
+            folders[folder] = j
         phi0 = None
-        if c["model"] == "clamped-clamped":
+        if model == "clamped-clamped":
             phi0 = math.radians(_number(c, "phi0", where, -60.0, 60.0) if "phi0" in c else 0.0)
         elif "phi0" in c:
             raise ParameterError(f"{where}.phi0", c["phi0"], "absent for the clamped-pinned model")
         friction = _number(c, "friction", where, 0.0, 2.0) if "friction" in c else 0.5
         density = _number(c, "object_density", where, 0.0, None, lo_open=True) if "object_density" in c else 1200.0
-        pose = c.get("pose", "free")
-        if pose not in POSES:
-            raise ParameterError(f"{where}.pose", pose, f"one of {POSES}")
-        rect_grip = c.get("rectangle_grip", "symmetric")
-        if rect_grip not in RECTANGLE_GRIPS:
-            raise ParameterError(f"{where}.rectangle_grip", rect_grip, f"one of {RECTANGLE_GRIPS}")
-        if "rectangle_grip" in c and c["shape"] != "rectangle":
+        pose = _string(c.get("pose", "free"), f"{where}.pose", POSES)
+        rect_grip = _string(c.get("rectangle_grip", "symmetric"), f"{where}.rectangle_grip", RECTANGLE_GRIPS)
+        if "rectangle_grip" in c and shape != "rectangle":
             raise ParameterError(f"{where}.rectangle_grip", rect_grip, "absent unless shape = \"rectangle\"")
         L = strip.length
-        arrangement = c.get("arrangement", "symmetric")
+        arrangement = _string(c.get("arrangement", "symmetric"), f"{where}.arrangement",
+                              ("symmetric", "transposed", "custom"))
         lower = None
         if ("lower" in c) != (arrangement == "custom"):
             raise ParameterError(f"{where}.lower", c.get("lower"), "a [cases.lower] table exactly when "
@@ -206,16 +279,46 @@ def parse_study(data: dict, source: str = "") -> Study:
         if "lower" in c:
             lower = _lower_finger(c["lower"], f"{where}.lower", strip)
         try:
-            config = GripperConfig(model=c["model"], y0=y0 * L, stroke=stroke * L, finger=strip.finger(segs),
+            config = GripperConfig(model=model, y0=y0 * L, stroke=stroke * L, finger=strip.finger(segs),
                                    phi0=phi0, arrangement=arrangement, lower=lower)
             for p in preloads:
                 config.with_stroke(config.stroke + p * L)
         except ParameterError as err:
             raise ParameterError(f"{where}.{_case_key(err.parameter)}", err.value, err.bound,
                                  "infeasible geometry") from None
-        cases.append(Case(name, config, c["shape"], tuple(p * L for p in preloads), strip, friction, density, pose,
+        cases.append(Case(name, config, shape, tuple(p * L for p in preloads), strip, friction, density, pose,
                           rect_grip))
-    return Study(tuple(cases), elements, conv, ana, steps, clips, targets, source)
+    study = Study(tuple(cases), elements, conv, ana, steps, clips, targets, source, simulation)
+    if study.runs > MAX_RUNS:
+        raise ParameterError("cases", f"{study.runs} runs (cases x preloads)", f"at most {MAX_RUNS} runs in one study",
+                             f"this one would take about {_duration(study.estimated_seconds())} on 2 cores; "
+                             "split it into several studies")
+    return study
+
+
+def _case_name(name, where: str) -> str:
+    """A case name that is a safe, portable folder name: letters, digits, '-', '_', '.', not
+    starting with '.', at most MAX_NAME characters."""
+    if not isinstance(name, str) or not name or not all(ch.isascii() and (ch.isalnum() or ch in "-_.") for ch in name):
+        raise ParameterError(where, name, "a non-empty name of ASCII letters, digits, '-', '_', '.'")
+    if name.startswith("."):
+        raise ParameterError(where, name, "a name that does not start with '.' (it names a report folder)")
+    if len(name) > MAX_NAME:
+        raise ParameterError(where, f"{name[:20]}... ({len(name)} characters)", f"at most {MAX_NAME} characters")
+    return name
+
+
+def _simulation(table) -> SimSettings:
+    """The [simulation] table: SimSettings fields (not elements: the study's resolutions set it)."""
+    _table(table, "simulation", "of SimSettings fields, e.g. settle_time_limit = 20.0")
+    _unknown(table, _SIM_KEYS, "simulation")
+    values = {k: (tuple(v) if isinstance(v, list) else v) for k, v in table.items()}
+    try:
+        return replace(SimSettings(), **values)
+    except ParameterError as err:
+        raise ParameterError(f"simulation.{err.parameter}", err.value, err.bound) from None
+    except TypeError as err:
+        raise ParameterError("simulation", table, "SimSettings fields with values of their types", str(err)) from None
 
 
 def _segments(c: dict, where: str) -> tuple[Reinforcement, ...]:
@@ -228,28 +331,26 @@ def _segments(c: dict, where: str) -> tuple[Reinforcement, ...]:
         except (TypeError, ParameterError) as err:
             raise ParameterError(f"{where}.reinforcements", c["reinforcements"],
                                  "a list of [start, end, factor]", str(err)) from None
-    element = c.get("element", "A")
-    if element not in ELEMENTS:
-        raise ParameterError(f"{where}.element", element, f"one of {sorted(ELEMENTS)}")
+    element = _string(c.get("element", "A"), f"{where}.element", tuple(sorted(ELEMENTS)))
     return tuple(Reinforcement(*r) for r in ELEMENTS[element])
 
 
 def _lower_finger(table, where: str, strip: Strip) -> LowerFinger:
     """The lower finger of a custom arrangement, on the case's strip (y0 in L, phi0 in degrees)."""
-    if not isinstance(table, dict):
-        raise ParameterError(where, table, "a table of the lower finger's model, y0, phi0, element")
+    _table(table, where, "of the lower finger's model, y0, phi0, element")
     _unknown(table, _LOWER_KEYS, where)
     for key in ("model", "y0"):
         if key not in table:
             raise ParameterError(f"{where}.{key}", None, "given", "missing value")
+    model = _string(table["model"], f"{where}.model", MODELS)
     y0 = _number(table, "y0", where, 0.0, 0.5)
     phi0 = None
-    if table["model"] == "clamped-clamped":
+    if model == "clamped-clamped":
         phi0 = math.radians(_number(table, "phi0", where, -60.0, 60.0) if "phi0" in table else 0.0)
     elif "phi0" in table:
         raise ParameterError(f"{where}.phi0", table["phi0"], "absent for the clamped-pinned model")
     try:
-        return LowerFinger(strip.finger(_segments(table, where)), table["model"], y0 * strip.length, phi0,
+        return LowerFinger(strip.finger(_segments(table, where)), model, y0 * strip.length, phi0,
                            table.get("branch", 1), table.get("base_side", "left"))
     except ParameterError as err:
         raise ParameterError(f"{where}.{err.parameter.removeprefix('lower.')}", err.value, err.bound) from None
@@ -272,6 +373,10 @@ def load_study(path: str | Path | None = None) -> Study:
     except FileNotFoundError:
         shipped = ", ".join(sorted(p.stem for p in STUDIES.glob("*.toml")))
         raise ParameterError("config", str(path), f"an existing TOML file or a shipped study ({shipped})") from None
+    except IsADirectoryError:
+        raise ParameterError("config", str(path), "a TOML file, not a folder") from None
+    except UnicodeDecodeError as err:
+        raise ParameterError("config", str(path), "a UTF-8 text file (TOML)", f"byte {err.start}: {err.reason}") from None
     except tomllib.TOMLDecodeError as err:
         raise ParameterError("config", str(path), "valid TOML", str(err)) from None
     return parse_study(data, str(path))

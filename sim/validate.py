@@ -8,9 +8,8 @@ import json
 import math
 import os
 import platform
-import shutil
-import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -25,11 +24,11 @@ from analytic.strength import bend_line_strength, strength_check
 
 from analytic.errors import ConvergenceError, ParameterError
 
-from .errors import SimulationError
+from .errors import SimulationError, with_settings_hint
 from .objects import GraspObject
-from .settings import SimSettings
+from .reportdir import ReportFolder
 from .simulate import simulate_grip
-from .study import Case, Study
+from .study import Case, Study, run_folder
 
 CLIP_FRAME_TIME = 0.1
 """s of simulated time between a study clip's frames (software rendering costs ~50 ms a frame)."""
@@ -131,7 +130,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         recorder = ClipRecorder(frame_time=CLIP_FRAME_TIME, fps=20)
     say(f"simulation, {study.elements} elements, both pulls")
     try:
-        sim = simulate_grip(cfg, obj, SimSettings(elements=study.elements), preload=preload, recorder=recorder,
+        sim = simulate_grip(cfg, obj, replace(study.simulation, elements=study.elements), preload=preload, recorder=recorder,
                             hold_pose=held,
                             progress=(lambda phase, f: say(f"simulation: {phase} {100 * f:.0f}%")) if progress else None)
         clip = []
@@ -144,7 +143,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     for i, n in enumerate(study.convergence_elements):
         last = i == len(study.convergence_elements) - 1
         say(f"simulation, {n} elements" + (", z pull" if last else ""))
-        conv.append(simulate_grip(cfg, obj, SimSettings(elements=n), preload=preload, pulls={"z"} if last else False,
+        conv.append(simulate_grip(cfg, obj, replace(study.simulation, elements=n), preload=preload, pulls={"z"} if last else False,
                                   hold_pose=held))
     finest = conv[-1]
     elements_sim = [study.elements, *study.convergence_elements]
@@ -264,8 +263,9 @@ def _pullout_metric(sim, pull_an, mu_n, t, study) -> dict:
     """F_x is a number to compare only when both say the object came out; an object that neither can
     pull through the base opening agrees in kind, and its "peak" is just where each stopped. An object
     that the fingers push out by themselves (both peaks below 1% of mu N) has F_x = 0 in both. A jam
-    is an analytic curve that ends at the base or in a jump, or whose solver gave up after the force
-    climbed tenfold; an analytic curve that ends otherwise is a failure, not an agreement."""
+    is an analytic curve that ends at the base or in a jump. An analytic curve whose solver gave up
+    is a failure, never an agreement, however high its force had climbed: a solver that stops
+    proves nothing about the object."""
     sim_out = sim.pull_x is not None and sim.pull_x.left_grip
     an_out = pull_an.outcome in ("path end", "released")
     note = (f"sim: {sim.pull_x.criterion if sim.pull_x else 'no pull'}; analytic: {pull_an.outcome}"
@@ -275,12 +275,13 @@ def _pullout_metric(sim, pull_an, mu_n, t, study) -> dict:
     curve_note = ("; the curves at equal displacement, sim / analytic - 1: " + ", ".join(
         f"{r:+.0%} at {1e3 * u:.3g} mm" for u, r in zip(curve["displacement"], curve["rel"]))
         if curve["displacement"] else "")
-    jammed = pull_an.outcome in ("base", "jump") or (pull_an.outcome == "solver" and len(f) >= 3
-                                                     and pull_an.peak >= 10.0 * max(f[0], mu_n))
+    jammed = pull_an.outcome in ("base", "jump")
     if not an_out and not jammed:
+        climbed = (f" after its force had climbed to {pull_an.peak:.3g} N ({pull_an.peak / f[0]:.3g} times its "
+                   "start; a jam is likely, not shown)" if len(f) >= 2 and f[0] > 0 else "")
         return {"value": None, "target": t.pullout_force_rel, "pass": False,
-                "note": note + "; not compared: the analytic pull-out could not follow the grip before any jam"
-                        + curve_note,
+                "note": note + f"; not compared: the analytic pull-out failed{climbed}, and a failed solver "
+                        "counts as a miss, never as agreement" + curve_note,
                 "at": f"sim {study.elements} vs analytic {study.analytic_elements[0]}",
                 "sim": sim.pullout_force_x, "analytic": pull_an.peak, "curves": curve}
     if sim_out and an_out and max(sim.pullout_force_x, pull_an.peak) <= 0.01 * mu_n:
@@ -483,53 +484,60 @@ def _markdown(report: dict) -> str:
     return "\n".join(lines)
 
 
-def run_study(study: Study, out: str | Path | None, progress=None) -> dict:
-    """Run every case and preload of ``study``; write the report directory ``out`` (None: no files).
-    The report is built in a temporary directory beside ``out`` and renamed into place only when
-    complete, so an interrupted run never leaves a half-written report in place of a good one."""
-    tmp = None
+def run_study(study: Study, out: str | Path | None, progress=None, force: bool = False) -> dict:
+    """Run every case and preload of ``study``; write the report folder ``out`` (None: no files).
+
+    Nothing is lost (sim.reportdir.ReportFolder): ``out`` must be new, empty or an earlier report
+    (``force``: any folder or file but the current folder and those above it), checked and locked
+    before anything runs; the report is built beside it and swapped in whole only when complete,
+    so a failed, interrupted or killed run leaves the earlier report as it was."""
+    folder = None
     if out is not None:
-        out = Path(out).resolve()
-        out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+        if study.clips:
+            from .render import check_renderer
+
+            check_renderer()
+        folder = ReportFolder(out, force)
+        for note in folder.open():
+            if progress is not None:
+                progress(note)
     try:
         results = []
         for case in study.cases:
             for preload in case.preloads:
-                folder = f"{case.name}/preload{1e3 * preload:+.3f}mm"
+                name = run_folder(case.name, preload)
                 case_dir = None
-                if tmp is not None:
-                    case_dir = tmp / folder
+                if folder is not None:
+                    case_dir = folder.build / name
                     case_dir.mkdir(parents=True)
                 try:
                     r = run_case(case, preload, study, case_dir, progress)
-                except (SimulationError, ConvergenceError, ParameterError) as err:
-                    r = {"case": case.name, "preload": preload, "error": f"{type(err).__name__}: {err}",
-                         "metrics": {}, "pass": False, "files": []}
-                r["folder"] = folder
+                except SimulationError as err:
+                    r = _failed(case, preload, with_settings_hint(err, "validate"))
+                except (ConvergenceError, ParameterError) as err:
+                    r = _failed(case, preload, err)
+                r["folder"] = name
                 results.append(r)
         report = {"study": {"source": study.source, "elements": study.elements,
                             "convergence_elements": list(study.convergence_elements),
                             "analytic_elements": list(study.analytic_elements), "pullout_steps": study.pullout_steps,
                             "targets": study.targets.__dict__,
                             "cases": [_case_inputs(c) for c in study.cases]},
-                  "versions": _versions(), "settings": SimSettings().__dict__, "results": results,
+                  "versions": _versions(), "settings": dict(study.simulation.__dict__), "results": results,
                   "pass": all(r["pass"] for r in results)}
-        if tmp is not None:
-            (tmp / "report.json").write_text(json.dumps(report, indent=2, default=_json_default))
-            (tmp / "summary.md").write_text(_markdown(report))
-            old = None
-            if out.exists():
-                old = out.parent / f".{out.name}.old.{os.getpid()}"
-                os.replace(out, old)
-            os.replace(tmp, out)
-            tmp = None
-            if old is not None:
-                shutil.rmtree(old, ignore_errors=True)
+        if folder is not None:
+            (folder.build / "report.json").write_text(json.dumps(report, indent=2, default=_json_default))
+            (folder.build / "summary.md").write_text(_markdown(report))
+            folder.commit()
         return report
     finally:
-        if tmp is not None:
-            shutil.rmtree(tmp, ignore_errors=True)
+        if folder is not None:
+            folder.close()
+
+
+def _failed(case: Case, preload: float, err: Exception) -> dict:
+    return {"case": case.name, "preload": preload, "error": f"{type(err).__name__}: {err}", "metrics": {},
+            "pass": False, "files": []}
 
 
 def _case_inputs(c: Case) -> dict:
