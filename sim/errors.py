@@ -14,3 +14,20 @@ class SimulationError(RuntimeError):
         self.advice = advice
         self.value = value
         super().__init__(f"{what} at {where}: {advice}")
+
+
+SETTINGS_HINT = {"simulate": "simulation settings are set with --sim-setting NAME=VALUE",
+                 "validate": "simulation settings are set in the study's [simulation] table"}
+"""How each command sets the SimSettings fields that an error's advice may name."""
+
+
+def with_settings_hint(err: SimulationError, command: str) -> SimulationError:
+    """``err`` with a note on how ``command`` sets the simulation settings its advice names (the
+    advice names SimSettings fields, which are no command-line options)."""
+    from dataclasses import fields
+
+    from .settings import SimSettings
+
+    if not any(f.name in err.advice for f in fields(SimSettings)) or SETTINGS_HINT[command] in err.advice:
+        return err
+    return SimulationError(err.what, err.where, f"{err.advice}; {SETTINGS_HINT[command]}", err.value)

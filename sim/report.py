@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from analytic.errors import ParameterError
+from analytic.errors import ParameterError, require_finite, require_positive
 from analytic.gripper import GripperConfig, bend_lines
 from analytic.report import bend_report_config
 
@@ -17,6 +17,8 @@ from .settings import SimSettings
 from .simulate import GripResult, simulate_grip
 
 SHAPES = ("circle", "ellipse", "rectangle", "triangle")
+MAX_PRELOAD_L = 0.1
+"""Largest grip stroke change |delta_d| (fraction of L) ``leafgrip simulate`` and studies take."""
 
 
 def centerline_error(result: GripResult, upper, lower) -> tuple[float, float]:
@@ -64,26 +66,29 @@ def simulate_report(config: GripperConfig, shape: str | None = None, settings: S
     """Simulate ``config`` (the load condition, or the grip of the ideal ``shape`` with ``preload``,
     default -0.005 L), render ``clip``/``gif`` if asked, and summarise (JSON-ready, plus "table":
     rows for the terminal)."""
-    upper, lower = bend_lines(config)
+    from .render import ClipRecorder, check_renderer, clip_paths
+
+    clips = clip_paths(clip, gif)  # checked (extension, folder writable) before any work
     L = config.finger.length
+    object_density = require_positive("object_density", object_density)
+    if preload is not None and not abs(require_finite("preload", preload)) <= MAX_PRELOAD_L * L:
+        raise ParameterError("preload", preload, f"within +-{MAX_PRELOAD_L:g} L = +-{MAX_PRELOAD_L * L:.4g} m")
+    if clips:
+        check_renderer()
+    upper, lower = bend_lines(config)
     obj = fit = None
     if shape is not None:
         obj, fit = ideal_object(config, shape, upper, lower, friction=friction, density=object_density)
         preload = -0.005 * L if preload is None else preload
     else:
         preload = 0.0 if preload is None else preload
-    recorder = None
-    if clip is not None or gif is not None:
-        from .render import ClipRecorder
-
-        recorder = ClipRecorder()
+    recorder = ClipRecorder() if clips else None
     try:
         result = simulate_grip(config, obj, settings, preload=preload, pulls=pulls, progress=progress,
                                recorder=recorder)
         files = []
         if recorder is not None:
-            png = None if clip is None else str(clip).rsplit(".", 1)[0] + ".png"
-            files = [str(p) for p in recorder.write(mp4=clip, gif=gif, png=png)]
+            files = [str(p) for p in recorder.write(**clips)]
     finally:
         if recorder is not None:
             recorder.close()

@@ -485,15 +485,44 @@ def clear_stroke(config: GripperConfig, obj: GraspObject, margin: float) -> floa
                 continue
             try:
                 upper, lower = bend_lines(config.with_stroke(d))
+                su, sl = finger_surfaces(upper, lower)
             except (ConvergenceError, ParameterError):
                 continue
-            su, sl = finger_surfaces(upper, lower)
             cm = measure_contact(obj.shape, su, sl, delta_c=margin, length_scale=L)
             if cm.min_clearance < margin:
                 continue
             if np.all(inside_polygon(obj.outline_local() + obj.center, zone_polygon(su, sl))):
                 return d
     return None
+
+
+def placement_overlap(config: GripperConfig, obj: GraspObject, stroke: float) -> tuple[float, str, bool]:
+    """How the object at its pose meets the analytic fingers of ``config`` at ``stroke`` (m), with
+    no force between them: (deepest overlap (m, 0 when clear), the finger it overlaps, whether its
+    centre lies inside the gripping zone)."""
+    upper, lower = bend_lines(config.with_stroke(stroke))
+    su, sl = finger_surfaces(upper, lower)
+    cm = measure_contact(obj.shape, su, sl, length_scale=config.finger.length)
+    k = int(np.argmin([c.min() for c in cm.clearances]))
+    inside = bool(inside_polygon(obj.center[None, :], zone_polygon(su, sl))[0])
+    return max(-cm.min_clearance, 0.0), ("upper", "lower")[k], inside
+
+
+def _check_placement(config: GripperConfig, obj: GraspObject, stroke: float, settings: SimSettings) -> None:
+    """Refuse, before the run, an object that is not in the gripping zone or overlaps a finger where
+    it is placed (MuJoCo would throw it out of the lens and measure nothing)."""
+    L, t = config.finger.length, config.finger.thickness
+    depth, finger, inside = placement_overlap(config, obj, stroke)
+    c = obj.center
+    if not inside:
+        raise ParameterError("obj", f"{obj.kind} centred at ({1e3 * c[0]:.4g}, {1e3 * c[1]:.4g}) mm",
+                             f"inside the gripping zone at the placement stroke {1e3 * stroke:.4g} mm")
+    if depth > settings.max_penetration_t * t:
+        raise ParameterError("obj", f"{obj.kind} centred at ({1e3 * c[0]:.4g}, {1e3 * c[1]:.4g}) mm",
+                             f"clear of both fingers where it is placed: it overlaps the {finger} finger by "
+                             f"{1e3 * depth:.4g} mm at the placement stroke {1e3 * stroke:.4g} mm, and no stroke "
+                             f"within 0.2 L clears it (smaller than the gripping zone? the ideal object of "
+                             f"this gripper fits)")
 
 
 def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, settings: SimSettings = SimSettings(),
@@ -528,6 +557,8 @@ def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, setting
         # no such stroke is placed at d, where the ideal object touches without force.
         clear = clear_stroke(config, obj, settings.clear_margin_L * L)
         first = config.stroke if clear is None else clear
+        if clear is None:
+            _check_placement(config, obj, first, settings)
     d_start = d_min + settings.start_fraction * (first - d_min)
     sim.start_from(config, d_start)
     if recorder is not None:
@@ -550,6 +581,7 @@ def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, setting
     sim.ramp_drive(grip_stroke, settings.ramp_time, "grip ramp")
     diag["settle_time_grip"] = sim.settle("grip settle")
     result = _measure(sim, config, settings, preload, diag)
+    _check_grip(sim, config, result, grip_stroke)
     if wanted and result.normal_force_total > 0.0:
         sim.set_friction(True)
         sim.m.dof_armature[sim.object_dofs] = 0.0
@@ -564,6 +596,33 @@ def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, setting
             result.pullout_force_x = result.pull_x.value
     result.diagnostics.update(sim.timing())
     return result
+
+
+def _check_grip(sim: GripperSim, config: GripperConfig, result: GripResult, grip_stroke: float) -> None:
+    """The grip measured is a grip: the object is in the gripping zone and the fingers press on it.
+    SimulationError otherwise, saying what happened and what to change (an object thrown out of the
+    lens, or one the fingers never reach, would give numbers that mean nothing)."""
+    pose = result.object_pose
+    L = config.finger.length
+    if not result.diagnostics["object_in_zone"]:
+        raise SimulationError(f"the object left the gripping zone during the grip (its centre ended at "
+                              f"({1e3 * pose[0]:.4g}, {1e3 * pose[1]:.4g}) mm)", f"body '{sim.gm.object_body}'",
+                              f"raise the elements ({sim.settings.elements} now: a coarse finger can let it "
+                              "through), or make the preload smaller in size (the fingers squeezed it out)")
+    if result.normal_force_total > 0.0:
+        return
+    depth, finger, _ = placement_overlap(config, sim.gm.obj, grip_stroke)
+    if depth > 0.0:
+        raise SimulationError(f"no force between the fingers and the object, although the unloaded {finger} finger "
+                              f"overlaps it by {1e3 * depth:.4g} mm at the grip stroke (the analytic grip carries "
+                              "force)", f"body '{sim.gm.object_body}'",
+                              f"raise the elements ({sim.settings.elements} now) or lower contact_timeconst")
+    raise SimulationError(f"the fingers never touch the object at the grip stroke {1e3 * grip_stroke:.4g} mm "
+                          f"(preload {1e3 * (grip_stroke - config.stroke):+.4g} mm): there is no grip to measure",
+                          f"body '{sim.gm.object_body}'",
+                          f"use a preload that closes the fingers on the object (a negative one, "
+                          f"e.g. {-5e-3 * L * 1e3:.3g} mm, for an object in the middle of the lens; a positive one "
+                          "for an object that reaches the drive end)")
 
 
 def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
@@ -604,6 +663,7 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
     c = sim.gm.obj.center
     placed = sim.gm.obj.placed(pose[0] - c[0], pose[1] - c[1], pose[2])
     up, lo = sim.surfaces()
+    result.diagnostics["object_in_zone"] = bool(inside_polygon(np.array([pose[:2]]), zone_polygon(up, lo))[0])
     cm = measure_contact(placed, up, lo, delta_c=result.delta_c, delta_p=settings.max_penetration_t * t_min,
                          length_scale=L)
     result.contact_length = cm.contact_length
