@@ -107,3 +107,8 @@ AGREE_POSE_L = 1e-3
 """Object position, MuJoCo vs analytic at 160 elements, in L (measured 2e-5 L)."""
 AGREE_DRIVE_REL = 0.02
 """Drive force of the grip, MuJoCo vs analytic at 160 elements (measured 0.35%)."""
+
+# Issue 10: the same ideal object whichever way the surfaces are given.
+FIT_ORDER_L = 1e-3
+"""Contact length and centre of the ideal ellipse from surfaces given in either direction, in L: the
+same optimum, reached from other grid starts (the search's own resolution, delta_c = 1e-3 L)."""
