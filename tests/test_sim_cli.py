@@ -12,14 +12,16 @@ def test_simulate_default_prints_the_comparison(capsys):
 
 
 def test_simulate_object_json_and_clip(tmp_path, capsys):
-    clip = tmp_path / "grip.mp4"
+    (tmp_path / "run.v1").mkdir()
+    clip = tmp_path / "run.v1" / "grip.mp4"  # the final frame lands beside the clip, a dotted folder or not
     assert main(["simulate", "--object", "circle", "--no-pulls", "--elements", "20", "--json", "--quiet",
                  "--clip", str(clip)]) == 0
     summary = json.loads(capsys.readouterr().out)
     r = summary["result"]
     assert r["normal_force_total"] > 0 and r["contact_length"] > 0
     assert summary["object"]["shape"] == "circle"
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["grip.mp4", "grip.png"]
+    assert sorted(p.name for p in (tmp_path / "run.v1").iterdir()) == ["grip.mp4", "grip.png"]
+    assert [p.name for p in tmp_path.iterdir()] == ["run.v1"]
 
 
 def test_simulate_bad_input_exits_non_zero(capsys):

@@ -5,6 +5,7 @@ import os
 import numpy as np
 import pytest
 
+from analytic.errors import EnvironmentProblem
 from sim import SimSettings, simulate_grip
 from sim.defaults import default_gripper
 
@@ -18,10 +19,8 @@ def recorder():
     rec = render.ClipRecorder(width=320, height=180, frame_time=0.5)
     try:
         simulate_grip(default_gripper(), settings=SimSettings(elements=20), recorder=rec)
-    except RuntimeError as err:
-        if "offscreen rendering failed" in str(err):
-            pytest.skip(f"no offscreen OpenGL here ({os.environ.get('MUJOCO_GL')}): {err}")
-        raise
+    except EnvironmentProblem as err:
+        pytest.skip(f"no offscreen OpenGL here ({os.environ.get('MUJOCO_GL')}): {err}")
     yield rec
     rec.close()
 

@@ -105,8 +105,7 @@ def test_crash_leaves_the_previous_report(report, monkeypatch):
         raise RuntimeError("interrupted")
 
     monkeypatch.setattr(validate, "run_case", boom)
-    with pytest.raises(RuntimeError):
-        main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"])
+    assert main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"]) == 70  # a bug, said so
     assert (out / "report.json").read_text() == before
     assert sorted(p.name for p in out.parent.iterdir()) == sorted(["report", "tiny.toml"])
 
