@@ -1,4 +1,4 @@
-"""Contact geometry between a rigid object and the two finger surfaces (MODEL.md).
+"""Contact geometry between a rigid object and the two finger surfaces (docs/model.md).
 
 A finger surface point is in contact when its distance to the object boundary is at most the
 contact tolerance ``delta_c``; the contact length is the arc length of the surface in contact,

@@ -1,7 +1,7 @@
 """Ideal objects: the ellipse or circle that the bent fingers hold with the most contact.
 
 ``fit_ellipse(upper, lower, method="max-contact")``: among ellipses inside the gripping zone that do
-not cross either finger surface, the one with the largest contact length (MODEL.md: surface points
+not cross either finger surface, the one with the largest contact length (docs/model.md: surface points
 within ``delta_c`` of the boundary). For a given centre, axis ratio and angle the largest
 non-crossing ellipse touches the nearest surface point, and growing an ellipse about its centre only
 brings every outside point closer, so the search runs over (centre, ratio, angle) with the size set

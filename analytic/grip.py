@@ -1,4 +1,4 @@
-"""The grip condition (MODEL.md): both fingers driven to the grip stroke ``d + preload`` against a
+"""The grip condition (docs/model.md): both fingers driven to the grip stroke ``d + preload`` against a
 rigid object that is free in the plane; unilateral, frictionless contact; the object's pose is an
 unknown and ends in equilibrium under the finger forces.
 

@@ -1,4 +1,4 @@
-"""The two-finger gripper of MODEL.md: supports from the model and stroke, arrangements of the fingers.
+"""The two-finger gripper of docs/model.md: supports from the model and stroke, arrangements of the fingers.
 
 Frame: gripper axis along x. Upper finger: base at ``(0, +y0)``, drive at ``(L - d, 0)`` clamped
 parallel to the axis; ``d`` is the stroke. Model 1 "clamped-pinned": pinned base. Model 2
@@ -82,7 +82,7 @@ class LowerFinger:
 
 @dataclass(frozen=True)
 class GripperConfig:
-    """A two-finger gripper in the load condition (MODEL.md).
+    """A two-finger gripper in the load condition (docs/model.md).
 
     model: "clamped-pinned" (Model 1) or "clamped-clamped" (Model 2). y0: base offset from the axis
     (length, >= 0). stroke: d, shortening of the span, drive at x = L - d (length). finger: the upper
@@ -143,7 +143,7 @@ class GripperConfig:
 
 
 def upper_supports(model: str, y0: float, phi0: float | None, span: float) -> tuple[Support, Support]:
-    """Base and drive supports of a finger placed as the upper finger of MODEL.md."""
+    """Base and drive supports of a finger placed as the upper finger of docs/model.md."""
     base = Support(0.0, y0, None if model == "clamped-pinned" else phi0)
     return base, Support(span, 0.0, 0.0)
 
@@ -155,7 +155,7 @@ def _solve_upper_style(finger, model, y0, phi0, span, branch, guess, tol) -> Ben
 
 def bend_lines(config: GripperConfig, tol: float = DEFAULT_TOL,
                guess: tuple[BendLine, BendLine] | None = None) -> tuple[BendLine, BendLine]:
-    """Load-condition bend lines ``(upper, lower)`` of both fingers (MODEL.md arrangements).
+    """Load-condition bend lines ``(upper, lower)`` of both fingers (docs/model.md arrangements).
 
     ``guess``: the bend lines of the same gripper at a nearby stroke, to warm-start the solver.
     """
@@ -245,7 +245,7 @@ def check_fingers_apart(upper: BendLine, lower: BendLine) -> None:
 
 
 def gripping_zone(upper: BendLine, lower: BendLine) -> np.ndarray:
-    """Closed polygon (N, 2) of the region between the two contact surfaces (MODEL.md gripping zone),
+    """Closed polygon (N, 2) of the region between the two contact surfaces (docs/model.md gripping zone),
     from the upper surface's base end along it, back along the lower surface. ParameterError when
     the fingers cross or are given swapped (``check_fingers_apart``)."""
     check_fingers_apart(upper, lower)

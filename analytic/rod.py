@@ -601,7 +601,7 @@ def solve_finger(finger: Finger, base: Support, drive: Support, branch: int = +1
     """Equilibrium bend line of ``finger`` from ``base`` (s = 0) to ``drive`` (s = L).
 
     ``branch=+1`` picks the equilibrium that bows to the left of the chord from base to drive (for the
-    upper finger of MODEL.md: away from the gripper axis), ``-1`` the other side. ``guess``: a BendLine
+    upper finger of docs/model.md: away from the gripper axis), ``-1`` the other side. ``guess``: a BendLine
     of the same finger (e.g. the previous stroke of a sweep) to start Newton from. ``tol``: bound on the
     trailing Chebyshev coefficients of theta (rad), which bounds the position error in units of L.
     Raises ParameterError for bad input, ConvergenceError (with the residual) when no equilibrium is

@@ -1,5 +1,5 @@
 <!--
-  leafgrip: the static part of the two-finger leaf-spring gripper (MODEL.md conventions).
+  leafgrip: the static part of the two-finger leaf-spring gripper (docs/model.md conventions).
 
   What lives here: solver options, default classes, materials, the fixed frame that carries the
   left supports and the drive carriage that carries the right ones. What the builder adds in code

@@ -41,7 +41,7 @@ def _add_simulate(sub) -> None:
                    help="grip the ideal object of this shape (analytic fit at the stroke); none: load condition")
     s.add_argument("--preload", type=float, default=None,
                    help="grip stroke change delta_d (m); default -0.005 L (the return stroke closes on an "
-                        "object in the middle of the lens, MODEL.md)")
+                        "object in the middle of the lens, docs/model.md)")
     s.add_argument("--friction", type=float, default=0.5, help="finger-object Coulomb friction mu")
     s.add_argument("--object-density", type=float, default=1200.0, help="object density (kg/m^3)")
     s.add_argument("--no-pulls", action="store_true", help="skip the z and x pull tests")

@@ -80,7 +80,7 @@ class Placement:
 
 
 def placements(config: GripperConfig) -> tuple[Placement, Placement]:
-    """The upper and lower finger placements of a configuration (MODEL.md arrangements)."""
+    """The upper and lower finger placements of a configuration (docs/model.md arrangements)."""
     pinned = config.model == "clamped-pinned"
     phi0 = None if pinned else float(config.phi0 or 0.0)
     upper = Placement("upper", config.finger, config.model, config.y0, phi0, +1, config.branch)

@@ -553,7 +553,7 @@ def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, setting
     d_min = smallest_stroke(config)
     first = config.stroke
     if obj is not None:
-        # MODEL.md's sequence: place the object where it is clear of both fingers; an object with
+        # docs/model.md's sequence: place the object where it is clear of both fingers; an object with
         # no such stroke is placed at d, where the ideal object touches without force.
         clear = clear_stroke(config, obj, settings.clear_margin_L * L)
         first = config.stroke if clear is None else clear
