@@ -27,7 +27,7 @@ def test_embedded_default_loads():
     assert len(shapes["rectangle"].config.finger.reinforcements) == 3  # element D
     tri = shapes["triangle"]
     assert tri.config.arrangement == "custom" and tri.config.lower.finger != tri.config.finger  # fig. 5.8
-    # the closing direction (MODEL.md): the return stroke for objects held in the left and middle of
+    # the closing direction (docs/model.md): the return stroke for objects held in the left and middle of
     # the lens, a further stroke for the triangle wedged at the drive end
     assert all(p < 0 for c in study.cases if c is not tri for p in c.preloads)
     assert all(p > 0 for p in tri.preloads)
