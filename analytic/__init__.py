@@ -3,8 +3,8 @@
 
 from .contact import ContactMeasure, Ellipse, Polygon, measure_contact
 from .errors import BranchError, ConvergenceError, ParameterError
-from .fit import EllipseFit, fit_ellipse
 from .finger import Finger, Reinforcement, Support
+from .fit import EllipseFit, fit_ellipse
 from .grip import GripPrediction, GripSettings, solve_grip
 from .gripper import ARRANGEMENTS, MODELS, GripperConfig, LowerFinger, bend_lines, stroke_sweep, upper_supports
 from .polygon_fit import RectangleFit, TriangleFit, fit_rectangle, fit_triangle

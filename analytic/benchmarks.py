@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 import platform
 import time
+from typing import Any
 
 import numpy as np
 import scipy
@@ -120,8 +121,10 @@ def fit_benchmark(repeats: int = 5) -> dict:
              for model, phi in (("clamped-pinned", None), ("clamped-clamped", np.radians(23.0)))
              for y0 in (0.0, 0.1) for d in (0.10, 0.15, 0.20, 0.25)]
     out = {}
-    for name, kw in (("ellipse, max-contact", dict(shape="ellipse")), ("circle, max-contact", dict(shape="circle")),
-                     ("ellipse, thesis (mode 3, n = 5)", dict(method="thesis"))):
+    runs: list[tuple[str, dict[str, Any]]] = [("ellipse, max-contact", {"shape": "ellipse"}),
+                                              ("circle, max-contact", {"shape": "circle"}),
+                                              ("ellipse, thesis (mode 3, n = 5)", {"method": "thesis"})]
+    for name, kw in runs:
         per_case = []
         for cfg in cases:
             upper, lower = bend_lines(cfg)

@@ -419,10 +419,10 @@ def contact_on_surface(surface: Surface, d: np.ndarray, delta_c: float):
     inside = g >= 0
     if inside.any():
         edges = np.flatnonzero(np.diff(inside.astype(int)))
-        starts = [0] if inside[0] else []
-        ends = []
+        starts: list[int] = [0] if inside[0] else []
+        ends: list[int] = []
         for e in edges:
-            (starts if not inside[e] else ends).append(e)
+            (starts if not inside[e] else ends).append(int(e))
         if inside[-1]:
             ends.append(len(g) - 1)
 

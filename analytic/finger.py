@@ -11,7 +11,6 @@ import numpy as np
 
 from .errors import ParameterError, require_finite, require_positive
 
-
 MIN_SCALE, MAX_SCALE = 1e-100, 1e100
 """Bounds on the finger length (any unit) and, squared, on the force scale EI / L^2: inside them the
 solver's squares, cubes and products stay finite in double precision."""

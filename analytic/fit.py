@@ -19,9 +19,18 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import least_squares, minimize
 
-from .contact import (Ellipse, Surface, check_zone, ellipse_signed_distance,
-                      ellipse_signed_distance_near, tolerances, zone_closure,
-                      finger_surfaces, inside_polygon, measure_contact)
+from .contact import (
+    Ellipse,
+    Surface,
+    check_zone,
+    ellipse_signed_distance,
+    ellipse_signed_distance_near,
+    finger_surfaces,
+    inside_polygon,
+    measure_contact,
+    tolerances,
+    zone_closure,
+)
 from .errors import ParameterError
 
 METHODS = ("max-contact", "thesis")
@@ -235,13 +244,16 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(axes))
     if symmetric:
         grid = np.vstack([grid, _window_candidates(prob.surfaces[0], circle)])
-    scores = np.concatenate([prob.batch(*unpack(chunk), coarse=True)[0]
-                             for chunk in np.array_split(grid, max(1, len(grid) // 400))])
+    def coarse_scores(chunk):
+        centers, ratios, angles_ = unpack(chunk)
+        return prob.batch(centers, ratios, angles_, coarse=True)[0]
+
+    scores = np.concatenate([coarse_scores(chunk) for chunk in np.array_split(grid, max(1, len(grid) // 400))])
     steps = np.array([xs[1] - xs[0]] + ([] if symmetric else [ys[1] - ys[0]])
                      + ([] if circle else [qs[1] - qs[0]] + ([] if symmetric else [angles[1] - angles[0]])))
     # Starts: the best candidates that lie at least two grid steps from each other (nearby starts
     # would refine the same peak).
-    order = []
+    order: list[int] = []
     for i in np.argsort(-scores):
         if all(np.max(np.abs(grid[i] - grid[j]) / steps) >= 2.0 for j in order):
             order.append(i)
@@ -280,6 +292,7 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
         if final is None or m.contact_length > final[1].contact_length + 1e-12 * scale or (
                 stage == "geometric polish" and m.contact_length >= (1.0 - CONTACT_TIE) * final[1].contact_length):
             final = (ell, m)
+    assert final is not None  # candidates always holds the grid's best start
     ell, m = final
     if not symmetric:  # report the major axis as a, its angle in (-pi/2, pi/2]
         (a, b), ang = ell.semi_axes, ell.angle

@@ -357,7 +357,8 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
         if not shape.is_convex():
             raise ParameterError("shape", "a non-convex polygon", "a convex Polygon")
     elif not isinstance(shape, Ellipse):
-        raise ParameterError("shape", type(shape).__name__, "an analytic Ellipse (circle: equal semi-axes) or a convex Polygon")
+        raise ParameterError("shape", type(shape).__name__,
+                             "an analytic Ellipse (circle: equal semi-axes) or a convex Polygon")
     preload = require_finite("preload", preload)
     mu = require_finite("mu", mu)
     if mu < 0:
@@ -366,7 +367,9 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
     try:
         grip_config = config.with_stroke(stroke)
     except ParameterError as err:
-        raise ParameterError("preload", preload, f"a grip stroke d + preload that the gripper can reach ({err})") from None
+        raise ParameterError(
+            "preload", preload, f"a grip stroke d + preload that the gripper can reach ({err})"
+        ) from None
     upper, lower = bend_lines(grip_config)
     L = config.finger.length
     N = settings.elements
@@ -393,17 +396,17 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
         base_pose[0] = require_finite("object_shift_x", object_shift_x)
         if 0 in free:
             free.remove(0)
-    free = np.array(free, dtype=int)
-    nq = len(free)
+    free_dofs = np.array(free, dtype=np.int64)
+    nq = len(free_dofs)
     n = 2 * N + nq
     scale_u = config.finger.EI / L
     reg = 1e-12 * scale_u / L**2
-    pose_scale = np.array([L, L, 1.0])[free]
+    pose_scale = np.array([L, L, 1.0])[free_dofs]
 
     def unpack(x):
         pose = base_pose.copy()
-        pose[free] = x[2 * N:] * pose_scale
-        return x[:N], x[N:2 * N], pose
+        pose[free_dofs] = x[2 * N :] * pose_scale
+        return x[:N], x[N : 2 * N], pose
 
     # Dead surface loads: potential -f . p(theta) on the fingers, +f . u on the object (its
     # translation u and, about the centre, the moment of the reactions times the rotation).
@@ -416,15 +419,17 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
             ref = [fg.surface(fg.theta0)[0] for fg in fingers]
         centre0 = body.center(base_pose)
         load_pose[:2] = sum(q.sum(axis=0) for q in loads)
-        load_pose[2] = sum(float(np.sum((p[:, 0] - centre0[0]) * q[:, 1] - (p[:, 1] - centre0[1]) * q[:, 0]))
-                           for p, q in zip(ref, loads))
-    load_pose_free = load_pose[free] * pose_scale
+        load_pose[2] = sum(
+            float(np.sum((p[:, 0] - centre0[0]) * q[:, 1] - (p[:, 1] - centre0[1]) * q[:, 0]))
+            for p, q in zip(ref, loads)
+        )
+    load_pose_free = load_pose[free_dofs] * pose_scale
 
     def objective(x):
         t0, t1, pose = unpack(x)
         U0, g0 = fingers[0].energy_and_grad(t0)
         U1, g1 = fingers[1].energy_and_grad(t1)
-        q = x[2 * N:] * pose_scale
+        q = x[2 * N :] * pose_scale
         U = U0 + U1 + reg * np.sum(q * q)
         grad_pose = 2 * reg * q * pose_scale
         if loaded_surface:
@@ -436,7 +441,7 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
                     g0 = g0 + gk
                 else:
                     g1 = g1 + gk
-            U += float(np.dot(load_pose_free, x[2 * N:]))
+            U += float(np.dot(load_pose_free, x[2 * N :]))
             grad_pose = grad_pose + load_pose_free
         return U / scale_u, np.concatenate([g0, g1, grad_pose]) / scale_u
 
@@ -448,7 +453,7 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
         t0, t1, _ = unpack(x)
         J = np.zeros((4, n))
         J[0:2, :N] = fingers[0].end_jacobian(t0)
-        J[2:4, N:2 * N] = fingers[1].end_jacobian(t1)
+        J[2:4, N : 2 * N] = fingers[1].end_jacobian(t1)
         return J / L
 
     def rows(x):
@@ -464,8 +469,8 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
                     g, gth, gpose, _ = body.corner_rows(p, J, pose, fg.side)
                 block = np.zeros((len(g), n))
                 if len(g):
-                    block[:, k * N:(k + 1) * N] = gth
-                    block[:, 2 * N:] = gpose[:, free] * pose_scale
+                    block[:, k * N : (k + 1) * N] = gth
+                    block[:, 2 * N :] = gpose[:, free_dofs] * pose_scale
                 values.append(g)
                 blocks.append(block)
         return np.concatenate(values), np.vstack(blocks)
@@ -480,17 +485,22 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
         if len(guess.fingers[0].s) != N + 1:
             raise ParameterError("guess", len(guess.fingers[0].s) - 1, f"a grip with {N} elements per finger")
         thetas = [_element_angles(fg) for fg in guess.fingers]
-        start_pose = np.array([guess.object_pose[0] - body.center0[0], guess.object_pose[1] - body.center0[1],
-                               guess.object_pose[2]])
-        x0 = np.concatenate([thetas[0], thetas[1], start_pose[free] / pose_scale])
+        start_pose = np.array(
+            [guess.object_pose[0] - body.center0[0], guess.object_pose[1] - body.center0[1], guess.object_pose[2]]
+        )
+        x0 = np.concatenate([thetas[0], thetas[1], start_pose[free_dofs] / pose_scale])
     else:
         start_pose = np.array([0.0, 0.0, require_finite("start_rotation", start_rotation)])
         start_pose[0] = base_pose[0]
-        x0 = np.concatenate([fingers[0].theta0, fingers[1].theta0, start_pose[free] / pose_scale])
-    res = minimize(objective, x0, jac=True, method="SLSQP",
-                   constraints=[{"type": "eq", "fun": eq, "jac": eq_jac},
-                                {"type": "ineq", "fun": contact, "jac": contact_jac}],
-                   options={"maxiter": settings.max_iter, "ftol": settings.ftol})
+        x0 = np.concatenate([fingers[0].theta0, fingers[1].theta0, start_pose[free_dofs] / pose_scale])
+    res = minimize(
+        objective,
+        x0,
+        jac=True,
+        method="SLSQP",
+        constraints=[{"type": "eq", "fun": eq, "jac": eq_jac}, {"type": "ineq", "fun": contact, "jac": contact_jac}],
+        options={"maxiter": settings.max_iter, "ftol": settings.ftol},
+    )
     x = res.x
     if not np.all(np.isfinite(x)):
         raise ConvergenceError("grip solve produced non-finite angles", float("inf"))
@@ -515,31 +525,59 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
     for k, (fg, th) in enumerate(zip(fingers, (t0, t1))):
         p, J = fg.surface(th)
         _, _, _, gp = body.nodes(p, J, pose)
-        lk = lam[k * (N + 1):(k + 1) * (N + 1)]
+        lk = lam[k * (N + 1) : (k + 1) * (N + 1)]
         force = lk[:, None] * gp
         # a corner pressing on segment (i, i+1) at fraction u: its force, shared by the two nodes
         _, _, _, info = body.corner_rows(p, J, pose, fg.side)
-        lc = lam[corner_start + k * body.corners: corner_start + (k + 1) * body.corners]
+        lc = lam[corner_start + k * body.corners : corner_start + (k + 1) * body.corners]
         for (i, u, nu), lj in zip(info, lc):
             f = -lj * nu / L
             force[i] += (1.0 - u) * f
             force[i + 1] += u * f
         U, _ = fg.energy_and_grad(th)
-        out.append(FingerGrip(fg.s, fg.positions(th), fg.node_angles(th), p, force,
-                              mu_eq[2 * k: 2 * k + 2].copy(), float(U), loads[k].copy()))
+        out.append(
+            FingerGrip(
+                fg.s,
+                fg.positions(th),
+                fg.node_angles(th),
+                p,
+                force,
+                mu_eq[2 * k : 2 * k + 2].copy(),
+                float(U),
+                loads[k].copy(),
+            )
+        )
     held = body.held(pose)
     centre = body.center(pose)
-    cm = measure_contact(held, *(_surface_from(o) for o in out), length_scale=L)
+    cm = measure_contact(held, _surface_from(out[0]), _surface_from(out[1]), length_scale=L)
     n_total = float(sum(o.normal_force.sum() for o in out))
     carriage = 0.0
     for fg, o in zip(fingers, out):
         on_carriage_drive = abs(fg.drive[0] - (L - stroke)) < 1e-12 * L
-        carriage += (float(o.drive_force[0]) if on_carriage_drive else
-                     float(-o.drive_force[0] - o.contact_force[:, 0].sum() - o.surface_load[:, 0].sum()))
-    return GripPrediction(config, shape, preload, stroke, (out[0], out[1]),
-                          (float(centre[0]), float(centre[1]), float(pose[2])), n_total, mu * n_total,
-                          carriage, cm.contact_length, cm.contact_lengths, cm.contact_intervals,
-                          n_total > 0.0, kkt, int(res.nit), held_shape=held)
+        carriage += (
+            float(o.drive_force[0])
+            if on_carriage_drive
+            else float(-o.drive_force[0] - o.contact_force[:, 0].sum()
+                       - (0.0 if o.surface_load is None else o.surface_load[:, 0].sum()))
+        )
+    return GripPrediction(
+        config,
+        shape,
+        preload,
+        stroke,
+        (out[0], out[1]),
+        (float(centre[0]), float(centre[1]), float(pose[2])),
+        n_total,
+        mu * n_total,
+        carriage,
+        cm.contact_length,
+        cm.contact_lengths,
+        cm.contact_intervals,
+        n_total > 0.0,
+        kkt,
+        int(res.nit),
+        held_shape=held,
+    )
 
 
 def _shape_change(a: GripPrediction, b: GripPrediction) -> float:
@@ -591,10 +629,17 @@ class PulloutCurve:
         return float(self.force.max()) if len(self.force) else 0.0
 
     def to_dict(self) -> dict:
-        return {"displacement": self.displacement.tolist(), "form_force": self.form_force.tolist(),
-                "friction_force": self.friction_force.tolist(), "force": self.force.tolist(),
-                "normal_force": self.normal_force.tolist(), "mu": self.mu, "peak": self.peak,
-                "outcome": self.outcome, "reason": self.reason}
+        return {
+            "displacement": self.displacement.tolist(),
+            "form_force": self.form_force.tolist(),
+            "friction_force": self.friction_force.tolist(),
+            "force": self.force.tolist(),
+            "normal_force": self.normal_force.tolist(),
+            "mu": self.mu,
+            "peak": self.peak,
+            "outcome": self.outcome,
+            "reason": self.reason,
+        }
 
 
 def _pull_forces(grip: GripPrediction) -> tuple[float, float]:
@@ -639,26 +684,43 @@ def _loads_in_quarters(solve, loads, guess: GripPrediction, err: ConvergenceErro
         try:
             reached = solve(tuple(f * q for q in loads), reached)
         except ConvergenceError as again:
-            got = ("not even a quarter of them could be applied" if f == 0.25 else
-                   f"applied in quarters they got to {f - 0.25:.2f} of their value, where they had moved N_total from "
-                   f"{guess.normal_force_total:.4g} to {reached.normal_force_total:.4g} and the object's angle from "
-                   f"{guess.object_pose[2]:.4g} to {reached.object_pose[2]:.4g} rad")
-            raise ConvergenceError(f"{err.message}; of the friction loads {got}; then: {again.message}",
-                                   again.residual) from again
+            got = (
+                "not even a quarter of them could be applied"
+                if f == 0.25
+                else f"applied in quarters they got to {f - 0.25:.2f} of their value, where they had moved N_total "
+                f"from "
+                f"{guess.normal_force_total:.4g} to {reached.normal_force_total:.4g} and the object's angle from "
+                f"{guess.object_pose[2]:.4g} to {reached.object_pose[2]:.4g} rad"
+            )
+            raise ConvergenceError(
+                f"{err.message}; of the friction loads {got}; then: {again.message}", again.residual
+            ) from again
     return reached
 
 
 def _sliding_grip(config, shape, preload, mu, settings, shift, guess, hold_pose, motion) -> GripPrediction:
     """The grip at the prescribed shift with Coulomb sliding friction fed back: the friction loads of
     one solution are the dead loads of the next until they stop changing."""
-    loads = None if guess is None or len(guess.fingers[0].s) != settings.elements + 1 else (
-        _friction_loads(guess, mu, motion) if mu > 0 else None)
+    loads = (
+        None
+        if guess is None or len(guess.fingers[0].s) != settings.elements + 1
+        else (_friction_loads(guess, mu, motion) if mu > 0 else None)
+    )
     # the friction loads turn and shift the object: SLSQP may need more iterations than a grip
     patient = dataclasses.replace(settings, max_iter=max(settings.max_iter, FRICTION_MAX_ITER))
 
     def solve(loads, guess):
-        return solve_grip(config, shape, preload, mu, patient, object_shift_x=shift, guess=guess,
-                          hold_pose=hold_pose, surface_loads=loads)
+        return solve_grip(
+            config,
+            shape,
+            preload,
+            mu,
+            patient,
+            object_shift_x=shift,
+            guess=guess,
+            hold_pose=hold_pose,
+            surface_loads=loads,
+        )
 
     for _ in range(FRICTION_ITERATIONS):
         try:
@@ -674,13 +736,24 @@ def _sliding_grip(config, shape, preload, mu, settings, shift, guess, hold_pose,
         if change <= FRICTION_TOL * mu * max(grip.normal_force_total, 1e-300):
             return grip
         loads, guess = new, grip
-    raise ConvergenceError(f"the sliding friction loads did not settle in {FRICTION_ITERATIONS} iterations "
-                           f"(last change {change:.3g})", change)
+    raise ConvergenceError(
+        f"the sliding friction loads did not settle in {FRICTION_ITERATIONS} iterations (last change {change:.3g})",
+        change,
+    )
 
 
-def pullout(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu: float = 0.5,
-            settings: GripSettings = GripSettings(), steps: int = 20, path: float | None = None,
-            grip: GripPrediction | None = None, back: bool = False, hold_pose: bool = False) -> PulloutCurve:
+def pullout(
+    config: GripperConfig,
+    shape: Ellipse | Polygon,
+    preload: float,
+    mu: float = 0.5,
+    settings: GripSettings = GripSettings(),
+    steps: int = 20,
+    path: float | None = None,
+    grip: GripPrediction | None = None,
+    back: bool = False,
+    hold_pose: bool = False,
+) -> PulloutCurve:
     """Pull the gripped ``shape`` along -x over ``path`` (default its width along x) in ``steps``
     quasi-static steps, solving the grip at each (``solve_grip`` with the object's x prescribed).
     ``back``: then return along the same steps (for the reversibility check; the curve holds both).
@@ -705,7 +778,10 @@ def pullout(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu:
     us = np.linspace(0.0, path, steps + 1)
     if back:
         us = np.concatenate([us, us[-2::-1]])
-    disp, forms, frictions, normals = [], [], [], []
+    disp: list[float] = []
+    forms: list[float] = []
+    frictions: list[float] = []
+    normals: list[float] = []
     outcome, reason, prev = "path end", "", grip
     last = grip
     bases = [np.array([f.points[0, 0], f.points[0, 1]]) for f in grip.fingers]
@@ -725,8 +801,10 @@ def pullout(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu:
         if len(disp) > 1 and not prev.loaded:
             if normals[-2] > 0.05 * max(normals) and _shape_change(last, prev) > 2.0 * (us[1] - us[0]):
                 outcome = "jump"
-                reason = (f"all contact lost at once after N_total = {normals[-2]:.4g}: the fingers jumped to "
-                          "another equilibrium, which a quasi-static pull cannot follow")
+                reason = (
+                    f"all contact lost at once after N_total = {normals[-2]:.4g}: the fingers jumped to "
+                    "another equilibrium, which a quasi-static pull cannot follow"
+                )
                 for values in (disp, forms, frictions, normals):
                     values.pop()
             else:
@@ -734,6 +812,7 @@ def pullout(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu:
             break
         last = prev
         held = prev.held_shape
+        assert held is not None  # every solved grip holds its shape
         if min(float(held.signed_distance(p[None, :])[0]) for p in bases) <= 0.0:
             outcome, reason = "base", "the object reached the base supports"
             break

@@ -164,7 +164,7 @@ def bend_lines(config: GripperConfig, tol: float = DEFAULT_TOL,
     g_upper = g_lower = None
     if guess is not None:
         g_upper = guess[0]
-        if config.arrangement == "custom":
+        if config.lower is not None:
             g_lower = _unplace(guess[1], config.lower.base_side)
     upper = _solve_upper_style(config.finger, config.model, config.y0, config.phi0, config.span,
                                config.branch, g_upper, tol)
@@ -174,6 +174,7 @@ def bend_lines(config: GripperConfig, tol: float = DEFAULT_TOL,
         lower = upper.rotated_half_turn(config.span_center)
     else:
         lw = config.lower
+        assert lw is not None  # GripperConfig requires it for the custom arrangement
         source = _solve_upper_style(lw.finger, lw.model, lw.y0, lw.phi0, config.span, lw.branch, g_lower, tol)
         lower = source.mirrored() if lw.base_side == "left" else source.rotated_half_turn(config.span_center)
     return upper, lower

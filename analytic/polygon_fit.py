@@ -206,7 +206,7 @@ def fit_rectangle(upper: BendLine, lower: BendLine, grip: str = "transposed", ap
         rest = np.vstack([f["rest"] for f in fits])
         return np.min(np.hypot(pts[:, None, 0] - rest[None, :, 0], pts[:, None, 1] - rest[None, :, 1]), axis=1)
 
-    history = []
+    history: list[dict] = []
     t0, t1 = start
     span = float(np.ptp(np.vstack([up.points, lo.points]) @ u))
     # The ends interact through the sides (a longer rectangle may have to sit lower where a finger
@@ -331,8 +331,9 @@ def fit_triangle(upper: BendLine, lower: BendLine, segments=(None, None), corner
                  delta_c: float | None = None, delta_p: float | None = None) -> TriangleFit:
     """The triangle of thesis 5.4 (fig. 5.8-5.9): side L1 along a reinforced segment of the upper
     finger, side L2 along a straight (reinforced) segment of the lower finger, both least-squares lines
-    (eq. 29) moved onto the zone side of their segments' points; V0 where they meet, V1 and V2 on those lines a corner clearance short of the segments'
-    far ends (nearer V0 where a curved segment's end would leave the zone).
+    (eq. 29) moved onto the zone side of their segments' points; V0 where they meet, V1 and V2 on
+    those lines a corner clearance short of the segments' far ends (nearer V0 where a curved
+    segment's end would leave the zone).
     Every pair of segments is tried (or the given ones); the triangle in the zone that crosses no
     finger and has the most contact is returned."""
     if not (isinstance(upper, BendLine) and isinstance(lower, BendLine)):
@@ -347,8 +348,11 @@ def fit_triangle(upper: BendLine, lower: BendLine, segments=(None, None), corner
     for name, bend, surf, other, idx in (("upper", upper, up, lo, segments[0]), ("lower", lower, lo, up, segments[1])):
         segs = bend.finger.reinforcements
         if not segs:
-            raise ParameterError(f"{name}.finger.reinforcements", (), "at least one reinforced segment for a "
-                                 "triangle fit (thesis 5.4: L1, L2 lie on straight segments)")
+            raise ParameterError(
+                f"{name}.finger.reinforcements",
+                (),
+                "at least one reinforced segment for a triangle fit (thesis 5.4: L1, L2 lie on straight segments)",
+            )
         chosen = range(len(segs)) if idx is None else [idx]
         found = []
         for i in chosen:
@@ -372,7 +376,7 @@ def fit_triangle(upper: BendLine, lower: BendLine, segments=(None, None), corner
     for a in lines[0]:
         for b in lines[1]:
             v0 = _intersect(a["centre"], a["dir"], b["centre"], b["dir"])
-            entry = {"segments": [a["index"], b["index"]]}
+            entry: dict[str, object] = {"segments": [a["index"], b["index"]]}
             if v0 is None:
                 history.append({**entry, "rejected": "parallel lines"})
                 continue
@@ -394,10 +398,25 @@ def fit_triangle(upper: BendLine, lower: BendLine, segments=(None, None), corner
                 best = (tri, m, a, b)
     if best is None:
         tried = "; ".join(f"segments {h['segments']}: {h['rejected']}" for h in history)
-        raise ParameterError("upper/lower", "no triangle", "reinforced segments whose lines meet inside the zone "
-                             f"and bound a triangle that crosses no finger (tried {tried})")
+        raise ParameterError(
+            "upper/lower",
+            "no triangle",
+            "reinforced segments whose lines meet inside the zone "
+            f"and bound a triangle that crosses no finger (tried {tried})",
+        )
     tri, m, a, b = best
     G = tri.mean(axis=0)
     slopes = {"L1": a["m"], "L2": b["m"]}
-    return TriangleFit(tri, (float(G[0]), float(G[1])), m.contact_length, m.contact_lengths, m.contact_intervals,
-                       m.min_clearance, slopes, (a["index"], b["index"]), delta_c, delta_p, history)
+    return TriangleFit(
+        tri,
+        (float(G[0]), float(G[1])),
+        m.contact_length,
+        m.contact_lengths,
+        m.contact_intervals,
+        m.min_clearance,
+        slopes,
+        (a["index"], b["index"]),
+        delta_c,
+        delta_p,
+        history,
+    )

@@ -70,8 +70,8 @@ def bend_report(config: GripperConfig, out=None) -> dict:
         zone = gripping_zone(upper, lower)
         gripper.update(zone_height=float(zone[:, 1].max() - zone[:, 1].min()),
                        zone_x_range=[float(zone[:, 0].min()), float(zone[:, 0].max())])
-    summary = {"config": bend_report_config(config), "upper": finger_summary(upper), "lower": finger_summary(lower),
-               "gripper": gripper}
+    summary: dict = {"config": bend_report_config(config), "upper": finger_summary(upper),
+                     "lower": finger_summary(lower), "gripper": gripper}
     require_finite_summary(summary)
     if out is not None:
         from .plot import plot_bend_lines
@@ -89,6 +89,7 @@ def fit_report(config: GripperConfig, shape: str = "ellipse", method: str = "max
     from .fit import fit_ellipse
 
     upper, lower = bend_lines(config)
+    fit: object
     if shape == "triangle":
         from .polygon_fit import fit_triangle
 
@@ -100,7 +101,7 @@ def fit_report(config: GripperConfig, shape: str = "ellipse", method: str = "max
         fit = fit_rectangle(upper, lower, grip=grip, approach="range" if method == "range" else "segments")
     else:
         fit = fit_ellipse(upper, lower, method=method, shape=shape)
-    summary = {"config": bend_report_config(config), "fit": fit.to_dict()}
+    summary: dict = {"config": bend_report_config(config), "fit": fit.to_dict()}
     require_finite_summary(summary)
     if out is not None:
         from .plot import plot_fit

@@ -149,7 +149,7 @@ class BendLine:
             out[:, mask] = p.coef @ _chebyshev_matrix(p.local(s_arr[mask]), p.coef.shape[1]).T
             assigned |= mask
         if np.ndim(s) == 0:
-            return RodState(*(float(v[0]) for v in out))
+            return RodState(*(float(v[0]) for v in out))  # type: ignore[arg-type]  # a point: floats
         return RodState(*(v.reshape(np.shape(s)) for v in out))
 
     @property
@@ -325,7 +325,7 @@ class _System:
         inv_z = np.zeros(n)
         piece = np.zeros(n, dtype=int)
         s_nodes = np.zeros(n)
-        interior = []
+        interior: list[int] = []
         for j, ((s0, s1, z), o, m) in enumerate(zip(pieces, self.offsets, counts)):
             x, D, wl, _ = cheb.lobatto(m)
             h = 0.5 * (s1 - s0)
@@ -337,7 +337,7 @@ class _System:
             s_nodes[o:o + m] = s0 + h * (x + 1.0)
             interior.extend(range(o + 1, o + m - 1))
         self.w, self.inv_z, self.piece, self.s = w, inv_z, piece, s_nodes
-        inner = np.array(interior, dtype=int)
+        inner = np.array(interior, dtype=np.int64)
         self.inner = inner
         self.D2_inner = D2[inner]
         self.first = int(self.offsets[0])
@@ -617,7 +617,7 @@ def solve_finger(finger: Finger, base: Support, drive: Support, branch: int = +1
     pieces = finger.pieces()
     dx, dy = (drive.x - base.x) / L, (drive.y - base.y) / L
 
-    attempts = []
+    attempts: list[tuple] = []
     if guess is not None:
         if guess.finger.pieces() != pieces:
             raise ParameterError("guess", guess, "a BendLine of a finger with the same reinforcements")

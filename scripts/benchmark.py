@@ -3,7 +3,7 @@
 import json
 import sys
 
-from analytic.benchmarks import run_all
+from leafgrip.analytic.benchmarks import run_all
 
 
 def main() -> int:
@@ -20,10 +20,14 @@ def main() -> int:
     print(f"  speed-up (cold vs solve_bvp)       {c['speedup_vs_solve_bvp']:8.0f} x")
     print("\nwarm-started stroke sweeps (bend_lines of both fingers per stroke)")
     for name, s in r["sweep"].items():
-        print(f"  {name:58s} {s['strokes']} strokes  {s['seconds'] * 1e3:8.1f} ms   max residual {s['max_residual']:.1e}")
+        print(
+            f"  {name:58s} {s['strokes']} strokes  {s['seconds'] * 1e3:8.1f} ms   max residual {s['max_residual']:.1e}"
+        )
     print("\nideal-object fits on the thesis cases (median of 5 runs per case, then over the cases)")
     for name, f in r["fit"].items():
-        print(f"  {name:32s} {f['cases']} cases: median {f['median_s'] * 1e3:7.1f} ms, slowest {f['max_s'] * 1e3:7.1f} ms")
+        print(
+            f"  {name:32s} {f['cases']} cases: median {f['median_s'] * 1e3:7.1f} ms, slowest {f['max_s'] * 1e3:7.1f} ms"
+        )
     if "--json" in sys.argv[1:]:
         print(json.dumps(r, indent=2))
     return 0

@@ -4,7 +4,7 @@ import json
 import os
 import sys
 
-from sim.benchmarks import run_all
+from leafgrip.sim.benchmarks import run_all
 
 
 def main() -> int:

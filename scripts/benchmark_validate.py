@@ -5,7 +5,7 @@ import argparse
 import os
 import sys
 
-from sim.benchmarks import validate_study
+from leafgrip.validation.benchmarks import validate_study
 
 
 def main() -> int:

@@ -2,12 +2,15 @@
 
 import sys
 
-from analytic.report import closed_form_errors
+from leafgrip.analytic.report import closed_form_errors
 
 
 def main() -> int:
     for kind, e in closed_form_errors().items():
-        print(f"{kind:16s} {e['strokes']} strokes: position {e['position_L']:.1e} L, drive force {e['force_rel']:.1e} of the load")
+        print(
+            f"{kind:16s} {e['strokes']} strokes: position {e['position_L']:.1e} L, "
+            f"drive force {e['force_rel']:.1e} of the load"
+        )
     return 0
 
 

@@ -3,9 +3,9 @@ simulation at 40, 80 and 160 elements: the two independent methods converging on
 
 import sys
 
-from analytic import bend_lines, fit_ellipse
-from sim.defaults import default_gripper
-from sim.report import grip_convergence
+from leafgrip.analytic import bend_lines, fit_ellipse
+from leafgrip.analytic.catalogue import default_gripper
+from leafgrip.sim.report import grip_convergence
 
 
 def main() -> int:

@@ -4,7 +4,7 @@ import json
 import sys
 from pathlib import Path
 
-from sim.golden import compare, golden_numbers
+from leafgrip.validation.golden import compare, golden_numbers
 
 PATH = Path(__file__).resolve().parents[1] / "tests" / "data" / "golden.json"
 

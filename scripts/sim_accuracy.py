@@ -5,7 +5,7 @@ import sys
 
 import numpy as np
 
-from sim.report import accuracy_table
+from leafgrip.sim.report import accuracy_table
 
 
 def main() -> int:

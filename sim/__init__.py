@@ -33,7 +33,7 @@ _LAZY = {"Contacts": "simulate", "GripResult": "simulate", "PullTest": "simulate
 def load_mujoco():
     """The mujoco module, or an EnvironmentProblem that says why it cannot be loaded (not
     installed, or MUJOCO_GL names a backend this machine does not have)."""
-    from analytic.errors import EnvironmentProblem
+    from ..analytic.errors import EnvironmentProblem
 
     try:
         import mujoco
@@ -50,8 +50,10 @@ def __getattr__(name):
         import importlib
 
         load_mujoco()
-        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    raise AttributeError(f"module 'sim' has no attribute {name!r}")
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value  # found directly from now on
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 __all__ = ["Contacts", "GraspObject", "GripResult", "PullTest", "SimSettings", "SimulationError", "simulate_grip"]

@@ -17,10 +17,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from analytic.errors import ParameterError
-from analytic.finger import Finger
-from analytic.gripper import GripperConfig
-
+from ..analytic.errors import ParameterError
+from ..analytic.finger import Finger
+from ..analytic.gripper import GripperConfig
 from .errors import SimulationError
 from .named import flex_id
 from .objects import GraspObject
@@ -104,12 +103,16 @@ def check_strip(finger: Finger, name: str) -> None:
     for attr in ("thickness", "width", "youngs_modulus", "density"):
         value = getattr(finger, attr)
         if value is None or value <= 0:
-            raise ParameterError(f"{name}.{attr}", value, "> 0 for the simulation (use Finger.from_strip(..., density=...))")
+            raise ParameterError(
+                f"{name}.{attr}", value, "> 0 for the simulation (use Finger.from_strip(..., density=...))"
+            )
     ei = finger.youngs_modulus * finger.width * finger.thickness**3 / 12.0
     if abs(ei - finger.EI) > 1e-9 * ei:
         raise ParameterError(f"{name}.EI", finger.EI, f"E w t^3 / 12 = {ei:.6g} for the simulated strip")
     if finger.width <= 2 * finger.thickness:
-        raise ParameterError(f"{name}.width", finger.width, f"> 2 t = {2 * finger.thickness:g} (a strip bends about its weak axis)")
+        raise ParameterError(
+            f"{name}.width", finger.width, f"> 2 t = {2 * finger.thickness:g} (a strip bends about its weak axis)"
+        )
 
 
 @dataclass
@@ -206,8 +209,7 @@ def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings) -> Fin
         support.mass = SUPPORT_MASS
         support.inertia = [SUPPORT_INERTIA] * 3
     support.add_joint(name=f"{name}_base_angle", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
-    support.add_geom(default=spec.find_default("support"), name=f"{name}_base_clamp",
-                     size=[0.5 * h, 2.0 * t, 0.6 * w])
+    support.add_geom(default=spec.find_default("support"), name=f"{name}_base_clamp", size=[0.5 * h, 2.0 * t, 0.6 * w])
     drive_body = spec.body(p.drive_carriage)
     drive_origin = L if p.drive_carriage == "drive" else 0.0
     bodies, verts = [], []
@@ -265,8 +267,9 @@ def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings) -> Fin
     if p.base_angle is not None:
         angle_eq = f"{name}_base_angle"
         _joint_equality(spec, angle_eq, f"{name}_base_angle", settings)
-    return FingerRod(p, s, h, bodies, dual, support.name, f"{name}_base_y", f"{name}_base_angle",
-                     f"{name}_base_y", angle_eq, twist)
+    return FingerRod(
+        p, s, h, bodies, dual, support.name, f"{name}_base_y", f"{name}_base_angle", f"{name}_base_y", angle_eq, twist
+    )
 
 
 def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: SimSettings) -> tuple[str, str]:
@@ -352,8 +355,14 @@ def _prism_inertia(body, obj: GraspObject, depth: float, area: float) -> None:
     body.mass = mass
     c, s = np.cos(obj.shape.angle), np.sin(obj.shape.angle)
     ixx_local, iyy_local = mass * (b * b / 4 + depth * depth / 12), mass * (a * a / 4 + depth * depth / 12)
-    body.fullinertia = [c * c * ixx_local + s * s * iyy_local, s * s * ixx_local + c * c * iyy_local,
-                        mass * (a * a + b * b) / 4, 0.0, 0.0, c * s * (ixx_local - iyy_local)]
+    body.fullinertia = [
+        c * c * ixx_local + s * s * iyy_local,
+        s * s * ixx_local + c * c * iyy_local,
+        mass * (a * a + b * b) / 4,
+        0.0,
+        0.0,
+        c * s * (ixx_local - iyy_local),
+    ]
 
 
 def object_armature(model: mujoco.MjModel, body: str, mass_scale: float) -> np.ndarray:
@@ -394,18 +403,25 @@ def apply_reinforcements(model: mujoco.MjModel, rod: FingerRod) -> None:
     fid = flex_id(model, rod.name)
     adr = int(model.flex_bendingadr[fid])
     count = int(round(model.flex_bending[adr]))
-    records = model.flex_bending[adr + 1: adr + 1 + RECORD * count].reshape(count, RECORD)
+    records = model.flex_bending[adr + 1 : adr + 1 + RECORD * count].reshape(count, RECORD)
     weak = f.youngs_modulus * f.width * f.thickness**3 / 12.0
     s = rod.s
     for r in records:
         if r[3] >= 0:
-            raise SimulationError("unexpected hinge-pair bending record", f"flex '{rod.name}'",
-                                  "this MuJoCo version lays out mjModel.flex_bending differently; pin mujoco 4.0.x")
+            raise SimulationError(
+                "unexpected hinge-pair bending record",
+                f"flex '{rod.name}'",
+                "this MuJoCo version lays out mjModel.flex_bending differently; pin mujoco 4.0.x",
+            )
         v = int(round(r[1]))
         expected = weak / (s[v + 1] - s[v - 1])
         if abs(r[4] - expected) > 1e-6 * expected:
-            raise SimulationError("bending record does not match E I / (l0 + l1)", f"flex '{rod.name}' vertex {v}",
-                                  "this MuJoCo version stores rod stiffness differently; pin mujoco 4.0.x", float(r[4]))
+            raise SimulationError(
+                "bending record does not match E I / (l0 + l1)",
+                f"flex '{rod.name}' vertex {v}",
+                "this MuJoCo version stores rod stiffness differently; pin mujoco 4.0.x",
+                float(r[4]),
+            )
     if not f.reinforcements:
         return
     for j in range(count):
@@ -418,8 +434,9 @@ def apply_reinforcements(model: mujoco.MjModel, rod: FingerRod) -> None:
             model.flex_bending[base + k] *= factor
 
 
-def build_model(config: GripperConfig, obj: GraspObject | None = None,
-                settings: SimSettings = SimSettings()) -> GripperModel:
+def build_model(
+    config: GripperConfig, obj: GraspObject | None = None, settings: SimSettings = SimSettings()
+) -> GripperModel:
     """The simulated gripper of ``config`` (SI units) holding ``obj`` (None: the load condition)."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
@@ -431,8 +448,11 @@ def build_model(config: GripperConfig, obj: GraspObject | None = None,
     check_strip(upper_p.finger, "finger")
     check_strip(lower_p.finger, "lower.finger")
     if abs(lower_p.finger.length - upper_p.finger.length) > 1e-12 * upper_p.finger.length:
-        raise ParameterError("lower.finger.length", lower_p.finger.length,
-                             f"= finger.length {upper_p.finger.length:g} (both fingers span the same supports)")
+        raise ParameterError(
+            "lower.finger.length",
+            lower_p.finger.length,
+            f"= finger.length {upper_p.finger.length:g} (both fingers span the same supports)",
+        )
     spec = mujoco.MjSpec.from_file(str(scene_path()))
     spec.option.timestep = settings.timestep
     L = config.finger.length
@@ -449,11 +469,14 @@ def build_model(config: GripperConfig, obj: GraspObject | None = None,
         apply_reinforcements(model, rod)
     if body is not None:
         start = int(model.jnt_dofadr[model.joint("object_x").id])
-        model.dof_armature[start: start + 4] = object_armature(model, body, settings.object_mass_scale)
+        model.dof_armature[start : start + 4] = object_armature(model, body, settings.object_mass_scale)
         # Recompute the constraint weights (dof_invweight0 and friends) for the heavier object.
         bending = model.flex_bending.copy()
         mujoco.mj_setConst(model, mujoco.MjData(model))
         if not np.array_equal(bending, model.flex_bending):
-            raise SimulationError("mj_setConst changed the rod bending records", "mjModel.flex_bending",
-                                  "this MuJoCo version recomputes them; pin mujoco 4.0.x")
+            raise SimulationError(
+                "mj_setConst changed the rod bending records",
+                "mjModel.flex_bending",
+                "this MuJoCo version recomputes them; pin mujoco 4.0.x",
+            )
     return GripperModel(config, obj, settings, spec, model, rods, body, geom)

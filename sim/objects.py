@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analytic.contact import Ellipse, Polygon
-from analytic.errors import ParameterError, require_finite, require_positive
+from ..analytic.contact import Ellipse, Polygon
+from ..analytic.errors import ParameterError, require_finite, require_positive
 
 ELLIPSE_SIDES = 256
 """Sides of the convex mesh prism of a non-circular ellipse: the inscribed polygon sags by

@@ -11,8 +11,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from analytic.errors import EnvironmentProblem, ParameterError
-from analytic.outputs import check_output_file
+from ..analytic.errors import EnvironmentProblem, ParameterError
+from ..analytic.outputs import check_output_file
 
 CAMERA = "front"
 CLIP_SUFFIXES = (".mp4", ".gif")
@@ -46,10 +46,11 @@ def check_renderer() -> None:
             warnings.simplefilter("ignore")
             renderer = mujoco.Renderer(model, 16, 16)
     except Exception as exc:
-        raise EnvironmentProblem(f"offscreen rendering (MUJOCO_GL={os.environ.get('MUJOCO_GL', '')!r})",
-                                 f"no OpenGL context ({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})",
-                                 "install libegl1 (or libosmesa6) and set MUJOCO_GL=egl (or osmesa), or run without "
-                                 "clips") from None
+        raise EnvironmentProblem(
+            f"offscreen rendering (MUJOCO_GL={os.environ.get('MUJOCO_GL', '')!r})",
+            f"no OpenGL context ({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})",
+            "install libegl1 (or libosmesa6) and set MUJOCO_GL=egl (or osmesa), or run without clips",
+        ) from None
     renderer.close()
 
 
@@ -59,7 +60,9 @@ class ClipRecorder:
 
     def __init__(self, width: int = 640, height: int = 360, frame_time: float = 0.05, fps: int = 30):
         if not (16 <= width <= 1280 and 16 <= height <= 720):
-            raise ParameterError("width/height", (width, height), "16..1280 x 16..720 pixels (models/scene.xml offscreen buffer)")
+            raise ParameterError(
+                "width/height", (width, height), "16..1280 x 16..720 pixels (models/scene.xml offscreen buffer)"
+            )
         if not frame_time > 0:
             raise ParameterError("frame_time", frame_time, "> 0 s")
         if not 1 <= fps <= 120:
@@ -73,9 +76,11 @@ class ClipRecorder:
         try:
             self.renderer = mujoco.Renderer(sim.m, self.height, self.width)
         except Exception as exc:
-            raise EnvironmentProblem(f"offscreen rendering (MUJOCO_GL={os.environ.get('MUJOCO_GL', '')!r})",
-                                     f"no OpenGL context ({type(exc).__name__}: {exc})",
-                                     "install libegl1 (or libosmesa6) and set MUJOCO_GL=egl (or osmesa)") from None
+            raise EnvironmentProblem(
+                f"offscreen rendering (MUJOCO_GL={os.environ.get('MUJOCO_GL', '')!r})",
+                f"no OpenGL context ({type(exc).__name__}: {exc})",
+                "install libegl1 (or libosmesa6) and set MUJOCO_GL=egl (or osmesa)",
+            ) from None
         self._next = sim.d.time
         self.maybe_capture(sim)
 
@@ -96,8 +101,9 @@ class ClipRecorder:
             self.renderer.close()
             self.renderer = None
 
-    def write(self, mp4: str | Path | None = None, gif: str | Path | None = None,
-              png: str | Path | None = None) -> list[Path]:
+    def write(
+        self, mp4: str | Path | None = None, gif: str | Path | None = None, png: str | Path | None = None
+    ) -> list[Path]:
         """Write the clip (MP4, GIF) and the last frame (PNG) into existing folders; every file is
         written to a temporary name beside it first and all are renamed once all are complete, so a
         crash never leaves a half-written file or a clip beside another run's frame."""
@@ -115,8 +121,9 @@ class ClipRecorder:
                 os.close(fd)
                 written.append((tmp, path))
                 if kind == "mp4":
-                    imageio.mimwrite(tmp, self.frames, fps=self.fps, codec="libx264", macro_block_size=8,
-                                     ffmpeg_log_level="error")
+                    imageio.mimwrite(
+                        tmp, self.frames, fps=self.fps, codec="libx264", macro_block_size=8, ffmpeg_log_level="error"
+                    )
                 elif kind == "gif":
                     step = max(1, len(self.frames) // 150)
                     imageio.mimwrite(tmp, self.frames[::step], duration=1000.0 * step / self.fps, loop=0)

@@ -7,10 +7,9 @@ import math
 
 import numpy as np
 
-from analytic.errors import ParameterError, require_finite, require_positive
-from analytic.gripper import GripperConfig, bend_lines
-from analytic.report import bend_report_config
-
+from ..analytic.errors import ParameterError, require_finite, require_positive
+from ..analytic.gripper import GripperConfig, bend_lines
+from ..analytic.report import bend_report_config
 from .model import placements
 from .objects import GraspObject
 from .settings import SimSettings
@@ -43,8 +42,8 @@ def carriage_force(config: GripperConfig, upper, lower) -> float:
 def ideal_object(config: GripperConfig, shape: str, upper=None, lower=None, friction: float = 0.5,
                  density: float = 1200.0) -> tuple[GraspObject, object]:
     """The analytic ideal object of ``shape`` for the load condition of ``config`` and its fit."""
-    from analytic.fit import fit_ellipse
-    from analytic.polygon_fit import fit_rectangle, fit_triangle
+    from ..analytic.fit import fit_ellipse
+    from ..analytic.polygon_fit import fit_rectangle, fit_triangle
 
     if shape not in SHAPES:
         raise ParameterError("shape", shape, f"one of {SHAPES}")
@@ -94,38 +93,72 @@ def simulate_report(config: GripperConfig, shape: str | None = None, settings: S
             recorder.close()
     err_u, err_l = centerline_error(result, upper, lower) if shape is None else (None, None)
     f_analytic = carriage_force(config, upper, lower)
-    summary = {"config": bend_report_config(config), "settings": settings.__dict__.copy(),
-               "object": None if obj is None else {"shape": obj.kind, "fit": fit.to_dict() if hasattr(fit, "to_dict") else None,
-                                                  "friction": obj.friction, "density": obj.density},
-               "result": result.summary(), "files": files}
-    rows = [("stroke (mm)", f"{1e3 * result.stroke:.4f}"),
-            ("elements per finger", f"{settings.elements}")]
+    summary = {
+        "config": bend_report_config(config),
+        "settings": settings.__dict__.copy(),
+        "object": None
+        if obj is None
+        else {
+            "shape": obj.kind,
+            "fit": fit.to_dict() if hasattr(fit, "to_dict") else None,
+            "friction": obj.friction,
+            "density": obj.density,
+        },
+        "result": result.summary(),
+        "files": files,
+    }
+    rows = [("stroke (mm)", f"{1e3 * result.stroke:.4f}"), ("elements per finger", f"{settings.elements}")]
     if shape is None:
-        summary["comparison"] = {"centerline_error_upper": err_u, "centerline_error_lower": err_l,
-                                 "drive_force_analytic": f_analytic,
-                                 "drive_force_rel_diff": result.drive_force / f_analytic - 1.0}
-        rows += [("drive force (N) sim / analytic", f"{result.drive_force:.4f} / {f_analytic:.4f} "
-                                                    f"({100 * (result.drive_force / f_analytic - 1):+.2f}%)"),
-                 ("centreline error (% of L) up/low", f"{100 * err_u / L:.3f} / {100 * err_l / L:.3f}")]
+        summary["comparison"] = {
+            "centerline_error_upper": err_u,
+            "centerline_error_lower": err_l,
+            "drive_force_analytic": f_analytic,
+            "drive_force_rel_diff": result.drive_force / f_analytic - 1.0,
+        }
+        rows += [
+            (
+                "drive force (N) sim / analytic",
+                f"{result.drive_force:.4f} / {f_analytic:.4f} ({100 * (result.drive_force / f_analytic - 1):+.2f}%)",
+            ),
+            ("centreline error (% of L) up/low", f"{100 * err_u / L:.3f} / {100 * err_l / L:.3f}"),
+        ]
     else:
         pose = result.object_pose
-        rows += [("object", f"{obj.kind}, mu = {obj.friction:g}, preload {1e3 * preload:+.3f} mm"),
-                 ("drive force (N)", f"{result.drive_force:.4f}"),
-                 ("contact length (mm) up/low", f"{1e3 * result.contact_lengths[0]:.3f} / "
-                                               f"{1e3 * result.contact_lengths[1]:.3f}"),
-                 ("contact length of the fit (mm)", f"{1e3 * fit.contact_length:.3f}"),
-                 ("contacts / total normal force (N)", f"{len(result.contacts)} / {result.normal_force_total:.4f}"),
-                 ("object pose x, y (mm), angle (deg)", f"{1e3 * pose[0]:.4f}, {1e3 * pose[1]:.4f}, "
-                                                       f"{math.degrees(pose[2]):.4f}")]
+        rows += [
+            ("object", f"{obj.kind}, mu = {obj.friction:g}, preload {1e3 * preload:+.3f} mm"),
+            ("drive force (N)", f"{result.drive_force:.4f}"),
+            (
+                "contact length (mm) up/low",
+                f"{1e3 * result.contact_lengths[0]:.3f} / {1e3 * result.contact_lengths[1]:.3f}",
+            ),
+            ("contact length of the fit (mm)", f"{1e3 * fit.contact_length:.3f}"),
+            ("contacts / total normal force (N)", f"{len(result.contacts)} / {result.normal_force_total:.4f}"),
+            (
+                "object pose x, y (mm), angle (deg)",
+                f"{1e3 * pose[0]:.4f}, {1e3 * pose[1]:.4f}, {math.degrees(pose[2]):.4f}",
+            ),
+        ]
         if result.pull_z is not None:
-            rows += [("holding force F_z (N)", f"{result.holding_force_z:.4f} ({result.pull_z.criterion}, "
-                                              f"{result.pull_z.rate:.3g} N/s)"),
-                     ("pull-out force F_x (N)", (f"{result.pullout_force_x:.4f}" if result.pull_x.left_grip else
-                                                 f">= {result.pullout_force_x:.4f} (a lower bound: the object "
-                                                 f"was still held at the end of the path)"))]
+            rows += [
+                (
+                    "holding force F_z (N)",
+                    f"{result.holding_force_z:.4f} ({result.pull_z.criterion}, {result.pull_z.rate:.3g} N/s)",
+                ),
+                (
+                    "pull-out force F_x (N)",
+                    (
+                        f"{result.pullout_force_x:.4f}"
+                        if result.pull_x.left_grip
+                        else f">= {result.pullout_force_x:.4f} (a lower bound: the object "
+                        f"was still held at the end of the path)"
+                    ),
+                ),
+            ]
     d = result.diagnostics
-    rows += [("max penetration (um)", f"{1e6 * d.get('max_penetration', 0.0):.3f}"),
-             ("wall time (s) / real-time factor", f"{d['wall_time']:.2f} / {d['real_time_factor']:.2f}")]
+    rows += [
+        ("max penetration (um)", f"{1e6 * d.get('max_penetration', 0.0):.3f}"),
+        ("wall time (s) / real-time factor", f"{d['wall_time']:.2f} / {d['real_time_factor']:.2f}"),
+    ]
     rows += [("file", f) for f in files]
     summary["table"] = rows
     return summary
@@ -142,33 +175,46 @@ def accuracy_table(elements: int = 40, study_elements=(10, 20, 40, 80, 160)):
     """The load condition against analytic over the test matrix of issue 4 (Models 1 and 2, y0 0 and
     0.1 L, strokes 0.05/0.15/0.25 L, elements A and B = [0.3, 0.6] L x 10, default strip) at
     ``elements``, and convergence studies of two of them: (rows, studies)."""
-    from analytic.finger import Reinforcement
+    from ..analytic.catalogue import LENGTH, default_finger
+    from ..analytic.catalogue import element as catalogue_element
 
-    from .defaults import LENGTH, default_finger
-
-    element_b = (Reinforcement(0.3, 0.6, 10.0),)
+    element_b = catalogue_element("B")
     rows = []
     settings = SimSettings(elements=elements)
 
     def cfg(model, y0, d, element, phi0=0.0):
         finger = default_finger(element_b if element == "B" else ())
-        return GripperConfig(model=model, y0=y0 * LENGTH, stroke=d * LENGTH, finger=finger,
-                             phi0=None if model == "clamped-pinned" else math.radians(phi0))
+        return GripperConfig(
+            model=model,
+            y0=y0 * LENGTH,
+            stroke=d * LENGTH,
+            finger=finger,
+            phi0=None if model == "clamped-pinned" else math.radians(phi0),
+        )
 
     for model in ("clamped-pinned", "clamped-clamped"):
         for y0 in (0.0, 0.1):
             for d in (0.05, 0.15, 0.25):
                 for element in ("A", "B"):
                     shape, force = _accuracy(cfg(model, y0, d, element), settings)
-                    rows.append({"case": f"{model}, y0 = {y0:g} L, d = {d:g} L, element {element}",
-                                 "shape_L": shape, "force_rel": force})
+                    rows.append(
+                        {
+                            "case": f"{model}, y0 = {y0:g} L, d = {d:g} L, element {element}",
+                            "shape_L": shape,
+                            "force_rel": force,
+                        }
+                    )
     studies = {}
-    for name, c in (("Model 1, y0 = 0, d = 0.15 L, element A", cfg("clamped-pinned", 0.0, 0.15, "A")),
-                    ("Model 2, y0 = 0.1 L, phi0 = 23 deg, d = 0.15 L, element B",
-                     cfg("clamped-clamped", 0.1, 0.15, "B", 23.0))):
+    for name, c in (
+        ("Model 1, y0 = 0, d = 0.15 L, element A", cfg("clamped-pinned", 0.0, 0.15, "A")),
+        ("Model 2, y0 = 0.1 L, phi0 = 23 deg, d = 0.15 L, element B", cfg("clamped-clamped", 0.1, 0.15, "B", 23.0)),
+    ):
         errs = [_accuracy(c, SimSettings(elements=n)) for n in study_elements]
-        studies[name] = {"elements": list(study_elements), "shape_L": [e[0] for e in errs],
-                         "force_rel": [e[1] for e in errs]}
+        studies[name] = {
+            "elements": list(study_elements),
+            "shape_L": [e[0] for e in errs],
+            "force_rel": [e[1] for e in errs],
+        }
     return rows, studies
 
 
@@ -178,19 +224,33 @@ def grip_convergence(config: GripperConfig, shape, preload: float, elements=(40,
     contact lengths (SI), and the wall time of each."""
     import time
 
-    from analytic.grip import GripSettings, solve_grip
+    from ..analytic.grip import GripSettings, solve_grip
 
     rows = {"analytic": [], "sim": []}
     for n in elements:
         t = time.perf_counter()
         g = solve_grip(config, shape, preload, settings=GripSettings(elements=n))
-        rows["analytic"].append({"elements": n, "normal_force_total": g.normal_force_total, "drive_force": g.drive_force,
-                                 "object_x": g.object_pose[0], "contact_lengths": list(g.contact_lengths),
-                                 "wall_s": time.perf_counter() - t})
+        rows["analytic"].append(
+            {
+                "elements": n,
+                "normal_force_total": g.normal_force_total,
+                "drive_force": g.drive_force,
+                "object_x": g.object_pose[0],
+                "contact_lengths": list(g.contact_lengths),
+                "wall_s": time.perf_counter() - t,
+            }
+        )
     for n in elements:
         t = time.perf_counter()
         r = simulate_grip(config, GraspObject(shape), SimSettings(elements=n), preload=preload, pulls=False)
-        rows["sim"].append({"elements": n, "normal_force_total": r.normal_force_total, "drive_force": r.drive_force,
-                            "object_x": r.object_pose[0], "contact_lengths": list(r.contact_lengths),
-                            "wall_s": time.perf_counter() - t})
+        rows["sim"].append(
+            {
+                "elements": n,
+                "normal_force_total": r.normal_force_total,
+                "drive_force": r.drive_force,
+                "object_x": r.object_pose[0],
+                "contact_lengths": list(r.contact_lengths),
+                "wall_s": time.perf_counter() - t,
+            }
+        )
     return rows

@@ -9,8 +9,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from analytic.contact import DELTA_C
-from analytic.errors import ParameterError, require_finite, require_positive
+from ..analytic.contact import DELTA_C
+from ..analytic.errors import ParameterError, require_finite, require_positive
 
 MIN_ELEMENTS = 4
 MAX_ELEMENTS = 400
@@ -85,17 +85,31 @@ class SimSettings:
             raise ParameterError("elements", self.elements, "an integer")
         if not MIN_ELEMENTS <= self.elements <= MAX_ELEMENTS:
             raise ParameterError("elements", self.elements, f"between {MIN_ELEMENTS} and {MAX_ELEMENTS}")
-        for name in ("timestep", "mass_scale", "object_mass_scale", "constraint_timeconst", "contact_timeconst", "ramp_time",
-                     "settle_speed_L", "settle_time_limit", "max_penetration_t", "max_edge_strain",
-                     "max_support_error_L", "delta_c_L", "clear_margin_L",
-                     "pull_z_time_limit", "pull_x_speed_L"):
+        for name in (
+            "timestep",
+            "mass_scale",
+            "object_mass_scale",
+            "constraint_timeconst",
+            "contact_timeconst",
+            "ramp_time",
+            "settle_speed_L",
+            "settle_time_limit",
+            "max_penetration_t",
+            "max_edge_strain",
+            "max_support_error_L",
+            "delta_c_L",
+            "clear_margin_L",
+            "pull_z_time_limit",
+            "pull_x_speed_L",
+        ):
             object.__setattr__(self, name, _positive(name, getattr(self, name)))
         if self.timestep > 1e-2:
             raise ParameterError("timestep", self.timestep, "<= 0.01 s")
         drag = require_finite("drag", self.drag)
         if drag < 0 or drag * self.timestep >= 1.0:
-            raise ParameterError("drag", self.drag, f">= 0 and < 1 / timestep = {1 / self.timestep:g} 1/s",
-                                 "the drag is explicit")
+            raise ParameterError(
+                "drag", self.drag, f">= 0 and < 1 / timestep = {1 / self.timestep:g} 1/s", "the drag is explicit"
+            )
         object.__setattr__(self, "drag", drag)
         w = require_finite("solimp_width", self.solimp_width)
         if not 0.0 < w < 0.1:

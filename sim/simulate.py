@@ -16,10 +16,16 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from analytic.contact import Surface, finger_surfaces, inside_polygon, measure_contact, trim_at_crossings, zone_polygon
-from analytic.errors import ConvergenceError, ParameterError, require_finite
-from analytic.gripper import GripperConfig, bend_lines
-
+from ..analytic.contact import (
+    Surface,
+    finger_surfaces,
+    inside_polygon,
+    measure_contact,
+    trim_at_crossings,
+    zone_polygon,
+)
+from ..analytic.errors import ConvergenceError, ParameterError, require_finite
+from ..analytic.gripper import GripperConfig, bend_lines
 from .errors import SimulationError
 from .model import HELD_JOINTS, FingerRod, GripperModel, build_model, inertia_about_z
 from .named import Named, flex_id
@@ -207,7 +213,8 @@ class GripperSim:
                 nm.set_qpos(rod.base_angle_joint, p.base_angle)
                 nm.set_target(rod.base_angle_eq, p.base_angle)
             else:
-                nm.set_qpos(rod.base_angle_joint, _wrap(float(bend.at(0.0).theta) - (0.0 if p.direction > 0 else math.pi)))
+                turn = 0.0 if p.direction > 0 else math.pi
+                nm.set_qpos(rod.base_angle_joint, _wrap(float(bend.at(0.0).theta) - turn))
         nm.set_qpos("drive_x", -stroke)
         nm.set_target("drive", -stroke)
         if self.gm.object_body is not None:
@@ -260,12 +267,16 @@ class GripperSim:
     def check_warnings(self, phase: str) -> None:
         for k, name in WARNINGS.items():
             if self.d.warning[k].number > 0:
-                raise SimulationError(f"MuJoCo warning {name} during {phase}", f"step {self.steps}",
-                                      _WARNING_ADVICE.get(name, "reduce the timestep or the load rate"),
-                                      float(self.d.warning[k].lastinfo))
+                raise SimulationError(
+                    f"MuJoCo warning {name} during {phase}",
+                    f"step {self.steps}",
+                    _WARNING_ADVICE.get(name, "reduce the timestep or the load rate"),
+                    float(self.d.warning[k].lastinfo),
+                )
         if not np.all(np.isfinite(self.d.qpos)) or not np.all(np.isfinite(self.d.qvel)):
-            raise SimulationError(f"non-finite state during {phase}", f"step {self.steps}",
-                                  "reduce the timestep or raise mass_scale")
+            raise SimulationError(
+                f"non-finite state during {phase}", f"step {self.steps}", "reduce the timestep or raise mass_scale"
+            )
 
     def ramp_drive(self, stroke_to: float, duration: float, phase: str) -> None:
         """Move the drive target smoothly (C1 ramp) to ``stroke_to`` over ``duration`` seconds."""
@@ -318,9 +329,12 @@ class GripperSim:
             if speed < limit:
                 self.check_warnings(phase)
                 return self.d.time - t0
-        raise SimulationError(f"not settled after {s.settle_time_limit:g} s simulated during {phase}",
-                              self._point_name(where), "raise settle_time_limit or drag, or loosen settle_speed_L",
-                              speed)
+        raise SimulationError(
+            f"not settled after {s.settle_time_limit:g} s simulated during {phase}",
+            self._point_name(where),
+            "raise settle_time_limit or drag, or loosen settle_speed_L",
+            speed,
+        )
 
     def _point_name(self, index: int) -> str:
         """The finger vertex or the object that row ``index`` of ``positions`` belongs to."""
@@ -334,8 +348,12 @@ class GripperSim:
     def timing(self) -> dict:
         """Steps taken, wall time spent stepping (s), simulated time (s) and their ratio."""
         simulated = self.steps * self.m.opt.timestep
-        return {"steps": self.steps, "wall_time": self.wall, "simulated_time": simulated,
-                "real_time_factor": simulated / max(self.wall, 1e-12)}
+        return {
+            "steps": self.steps,
+            "wall_time": self.wall,
+            "simulated_time": simulated,
+            "real_time_factor": simulated / max(self.wall, 1e-12),
+        }
 
     def _report(self, phase, fraction):
         if self.progress is not None:
@@ -351,9 +369,12 @@ class GripperSim:
             k = int(np.argmax(np.abs(strain)))
             out[f"{rod.name}_edge_strain"] = float(abs(strain[k]))
             if abs(strain[k]) > s.max_edge_strain:
-                raise SimulationError(f"edge {k} of the {rod.name} finger stretched by {strain[k]:.2e} during {phase}",
-                                      f"equality '{rod.name}_edges'", "raise mass_scale or lower constraint_timeconst",
-                                      float(strain[k]))
+                raise SimulationError(
+                    f"edge {k} of the {rod.name} finger stretched by {strain[k]:.2e} during {phase}",
+                    f"equality '{rod.name}_edges'",
+                    "raise mass_scale or lower constraint_timeconst",
+                    float(strain[k]),
+                )
             joints = [(rod.base_y_eq, rod.base_mount_joint, self.L)]
             if rod.base_angle_eq is not None:
                 joints.append((rod.base_angle_eq, rod.base_angle_joint, 1.0))
@@ -361,13 +382,21 @@ class GripperSim:
                 err = abs(nm.qpos(joint) - nm.target(eq)) / scale
                 out[f"{eq}_error"] = err
                 if err > s.max_support_error_L:
-                    raise SimulationError(f"support off its target by {err:.2e} (L or rad) during {phase}",
-                                          f"equality '{eq}'", "raise mass_scale or lower constraint_timeconst", err)
+                    raise SimulationError(
+                        f"support off its target by {err:.2e} (L or rad) during {phase}",
+                        f"equality '{eq}'",
+                        "raise mass_scale or lower constraint_timeconst",
+                        err,
+                    )
         err = abs(nm.qpos("drive_x") - nm.target("drive")) / self.L
         out["drive_error"] = err
         if err > s.max_support_error_L:
-            raise SimulationError(f"drive off its target by {err:.2e} L during {phase}", "equality 'drive'",
-                                  "lower constraint_timeconst or raise the carriage mass", err)
+            raise SimulationError(
+                f"drive off its target by {err:.2e} L during {phase}",
+                "equality 'drive'",
+                "lower constraint_timeconst or raise the carriage mass",
+                err,
+            )
         return out
 
     def check_branch(self, phase: str) -> None:
@@ -379,8 +408,11 @@ class GripperSim:
             side = (chord[0] * rel[:, 1] - chord[1] * rel[:, 0]) / np.hypot(*chord)
             bow = float(np.mean(side)) * (1.0 if p.direction > 0 else -1.0)
             if bow * p.bow < 0:
-                raise SimulationError(f"the {rod.name} finger buckled onto the other branch during {phase}",
-                                      f"flex '{rod.name}'", "raise start_fraction (start closer to the target stroke)")
+                raise SimulationError(
+                    f"the {rod.name} finger buckled onto the other branch during {phase}",
+                    f"flex '{rod.name}'",
+                    "raise start_fraction (start closer to the target stroke)",
+                )
 
     def centerline(self, rod: FingerRod) -> tuple[np.ndarray, np.ndarray]:
         """(N, 2) centreline from the support point at s = 0 through the bending vertices to s = L."""
@@ -445,15 +477,24 @@ class GripperSim:
         if not rows:
             return Contacts.empty()
         cols = list(zip(*rows))
-        return Contacts(np.array(cols[0], dtype=int), np.array(cols[1]), np.array(cols[2]), np.array(cols[3]),
-                        np.array(cols[4]), np.array(cols[5]), np.array(cols[6]))
+        return Contacts(
+            np.array(cols[0], dtype=int),
+            np.array(cols[1]),
+            np.array(cols[2]),
+            np.array(cols[3]),
+            np.array(cols[4]),
+            np.array(cols[5]),
+            np.array(cols[6]),
+        )
 
     def surfaces(self) -> tuple[Surface, Surface]:
         (pu, su), (pl, sl) = (self.centerline(r) for r in self.gm.fingers)
         t_u = self.gm.fingers[0].placement.finger.thickness
         t_l = self.gm.fingers[1].placement.finger.thickness
-        return trim_at_crossings(Surface.from_centerline(pu, su, pl, t_u, name="upper"),
-                                 Surface.from_centerline(pl, sl, pu, t_l, name="lower"))
+        return trim_at_crossings(
+            Surface.from_centerline(pu, su, pl, t_u, name="upper"),
+            Surface.from_centerline(pl, sl, pu, t_l, name="lower"),
+        )
 
     def drive_force(self) -> float:
         return float(np.sum(self.named.eq_force("drive")))
@@ -511,28 +552,43 @@ def placement_overlap(config: GripperConfig, obj: GraspObject, stroke: float) ->
 def _check_placement(config: GripperConfig, obj: GraspObject, stroke: float, settings: SimSettings) -> None:
     """Refuse, before the run, an object that is not in the gripping zone or overlaps a finger where
     it is placed (MuJoCo would throw it out of the lens and measure nothing)."""
-    L, t = config.finger.length, config.finger.thickness
+    t = config.finger.thickness
     depth, finger, inside = placement_overlap(config, obj, stroke)
     c = obj.center
     if not inside:
-        raise ParameterError("obj", f"{obj.kind} centred at ({1e3 * c[0]:.4g}, {1e3 * c[1]:.4g}) mm",
-                             f"inside the gripping zone at the placement stroke {1e3 * stroke:.4g} mm")
+        raise ParameterError(
+            "obj",
+            f"{obj.kind} centred at ({1e3 * c[0]:.4g}, {1e3 * c[1]:.4g}) mm",
+            f"inside the gripping zone at the placement stroke {1e3 * stroke:.4g} mm",
+        )
     if depth > settings.max_penetration_t * t:
-        raise ParameterError("obj", f"{obj.kind} centred at ({1e3 * c[0]:.4g}, {1e3 * c[1]:.4g}) mm",
-                             f"clear of both fingers where it is placed: it overlaps the {finger} finger by "
-                             f"{1e3 * depth:.4g} mm at the placement stroke {1e3 * stroke:.4g} mm, and no stroke "
-                             f"within 0.2 L clears it (smaller than the gripping zone? the ideal object of "
-                             f"this gripper fits)")
+        raise ParameterError(
+            "obj",
+            f"{obj.kind} centred at ({1e3 * c[0]:.4g}, {1e3 * c[1]:.4g}) mm",
+            f"clear of both fingers where it is placed: it overlaps the {finger} finger by "
+            f"{1e3 * depth:.4g} mm at the placement stroke {1e3 * stroke:.4g} mm, and no stroke "
+            f"within 0.2 L clears it (smaller than the gripping zone? the ideal object of "
+            f"this gripper fits)",
+        )
 
 
-def simulate_grip(config: GripperConfig, obj: GraspObject | None = None, settings: SimSettings = SimSettings(),
-                  preload: float = 0.0, pulls=True, progress=None, recorder=None, hold_pose: bool = False) -> GripResult:
+def simulate_grip(
+    config: GripperConfig,
+    obj: GraspObject | None = None,
+    settings: SimSettings = SimSettings(),
+    preload: float = 0.0,
+    pulls=True,
+    progress=None,
+    recorder=None,
+    hold_pose: bool = False,
+) -> GripResult:
     """Simulate the gripper of ``config`` (SI units): the load condition at ``config.stroke`` when
     ``obj`` is None, else the grip of ``obj`` at the stroke ``config.stroke + preload`` (m) and the
-    pull tests ``pulls``: True for both, False for none, or a collection of "z" and "x". ``progress(phase, fraction)`` is called during long phases;
-    ``recorder`` (sim.render.ClipRecorder) captures frames. ``hold_pose``: lock the object's x, y
-    and yaw at its placed pose through the grip and the z pull (the -x pull frees x): the grip of an
-    object held by a fixture or by friction, compared with ``analytic.solve_grip(hold_pose=True)``."""
+    pull tests ``pulls``: True for both, False for none, or a collection of "z" and "x".
+    ``progress(phase, fraction)`` is called during long phases; ``recorder`` (sim.render.ClipRecorder)
+    captures frames. ``hold_pose``: lock the object's x, y and yaw at its placed pose through the
+    grip and the z pull (the -x pull frees x): the grip of an object held by a fixture or by
+    friction, compared with ``analytic.solve_grip(hold_pose=True)``."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
     preload = require_finite("preload", preload)
@@ -605,24 +661,32 @@ def _check_grip(sim: GripperSim, config: GripperConfig, result: GripResult, grip
     pose = result.object_pose
     L = config.finger.length
     if not result.diagnostics["object_in_zone"]:
-        raise SimulationError(f"the object left the gripping zone during the grip (its centre ended at "
-                              f"({1e3 * pose[0]:.4g}, {1e3 * pose[1]:.4g}) mm)", f"body '{sim.gm.object_body}'",
-                              f"raise the elements ({sim.settings.elements} now: a coarse finger can let it "
-                              "through), or make the preload smaller in size (the fingers squeezed it out)")
+        raise SimulationError(
+            f"the object left the gripping zone during the grip (its centre ended at "
+            f"({1e3 * pose[0]:.4g}, {1e3 * pose[1]:.4g}) mm)",
+            f"body '{sim.gm.object_body}'",
+            f"raise the elements ({sim.settings.elements} now: a coarse finger can let it "
+            "through), or make the preload smaller in size (the fingers squeezed it out)",
+        )
     if result.normal_force_total > 0.0:
         return
     depth, finger, _ = placement_overlap(config, sim.gm.obj, grip_stroke)
     if depth > 0.0:
-        raise SimulationError(f"no force between the fingers and the object, although the unloaded {finger} finger "
-                              f"overlaps it by {1e3 * depth:.4g} mm at the grip stroke (the analytic grip carries "
-                              "force)", f"body '{sim.gm.object_body}'",
-                              f"raise the elements ({sim.settings.elements} now) or lower contact_timeconst")
-    raise SimulationError(f"the fingers never touch the object at the grip stroke {1e3 * grip_stroke:.4g} mm "
-                          f"(preload {1e3 * (grip_stroke - config.stroke):+.4g} mm): there is no grip to measure",
-                          f"body '{sim.gm.object_body}'",
-                          f"use a preload that closes the fingers on the object (a negative one, "
-                          f"e.g. {-5e-3 * L * 1e3:.3g} mm, for an object in the middle of the lens; a positive one "
-                          "for an object that reaches the drive end)")
+        raise SimulationError(
+            f"no force between the fingers and the object, although the unloaded {finger} finger "
+            f"overlaps it by {1e3 * depth:.4g} mm at the grip stroke (the analytic grip carries "
+            "force)",
+            f"body '{sim.gm.object_body}'",
+            f"raise the elements ({sim.settings.elements} now) or lower contact_timeconst",
+        )
+    raise SimulationError(
+        f"the fingers never touch the object at the grip stroke {1e3 * grip_stroke:.4g} mm "
+        f"(preload {1e3 * (grip_stroke - config.stroke):+.4g} mm): there is no grip to measure",
+        f"body '{sim.gm.object_body}'",
+        f"use a preload that closes the fingers on the object (a negative one, "
+        f"e.g. {-5e-3 * L * 1e3:.3g} mm, for an object in the middle of the lens; a positive one "
+        "for an object that reaches the drive end)",
+    )
 
 
 def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
@@ -646,13 +710,24 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
     diag["max_penetration"] = penetration
     if penetration > settings.max_penetration_t * t_min:
         k = int(np.argmax(contacts.depth))
-        raise SimulationError(f"the object penetrates a finger by {penetration:.3g} m "
-                              f"(> {settings.max_penetration_t:g} t)",
-                              f"{sim.gm.fingers[contacts.finger[k]].name} finger at s = {contacts.s[k]:.4g} m",
-                              "lower contact_timeconst or the timestep, or reduce the preload", penetration)
-    result = GripResult(config, settings, preload, -sim.named.qpos("drive_x"),
-                        (lines[0][0], lines[1][0]), (lines[0][1], lines[1][1]), drive, contacts,
-                        delta_c=settings.delta_c_L * L, diagnostics=diag)
+        raise SimulationError(
+            f"the object penetrates a finger by {penetration:.3g} m (> {settings.max_penetration_t:g} t)",
+            f"{sim.gm.fingers[contacts.finger[k]].name} finger at s = {contacts.s[k]:.4g} m",
+            "lower contact_timeconst or the timestep, or reduce the preload",
+            penetration,
+        )
+    result = GripResult(
+        config,
+        settings,
+        preload,
+        -sim.named.qpos("drive_x"),
+        (lines[0][0], lines[1][0]),
+        (lines[0][1], lines[1][1]),
+        drive,
+        contacts,
+        delta_c=settings.delta_c_L * L,
+        diagnostics=diag,
+    )
     result.diagnostics.update(sim.timing())
     if sim.gm.obj is None:
         return result
@@ -664,8 +739,9 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
     placed = sim.gm.obj.placed(pose[0] - c[0], pose[1] - c[1], pose[2])
     up, lo = sim.surfaces()
     result.diagnostics["object_in_zone"] = bool(inside_polygon(np.array([pose[:2]]), zone_polygon(up, lo))[0])
-    cm = measure_contact(placed, up, lo, delta_c=result.delta_c, delta_p=settings.max_penetration_t * t_min,
-                         length_scale=L)
+    cm = measure_contact(
+        placed, up, lo, delta_c=result.delta_c, delta_p=settings.max_penetration_t * t_min, length_scale=L
+    )
     result.contact_length = cm.contact_length
     result.contact_lengths = cm.contact_lengths
     result.contact_intervals = cm.contact_intervals
@@ -697,8 +773,17 @@ def _object_push(sim: GripperSim, force: np.ndarray) -> None:
     sim.d.xfrc_applied[sim.m.body(sim.gm.object_body).id, :3] = force
 
 
-def _pull(sim: GripperSim, axis: int, sign: float, stiffness: float, speed: float, duration: float,
-          stop, phase: str, normals: list | None = None):
+def _pull(
+    sim: GripperSim,
+    axis: int,
+    sign: float,
+    stiffness: float,
+    speed: float,
+    duration: float,
+    stop,
+    phase: str,
+    normals: list | None = None,
+):
     """Pull the object's centre through a spring (N/m) whose end starts at the centre and moves
     at ``speed`` (m/s) along ``sign`` * axis ``axis``; sampled every 10 steps until ``stop(moved)``
     or ``duration`` (s). Returns (time, force along the pull, displacement along it, stopped);
@@ -754,8 +839,9 @@ def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
     k = _pull_stiffness(sim, grip)
     start, end = (w * sim.L for w in settings.slide_window_L)
     normals: list = []
-    t, f, x, stopped = _pull(sim, 2, +1.0, k, rate / k, settings.pull_z_time_limit, lambda moved: moved > end,
-                             "z pull", normals)
+    t, f, x, stopped = _pull(
+        sim, 2, +1.0, k, rate / k, settings.pull_z_time_limit, lambda moved: moved > end, "z pull", normals
+    )
     n = np.array(normals)
 
     def result(value_at, criterion, slid=True):
@@ -775,15 +861,25 @@ def _pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
     jumps = np.flatnonzero(before_end > JUMP_SPEED * rate / k)
     if len(jumps):
         first = int(jumps[0])
-        return result(slice(0, first + 1), f"stick-slip: the largest force before the object first jumped along z "
-                      f"(at over {JUMP_SPEED:g} times the pull speed, from {x[first]:.3g} m)")
+        return result(
+            slice(0, first + 1),
+            f"stick-slip: the largest force before the object first jumped along z "
+            f"(at over {JUMP_SPEED:g} times the pull speed, from {x[first]:.3g} m)",
+        )
     if not stopped or np.count_nonzero(sliding) < 2:
         slipped = np.flatnonzero(x > start)
         if len(slipped) and int(slipped[0]) > 0:  # it slipped past the window's start and stuck again
-            return result(slice(0, int(slipped[0])), f"stick-slip: the largest force before the object first "
-                          f"slipped past {start:.3g} m along z (it stuck again)")
-        return result(slice(0, len(f)), f"did not slide {end:.3g} m along z within {settings.pull_z_time_limit:g} s: "
-                      "the largest force, a lower bound (raise pull_z_time_limit or pull_z_rate)", slid=False)
+            return result(
+                slice(0, int(slipped[0])),
+                f"stick-slip: the largest force before the object first "
+                f"slipped past {start:.3g} m along z (it stuck again)",
+            )
+        return result(
+            slice(0, len(f)),
+            f"did not slide {end:.3g} m along z within {settings.pull_z_time_limit:g} s: "
+            "the largest force, a lower bound (raise pull_z_time_limit or pull_z_rate)",
+            slid=False,
+        )
     return result(sliding, f"mean spring force while the object slid from {start:.3g} to {end:.3g} m along z")
 
 
@@ -815,10 +911,17 @@ def _pull_x(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTes
 
     t, f, x, left = _pull(sim, 0, -1.0, _pull_stiffness(sim, grip), speed, path / speed, stop, "x pull")
     _lock_z(sim, False)
-    return PullTest("-x", t, f, x, float(f.max()) if len(f) else 0.0,
-                    "peak spring force over the path" + (f" ({how['out']})" if left else " (object still held at "
-                                                          "the end: a lower bound)"),
-                    speed, bool(left))
+    return PullTest(
+        "-x",
+        t,
+        f,
+        x,
+        float(f.max()) if len(f) else 0.0,
+        "peak spring force over the path"
+        + (f" ({how['out']})" if left else " (object still held at the end: a lower bound)"),
+        speed,
+        bool(left),
+    )
 
 
 def _pull_x_held(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest:
@@ -858,7 +961,14 @@ def _pull_x_held(sim: GripperSim, grip: GripResult, settings: SimSettings) -> Pu
     _lock_z(sim, False)
     sim.check_warnings("x pull")
     f = np.array(forces)
-    return PullTest("-x", np.array(times), f, np.array(disp), float(max(f.max(), 0.0)) if len(f) else 0.0,
-                    "peak lock force along -x over the path, x prescribed" + (f" ({how})" if how else
-                                                                              " (object still held at the end)"),
-                    speed, left)
+    return PullTest(
+        "-x",
+        np.array(times),
+        f,
+        np.array(disp),
+        float(max(f.max(), 0.0)) if len(f) else 0.0,
+        "peak lock force along -x over the path, x prescribed"
+        + (f" ({how})" if how else " (object still held at the end)"),
+        speed,
+        left,
+    )

@@ -2,11 +2,11 @@
 
 import math
 
-from analytic import GripperConfig, LowerFinger, Reinforcement
-from sim.defaults import LENGTH, default_finger
+from leafgrip.analytic import GripperConfig, LowerFinger
+from leafgrip.analytic.catalogue import LENGTH, default_finger, element
 
 L = LENGTH
-REINFORCED = (Reinforcement(0.3, 0.6, 10.0),)
+REINFORCED = element("B")
 """Element B: one segment whose ends fall on cell boundaries at 10, 20, 40, 80 and 160 elements."""
 
 

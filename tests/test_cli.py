@@ -7,8 +7,8 @@ import sys
 
 import pytest
 
-from analytic import Finger, GripperConfig, bend_lines
-from analytic.cli import main
+from leafgrip.analytic import Finger, GripperConfig, bend_lines
+from leafgrip.cli import main
 
 
 def test_bend_default_plots_and_prints(tmp_path, capsys):
@@ -25,7 +25,7 @@ def test_bend_json_matches_the_library(capsys):
     assert main(["bend", "--model", "clamped-pinned", "--y0", "0.1", "--stroke", "0.2", "--reinforce", "0.3:0.6:10",
                  "--out", "none", "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
-    from analytic import Reinforcement
+    from leafgrip.analytic import Reinforcement
     cfg = GripperConfig("clamped-pinned", 0.1, 0.2, Finger(1.0, 1.0, (Reinforcement(0.3, 0.6, 10.0),)))
     upper, lower = bend_lines(cfg)
     assert summary["upper"]["max_deflection"] == pytest.approx(upper.max_deflection, rel=1e-12)
@@ -70,7 +70,7 @@ def test_plot_to_missing_folder_is_a_named_error(tmp_path, capsys):
 
 def test_runs_as_a_module_headless(tmp_path):
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "MPLBACKEND", "WAYLAND_DISPLAY")}
-    r = subprocess.run([sys.executable, "-m", "analytic.cli", "bend", "--arrangement", "transposed", "--out",
+    r = subprocess.run([sys.executable, "-m", "leafgrip", "bend", "--arrangement", "transposed", "--out",
                         str(tmp_path / "t.png")], capture_output=True, text=True, env=env, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "t.png").stat().st_size > 10_000

@@ -2,11 +2,9 @@
 
 import numpy as np
 import pytest
-
-from analytic import Finger, Support, solve_finger
-from analytic import exact
-
 import tolerances as tol
+
+from leafgrip.analytic import Finger, Support, exact, solve_finger
 
 STROKES = np.geomspace(1e-3, 0.6, 9)
 CASES = {  # closed form -> (base angle, drive angle); None = pinned

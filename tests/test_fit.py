@@ -2,12 +2,11 @@
 
 import numpy as np
 import pytest
-
-from analytic import Finger, GripperConfig, ParameterError, bend_lines
-from analytic.contact import Ellipse, ellipse_signed_distance, ellipse_signed_distance_near, measure_contact
-from analytic.fit import fit_ellipse
-
 import tolerances as tol
+
+from leafgrip.analytic import Finger, GripperConfig, ParameterError, bend_lines
+from leafgrip.analytic.contact import Ellipse, ellipse_signed_distance, ellipse_signed_distance_near, measure_contact
+from leafgrip.analytic.fit import fit_ellipse
 
 
 def test_ellipse_distance_is_the_orthogonal_distance():
@@ -129,9 +128,8 @@ def test_fit_input_errors():
 
 
 # ----- the thesis's chapter-4 algorithm
-from analytic.thesis_fit import ThesisSettings, conic_ellipse  # noqa: E402
-
-from analytic.report import thesis_fit_cases  # noqa: E402
+from leafgrip.analytic.report import thesis_fit_cases  # noqa: E402
+from leafgrip.analytic.thesis_fit import ThesisSettings, conic_ellipse  # noqa: E402
 
 THESIS_CASES = thesis_fit_cases()
 

@@ -3,12 +3,11 @@ the object's balance, the drive force as the stroke derivative of the stored ene
 
 import numpy as np
 import pytest
-
-from analytic import ParameterError, bend_lines, fit_ellipse, measure_contact
-from analytic.grip import GripSettings, pullout, solve_grip
-from sim.defaults import default_gripper
-
 import tolerances as tol
+
+from leafgrip.analytic import ParameterError, bend_lines, fit_ellipse, measure_contact
+from leafgrip.analytic.catalogue import default_gripper
+from leafgrip.analytic.grip import GripSettings, pullout, solve_grip
 
 CFG = default_gripper()
 L = CFG.finger.length
@@ -96,7 +95,7 @@ def test_the_ideal_ellipse_turns_out_of_a_preloaded_grip():
 
 
 def test_frictionless_pullout_is_reversible(circle):
-    from analytic.grip import pullout
+    from leafgrip.analytic.grip import pullout
 
     curve = pullout(CFG, circle, PRELOAD, mu=0.0, settings=GripSettings(elements=40), steps=6, path=0.02 * L,
                     back=True)
@@ -111,7 +110,7 @@ def test_pullout_friction_is_coulomb_sliding_and_fed_back(circle):
     """One pull-out step with mu = 0.5: the friction loads are mu times the contact pressure,
     tangential, opposing the object's slip along -x; the object (y free, x prescribed) balances
     in y with them; the fingers' shapes and N change against the frictionless step."""
-    from analytic.grip import FRICTION_TOL, _pull_forces, _sliding_grip
+    from leafgrip.analytic.grip import FRICTION_TOL, _pull_forces, _sliding_grip
 
     s = GripSettings(elements=40)
     shift = -0.005 * L
@@ -139,7 +138,7 @@ def test_pullout_friction_is_coulomb_sliding_and_fed_back(circle):
 def test_pullout_of_a_circle_wider_than_the_opening_says_it_jams(circle):
     """The ideal circle (diameter 53 mm) cannot leave through the 20 mm base opening: the force
     climbs steeply and the curve ends with the reason instead of extrapolating."""
-    from analytic.grip import pullout
+    from leafgrip.analytic.grip import pullout
 
     curve = pullout(CFG, circle, PRELOAD, mu=0.5, settings=GripSettings(elements=40), steps=40, path=0.1 * L)
     assert curve.outcome in ("solver", "base", "jump") and curve.reason
@@ -166,14 +165,14 @@ def test_polygon_grip_balances_and_its_energy_gives_the_drive_force(box):
     up, down = (solve_grip(CFG, box, PRELOAD + e, settings=s) for e in (eps, -eps))
     assert (up.strain_energy - down.strain_energy) / (2 * eps) == pytest.approx(-g.drive_force, rel=tol.GRIP_ENERGY_REL)
     # the corners may not slip between the nodes: no corner lies beyond a finger surface polyline
-    from analytic.contact import Surface
+    from leafgrip.analytic.contact import Surface
 
     surfaces = [Surface.from_points(f.surface) for f in g.fingers]
     assert not measure_contact(g.held_shape, *surfaces, length_scale=L).penetrates
 
 
 def test_non_convex_polygons_are_refused():
-    from analytic import Polygon
+    from leafgrip.analytic import Polygon
 
     with pytest.raises(ParameterError, match="convex"):
         solve_grip(CFG, Polygon(np.array([[0, 0], [0.02, 0.02], [0.02, 0], [0, 0.02]])), PRELOAD)
@@ -182,15 +181,15 @@ def test_non_convex_polygons_are_refused():
 @pytest.fixture(scope="module")
 def fig58():
     """The default study's fig. 5.8 case: two different element-D fingers and their ideal triangle."""
-    from analytic.polygon_fit import fit_triangle
-    from sim.study import load_study
+    from leafgrip.analytic.polygon_fit import fit_triangle
+    from leafgrip.validation.study import load_study
 
     case = next(c for c in load_study().cases if c.shape == "triangle")
     return case.config, fit_triangle(*bend_lines(case.config)).geometry, case.preloads[0]
 
 
 def test_held_triangle_keeps_its_pose_and_the_holder_takes_the_rest(fig58):
-    from analytic.rollover import grip_rollover
+    from leafgrip.analytic.rollover import grip_rollover
 
     cfg, tri, preload = fig58
     s = GripSettings(elements=40)

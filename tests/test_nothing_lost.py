@@ -17,18 +17,17 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-import sim.validate as validate
-from analytic import Finger, GripperConfig, bend_lines
-from analytic.cli import main as analytic_main
-from analytic.contact import Ellipse, finger_surfaces
-from analytic.errors import ConvergenceError, ParameterError
-from analytic.fit import fit_ellipse
-from sim.cli import main
-from sim.reportdir import MARKER, ReportFolder
-from sim.study import MAX_RUNS, parse_study
-
 import tolerances as tol
+
+import leafgrip.validation.run as validate
+from leafgrip.analytic import Finger, GripperConfig, bend_lines
+from leafgrip.analytic.contact import Ellipse, finger_surfaces
+from leafgrip.analytic.errors import ConvergenceError, ParameterError
+from leafgrip.analytic.fit import fit_ellipse
+from leafgrip.cli import main
+from leafgrip.cli import main as analytic_main
+from leafgrip.validation.reportdir import MARKER, ReportFolder
+from leafgrip.validation.study import MAX_RUNS, parse_study
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -208,8 +207,8 @@ def test_a_second_run_into_the_same_report_is_refused_and_told_who_writes_it(tmp
 
 SLOW_RUN = """
 import sys, time
-import sim.validate as validate
-from analytic.errors import ConvergenceError
+import leafgrip.validation.run as validate
+from leafgrip.analytic.errors import ConvergenceError
 
 def slow_case(case, preload, study, out_dir, progress=None):
     (out_dir / "started").write_text("x")
@@ -217,7 +216,7 @@ def slow_case(case, preload, study, out_dir, progress=None):
     raise ConvergenceError("stand-in", 0.0)
 
 validate.run_case = slow_case
-from sim.cli import main
+from leafgrip.cli import main
 sys.exit(main(["validate", "--config", sys.argv[1], "--out", sys.argv[2], "--quiet"]))
 """
 
@@ -277,7 +276,7 @@ def test_a_run_killed_between_the_two_renames_has_its_report_put_back(tmp_path, 
 
 def test_without_an_atomic_exchange_the_report_is_still_replaced(tmp_path, report, monkeypatch):
     cfg, out = report
-    monkeypatch.setattr("sim.reportdir._exchange", lambda a, b: False)
+    monkeypatch.setattr("leafgrip.validation.reportdir._exchange", lambda a, b: False)
     (out / "summary.md").write_text("stale")
     assert main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"]) == 1
     assert (out / "summary.md").read_text() != "stale" and not leftovers(tmp_path, "report")
@@ -358,7 +357,7 @@ def test_too_many_runs_are_refused_with_an_estimate(tmp_path, capsys):
 
 
 def test_the_simulation_table_is_checked_and_used(tmp_path, capsys):
-    from sim.study import load_study
+    from leafgrip.validation.study import load_study
 
     assert main(["validate", "--config", str(study_file(tmp_path, extra="[simulation]\ndrag = -1\n")),
                  "--out", str(tmp_path / "r"), "--quiet"]) == 2
@@ -379,9 +378,9 @@ def test_an_object_the_coarse_fingers_let_through_is_a_simulation_error(capsys):
 
 
 def test_an_object_the_fingers_never_touch_is_a_simulation_error():
-    from sim import GraspObject, SimSettings, SimulationError, simulate_grip
-    from sim.defaults import default_gripper
-    from sim.report import ideal_object
+    from leafgrip.analytic.catalogue import default_gripper
+    from leafgrip.sim import GraspObject, SimSettings, SimulationError, simulate_grip
+    from leafgrip.sim.report import ideal_object
 
     cfg = default_gripper()
     ideal, _ = ideal_object(cfg, "circle")
@@ -398,10 +397,10 @@ def test_no_force_where_the_unloaded_fingers_overlap_the_object_is_a_simulation_
     lost it."""
     from types import SimpleNamespace
 
-    from sim import SimSettings, SimulationError
-    from sim.defaults import default_gripper
-    from sim.report import ideal_object
-    from sim.simulate import _check_grip
+    from leafgrip.analytic.catalogue import default_gripper
+    from leafgrip.sim import SimSettings, SimulationError
+    from leafgrip.sim.report import ideal_object
+    from leafgrip.sim.simulate import _check_grip
 
     cfg = default_gripper()
     obj, _ = ideal_object(cfg, "circle")
@@ -414,9 +413,9 @@ def test_no_force_where_the_unloaded_fingers_overlap_the_object_is_a_simulation_
 
 @pytest.mark.parametrize("scale, shift, what", [(1.3, 0.0, "overlaps the"), (0.3, 0.5, "inside the gripping zone")])
 def test_an_object_that_does_not_fit_is_refused_before_the_run(scale, shift, what):
-    from sim import GraspObject, simulate_grip
-    from sim.defaults import default_gripper
-    from sim.report import ideal_object
+    from leafgrip.analytic.catalogue import default_gripper
+    from leafgrip.sim import GraspObject, simulate_grip
+    from leafgrip.sim.report import ideal_object
 
     cfg = default_gripper()
     ideal, _ = ideal_object(cfg, "circle")
@@ -449,7 +448,7 @@ def test_a_clip_into_an_unwritable_folder_fails_before_the_run(unwritable, capsy
 
 
 def _leafgrip(*args, env=None, cwd=None):
-    code = "import sys; from sim.cli import main; sys.exit(main(sys.argv[1:]))"
+    code = "import sys; from leafgrip.cli import main; sys.exit(main(sys.argv[1:]))"
     return subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=120,
                           env={**os.environ, **(env or {})}, cwd=cwd)
 
@@ -506,7 +505,7 @@ def test_a_huge_modulus_is_refused_not_printed_as_infinity(capsys):
 
 
 def test_a_result_with_a_non_finite_number_is_never_printed():
-    from analytic.report import require_finite_summary
+    from leafgrip.analytic.report import require_finite_summary
 
     require_finite_summary({"a": [1.0, {"b": 2.0}]})
     with pytest.raises(ConvergenceError, match=r"upper\.strain_energy came out inf"):
@@ -518,8 +517,8 @@ def test_a_failed_analytic_pullout_never_counts_as_agreement():
     had climbed; MuJoCo kept the object. That was counted as 'both keep the object'."""
     from types import SimpleNamespace
 
-    from analytic.grip import PulloutCurve
-    from sim.study import Targets
+    from leafgrip.analytic.grip import PulloutCurve
+    from leafgrip.validation.study import Targets
 
     curve = PulloutCurve(np.array([0.0, 1e-3, 2e-3]), np.array([1.0, 8.0, 30.0]), np.zeros(3), np.full(3, 2.0),
                          0.5, "solver", "grip solve did not converge: Iteration limit reached")
@@ -571,7 +570,7 @@ def test_simulation_advice_says_how_to_set_what_it_names(capsys):
 
 
 def test_the_exit_codes_are_documented_in_the_readme():
-    from analytic.cli import EXIT_CODES
+    from leafgrip.cli import EXIT_CODES
 
     readme = (REPO / "README.md").read_text()
     table = readme[readme.index("## Exit codes"):]

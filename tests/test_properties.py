@@ -1,12 +1,12 @@
 """Property-based tests (hypothesis) over the valid parameter ranges."""
 
 import numpy as np
-from hypothesis import HealthCheck, assume, given, settings, strategies as st
-
-from analytic import ConvergenceError, Finger, GripperConfig, ParameterError, Reinforcement, bend_lines
-
 import tolerances as tol
-from analytic.rod import BOW_TOL
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from leafgrip.analytic import ConvergenceError, Finger, GripperConfig, ParameterError, Reinforcement, bend_lines
+from leafgrip.analytic.rod import BOW_TOL
 
 
 @st.composite

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from analytic import Finger, GripperConfig, ParameterError, Reinforcement, bend_lines, measure_contact
-from analytic.polygon_fit import fit_rectangle
+from leafgrip.analytic import Finger, GripperConfig, ParameterError, Reinforcement, bend_lines, measure_contact
+from leafgrip.analytic.polygon_fit import fit_rectangle
 
 ELEMENT_D = (Reinforcement(0.1, 0.3, 1e6), Reinforcement(0.4, 0.6, 1e6), Reinforcement(0.7, 0.9, 1e6))
 
@@ -72,9 +72,9 @@ def test_rectangle_input_errors():
 
 
 # ----- triangles (thesis 5.4)
-from analytic import LowerFinger  # noqa: E402
-from analytic.contact import finger_surfaces  # noqa: E402
-from analytic.polygon_fit import fit_triangle  # noqa: E402
+from leafgrip.analytic import LowerFinger  # noqa: E402
+from leafgrip.analytic.contact import finger_surfaces  # noqa: E402
+from leafgrip.analytic.polygon_fit import fit_triangle  # noqa: E402
 
 
 def test_triangle_wedged_between_two_reinforced_segments():
@@ -103,9 +103,15 @@ def test_triangle_errors_are_named():
         fit_triangle(*plain)
     assert info.value.parameter == "upper.finger.reinforcements"
     # A flat lower segment whose line meets none of the upper segments' lines inside the zone.
-    cfg = GripperConfig("clamped-clamped", 0.1, 0.15, Finger(1.0, 1.0, ELEMENT_D), phi0=np.radians(23),
-                        arrangement="custom",
-                        lower=LowerFinger(Finger(1.0, 1.0, (Reinforcement(0.3, 0.7, 1e6),)), "clamped-clamped", 0.0, 0.0))
+    cfg = GripperConfig(
+        "clamped-clamped",
+        0.1,
+        0.15,
+        Finger(1.0, 1.0, ELEMENT_D),
+        phi0=np.radians(23),
+        arrangement="custom",
+        lower=LowerFinger(Finger(1.0, 1.0, (Reinforcement(0.3, 0.7, 1e6),)), "clamped-clamped", 0.0, 0.0),
+    )
     with pytest.raises(ParameterError) as info:
         fit_triangle(*bend_lines(cfg))
     assert "no triangle" in str(info.value)
@@ -114,7 +120,7 @@ def test_triangle_errors_are_named():
 def test_triangle_on_curved_factor_50_segments_of_a_real_strip():
     """The default study's fig. 5.8 pair (100 x 10 x 0.3 mm steel, element D x50): the segments bend
     a little, so the sides lie on their supporting lines and the far vertices stay in the zone."""
-    from sim.study import load_study
+    from leafgrip.validation.study import load_study
 
     case = next(c for c in load_study().cases if c.shape == "triangle")
     upper, lower = bend_lines(case.config)

@@ -5,14 +5,13 @@ import json
 from pathlib import Path
 
 import pytest
-
-from analytic import bend_lines, fit_ellipse
-from analytic.grip import GripSettings, solve_grip
-from sim import GraspObject, SimSettings, simulate_grip
-from sim.defaults import default_gripper
-from sim.golden import compare, golden_numbers
-
 import tolerances as tol
+
+from leafgrip.analytic import bend_lines, fit_ellipse
+from leafgrip.analytic.catalogue import default_gripper
+from leafgrip.analytic.grip import GripSettings, solve_grip
+from leafgrip.sim import GraspObject, SimSettings, simulate_grip
+from leafgrip.validation.golden import compare, golden_numbers
 
 GOLDEN = Path(__file__).parent / "data" / "golden.json"
 

@@ -3,12 +3,19 @@ equilibrium, energy, limits, exact images and convergence."""
 
 import numpy as np
 import pytest
+import tolerances as tol
 from scipy.integrate import solve_bvp
 
-from analytic import (Finger, GripperConfig, LowerFinger, Reinforcement, Support, bend_lines, solve_finger,
-                      upper_supports)
-
-import tolerances as tol
+from leafgrip.analytic import (
+    Finger,
+    GripperConfig,
+    LowerFinger,
+    Reinforcement,
+    Support,
+    bend_lines,
+    solve_finger,
+    upper_supports,
+)
 
 PHI0 = np.radians(23.0)
 ELEMENTS = {  # thesis elements A-D (positions of the reinforced segments are free parameters)
@@ -159,7 +166,7 @@ def test_error_control_and_tolerance_halving(model, phi0, element):
 
 def test_spectral_convergence_with_nodes():
     """On fixed grids the error falls geometrically with the node count (exponential order)."""
-    from analytic.rod import _solve_nondimensional
+    from leafgrip.analytic.rod import _solve_nondimensional
     finger = Finger(1.0, 1.0, ELEMENTS["C"])
     base, drive = upper_supports("clamped-clamped", 0.1, PHI0, 0.8)
     pieces = finger.pieces()

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from analytic import ParameterError
-from analytic.rollover import ContactLoad, non_rollover, triangle_centroid
+from leafgrip.analytic import ParameterError
+from leafgrip.analytic.rollover import ContactLoad, non_rollover, triangle_centroid
 
 # Base from (0, 0) to (3, 0), apex (0, 3): G = (1, 1), lever h / 3 = 1.
 TRIANGLE = np.array([[0.0, 0.0], [3.0, 0.0], [0.0, 3.0]])

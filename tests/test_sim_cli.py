@@ -2,7 +2,7 @@
 
 import json
 
-from sim.cli import main
+from leafgrip.cli import main
 
 
 def test_simulate_default_prints_the_comparison(capsys):

@@ -3,14 +3,13 @@ penetration, symmetry, contact measures, Coulomb scaling of the holding force, c
 
 import numpy as np
 import pytest
-
-from analytic import Finger, GripperConfig, ParameterError, Polygon, bend_lines, measure_contact
-from sim import GraspObject, SimSettings, SimulationError, simulate_grip
-from sim.defaults import default_gripper
-from sim.report import ideal_object
-
-from simcases import L
 import tolerances as tol
+from simcases import L
+
+from leafgrip.analytic import Finger, GripperConfig, ParameterError, Polygon, bend_lines, measure_contact
+from leafgrip.analytic.catalogue import default_gripper
+from leafgrip.sim import GraspObject, SimSettings, SimulationError, simulate_grip
+from leafgrip.sim.report import ideal_object
 
 PRELOAD = -0.005 * L
 
@@ -59,7 +58,12 @@ def test_contact_measures_are_consistent(circle_grip):
 
 def test_grip_result_does_not_depend_on_speedups(circle_grip):
     cfg, obj, _, ref = circle_grip
-    for option in ({"contact_timeconst": 1e-2}, {"object_mass_scale": 1e2}, {"mass_scale": 1e4}, {"start_fraction": 0.8}):
+    for option in (
+        {"contact_timeconst": 1e-2},
+        {"object_mass_scale": 1e2},
+        {"mass_scale": 1e4},
+        {"start_fraction": 0.8},
+    ):
         other = simulate_grip(cfg, obj, SimSettings(**option), preload=PRELOAD, pulls=False)
         assert other.normal_force_total == pytest.approx(ref.normal_force_total, rel=tol.SIM_GRIP_FORCE_REL), option
 
@@ -143,9 +147,16 @@ def test_missing_strip_properties_are_named():
         simulate_grip(GripperConfig(model="clamped-pinned", y0=0.0, stroke=0.1 * L, finger=f))
 
 
-@pytest.mark.parametrize("kwargs, name", [({"elements": 2}, "elements"), ({"timestep": -1.0}, "timestep"),
-                                          ({"drag": 2000.0}, "drag"), ({"start_fraction": 0.0}, "start_fraction"),
-                                          ({"solimp_width": 0.5}, "solimp_width")])
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"elements": 2}, "elements"),
+        ({"timestep": -1.0}, "timestep"),
+        ({"drag": 2000.0}, "drag"),
+        ({"start_fraction": 0.0}, "start_fraction"),
+        ({"solimp_width": 0.5}, "solimp_width"),
+    ],
+)
 def test_bad_settings_name_the_parameter(kwargs, name):
     with pytest.raises(ParameterError, match=name):
         SimSettings(**kwargs)
@@ -177,8 +188,8 @@ def test_held_pose_locks_report_the_holder_force_and_a_released_wedge():
     """The default study's fig. 5.8 triangle held at its fitted pose: the locks keep the pose, their
     force balances the finger contacts (force and moment about the centre), and the wedge, which
     the fingers push out of the lens, is released by the -x pull at once."""
-    from analytic.polygon_fit import fit_triangle
-    from sim.study import load_study
+    from leafgrip.analytic.polygon_fit import fit_triangle
+    from leafgrip.validation.study import load_study
 
     case = next(c for c in load_study().cases if c.shape == "triangle")
     obj = GraspObject(fit_triangle(*bend_lines(case.config)).geometry)
@@ -202,9 +213,9 @@ def test_held_rectangle_jams_in_the_axial_pull():
     """The default study's element-D rectangle, held flush on the stiff segments: pushing its x on
     along -x only presses it into the fingers' curved parts, so the pull stops as jammed once the
     lock force passes JAM_FORCE times N_total, and says it is a lower bound."""
-    from analytic.polygon_fit import fit_rectangle
-    from sim.simulate import JAM_FORCE
-    from sim.study import load_study
+    from leafgrip.analytic.polygon_fit import fit_rectangle
+    from leafgrip.sim.simulate import JAM_FORCE
+    from leafgrip.validation.study import load_study
 
     case = next(c for c in load_study().cases if c.shape == "rectangle")
     obj = GraspObject(fit_rectangle(*bend_lines(case.config), grip=case.rectangle_grip).geometry)
@@ -219,14 +230,13 @@ def test_a_jump_along_z_is_reported_as_stick_slip():
     """The default study's turned ellipse sticks while its contacts share the pull unevenly, then
     jumps along z: the pull says stick-slip and reports the force just before the jump, not the
     mean over the transient that crossed the sliding window."""
-    from sim.simulate import JUMP_SPEED
-    from sim.study import load_study
-    from sim.validate import ideal_shape
+    from leafgrip.sim.simulate import JUMP_SPEED
+    from leafgrip.validation.run import ideal_shape
+    from leafgrip.validation.study import load_study
 
     case = next(c for c in load_study().cases if c.shape == "ellipse")
     _, shape = ideal_shape(case, *bend_lines(case.config))
-    r = simulate_grip(case.config, GraspObject(shape, friction=case.friction), preload=case.preloads[0],
-                      pulls={"z"})
+    r = simulate_grip(case.config, GraspObject(shape, friction=case.friction), preload=case.preloads[0], pulls={"z"})
     p = r.pull_z
     assert p.left_grip and "stick-slip" in p.criterion
     speed = np.diff(p.displacement) / np.diff(p.time)

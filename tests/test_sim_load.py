@@ -3,13 +3,12 @@ second-order convergence, and a static answer that speed-up options and the star
 
 import numpy as np
 import pytest
-
-from analytic import bend_lines
-from sim import SimSettings, simulate_grip
-from sim.report import carriage_force, centerline_error
-
-from simcases import L, config, custom_config
 import tolerances as tol
+from simcases import L, config, custom_config
+
+from leafgrip.analytic import bend_lines
+from leafgrip.sim import SimSettings, simulate_grip
+from leafgrip.sim.report import carriage_force, centerline_error
 
 
 def _errors(cfg, settings=SimSettings()):

@@ -5,11 +5,11 @@ import os
 import numpy as np
 import pytest
 
-from analytic.errors import EnvironmentProblem
-from sim import SimSettings, simulate_grip
-from sim.defaults import default_gripper
+from leafgrip.analytic.catalogue import default_gripper
+from leafgrip.analytic.errors import EnvironmentProblem
+from leafgrip.sim import SimSettings, simulate_grip
 
-render = pytest.importorskip("sim.render")
+render = pytest.importorskip("leafgrip.sim.render")
 
 FINGER_RGB = np.array([0.10, 0.12, 0.16]) * 255  # material "finger" in models/leafgrip.xml
 

@@ -7,13 +7,12 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
-
-from analytic import Ellipse, Polygon
-from sim import GraspObject, SimSettings
-from sim.model import build_model, models_dir
-from sim.simulate import GripperSim
-
 from simcases import L, config, custom_config
+
+from leafgrip.analytic import Ellipse, Polygon
+from leafgrip.sim import GraspObject, SimSettings
+from leafgrip.sim.model import build_model, models_dir
+from leafgrip.sim.simulate import GripperSim
 
 STEPS = 50
 MJCF = sorted(Path(models_dir()).glob("*.xml"))
@@ -86,8 +85,8 @@ def test_clamped_edges_are_centred_on_the_supports():
 
 
 def test_reinforced_cells_are_stiffer_by_the_harmonic_factor():
-    from sim.model import RECORD
-    from sim.named import flex_id
+    from leafgrip.sim.model import RECORD
+    from leafgrip.sim.named import flex_id
 
     plain = build_model(config("clamped-clamped", 0.1, 0.15), None, SimSettings(elements=20)).model
     stiff = build_model(config("clamped-clamped", 0.1, 0.15, element="B"), None, SimSettings(elements=20)).model

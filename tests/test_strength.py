@@ -6,8 +6,8 @@ import warnings
 import numpy as np
 import pytest
 
-from analytic import Finger, GripperConfig, ParameterError, bend_lines
-from analytic.strength import YieldWarning, bend_line_strength, strength_check
+from leafgrip.analytic import Finger, GripperConfig, ParameterError, bend_lines
+from leafgrip.analytic.strength import YieldWarning, bend_line_strength, strength_check
 
 
 def test_uniform_bend_closed_form():

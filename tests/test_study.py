@@ -5,8 +5,8 @@ import tomllib
 
 import pytest
 
-from analytic import ParameterError
-from sim.study import DEFAULT_STUDY, load_study, parse_study
+from leafgrip.analytic import ParameterError
+from leafgrip.validation.study import DEFAULT_STUDY, load_study, parse_study
 
 
 def _default():

@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from analytic import GripperConfig, ParameterError, bend_lines, fit_ellipse
-from analytic.contact import Surface, finger_surfaces, trim_at_crossings
-from analytic.finger import Finger
+from leafgrip.analytic import GripperConfig, ParameterError, bend_lines, fit_ellipse
+from leafgrip.analytic.contact import Surface, finger_surfaces, trim_at_crossings
+from leafgrip.analytic.finger import Finger
 
 
 def test_centerline_offset_towards_the_other_finger():

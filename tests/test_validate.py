@@ -5,8 +5,8 @@ import json
 
 import pytest
 
-import sim.validate as validate
-from sim.cli import main
+import leafgrip.validation.run as validate
+from leafgrip.cli import main
 
 TINY = """
 [study]

@@ -5,9 +5,18 @@ import math
 import numpy as np
 import pytest
 
-from analytic import (ConvergenceError, Finger, GripperConfig, LowerFinger, ParameterError, Reinforcement, Support,
-                      bend_lines, solve_finger)
-from analytic import exact
+from leafgrip.analytic import (
+    ConvergenceError,
+    Finger,
+    GripperConfig,
+    LowerFinger,
+    ParameterError,
+    Reinforcement,
+    Support,
+    bend_lines,
+    exact,
+    solve_finger,
+)
 
 
 def raises(parameter, bound_part, fn, *args, **kw):

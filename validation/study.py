@@ -1,5 +1,6 @@
 """Validation studies as TOML: the cases, strips and targets, validated on load (every error names
-its key and the problem before anything runs)."""
+its key and the problem before anything runs). Elements A-D and the Strip type are the catalogue's
+(``leafgrip.analytic.catalogue``); a study names its own strips."""
 
 from __future__ import annotations
 
@@ -8,19 +9,12 @@ import tomllib
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
-from analytic.errors import ParameterError
-from analytic.finger import Finger, Reinforcement
-from analytic.gripper import MODELS, GripperConfig, LowerFinger
+from ..analytic.catalogue import ELEMENTS, Strip
+from ..analytic.errors import ParameterError
+from ..analytic.finger import Reinforcement
+from ..analytic.gripper import MODELS, GripperConfig, LowerFinger
+from ..sim.settings import SimSettings
 
-from .settings import SimSettings
-
-ELEMENTS = {
-    "A": (),
-    "B": ((0.4, 0.6, 50.0),),
-    "C": ((0.2, 0.4, 50.0), (0.6, 0.8, 50.0)),
-    "D": ((0.1, 0.3, 50.0), (0.4, 0.6, 50.0), (0.7, 0.9, 50.0)),
-}
-"""The thesis's elements with default segment positions (fractions of L) and stiffness factor."""
 SHAPES = ("circle", "ellipse", "rectangle", "triangle")
 """Object shapes a study takes: the ideal object of each family (analytic.fit_ellipse,
 fit_rectangle, fit_triangle)."""
@@ -41,24 +35,6 @@ SECONDS_PER_RUN = 75.0
 runs, scripts/benchmark_validate.py), at its resolutions: simulation 40 + 80 + 160 elements, analytic
 40 + 80 + 160. Estimates scale it by the elements a study simulates and solves."""
 DEFAULT_RESOLUTION = (40 + 80 + 160, 40 + 80 + 160)
-
-
-@dataclass(frozen=True)
-class Strip:
-    """A strip material and section: width, thickness, length (m), youngs_modulus (Pa), density
-    (kg/m^3), yield_strength (Pa)."""
-
-    name: str
-    width: float
-    thickness: float
-    length: float
-    youngs_modulus: float
-    density: float
-    yield_strength: float
-
-    def finger(self, reinforcements=()) -> Finger:
-        return Finger.from_strip(self.length, self.width, self.thickness, self.youngs_modulus,
-                                 tuple(reinforcements), density=self.density)
 
 
 @dataclass(frozen=True)
@@ -376,7 +352,9 @@ def load_study(path: str | Path | None = None) -> Study:
     except IsADirectoryError:
         raise ParameterError("config", str(path), "a TOML file, not a folder") from None
     except UnicodeDecodeError as err:
-        raise ParameterError("config", str(path), "a UTF-8 text file (TOML)", f"byte {err.start}: {err.reason}") from None
+        raise ParameterError(
+            "config", str(path), "a UTF-8 text file (TOML)", f"byte {err.start}: {err.reason}"
+        ) from None
     except tomllib.TOMLDecodeError as err:
         raise ParameterError("config", str(path), "valid TOML", str(err)) from None
     return parse_study(data, str(path))

@@ -6,20 +6,22 @@ from __future__ import annotations
 
 import math
 
-from analytic.fit import fit_ellipse
-from analytic.grip import GripSettings, solve_grip
-from analytic.gripper import GripperConfig, bend_lines
-
-from .defaults import default_finger
-from .objects import GraspObject
-from .settings import SimSettings
-from .simulate import simulate_grip
+from ..analytic.catalogue import default_finger
+from ..analytic.fit import fit_ellipse
+from ..analytic.grip import GripSettings, solve_grip
+from ..analytic.gripper import GripperConfig, bend_lines
+from ..sim.objects import GraspObject
+from ..sim.settings import SimSettings
+from ..sim.simulate import simulate_grip
 
 L = 0.1
 
 
 def _cases():
-    yield "model2-y0.1-23deg", GripperConfig("clamped-clamped", 0.1 * L, 0.15 * L, default_finger(), phi0=math.radians(23))
+    yield (
+        "model2-y0.1-23deg",
+        GripperConfig("clamped-clamped", 0.1 * L, 0.15 * L, default_finger(), phi0=math.radians(23)),
+    )
     yield "model1-y0.1", GripperConfig("clamped-pinned", 0.1 * L, 0.15 * L, default_finger())
 
 
@@ -38,11 +40,15 @@ def golden_numbers() -> dict:
             "analytic_drive_force_x": float(upper.drive_force[0] + lower.drive_force[0]),
             "analytic_max_deflection": float(upper.max_deflection),
             "sim_load_drive_force": load.drive_force,
-            "circle_radius": float(circle.semi_axes[0]), "circle_x": float(circle.center[0]),
-            "analytic_grip_normal_force": grip.normal_force_total, "analytic_grip_drive_force": grip.drive_force,
+            "circle_radius": float(circle.semi_axes[0]),
+            "circle_x": float(circle.center[0]),
+            "analytic_grip_normal_force": grip.normal_force_total,
+            "analytic_grip_drive_force": grip.drive_force,
             "analytic_grip_object_x": grip.object_pose[0],
-            "sim_grip_normal_force": sim.normal_force_total, "sim_grip_drive_force": sim.drive_force,
-            "sim_grip_object_x": sim.object_pose[0], "sim_grip_contact_length": sim.contact_length,
+            "sim_grip_normal_force": sim.normal_force_total,
+            "sim_grip_drive_force": sim.drive_force,
+            "sim_grip_object_x": sim.object_pose[0],
+            "sim_grip_contact_length": sim.contact_length,
         }
     return out
 

@@ -27,8 +27,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from analytic.errors import EnvironmentProblem, ParameterError
-from analytic.outputs import probe_folder
+from ..analytic.errors import EnvironmentProblem, ParameterError
+from ..analytic.outputs import probe_folder
 
 MARKER = ".leafgrip-report"
 """The file every leafgrip report folder holds (JSON: tool, version of the layout, when it was made)."""
@@ -114,8 +114,11 @@ class ReportFolder:
             except BlockingIOError:
                 holder = self._holder(fd)
                 os.close(fd)
-                raise EnvironmentProblem(f"--out {str(self.out)!r}", f"another leafgrip validate is writing this report "
-                                         f"({holder})", "wait for it to finish, or choose another --out") from None
+                raise EnvironmentProblem(
+                    f"--out {str(self.out)!r}",
+                    f"another leafgrip validate is writing this report ({holder})",
+                    "wait for it to finish, or choose another --out",
+                ) from None
             # the lock is ours only if the file we locked is still the one at the path (a run that
             # finished may have removed it between our open and our lock)
             try:
@@ -151,8 +154,9 @@ class ReportFolder:
     # -- leftovers ------------------------------------------------------------------------------
     def _leftovers(self, kind: str) -> list[Path]:
         prefix = f".{self.out.name}.{kind}."
-        return sorted((p for p in self.out.parent.iterdir() if p.name.startswith(prefix)),
-                      key=lambda p: p.stat().st_mtime)
+        return sorted(
+            (p for p in self.out.parent.iterdir() if p.name.startswith(prefix)), key=lambda p: p.stat().st_mtime
+        )
 
     def _recover(self) -> list[str]:
         """Under the lock: put back an old report a killed run left renamed, remove the rest."""
@@ -184,8 +188,9 @@ class ReportFolder:
     def commit(self) -> None:
         """Swap the finished build folder in for ``out`` (atomically where the file system can)."""
         build, out = self.build, self.out
-        (build / MARKER).write_text(json.dumps({"tool": "leafgrip validate", "layout": 1,
-                                                "written": time.strftime("%Y-%m-%d %H:%M:%S")}) + "\n")
+        (build / MARKER).write_text(
+            json.dumps({"tool": "leafgrip validate", "layout": 1, "written": time.strftime("%Y-%m-%d %H:%M:%S")}) + "\n"
+        )
         os.chmod(build, 0o755)
         if out.exists() or out.is_symlink():
             if _exchange(build, out):

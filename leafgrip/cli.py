@@ -1,0 +1,545 @@
+"""The ``leafgrip`` command: parse, call one library function, print.
+
+``bend`` and ``fit`` need numpy and scipy only; ``simulate`` and ``validate`` import the simulation
+(and MuJoCo) when they run, so the analytic subcommands work where MuJoCo is missing or its
+renderer is misconfigured."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import signal
+import sys
+import tomllib
+import traceback
+from dataclasses import fields, replace
+
+import numpy as np
+
+from .analytic import catalogue
+from .analytic.errors import ConvergenceError, EnvironmentProblem, ParameterError
+from .analytic.finger import Finger, Reinforcement
+from .analytic.gripper import ARRANGEMENTS, MODELS, GripperConfig
+
+
+def _reinforcement(text: str) -> Reinforcement:
+    try:
+        start, end, factor = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--reinforce {text!r}: expected START:END:FACTOR, e.g. 0.2:0.4:50")
+    try:
+        return Reinforcement(start, end, factor)
+    except ParameterError as err:
+        raise argparse.ArgumentTypeError(str(err))
+
+
+def _gripper_arguments() -> argparse.ArgumentParser:
+    g = argparse.ArgumentParser(add_help=False)
+    g.add_argument("--model", choices=MODELS, default="clamped-clamped")
+    g.add_argument("--y0", type=float, default=0.1, help="base offset from the axis (length units)")
+    g.add_argument("--phi0", type=float, default=None,
+                   help="base clamp angle in DEGREES (Model 2 only; default 23 for clamped-clamped)")
+    g.add_argument("--stroke", type=float, default=0.15, help="stroke d: drive at x = L - d (length units)")
+    g.add_argument("--arrangement", choices=[a for a in ARRANGEMENTS if a != "custom"], default="symmetric")
+    g.add_argument("--branch", type=int, choices=(1, -1), default=1, help="+1: fingers bow away from the axis")
+    g.add_argument("--length", type=float, default=1.0, help="finger length L")
+    g.add_argument("--EI", type=float, default=None, help="bending stiffness (default 1, or E w t^3/12 with --strip)")
+    g.add_argument("--thickness", type=float, default=None,
+                   help="strip thickness t for the contact surfaces (default 0, or the --strip thickness)")
+    g.add_argument("--strip", nargs=3, type=float, metavar=("WIDTH", "THICKNESS", "E"),
+                   help="SI strip: width (m), thickness (m), Young's modulus (Pa); then --length is in m")
+    g.add_argument("--reinforce", type=_reinforcement, action="append", default=[], metavar="START:END:FACTOR",
+                   help="reinforced segment (fractions of L) with stiffness factor; repeatable")
+    return g
+
+
+def every_command() -> argparse.ArgumentParser:
+    """The options every subcommand has."""
+    g = argparse.ArgumentParser(add_help=False)
+    g.add_argument("--debug", action="store_true", help="on a failure, print the Python traceback too")
+    return g
+
+
+EXIT_CODES = (
+    (0, "ok"),
+    (1, "targets missed (validate only): the run is complete, some comparison is outside its target"),
+    (2, "bad input: the message names the parameter or option and its bound"),
+    (3, "the analytic solver failed"),
+    (4, "the simulation failed (the message says what happened and what to change)"),
+    (5, "an environment problem: an output folder that cannot be written, no offscreen renderer, a report "
+        "folder another run is writing"),
+    (70, "an internal error (a bug): rerun with --debug and report the traceback"),
+    (130, "interrupted (Ctrl-C); 143: terminated (SIGTERM); an earlier report is left as it was"),
+)
+"""Exit status of every ``leafgrip`` subcommand, with what it means (README: exit codes)."""
+
+
+def build_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]:
+    """The ``leafgrip`` parser with the analytic subcommands, and its subparsers for more."""
+    p = argparse.ArgumentParser(prog="leafgrip", description="Leaf-spring gripper design and validation.",
+                                epilog="exit status: " + "; ".join(f"{c} {m.split(':')[0]}" for c, m in EXIT_CODES),
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="command", required=True)
+    common = _gripper_arguments()
+    b = sub.add_parser(
+        "bend",
+        parents=[common, every_command()],
+        help="bend lines of both fingers in the load condition",
+        description="Solve and plot the load-condition bend lines. Defaults: the thesis's "
+        "Model 2 geometry, nondimensional (L = 1, EI = 1).",
+    )
+    b.add_argument("--out", default="bend.png", help="plot path (.png/.pdf/.svg); 'none' for no plot")
+    b.add_argument("--json", action="store_true", help="print the summary as JSON")
+    f = sub.add_parser(
+        "fit",
+        parents=[common, every_command()],
+        help="the ideal object the bent fingers hold best",
+        description="Fit the object with the largest contact length in the gripping zone of "
+        "the load condition and print it as JSON.",
+    )
+    f.add_argument("--shape", choices=("ellipse", "circle", "rectangle", "triangle"), default="ellipse")
+    f.add_argument(
+        "--method",
+        choices=("max-contact", "thesis", "segments", "range"),
+        default=None,
+        help="ellipse/circle: max-contact (default) or thesis (chapter 4, ellipse only); "
+        "rectangle: segments (default) or range (thesis 5.3's two approaches)",
+    )
+    f.add_argument("--out", default="fit.png", help="plot path (.png/.pdf/.svg); 'none' for no plot")
+    return p, sub
+
+
+def _config(args) -> GripperConfig:
+    if args.strip is not None:
+        if args.EI is not None:
+            raise ParameterError("EI", args.EI, "unset when --strip gives the section")
+        if args.thickness is not None:
+            raise ParameterError("thickness", args.thickness, "unset when --strip gives the section")
+        w, t, E = args.strip
+        finger = Finger.from_strip(args.length, w, t, E, tuple(args.reinforce))
+    else:
+        finger = Finger(
+            args.length,
+            1.0 if args.EI is None else args.EI,
+            tuple(args.reinforce),
+            thickness=0.0 if args.thickness is None else args.thickness,
+        )
+    phi0 = degrees_option("phi0", args.phi0, args.model)
+    return GripperConfig(
+        args.model,
+        args.y0,
+        args.stroke,
+        finger,
+        phi0=None if phi0 is None else np.radians(phi0),
+        arrangement=args.arrangement,
+        branch=args.branch,
+    )
+
+
+def degrees_option(
+    name: str, value: float | None, model: str, default: float = catalogue.DEFAULT_PHI0_DEG
+) -> float | None:
+    """A clamp angle given in degrees on the command line, checked in degrees (its bound said in the
+    unit it was given in): the default for Model 2, refused for Model 1."""
+    if model == "clamped-pinned":
+        if value is not None:
+            raise ParameterError(f"--{name}", value, "unset for the clamped-pinned model (its base is pinned)")
+        return None
+    value = default if value is None else value
+    if not math.isfinite(value):
+        raise ParameterError(f"--{name}", value, "a finite angle in degrees")
+    if not -90.0 < value < 90.0:
+        raise ParameterError(f"--{name}", value, "in (-90, 90) degrees")
+    return value
+
+
+def _clean(v: float) -> float:
+    """Round-off zeros print as 0, not -0."""
+    return 0.0 if abs(v) < 1e-12 else v
+
+
+def _print_bend(summary: dict, si: bool) -> None:
+    u = "m, N, N m, J" if si else "lengths in L, forces in EI/L^2, moments in EI/L, energy in EI/L"
+    c = summary["config"]
+    phi = "" if c["phi0_deg"] is None else f", phi0 = {c['phi0_deg']:g} deg"
+    print(f"{c['model']} ({c['arrangement']}), y0 = {c['y0']:g}, stroke = {c['stroke']:g}{phi}   [{u}]")
+    rows = [
+        ("max deflection from chord", "max_deflection", "{:.6f}"),
+        ("drive force on finger (x, y)", "drive_force", "({:.6g}, {:.6g})"),
+        ("base force on finger (x, y)", "base_force", "({:.6g}, {:.6g})"),
+        ("base moment", "base_moment", "{:.6g}"),
+        ("drive moment", "drive_moment", "{:.6g}"),
+        ("base angle (deg)", "base_angle_deg", "{:.4f}"),
+        ("peak |moment|", "peak_moment", "{:.6g}"),
+        ("strain energy", "strain_energy", "{:.6g}"),
+        ("peak bending stress (Pa)", "peak_bending_stress", "{:.4g}"),
+        ("residual / error estimate", None, None),
+    ]
+    print(f"{'':32s}{'upper':>26s}{'lower':>26s}")
+    for label, key, fmt in rows:
+        if key is None:
+            vals = [f"{summary[f]['residual']:.1e} / {summary[f]['error_estimate']:.1e}" for f in ("upper", "lower")]
+        elif key not in summary["upper"]:
+            continue
+        else:
+            vals = []
+            for f in ("upper", "lower"):
+                v = summary[f][key]
+                vals.append(fmt.format(*v) if isinstance(v, list) else fmt.format(v))
+        print(f"{label:32s}{vals[0]:>26s}{vals[1]:>26s}")
+    g = summary["gripper"]
+    fx, fy = (_clean(-v) for v in g["drive_force_total"])
+    if g["finger_crossings"]:
+        x, y = g["finger_crossings"][0]
+        zone = (
+            f"the fingers cross each other at ({x:.4g}, {y:.4g}): NO gripping zone "
+            f"({len(g['finger_crossings'])} crossing{'s' if len(g['finger_crossings']) > 1 else ''})"
+        )
+    else:
+        x0, x1 = (_clean(v) for v in g["zone_x_range"])
+        zone = f"gripping zone height {g['zone_height']:.6f}, x in [{x0:.4f}, {x1:.4f}]"
+    print(f"total force on the drive body: ({fx:.6g}, {fy:.6g})   {zone}")
+    if "plot" in summary:
+        print(f"plot: {summary['plot']}")
+
+
+ERRORS = (
+    (ParameterError, 2, "error"),
+    (ConvergenceError, 3, "solver failed"),
+    (EnvironmentProblem, 5, "environment problem"),
+    (OSError, 5, "environment problem"),
+)
+"""Failures the command reports: exception class, exit status, label (the first that matches)."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread so that every ``finally`` runs (temporary files go)."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
+def guarded(action, errors=ERRORS, debug: bool = False) -> int:
+    """Run ``action()`` and return its exit status (None: 0). A failure in ``errors`` is printed as
+    one line with its label and gives that failure's status; an interruption gives 130 (SIGTERM:
+    143); any other exception is a bug (70). ``debug``: print the traceback as well."""
+    previous = None
+    try:
+        previous = signal.signal(signal.SIGTERM, _terminate)
+    except ValueError:  # not the main thread: leave SIGTERM alone
+        pass
+    try:
+        status = action()
+    except KeyboardInterrupt as err:
+        if debug:
+            traceback.print_exc()
+        terminated = isinstance(err, Terminated)
+        print(
+            f"leafgrip: {'terminated' if terminated else 'interrupted'}; nothing was left half-written", file=sys.stderr
+        )
+        return 143 if terminated else 130
+    except tuple(kind for kind, _, _ in errors) as err:
+        if debug:
+            traceback.print_exc()
+        code, label = next((c, lab) for kind, c, lab in errors if isinstance(err, kind))
+        print(f"leafgrip: {label}: {err}", file=sys.stderr)
+        return code
+    except Exception as err:
+        if debug:
+            traceback.print_exc()
+        print(
+            f"leafgrip: internal error (a bug): {type(err).__name__}: {err}; rerun with --debug for the "
+            "traceback and report it",
+            file=sys.stderr,
+        )
+        return 70
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+    return 0 if status is None else int(status)
+
+
+def run(args) -> int:
+    """Run a parsed analytic subcommand (bend, fit); the exit status."""
+    return guarded(lambda: _run(args), debug=args.debug)
+
+
+def plot_path(value: str, name: str = "--out"):
+    """The plot path of an ``--out`` option (None for 'none'), checked writable before any work."""
+    from .analytic.outputs import check_output_file
+    from .analytic.plot import PLOT_SUFFIXES
+
+    if value.lower() == "none":
+        return None
+    return check_output_file(value, name, PLOT_SUFFIXES)
+
+
+def _run(args) -> None:
+    if args.command == "bend":
+        from .analytic.report import bend_report
+
+        out = plot_path(args.out)
+        summary = bend_report(_config(args), out=out)
+        if args.json:
+            print(json.dumps(summary, indent=2))
+        else:
+            _print_bend(summary, si=args.strip is not None)
+    elif args.command == "fit":
+        from .analytic.report import fit_report
+
+        allowed = {"rectangle": ("segments", "range"), "triangle": ("segments",)}.get(
+            args.shape, ("max-contact", "thesis")
+        )
+        method = args.method or allowed[0]
+        if method not in allowed:
+            raise ParameterError("method", method, f"one of {allowed} for the {args.shape}")
+        out = plot_path(args.out)
+        summary = fit_report(_config(args), shape=args.shape, method=method, out=out)
+        print(json.dumps(summary, indent=2))
+
+
+def _add_simulate(sub) -> None:
+    s = sub.add_parser(
+        "simulate",
+        parents=[every_command()],
+        help="the gripper simulated in MuJoCo (SI units)",
+        description="Simulate the load condition, or the grip of an object and its pull tests, "
+        "in MuJoCo. Defaults: the embedded gripper (Model 2, y0 = 10 mm, phi0 = 23 deg, "
+        "d = 15 mm, 100 x 10 x 0.3 mm spring steel).",
+    )
+    s.add_argument("--model", choices=MODELS, default="clamped-clamped")
+    s.add_argument("--y0", type=float, default=0.1 * catalogue.LENGTH, help="base offset from the axis (m)")
+    s.add_argument("--phi0", type=float, default=None, help="base clamp angle in DEGREES (Model 2; default 23)")
+    s.add_argument("--stroke", type=float, default=0.15 * catalogue.LENGTH, help="stroke d (m)")
+    s.add_argument("--arrangement", choices=[a for a in ARRANGEMENTS if a != "custom"], default="symmetric")
+    s.add_argument("--length", type=float, default=catalogue.LENGTH, help="finger length L (m)")
+    s.add_argument(
+        "--strip",
+        nargs=3,
+        type=float,
+        metavar=("WIDTH", "THICKNESS", "E"),
+        default=(catalogue.WIDTH, catalogue.THICKNESS, catalogue.YOUNGS_MODULUS),
+        help="strip width (m), thickness (m), Young's modulus (Pa)",
+    )
+    s.add_argument("--density", type=float, default=catalogue.DENSITY, help="strip density (kg/m^3)")
+    s.add_argument(
+        "--reinforce",
+        type=_reinforcement,
+        action="append",
+        default=[],
+        metavar="START:END:FACTOR",
+        help="reinforced segment (fractions of L) with stiffness factor; repeatable",
+    )
+    s.add_argument("--elements", type=int, default=40, help="bending cells per finger")
+    s.add_argument(
+        "--object",
+        choices=("none", "circle", "ellipse", "rectangle", "triangle"),
+        default="none",
+        help="grip the ideal object of this shape (analytic fit at the stroke); none: load condition",
+    )
+    s.add_argument(
+        "--preload",
+        type=float,
+        default=None,
+        help="grip stroke change delta_d (m); default -0.005 L (the return stroke closes on an "
+        "object in the middle of the lens, docs/model.md)",
+    )
+    s.add_argument("--friction", type=float, default=0.5, help="finger-object Coulomb friction mu")
+    s.add_argument("--object-density", type=float, default=1200.0, help="object density (kg/m^3)")
+    s.add_argument("--no-pulls", action="store_true", help="skip the z and x pull tests")
+    s.add_argument(
+        "--sim-setting",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="a simulation setting (sim.SimSettings field, TOML value: settle_time_limit=20, drag=5.0); repeatable",
+    )
+    s.add_argument(
+        "--clip",
+        default=None,
+        help="render the run to this clip, .mp4 or .gif by its extension (and "
+        "a PNG of the final state beside it, same name)",
+    )
+    s.add_argument("--gif", default=None, help="also write the clip as this .gif")
+    s.add_argument("--json", action="store_true", help="print the results as JSON")
+    s.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def _add_validate(sub) -> None:
+    v = sub.add_parser(
+        "validate",
+        parents=[every_command()],
+        help="analytic prediction vs MuJoCo over a study of cases",
+        description="Run a validation study (the embedded default, or --config FILE.toml): for each "
+        "case the bend lines, the ideal object, the analytic grip and pull-out, the MuJoCo "
+        "grip with both pull tests and a convergence study, compared with the targets. "
+        "Exit status 1 when a case is outside its targets.",
+    )
+    v.add_argument(
+        "--config",
+        default=None,
+        help="a study TOML file, or the name of a shipped study "
+        "(model2-y0-circle; default: the embedded default study)",
+    )
+    v.add_argument(
+        "--out",
+        default="validation-report",
+        help="report folder: a new path, an empty folder or an earlier report (replaced whole, and "
+        "only once the new one is complete)",
+    )
+    v.add_argument(
+        "--force", action="store_true", help="let --out replace a folder that is not a leafgrip report, or a file"
+    )
+    v.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def _sim_settings(args):
+    """SimSettings from --elements and every --sim-setting NAME=VALUE (VALUE read as TOML)."""
+    from .sim.settings import SimSettings
+
+    values = {}
+    names = {f.name for f in fields(SimSettings)} - {"elements"}
+    for item in args.sim_setting:
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if not sep or name not in names:
+            raise ParameterError("--sim-setting", item, f"NAME=VALUE with NAME one of {sorted(names)}")
+        try:
+            value = tomllib.loads(f"v = {text}")["v"]
+        except tomllib.TOMLDecodeError:
+            raise ParameterError(
+                f"--sim-setting {name}", text, "a TOML value: a number, true/false or [a, b]"
+            ) from None
+        values[name] = tuple(value) if isinstance(value, list) else value
+    try:
+        return replace(SimSettings(elements=args.elements), **values)
+    except ParameterError as err:
+        option = "--elements" if err.parameter == "elements" else f"--sim-setting {err.parameter}"
+        raise ParameterError(option, err.value, err.bound) from None
+
+
+def _validate(args) -> int:
+    from .sim import load_mujoco
+    from .sim.errors import SimulationError, with_settings_hint
+
+    load_mujoco()
+    from .validation.run import run_study, table
+    from .validation.study import load_study
+
+    study = load_study(args.config)
+    say = None if args.quiet else _progress_line()
+    try:
+        report = run_study(study, args.out, progress=say, force=args.force)
+    except SimulationError as err:
+        raise with_settings_hint(err, "validate") from None
+    if not args.quiet and sys.stderr.isatty():
+        sys.stderr.write("\n")
+    print("\n".join(table(report["results"])))
+    print(f"report: {args.out}/summary.md, {args.out}/report.json")
+    return 0 if report["pass"] else 1
+
+
+def _progress_line():
+    """Progress messages on one terminal line (carriage return and erase), or one line each when
+    stderr is not a terminal (a log file gets no escape codes)."""
+    tty = sys.stderr.isatty()
+
+    def say(message: str) -> None:
+        sys.stderr.write(f"\r\033[K  {message}" if tty else f"  {message}\n")
+        sys.stderr.flush()
+
+    return say
+
+
+def _sim_config(args) -> GripperConfig:
+    """The gripper of ``leafgrip simulate``'s options (SI)."""
+    w, t, E = args.strip
+    finger = Finger.from_strip(args.length, w, t, E, tuple(args.reinforce), density=args.density)
+    phi0 = degrees_option("phi0", args.phi0, args.model)
+    phi0 = None if phi0 is None else math.radians(phi0)
+    return GripperConfig(
+        model=args.model, y0=args.y0, stroke=args.stroke, finger=finger, phi0=phi0, arrangement=args.arrangement
+    )
+
+
+def _progress(quiet: bool):
+    """Progress of one simulation: the phase and its percentage on one terminal line, or one line
+    per phase when stderr is not a terminal (no carriage returns in a log file)."""
+    if quiet:
+        return None
+    state = {"phase": None}
+    tty = sys.stderr.isatty()
+
+    def report(phase: str, fraction: float) -> None:
+        if phase != state["phase"]:
+            if state["phase"] is not None and tty:
+                sys.stderr.write("\n")
+            state["phase"] = phase
+            if not tty:
+                sys.stderr.write(f"  {phase}\n")
+        if tty:
+            sys.stderr.write(f"\r  {phase}: {100 * min(fraction, 1.0):3.0f}%")
+        sys.stderr.flush()
+
+    return report
+
+
+def _simulate(args) -> None:
+    from .sim import load_mujoco
+    from .sim.errors import SimulationError, with_settings_hint
+
+    load_mujoco()
+    from .sim.report import simulate_report
+
+    try:
+        summary = simulate_report(
+            _sim_config(args),
+            shape=None if args.object == "none" else args.object,
+            settings=_sim_settings(args),
+            preload=args.preload,
+            friction=args.friction,
+            object_density=args.object_density,
+            pulls=not args.no_pulls,
+            clip=args.clip,
+            gif=args.gif,
+            progress=_progress(args.quiet),
+        )
+    except SimulationError as err:
+        raise with_settings_hint(err, "simulate") from None
+    if not args.quiet and sys.stderr.isatty():
+        sys.stderr.write("\n")
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        for key, value in summary["table"]:
+            print(f"{key:<34} {value}")
+
+
+def parser() -> argparse.ArgumentParser:
+    """The whole ``leafgrip`` parser: bend, fit, simulate, validate."""
+    p, sub = build_parser()
+    _add_simulate(sub)
+    _add_validate(sub)
+    return p
+
+
+def main(argv=None) -> int:
+    """The ``leafgrip`` console script; returns the exit status (EXIT_CODES)."""
+    args = parser().parse_args(argv)
+    if args.command in ("simulate", "validate"):
+        from .sim.errors import SimulationError
+
+        errors = ((SimulationError, 4, "simulation failed"),) + ERRORS
+        action = _simulate if args.command == "simulate" else _validate
+        return guarded(lambda: action(args), errors, debug=args.debug)
+    return run(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,48 @@
+"""Speed of the whole default validation study with its report (issue 5: <= 10 minutes), the
+default circle grip with both pulls timed in the same run as its baseline; figures printed by
+scripts/benchmark_validate.py."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..analytic.catalogue import default_gripper
+from ..analytic.errors import ParameterError
+from ..sim.report import ideal_object
+from ..sim.settings import SimSettings
+from ..sim.simulate import simulate_grip
+
+STUDY_TARGET_S = 600.0
+
+
+def validate_study(repeats: int = 3) -> dict:
+    """The embedded default study, run ``repeats`` times into a scratch report each: the wall time of
+    each run and of each case run in it, their medians, and the default circle grip with both pulls
+    (the baseline, once before each study run)."""
+    import tempfile
+    from pathlib import Path
+
+    from .run import run_study
+    from .study import load_study
+
+    cfg = default_gripper()
+    obj, _ = ideal_object(cfg, "circle")
+    study = load_study()
+    if not isinstance(repeats, int) or repeats < 1:
+        raise ParameterError("repeats", repeats, "an integer >= 1")
+    walls, baselines, cases = [], [], {}
+    for _ in range(repeats):
+        t = time.perf_counter()
+        simulate_grip(cfg, obj, SimSettings(elements=40), preload=-0.005 * cfg.finger.length)
+        baselines.append(time.perf_counter() - t)
+        with tempfile.TemporaryDirectory() as scratch:
+            t = time.perf_counter()
+            report = run_study(study, Path(scratch) / "report")
+            walls.append(time.perf_counter() - t)
+        for r in report["results"]:
+            cases.setdefault(f"{r['case']} {1e3 * r['preload']:+.2f} mm", []).append(r["wall_s"])
+    return {"study_s": float(np.median(walls)), "all_study_s": walls, "baseline_grip_s": float(np.median(baselines)),
+            "all_baseline_grip_s": baselines, "cases_s": {k: float(np.median(v)) for k, v in cases.items()},
+            "target_s": STUDY_TARGET_S}
