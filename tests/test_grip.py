@@ -54,6 +54,7 @@ def test_ideal_object_at_zero_preload_touches_without_force(grip, circle):
     assert g.drive_force == pytest.approx(upper.drive_force[0] + lower.drive_force[0], rel=tol.GRIP_LOAD_FORCE_REL)
 
 
+@pytest.mark.slow
 def test_drive_force_is_the_stroke_derivative_of_the_energy(grip, circle):
     eps = 1e-5 * L
     s = GripSettings(elements=80)
@@ -81,6 +82,7 @@ def test_bad_input_is_named(circle):
         GripSettings(elements=2)
 
 
+@pytest.mark.slow
 def test_the_ideal_ellipse_turns_out_of_a_preloaded_grip():
     """The max-contact ellipse of the default gripper (taller than wide) is held at angle 0 only as
     an unstable equilibrium: free to turn, it rotates to a state of lower energy and much less force."""
@@ -94,6 +96,7 @@ def test_the_ideal_ellipse_turns_out_of_a_preloaded_grip():
     assert free.normal_force_total < 0.5 * held.normal_force_total
 
 
+@pytest.mark.slow
 def test_frictionless_pullout_is_reversible(circle):
     from leafgrip.analytic.grip import pullout
 
@@ -106,6 +109,7 @@ def test_frictionless_pullout_is_reversible(circle):
     assert np.all(curve.friction_force == 0.0)
 
 
+@pytest.mark.slow
 def test_pullout_friction_is_coulomb_sliding_and_fed_back(circle):
     """One pull-out step with mu = 0.5: the friction loads are mu times the contact pressure,
     tangential, opposing the object's slip along -x; the object (y free, x prescribed) balances
@@ -154,6 +158,7 @@ def box():
     return _touching(CFG, [[0.25, -0.1], [0.45, -0.1], [0.45, 0.1], [0.25, 0.1]])
 
 
+@pytest.mark.slow
 def test_polygon_grip_balances_and_its_energy_gives_the_drive_force(box):
     s = GripSettings(elements=40)
     g = solve_grip(CFG, box, PRELOAD, settings=s)
@@ -188,6 +193,7 @@ def fig58():
     return case.config, fit_triangle(*bend_lines(case.config)).geometry, case.preloads[0]
 
 
+@pytest.mark.slow
 def test_held_triangle_keeps_its_pose_and_the_holder_takes_the_rest(fig58):
     from leafgrip.analytic.rollover import grip_rollover
 

@@ -371,12 +371,14 @@ def test_the_simulation_table_is_checked_and_used(tmp_path, capsys):
 
 # -- the simulation checks the grip it measures ---------------------------------------------------
 
+@pytest.mark.slow
 def test_an_object_the_coarse_fingers_let_through_is_a_simulation_error(capsys):
     assert main(["simulate", "--elements", "4", "--object", "circle", "--no-pulls", "--quiet"]) == 4
     err = capsys.readouterr().err
     assert "left the gripping zone" in err and "raise the elements (4 now" in err
 
 
+@pytest.mark.slow
 def test_an_object_the_fingers_never_touch_is_a_simulation_error():
     from leafgrip.analytic.catalogue import default_gripper
     from leafgrip.sim import GraspObject, SimSettings, SimulationError, simulate_grip
@@ -411,6 +413,7 @@ def test_no_force_where_the_unloaded_fingers_overlap_the_object_is_a_simulation_
         _check_grip(fake, cfg, result, cfg.stroke - 0.005 * cfg.finger.length)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scale, shift, what", [(1.3, 0.0, "overlaps the"), (0.3, 0.5, "inside the gripping zone")])
 def test_an_object_that_does_not_fit_is_refused_before_the_run(scale, shift, what):
     from leafgrip.analytic.catalogue import default_gripper
@@ -453,6 +456,7 @@ def _leafgrip(*args, env=None, cwd=None):
                           env={**os.environ, **(env or {})}, cwd=cwd)
 
 
+@pytest.mark.slow
 def test_no_renderer_is_an_environment_problem_before_the_run(tmp_path):
     env = {"MUJOCO_GL": "glfw", "DISPLAY": ""}
     p = _leafgrip("simulate", "--clip", str(tmp_path / "c.mp4"), "--quiet", env=env)
@@ -563,6 +567,7 @@ def test_simulate_bad_values_are_named(capsys, args, says):
     assert says in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_simulation_advice_says_how_to_set_what_it_names(capsys):
     assert main(["simulate", "--sim-setting", "settle_time_limit=0.05", "--elements", "12", "--quiet"]) == 4
     err = capsys.readouterr().err
@@ -578,6 +583,7 @@ def test_the_exit_codes_are_documented_in_the_readme():
         assert f"| {code} |" in table
 
 
+@pytest.mark.slow
 def test_progress_in_a_log_file_has_no_escape_codes(tmp_path):
     p = _leafgrip("simulate", "--elements", "12")
     assert p.returncode == 0, p.stderr

@@ -1,6 +1,7 @@
 """Property-based tests (hypothesis) over the valid parameter ranges."""
 
 import numpy as np
+import pytest
 import tolerances as tol
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
@@ -71,6 +72,7 @@ def test_thesis_range_always_solves(cfg):
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@pytest.mark.slow  # hypothesis draws hundreds of hard grippers: 4.5 min here
 @given(grippers(y0_max=0.3, phi0_range=(-0.5, 1.0), stroke_range=(1e-3, 0.6), slack=1e-4,
                 segments=fingers(factors=(0.1, 1e6))))
 def test_every_valid_input_solves_or_says_why(cfg):

@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 from leafgrip.cli import main
 
 
@@ -11,6 +13,7 @@ def test_simulate_default_prints_the_comparison(capsys):
     assert "drive force (N) sim / analytic" in text and "centreline error" in text
 
 
+@pytest.mark.slow
 def test_simulate_object_json_and_clip(tmp_path, capsys):
     (tmp_path / "run.v1").mkdir()
     clip = tmp_path / "run.v1" / "grip.mp4"  # the final frame lands beside the clip, a dotted folder or not

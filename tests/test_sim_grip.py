@@ -11,6 +11,8 @@ from leafgrip.analytic.catalogue import default_gripper
 from leafgrip.sim import GraspObject, SimSettings, SimulationError, simulate_grip
 from leafgrip.sim.report import ideal_object
 
+pytestmark = pytest.mark.slow  # every test simulates a grip (10-50 s each)
+
 PRELOAD = -0.005 * L
 
 

@@ -10,6 +10,8 @@ from leafgrip.analytic import bend_lines
 from leafgrip.sim import SimSettings, simulate_grip
 from leafgrip.sim.report import carriage_force, centerline_error
 
+pytestmark = pytest.mark.slow  # every test runs MuJoCo to a settled load condition (5-10 s each)
+
 
 def _errors(cfg, settings=SimSettings()):
     result = simulate_grip(cfg, settings=settings)

@@ -9,6 +9,8 @@ from leafgrip.analytic.catalogue import default_gripper
 from leafgrip.analytic.errors import EnvironmentProblem
 from leafgrip.sim import SimSettings, simulate_grip
 
+pytestmark = pytest.mark.slow  # simulates and renders a clip
+
 render = pytest.importorskip("leafgrip.sim.render")
 
 FINGER_RGB = np.array([0.10, 0.12, 0.16]) * 255  # material "finger" in models/leafgrip.xml
