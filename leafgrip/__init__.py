@@ -10,4 +10,31 @@
 Layers: analytic <- sim <- validation <- cli; nothing imports upwards (tests/test_layers.py).
 """
 
+import importlib.abc
+import importlib.util
+import sys
+from pathlib import Path
+
 __version__ = "0.2.0"
+
+_SUBPACKAGES = ("analytic", "sim", "validation")
+_HERE = Path(__file__).resolve().parent
+
+
+class _CheckoutFinder(importlib.abc.MetaPathFinder):
+    """In a source checkout (this file in ``leafgrip/`` beside ``analytic/``, ``sim/``,
+    ``validation/``) the subpackages are those top-level folders, as an install maps them: Python
+    finds this folder first when it runs from the checkout (``python -m leafgrip``, ``python -c``),
+    and without this its subpackages would be missing."""
+
+    def find_spec(self, fullname, path=None, target=None):
+        prefix, _, name = fullname.partition(".")
+        if prefix != __name__ or name not in _SUBPACKAGES:
+            return None
+        folder = _HERE.parent / name
+        return importlib.util.spec_from_file_location(fullname, folder / "__init__.py",
+                                                      submodule_search_locations=[str(folder)])
+
+
+if not (_HERE / "analytic").is_dir() and (_HERE.parent / "analytic" / "__init__.py").is_file():
+    sys.meta_path.insert(0, _CheckoutFinder())
