@@ -20,9 +20,15 @@ CHECK = ("import leafgrip, leafgrip.sim.model as m; from leafgrip.analytic.catal
          "import leafgrip.cli; print(leafgrip.__file__)")
 
 
-def _deps_path() -> str:
-    """The site-packages of this interpreter (numpy, scipy, mujoco), for an install that has only leafgrip."""
-    return sysconfig.get_paths()["purelib"]
+def _deps_path(tmp_path: Path) -> str:
+    """A folder with this interpreter's site-packages (numpy, scipy, mujoco) but not its own leafgrip
+    install, for an install under test that has only leafgrip."""
+    deps = tmp_path / "deps"
+    deps.mkdir()
+    for entry in Path(sysconfig.get_paths()["purelib"]).iterdir():
+        if not entry.name.startswith(("leafgrip", "__editable__")):
+            (deps / entry.name).symlink_to(entry)
+    return str(deps)
 
 
 @pytest.mark.slow
@@ -41,7 +47,7 @@ def test_wheel_holds_one_namespace_and_finds_the_models(tmp_path):
     site = tmp_path / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(site), str(wheel)],
                    check=True)
-    env = dict(os.environ, PYTHONPATH=f"{site}{os.pathsep}{_deps_path()}")
+    env = dict(os.environ, PYTHONPATH=f"{site}{os.pathsep}{_deps_path(tmp_path)}")
     out = subprocess.run([sys.executable, "-c", CHECK % str(site)], cwd=tmp_path, env=env, check=True,
                          capture_output=True, text=True)
     assert "scene.xml" in out.stdout and str(site) in out.stdout
@@ -56,7 +62,7 @@ def test_editable_install_maps_the_folders(tmp_path):
                              check=True, capture_output=True, text=True).stdout.strip()
     subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q",
                     "--target", purelib, "--editable", str(ROOT)], check=True, cwd=tmp_path)
-    env = dict(os.environ, PYTHONPATH=_deps_path())
+    env = dict(os.environ, PYTHONPATH=_deps_path(tmp_path))  # the editable finder, not another install
     out = subprocess.run([str(python), "-c", CHECK % str(ROOT)], cwd=tmp_path, env=env, check=True,
                          capture_output=True, text=True)
     assert str(ROOT / "leafgrip") in out.stdout
