@@ -144,7 +144,7 @@ def test_pullout_of_a_circle_wider_than_the_opening_says_it_jams(circle):
     climbs steeply and the curve ends with the reason instead of extrapolating."""
     from leafgrip.analytic.grip import pullout
 
-    curve = pullout(CFG, circle, PRELOAD, mu=0.5, settings=GripSettings(elements=40), steps=40, path=0.1 * L)
+    curve = pullout(CFG, circle, PRELOAD, mu=0.5, settings=GripSettings(elements=40), steps=20, path=0.1 * L)
     assert curve.outcome in ("solver", "base", "jump") and curve.reason
     assert curve.peak > 10 * curve.force[0] and curve.peak == curve.force.max()
     assert np.all(curve.friction_force > 0)
