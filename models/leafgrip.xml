@@ -16,7 +16,7 @@
     discrete: the only integrator that treats rod elasticity implicitly (implicit/implicitfast reject
     it, Euler needs dt of a few microseconds). Newton with a tight tolerance: the static answer is
     what is measured. ccd_tolerance 1e-10 m: the default 1e-6 m gave wrong-sign contact normals at
-    sub-micrometre penetration (notes/mujoco-rods.md). The timestep is set by SimSettings.
+    sub-micrometre penetration (docs/mujoco-rods.md). The timestep is set by SimSettings.
   -->
   <option integrator="discrete" solver="Newton" tolerance="1e-10" iterations="200" ls_iterations="50"
           gravity="0 0 0" cone="elliptic" ccd_tolerance="1e-10" timestep="0.001"/>

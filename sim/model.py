@@ -3,7 +3,7 @@
 Each finger is a raw 1D flex with box-section rod elasticity (discrete elastic rods): vertices at
 the cell centres ``s_i = (i - 1/2) h``, ``h = L / elements``, plus one vertex outside each end so that
 the clamped end edges are centred on the support points (a clamp made from an edge acts at the
-edge's midpoint; notes/mujoco-rods.md). The free length between the supports is then exactly L and
+edge's midpoint; docs/mujoco-rods.md). The free length between the supports is then exactly L and
 every bending vertex owns one cell of length h. The two vertices of each end edge belong to the
 support body (a clamp); a pinned base (Model 1) is a clamp on a free hinge. Reinforced segments
 scale the bending records of the vertices whose cells they cover (``apply_reinforcements``).
