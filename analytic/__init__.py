@@ -6,14 +6,27 @@ from .errors import BranchError, ConvergenceError, ParameterError
 from .finger import Finger, Reinforcement, Support
 from .fit import EllipseFit, fit_ellipse
 from .grip import GripPrediction, GripSettings, solve_grip
-from .gripper import ARRANGEMENTS, MODELS, GripperConfig, LowerFinger, bend_lines, stroke_sweep, upper_supports
+from .gripper import (
+    ARRANGEMENTS,
+    MODELS,
+    Arrangement,
+    GripperConfig,
+    LowerFinger,
+    Model,
+    bend_lines,
+    smallest_stroke,
+    stroke_sweep,
+    upper_supports,
+)
 from .polygon_fit import RectangleFit, TriangleFit, fit_rectangle, fit_triangle
+from .pullout import PulloutCurve, PulloutOutcome, pullout
 from .rod import BendLine, RodState, solve_finger
 from .rollover import ContactLoad, RolloverCheck, non_rollover
 from .thesis_fit import ThesisSettings
 
 __all__ = [
-    "GripPrediction", "GripSettings", "solve_grip",
+    "GripPrediction", "GripSettings", "solve_grip", "PulloutCurve", "PulloutOutcome", "pullout",
+    "Arrangement", "Model", "smallest_stroke",
     "ContactLoad", "RectangleFit", "RolloverCheck", "TriangleFit", "fit_rectangle", "fit_triangle", "non_rollover",
     "ContactMeasure", "Ellipse", "EllipseFit", "Polygon", "ThesisSettings", "fit_ellipse", "measure_contact",
     "ARRANGEMENTS", "MODELS", "GripperConfig", "LowerFinger", "bend_lines", "stroke_sweep", "upper_supports",

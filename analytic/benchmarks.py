@@ -17,7 +17,7 @@ from scipy.integrate import solve_bvp
 
 from . import chebyshev, rod
 from .finger import Finger
-from .gripper import GripperConfig, bend_lines, stroke_sweep, upper_supports
+from .gripper import GripperConfig, Model, bend_lines, stroke_sweep, upper_supports
 from .rod import solve_finger
 
 THESIS_CONFIG = dict(model="clamped-clamped", y0=0.1, stroke=0.15, phi0=np.radians(23.0))
@@ -100,7 +100,7 @@ def sweep_benchmark(repeats: int = 5) -> dict:
     """Warm-started continuation along 200 strokes up to 0.4 L."""
     out = {}
     cases = {
-        "y0 = 0, phi0 = 0, d in (0, 0.4]": (GripperConfig("clamped-clamped", 0.0, 0.1, Finger(1.0, 1.0)),
+        "y0 = 0, phi0 = 0, d in (0, 0.4]": (GripperConfig(Model.CLAMPED_CLAMPED, 0.0, 0.1, Finger(1.0, 1.0)),
                                              np.linspace(0.0, 0.4, 201)[1:]),
         "thesis Model 2 (y0 = 0.1, phi0 = 23 deg), d in [0.01, 0.4]": (
             GripperConfig(finger=Finger(1.0, 1.0), **THESIS_CONFIG), np.linspace(0.01, 0.4, 200)),
@@ -118,7 +118,7 @@ def fit_benchmark(repeats: int = 5) -> dict:
     from .fit import fit_ellipse
 
     cases = [GripperConfig(model, y0, d, Finger(1.0, 1.0), phi0=phi)
-             for model, phi in (("clamped-pinned", None), ("clamped-clamped", np.radians(23.0)))
+             for model, phi in ((Model.CLAMPED_PINNED, None), (Model.CLAMPED_CLAMPED, np.radians(23.0)))
              for y0 in (0.0, 0.1) for d in (0.10, 0.15, 0.20, 0.25)]
     out = {}
     runs: list[tuple[str, dict[str, Any]]] = [("ellipse, max-contact", {"shape": "ellipse"}),

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from .errors import ParameterError
 from .finger import Finger, Reinforcement
-from .gripper import GripperConfig
+from .gripper import GripperConfig, Model
 
 
 @dataclass(frozen=True)
@@ -89,5 +89,5 @@ def default_gripper(reinforcements=()) -> GripperConfig:
     """The embedded default gripper (SI): Model 2, y0 = 0.1 L, phi0 = 23 deg, d = 0.15 L, symmetric,
     on the default steel strip."""
     L = DEFAULT_STRIP.length
-    return GripperConfig(model="clamped-clamped", y0=DEFAULT_Y0_L * L, stroke=DEFAULT_STROKE_L * L,
+    return GripperConfig(model=Model.CLAMPED_CLAMPED, y0=DEFAULT_Y0_L * L, stroke=DEFAULT_STROKE_L * L,
                          finger=default_finger(reinforcements), phi0=math.radians(DEFAULT_PHI0_DEG))

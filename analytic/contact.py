@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ParameterError
+from .frozen import freeze_arrays
 from .gripper import check_fingers_apart, close_zone, contact_surface
 from .rod import BendLine
 
@@ -24,6 +25,10 @@ DELTA_P = 1e-6
 SURFACE_SAMPLES = 1601
 """Samples per finger surface taken from a BendLine (chord sagitta below DELTA_P for curvature < 10/L)."""
 MIN_SURFACE_POINTS = 5
+ELLIPSE_SIDES = 256
+"""Sides of an ellipse's outline polygon (``Ellipse.outline_local``; the simulation's convex mesh
+prism): the inscribed polygon sags by a (1 - cos(pi / 256)) = 7.5e-5 a between its vertices
+(1.5 um for a 20 mm semi-axis)."""
 
 
 @dataclass(frozen=True)
@@ -206,10 +211,18 @@ def inside_polygon(points, polygon) -> np.ndarray:
     return np.sum(crosses & (px < x_at), axis=1) % 2 == 1
 
 
+def signed_area(vertices) -> float:
+    """Area of the polygon (K, 2) by the shoelace formula (length^2), positive when its vertices run
+    counter-clockwise; a repeated first vertex at the end changes nothing."""
+    v = np.asarray(vertices, dtype=float)
+    x, y = v[:, 0], v[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
 def check_zone(upper: Surface, lower: Surface) -> np.ndarray:
     """The gripping zone polygon, or a ParameterError when the surfaces cross or enclose no area."""
     poly = zone_polygon(upper, lower)
-    area = 0.5 * np.sum(poly[:-1, 0] * poly[1:, 1] - poly[1:, 0] * poly[:-1, 1])
+    area = signed_area(poly)
     if abs(area) < 1e-9 * max(upper.arc[-1], lower.arc[-1]) ** 2:
         raise ParameterError("upper/lower", f"zone area {area:.3g}", "surfaces that enclose a gripping zone")
     if _polylines_cross(upper.points, lower.points):
@@ -273,6 +286,35 @@ class Ellipse:
         """True orthogonal distance to the boundary, positive outside, negative inside."""
         uv = self.local(points)
         return ellipse_signed_distance(uv[:, 0], uv[:, 1], *self.semi_axes)
+
+    @property
+    def kind(self) -> str:
+        """"circle" (equal semi-axes to 1e-12) or "ellipse"."""
+        a, b = self.semi_axes
+        return "circle" if abs(a - b) <= 1e-12 * max(a, b) else "ellipse"
+
+    @property
+    def centroid(self) -> np.ndarray:
+        """The centre (2,) (length)."""
+        return np.asarray(self.center, dtype=float)
+
+    def outline_local(self, sides: int = ELLIPSE_SIDES) -> np.ndarray:
+        """The inscribed polygon of ``sides`` vertices (K, 2), relative to the centre (length)."""
+        a, b = self.semi_axes
+        t = np.linspace(0.0, 2 * np.pi, sides, endpoint=False)
+        c, s = np.cos(self.angle), np.sin(self.angle)
+        u, v = a * np.cos(t), b * np.sin(t)
+        return np.column_stack([c * u - s * v, s * u + c * v])
+
+    def moved(self, dx: float, dy: float, rotation: float) -> "Ellipse":
+        """The ellipse moved by (dx, dy) (length) and turned by ``rotation`` (rad, counter-clockwise)
+        about its centre."""
+        cx, cy = self.center
+        return Ellipse((cx + dx, cy + dy), self.semi_axes, self.angle + rotation)
+
+    def extent_x(self) -> float:
+        """Width along x of ``outline_local()`` (length)."""
+        return float(np.ptp(self.outline_local()[:, 0]))
 
 
 def ellipse_signed_distance(u, v, a, b, iterations: int = 56) -> np.ndarray:
@@ -364,6 +406,34 @@ class Polygon:
         c = x * yn - xn * y
         return np.array([np.sum((x + xn) * c), np.sum((y + yn) * c)]) / (3.0 * np.sum(c))
 
+    @property
+    def kind(self) -> str:
+        """"triangle", "rectangle" (four right angles to 1e-9) or "polygon"."""
+        v = np.asarray(self.vertices, dtype=float)
+        if len(v) == 3:
+            return "triangle"
+        if len(v) == 4:
+            e = np.roll(v, -1, axis=0) - v
+            if np.all(np.abs(np.sum(e * np.roll(e, -1, axis=0), axis=1)) <= 1e-9 * np.sum(e * e, axis=1)):
+                return "rectangle"
+        return "polygon"
+
+    def outline_local(self, sides: int | None = None) -> np.ndarray:
+        """The vertices (K, 2) relative to the centroid (length); ``sides`` is ignored (the
+        signature of ``Ellipse.outline_local``)."""
+        return np.asarray(self.vertices, dtype=float) - self.centroid
+
+    def moved(self, dx: float, dy: float, rotation: float) -> "Polygon":
+        """The polygon moved by (dx, dy) (length) and turned by ``rotation`` (rad, counter-clockwise)
+        about its centroid."""
+        c, s = np.cos(rotation), np.sin(rotation)
+        rot = np.array([[c, -s], [s, c]])
+        return Polygon(self.outline_local() @ rot.T + self.centroid + np.array([dx, dy]))
+
+    def extent_x(self) -> float:
+        """Width along x (length)."""
+        return float(np.ptp(self.outline_local()[:, 0]))
+
     def is_convex(self) -> bool:
         """Whether the vertices form a strictly convex polygon (K >= 3, finite, turning one way)."""
         v = np.asarray(self.vertices, dtype=float)
@@ -393,7 +463,7 @@ class ContactMeasure:
     contact_length: total (length). contact_lengths: (upper, lower). contact_intervals: per finger a
     list of (s_start, s_end) in the surface's parameter. min_clearance: least signed distance of any
     surface point to the object (negative: penetration). clearances: per finger, the signed distance
-    of every sample (for plots). penetrates: min_clearance < -delta_p.
+    of every sample (read-only, for plots). penetrates: min_clearance < -delta_p.
     """
 
     contact_length: float
@@ -404,6 +474,36 @@ class ContactMeasure:
     penetrates: bool
     delta_c: float
     delta_p: float
+
+    def __post_init__(self):
+        freeze_arrays(self)
+
+
+class HasContact:
+    """A result that holds the ``ContactMeasure`` of its object as ``contact`` (None: no object)
+    and reads its contact numbers from it, instead of keeping copies."""
+
+    contact: ContactMeasure | None
+
+    @property
+    def contact_length(self) -> float:
+        """Total contact length of both fingers (length; 0 without an object)."""
+        return 0.0 if self.contact is None else self.contact.contact_length
+
+    @property
+    def contact_lengths(self) -> tuple[float, float]:
+        """Contact length of the (upper, lower) finger (length)."""
+        return (0.0, 0.0) if self.contact is None else self.contact.contact_lengths
+
+    @property
+    def contact_intervals(self) -> tuple[list, list]:
+        """Per finger, the (s_start, s_end) pairs in contact (surface parameter, length)."""
+        return ([], []) if self.contact is None else self.contact.contact_intervals
+
+    @property
+    def min_clearance(self) -> float:
+        """Least signed distance of a surface point to the object (length; inf without an object)."""
+        return float("inf") if self.contact is None else self.contact.min_clearance
 
 
 def contact_on_surface(surface: Surface, d: np.ndarray, delta_c: float):

@@ -20,7 +20,9 @@ import numpy as np
 from scipy.optimize import least_squares, minimize
 
 from .contact import (
+    ContactMeasure,
     Ellipse,
+    HasContact,
     Surface,
     check_zone,
     ellipse_signed_distance,
@@ -32,6 +34,7 @@ from .contact import (
     zone_closure,
 )
 from .errors import ParameterError
+from .frozen import freeze_arrays
 
 METHODS = ("max-contact", "thesis")
 SHAPES = ("ellipse", "circle")
@@ -40,29 +43,36 @@ RATIO_RANGE = (0.1, 10.0)
 
 
 @dataclass(frozen=True)
-class EllipseFit:
+class EllipseFit(HasContact):
     """A fitted ellipse (circle: equal semi-axes) and its contact with the fingers.
 
-    center (x, y), semi_axes (a, b) (a along ``angle``), angle (rad), contact_length (total),
-    contact_lengths (upper, lower), contact_intervals (per finger, (s_start, s_end) pairs),
-    min_clearance (least signed distance of a surface point, >= -delta_p), boundary ((M, 2) points),
+    center (x, y), semi_axes (a, b) (a along ``angle``), angle (rad), contact: the
+    ``ContactMeasure`` of the fit (contact_length (total), contact_lengths (upper, lower),
+    contact_intervals (per finger, (s_start, s_end) pairs), min_clearance (least signed distance of
+    a surface point, >= -delta_p), delta_c and delta_p read it), boundary ((M, 2) points, read-only),
     history (the search's improvements: dicts of stage, evaluations, parameters, contact length).
     """
 
     center: tuple[float, float]
     semi_axes: tuple[float, float]
     angle: float
-    contact_length: float
-    contact_lengths: tuple[float, float]
-    contact_intervals: tuple[list, list]
-    min_clearance: float
+    contact: ContactMeasure
     boundary: np.ndarray
     method: str
     shape: str
     symmetric: bool
-    delta_c: float
-    delta_p: float
     history: list = field(default_factory=list, repr=False)
+
+    def __post_init__(self):
+        freeze_arrays(self)
+
+    @property
+    def delta_c(self) -> float:
+        return self.contact.delta_c
+
+    @property
+    def delta_p(self) -> float:
+        return self.contact.delta_p
 
     @property
     def ellipse(self) -> Ellipse:
@@ -206,9 +216,7 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
 
         ell, m, history, info = thesis_ellipse(upper, lower, settings, delta_c=delta_c, delta_p=delta_p)
         history = history + [{"stage": "result", **info}]
-        return EllipseFit(ell.center, ell.semi_axes, ell.angle, m.contact_length, m.contact_lengths,
-                          m.contact_intervals, m.min_clearance, ell.boundary(), method, shape, True,
-                          m.delta_c, m.delta_p, history)
+        return EllipseFit(ell.center, ell.semi_axes, ell.angle, m, ell.boundary(), method, shape, True, history)
     up, lo = finger_surfaces(upper, lower)
     scale, delta_c, delta_p = tolerances(upper, (up, lo), delta_c, delta_p)
     zone = check_zone(up, lo)
@@ -303,9 +311,8 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
     if m.penetrates:
         raise ParameterError("upper/lower", f"min clearance {m.min_clearance:.3g}",
                              f"a fit without penetration beyond delta_p = {delta_p:g}")
-    return EllipseFit(ell.center, ell.semi_axes, ell.angle, m.contact_length, m.contact_lengths,
-                      m.contact_intervals, m.min_clearance, ell.boundary(), method, shape, bool(symmetric),
-                      delta_c, delta_p, history)
+    assert m.delta_c == delta_c and m.delta_p == delta_p  # measured with the fit's own tolerances
+    return EllipseFit(ell.center, ell.semi_axes, ell.angle, m, ell.boundary(), method, shape, bool(symmetric), history)
 
 
 CONTACT_TIE = 0.005

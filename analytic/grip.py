@@ -14,16 +14,16 @@ recovered by non-negative least squares on the active set. The method is second 
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import minimize, nnls
 
-from .contact import Ellipse, Polygon, measure_contact
+from .contact import ContactMeasure, Ellipse, HasContact, Polygon, measure_contact, signed_area
 from .errors import ConvergenceError, ParameterError, require_finite
 from .finger import Finger
+from .frozen import freeze_arrays
 from .gripper import GripperConfig, bend_lines
 from .rod import BendLine
 
@@ -52,13 +52,14 @@ class GripSettings:
                 raise ParameterError(name, v, "> 0")
 
 
-@dataclass
+@dataclass(frozen=True)
 class FingerGrip:
     """One finger in the grip: ``s`` node arc lengths (length), ``points`` (N+1, 2) centreline,
     ``theta`` tangent angle at the nodes, ``surface`` (N+1, 2) contact surface points,
     ``contact_force`` (N+1, 2) force of the object on the finger at each node (force),
     ``drive_force`` the force vector the drive support exerts on the finger; ``surface_load`` (N+1, 2)
-    the further (friction) forces of the object on the nodes (``solve_grip(surface_loads=...)``)."""
+    the further (friction) forces of the object on the nodes (``solve_grip(surface_loads=...)``).
+    Arrays are read-only."""
 
     s: np.ndarray
     points: np.ndarray
@@ -69,18 +70,22 @@ class FingerGrip:
     strain_energy: float
     surface_load: np.ndarray | None = None
 
+    def __post_init__(self):
+        freeze_arrays(self)
+
     @property
     def normal_force(self) -> np.ndarray:
         """Magnitude of the contact force at each node (force); frictionless, so all normal."""
         return np.hypot(*self.contact_force.T)
 
 
-@dataclass
-class GripPrediction:
+@dataclass(frozen=True)
+class GripPrediction(HasContact):
     """The analytic grip, with the result names of ``sim.simulate_grip``.
 
-    centerlines, arc_lengths (upper, lower); contact_length, contact_lengths, contact_intervals (the
-    geometric definition, delta_c); normal_force_total (sum over both fingers); holding_force_z =
+    centerlines, arc_lengths (upper, lower); contact: the ``ContactMeasure`` of the held object
+    (the geometric definition, delta_c), read by contact_length, contact_lengths and
+    contact_intervals; normal_force_total (sum over both fingers); holding_force_z =
     mu * normal_force_total; object_pose (x, y, angle) of the object's centre; drive_force: x force of
     the drive carriage on the fingers (as the simulation reports it); fingers: the per-node data;
     loaded: whether the object carries any force; kkt_residual: relative stationarity residual."""
@@ -94,13 +99,10 @@ class GripPrediction:
     normal_force_total: float
     holding_force_z: float
     drive_force: float
-    contact_length: float
-    contact_lengths: tuple[float, float]
-    contact_intervals: tuple[list, list]
+    contact: ContactMeasure
     loaded: bool
     kkt_residual: float
     iterations: int
-    pullout_force_x: float | None = None
     held_shape: Ellipse | Polygon | None = field(default=None, repr=False)
 
     @property
@@ -274,8 +276,7 @@ class _PolygonObject:
         self.center0 = shape.centroid
         self.local = v - self.center0
         e = np.roll(v, -1, axis=0) - v
-        area2 = np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1])
-        self.normals = np.sign(area2) * np.column_stack([e[:, 1], -e[:, 0]]) / np.hypot(*e.T)[:, None]
+        self.normals = np.sign(signed_area(v)) * np.column_stack([e[:, 1], -e[:, 0]]) / np.hypot(*e.T)[:, None]
         self.corners = len(v)
 
     def _rot(self, phi):
@@ -570,19 +571,12 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
         n_total,
         mu * n_total,
         carriage,
-        cm.contact_length,
-        cm.contact_lengths,
-        cm.contact_intervals,
+        cm,
         n_total > 0.0,
         kkt,
         int(res.nit),
         held_shape=held,
     )
-
-
-def _shape_change(a: GripPrediction, b: GripPrediction) -> float:
-    """Largest node displacement between two grips of the same fingers (length)."""
-    return max(float(np.max(np.hypot(*(fa.points - fb.points).T))) for fa, fb in zip(a.fingers, b.fingers))
 
 
 def _element_angles(f: FingerGrip) -> np.ndarray:
@@ -596,224 +590,3 @@ def _surface_from(o: FingerGrip):
 
     arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(o.surface, axis=0).T))])
     return Surface(o.surface, o.s, arc)
-
-
-@dataclass
-class PulloutCurve:
-    """The axial pull-out prediction: the object moved quasi-statically along -x by ``displacement``
-    (length, >= 0) from its grip pose, its y (and angle) free. ``form_force``: the x force of the
-    contact pressure against the motion; ``friction_force``: the x force of Coulomb sliding friction
-    (mu times the pressure at every contact, along the surface, opposing the slip), fed back into
-    the grip at each step until it settles; ``force`` the sum (force needed to pull),
-    ``normal_force`` N_total along the path.
-    ``peak`` = max(force) = F_x. ``outcome``: "path end", "released" (the contact faded out, or the
-    object came free while the fingers moved less than two steps), "base" (the object reached the
-    base supports: it cannot leave through an opening narrower than itself), "jump" (all contact lost
-    at once under load and the fingers moved more: they snapped to another equilibrium) or
-    "solver" (the grip could not be followed); ``reason`` says why."""
-
-    displacement: np.ndarray
-    form_force: np.ndarray
-    friction_force: np.ndarray
-    normal_force: np.ndarray
-    mu: float
-    outcome: str
-    reason: str = ""
-
-    @property
-    def force(self) -> np.ndarray:
-        return self.form_force + self.friction_force
-
-    @property
-    def peak(self) -> float:
-        return float(self.force.max()) if len(self.force) else 0.0
-
-    def to_dict(self) -> dict:
-        return {
-            "displacement": self.displacement.tolist(),
-            "form_force": self.form_force.tolist(),
-            "friction_force": self.friction_force.tolist(),
-            "force": self.force.tolist(),
-            "normal_force": self.normal_force.tolist(),
-            "mu": self.mu,
-            "peak": self.peak,
-            "outcome": self.outcome,
-            "reason": self.reason,
-        }
-
-
-def _pull_forces(grip: GripPrediction) -> tuple[float, float]:
-    """x force of the fingers on the object: (contact pressure, friction surface loads)."""
-    form = friction = 0.0
-    for f in grip.fingers:
-        form -= float(f.contact_force[:, 0].sum())
-        if f.surface_load is not None:
-            friction -= float(f.surface_load[:, 0].sum())
-    return form, friction
-
-
-def _friction_loads(grip: GripPrediction, mu: float, motion: float) -> tuple[np.ndarray, np.ndarray]:
-    """Coulomb sliding friction at every loaded node while the object moves along ``motion`` * x
-    (-1: pulled out): mu times the contact pressure, along the surface tangent, opposing the object's
-    slip; returned as the forces on the fingers (the object gets the opposite)."""
-    out = []
-    for f in grip.fingers:
-        on_object = -f.contact_force
-        n = np.hypot(*on_object.T)
-        safe = np.where(n > 0, n, 1.0)
-        tangent = np.column_stack([-on_object[:, 1], on_object[:, 0]]) / safe[:, None]
-        against = -np.sign(motion) * np.sign(tangent[:, 0])  # the tangent's sense that opposes the slip
-        out.append(-(mu * n * against)[:, None] * tangent)
-    return out[0], out[1]
-
-
-FRICTION_ITERATIONS = 40
-"""Fixed-point iterations of the sliding friction loads per pull-out step."""
-FRICTION_MAX_ITER = 2000
-"""SLSQP iterations allowed to a pull-out step with friction loads (the rotated ellipse of the
-default study needed more than the grip's 500)."""
-FRICTION_TOL = 1e-4
-"""The friction loads have converged when they change by less than this times mu N_total."""
-
-
-def _loads_in_quarters(solve, loads, guess: GripPrediction, err: ConvergenceError) -> GripPrediction:
-    """A large change of the friction loads at once: apply it in quarters from the last solution.
-    If that fails too, the error says how far the loads got and what they did to the grip."""
-    reached = guess
-    for f in (0.25, 0.5, 0.75, 1.0):
-        try:
-            reached = solve(tuple(f * q for q in loads), reached)
-        except ConvergenceError as again:
-            got = (
-                "not even a quarter of them could be applied"
-                if f == 0.25
-                else f"applied in quarters they got to {f - 0.25:.2f} of their value, where they had moved N_total "
-                f"from "
-                f"{guess.normal_force_total:.4g} to {reached.normal_force_total:.4g} and the object's angle from "
-                f"{guess.object_pose[2]:.4g} to {reached.object_pose[2]:.4g} rad"
-            )
-            raise ConvergenceError(
-                f"{err.message}; of the friction loads {got}; then: {again.message}", again.residual
-            ) from again
-    return reached
-
-
-def _sliding_grip(config, shape, preload, mu, settings, shift, guess, hold_pose, motion) -> GripPrediction:
-    """The grip at the prescribed shift with Coulomb sliding friction fed back: the friction loads of
-    one solution are the dead loads of the next until they stop changing."""
-    loads = (
-        None
-        if guess is None or len(guess.fingers[0].s) != settings.elements + 1
-        else (_friction_loads(guess, mu, motion) if mu > 0 else None)
-    )
-    # the friction loads turn and shift the object: SLSQP may need more iterations than a grip
-    patient = dataclasses.replace(settings, max_iter=max(settings.max_iter, FRICTION_MAX_ITER))
-
-    def solve(loads, guess):
-        return solve_grip(
-            config,
-            shape,
-            preload,
-            mu,
-            patient,
-            object_shift_x=shift,
-            guess=guess,
-            hold_pose=hold_pose,
-            surface_loads=loads,
-        )
-
-    for _ in range(FRICTION_ITERATIONS):
-        try:
-            grip = solve(loads, guess)
-        except ConvergenceError as err:
-            if loads is None:
-                raise
-            grip = _loads_in_quarters(solve, loads, guess, err)
-        if mu == 0.0:
-            return grip
-        new = _friction_loads(grip, mu, motion)
-        change = max(float(np.max(np.abs(a - b))) for a, b in zip(new, loads)) if loads is not None else np.inf
-        if change <= FRICTION_TOL * mu * max(grip.normal_force_total, 1e-300):
-            return grip
-        loads, guess = new, grip
-    raise ConvergenceError(
-        f"the sliding friction loads did not settle in {FRICTION_ITERATIONS} iterations (last change {change:.3g})",
-        change,
-    )
-
-
-def pullout(
-    config: GripperConfig,
-    shape: Ellipse | Polygon,
-    preload: float,
-    mu: float = 0.5,
-    settings: GripSettings = GripSettings(),
-    steps: int = 20,
-    path: float | None = None,
-    grip: GripPrediction | None = None,
-    back: bool = False,
-    hold_pose: bool = False,
-) -> PulloutCurve:
-    """Pull the gripped ``shape`` along -x over ``path`` (default its width along x) in ``steps``
-    quasi-static steps, solving the grip at each (``solve_grip`` with the object's x prescribed).
-    ``back``: then return along the same steps (for the reversibility check; the curve holds both).
-    ``hold_pose``: the object's y and angle stay at the placed pose (an object held by a fixture)."""
-    if not isinstance(steps, int) or steps < 1:
-        raise ParameterError("steps", steps, "an integer >= 1")
-    mu = require_finite("mu", mu)
-    if mu < 0:
-        raise ParameterError("mu", mu, ">= 0")
-    if grip is None:
-        grip = solve_grip(config, shape, preload, mu, settings, hold_pose=hold_pose)
-    if isinstance(shape, Ellipse):
-        a, b = shape.semi_axes
-        width = 2.0 * math.hypot(a * math.cos(shape.angle), b * math.sin(shape.angle))
-    else:
-        width = float(np.ptp(np.asarray(shape.vertices, dtype=float)[:, 0]))
-    path = width if path is None else require_finite("path", path)
-    if path <= 0:
-        raise ParameterError("path", path, "> 0")
-    centre0 = np.asarray(shape.center, dtype=float) if isinstance(shape, Ellipse) else shape.centroid
-    shift0 = grip.object_pose[0] - centre0[0]
-    us = np.linspace(0.0, path, steps + 1)
-    if back:
-        us = np.concatenate([us, us[-2::-1]])
-    disp: list[float] = []
-    forms: list[float] = []
-    frictions: list[float] = []
-    normals: list[float] = []
-    outcome, reason, prev = "path end", "", grip
-    last = grip
-    bases = [np.array([f.points[0, 0], f.points[0, 1]]) for f in grip.fingers]
-    for i, u in enumerate(us):
-        motion = -1.0 if i == 0 or u >= us[i - 1] else 1.0
-        if u > 0 or disp or mu > 0:
-            try:
-                prev = _sliding_grip(config, shape, preload, mu, settings, shift0 - u, prev, hold_pose, motion)
-            except ConvergenceError as err:
-                outcome, reason = "solver", str(err)
-                break
-        form, friction = _pull_forces(prev)
-        disp.append(u)
-        forms.append(form)
-        frictions.append(friction)
-        normals.append(prev.normal_force_total)
-        if len(disp) > 1 and not prev.loaded:
-            if normals[-2] > 0.05 * max(normals) and _shape_change(last, prev) > 2.0 * (us[1] - us[0]):
-                outcome = "jump"
-                reason = (
-                    f"all contact lost at once after N_total = {normals[-2]:.4g}: the fingers jumped to "
-                    "another equilibrium, which a quasi-static pull cannot follow"
-                )
-                for values in (disp, forms, frictions, normals):
-                    values.pop()
-            else:
-                outcome = "released"
-            break
-        last = prev
-        held = prev.held_shape
-        assert held is not None  # every solved grip holds its shape
-        if min(float(held.signed_distance(p[None, :])[0]) for p in bases) <= 0.0:
-            outcome, reason = "base", "the object reached the base supports"
-            break
-    return PulloutCurve(np.array(disp), np.array(forms), np.array(frictions), np.array(normals), mu, outcome, reason)

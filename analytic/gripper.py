@@ -13,24 +13,50 @@ import numpy as np
 
 from .errors import ParameterError, require_finite
 from .finger import Finger, Support
+from .frozen import TextEnum
 from .rod import DEFAULT_TOL, BendLine, solve_finger
 
-MODELS = ("clamped-pinned", "clamped-clamped")
-ARRANGEMENTS = ("symmetric", "transposed", "custom")
+
+class Model(TextEnum):
+    """How a finger is held (docs/model.md): clamped at the base and pinned at the drive (Model 1),
+    or clamped at both (Model 2, base clamp angle phi0)."""
+
+    CLAMPED_PINNED = "clamped-pinned"
+    CLAMPED_CLAMPED = "clamped-clamped"
+
+
+class Arrangement(TextEnum):
+    """How the lower finger is placed: the upper finger's mirror image, the upper finger rotated
+    180 degrees about the span's centre, or described on its own (``LowerFinger``)."""
+
+    SYMMETRIC = "symmetric"
+    TRANSPOSED = "transposed"
+    CUSTOM = "custom"
+
+
+MODELS = tuple(m.value for m in Model)
+ARRANGEMENTS = tuple(a.value for a in Arrangement)
 BASE_SIDES = ("left", "right")
 
 
+def _member(enum, value, name):
+    """``value`` as a member of ``enum``, or a ParameterError naming ``name`` and the members."""
+    try:
+        return enum(value)
+    except (ValueError, TypeError):
+        raise ParameterError(name, value, f"one of {tuple(m.value for m in enum)}") from None
+
+
 def _check_model(model, phi0, name_model, name_phi0):
-    if model not in MODELS:
-        raise ParameterError(name_model, model, f"one of {MODELS}")
-    if model == "clamped-pinned":
+    model = _member(Model, model, name_model)
+    if model is Model.CLAMPED_PINNED:
         if phi0 is not None:
             raise ParameterError(name_phi0, phi0, "None for the clamped-pinned model (the base angle is free)")
-        return None
+        return model, None
     phi0 = 0.0 if phi0 is None else require_finite(name_phi0, phi0)
     if not abs(phi0) < np.pi / 2:
         raise ParameterError(name_phi0, phi0, "in (-pi/2, pi/2) rad")
-    return phi0
+    return model, phi0
 
 
 def _check_y0(y0, name):
@@ -40,14 +66,19 @@ def _check_y0(y0, name):
     return y0
 
 
+def _least_stroke(finger: Finger, y0: float, span_length: float) -> float:
+    """The stroke at which a finger's supports are L apart: span_length - sqrt(L^2 - y0^2) (length)."""
+    r = y0 / finger.length
+    return span_length - finger.length * float(np.sqrt(max((1.0 - r) * (1.0 + r), 0.0)))
+
+
 def _check_span(finger: Finger, y0: float, stroke: float, span_length: float, name_y0: str):
     """Supports closer than the finger length: sqrt((L - d)^2 + y0^2) < L."""
     if not y0 < finger.length:
         raise ParameterError(name_y0, y0, f"< finger length {finger.length:g} (the supports must be closer than L)")
     dist = float(np.hypot(span_length - stroke, y0))
     if not dist < finger.length:
-        r = y0 / finger.length
-        d_min = span_length - finger.length * np.sqrt(max((1.0 - r) * (1.0 + r), 0.0))
+        d_min = _least_stroke(finger, y0, span_length)
         raise ParameterError("stroke", stroke,
                              f"> {d_min:.6g} so that the supports are closer than the finger length "
                              f"{finger.length:g} (distance {dist:.6g} with {name_y0} = {y0:g})")
@@ -63,7 +94,7 @@ class LowerFinger:
     """
 
     finger: Finger
-    model: str
+    model: Model
     y0: float
     phi0: float | None = None
     branch: int = 1
@@ -72,7 +103,9 @@ class LowerFinger:
     def __post_init__(self):
         if not isinstance(self.finger, Finger):
             raise ParameterError("lower.finger", self.finger, "a Finger")
-        object.__setattr__(self, "phi0", _check_model(self.model, self.phi0, "lower.model", "lower.phi0"))
+        model, phi0 = _check_model(self.model, self.phi0, "lower.model", "lower.phi0")
+        object.__setattr__(self, "model", model)
+        object.__setattr__(self, "phi0", phi0)
         object.__setattr__(self, "y0", _check_y0(self.y0, "lower.y0"))
         if self.branch not in (1, -1):
             raise ParameterError("lower.branch", self.branch, "+1 or -1")
@@ -84,27 +117,30 @@ class LowerFinger:
 class GripperConfig:
     """A two-finger gripper in the load condition (docs/model.md).
 
-    model: "clamped-pinned" (Model 1) or "clamped-clamped" (Model 2). y0: base offset from the axis
-    (length, >= 0). stroke: d, shortening of the span, drive at x = L - d (length). finger: the upper
-    finger (and the lower one unless ``arrangement="custom"``). phi0: base clamp angle of Model 2 (rad;
-    None means 0); must be None for Model 1. arrangement: "symmetric" (lower = mirror image),
-    "transposed" (lower = upper rotated 180 degrees about ((L - d)/2, 0)) or "custom" (``lower`` gives
-    the lower finger). branch: +1 the upper finger bows away from the axis, -1 towards it.
+    model: ``Model`` (or its text) "clamped-pinned" (Model 1) or "clamped-clamped" (Model 2).
+    y0: base offset from the axis (length, >= 0). stroke: d, shortening of the span, drive at
+    x = L - d (length). finger: the upper finger (and the lower one unless
+    ``arrangement="custom"``). phi0: base clamp angle of Model 2 (rad; None means 0); must be None
+    for Model 1. arrangement: ``Arrangement`` (or its text) "symmetric" (lower = mirror image),
+    "transposed" (lower = upper rotated 180 degrees about ((L - d)/2, 0)) or "custom" (``lower``
+    gives the lower finger). branch: +1 the upper finger bows away from the axis, -1 towards it.
     """
 
-    model: str
+    model: Model
     y0: float
     stroke: float
     finger: Finger
     phi0: float | None = None
-    arrangement: str = "symmetric"
+    arrangement: Arrangement = Arrangement.SYMMETRIC
     branch: int = 1
     lower: LowerFinger | None = None
 
     def __post_init__(self):
         if not isinstance(self.finger, Finger):
             raise ParameterError("finger", self.finger, "a Finger")
-        object.__setattr__(self, "phi0", _check_model(self.model, self.phi0, "model", "phi0"))
+        model, phi0 = _check_model(self.model, self.phi0, "model", "phi0")
+        object.__setattr__(self, "model", model)
+        object.__setattr__(self, "phi0", phi0)
         object.__setattr__(self, "y0", _check_y0(self.y0, "y0"))
         stroke = require_finite("stroke", self.stroke)
         L = self.finger.length
@@ -115,9 +151,8 @@ class GripperConfig:
         object.__setattr__(self, "stroke", stroke)
         if self.branch not in (1, -1):
             raise ParameterError("branch", self.branch, "+1 or -1")
-        if self.arrangement not in ARRANGEMENTS:
-            raise ParameterError("arrangement", self.arrangement, f"one of {ARRANGEMENTS}")
-        if self.arrangement == "custom":
+        object.__setattr__(self, "arrangement", _member(Arrangement, self.arrangement, "arrangement"))
+        if self.arrangement is Arrangement.CUSTOM:
             if not isinstance(self.lower, LowerFinger):
                 raise ParameterError("lower", self.lower, "a LowerFinger for the custom arrangement")
         elif self.lower is not None:
@@ -142,9 +177,19 @@ class GripperConfig:
         return replace(self, stroke=stroke)
 
 
+def smallest_stroke(config: "GripperConfig") -> float:
+    """The least stroke at which both fingers fit between their supports (length): below it a
+    finger's supports are farther apart than its length."""
+    L = config.finger.length
+    d = _least_stroke(config.finger, config.y0, L)
+    if config.lower is not None:
+        d = max(d, _least_stroke(config.lower.finger, config.lower.y0, L))
+    return d
+
+
 def upper_supports(model: str, y0: float, phi0: float | None, span: float) -> tuple[Support, Support]:
     """Base and drive supports of a finger placed as the upper finger of docs/model.md."""
-    base = Support(0.0, y0, None if model == "clamped-pinned" else phi0)
+    base = Support(0.0, y0, None if model == Model.CLAMPED_PINNED else phi0)
     return base, Support(span, 0.0, 0.0)
 
 
@@ -168,9 +213,9 @@ def bend_lines(config: GripperConfig, tol: float = DEFAULT_TOL,
             g_lower = _unplace(guess[1], config.lower.base_side)
     upper = _solve_upper_style(config.finger, config.model, config.y0, config.phi0, config.span,
                                config.branch, g_upper, tol)
-    if config.arrangement == "symmetric":
+    if config.arrangement is Arrangement.SYMMETRIC:
         lower = upper.mirrored()
-    elif config.arrangement == "transposed":
+    elif config.arrangement is Arrangement.TRANSPOSED:
         lower = upper.rotated_half_turn(config.span_center)
     else:
         lw = config.lower

@@ -1,4 +1,6 @@
-"""Headless plots of bend lines (matplotlib with the Agg backend), written atomically."""
+"""Headless plots of bend lines, written atomically. Figures are ``matplotlib.figure.Figure``
+objects made without pyplot: they render with the Agg canvas whatever backend the caller's
+process uses, and nothing here switches that backend."""
 
 from __future__ import annotations
 
@@ -13,13 +15,13 @@ from .outputs import check_output_file
 PLOT_SUFFIXES = (".png", ".pdf", ".svg")
 
 
-def _pyplot():
-    import matplotlib
+def figure(rows: int = 1, cols: int = 1, figsize=(7.5, 5.0), **kwargs):
+    """A new (figure, axes) pair outside pyplot's figure manager: no GUI, no global state, freed
+    with its last reference (``axes`` as ``Figure.subplots`` returns it)."""
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(rows, cols, **kwargs)
 
 
 def save_figure(fig, path) -> Path:
@@ -84,32 +86,25 @@ def _finish(ax, fig, path, title):
 def plot_bend_lines(upper, lower, path, title: str = "") -> Path:
     """Both fingers' bend lines with their supports, chords, reinforced segments and the gripping zone
     between the fingers' inner surfaces (centrelines offset by t/2)."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7.5, 5.0))
-    try:
-        _draw_gripper(ax, upper, lower)
-        return _finish(ax, fig, path, title)
-    finally:
-        plt.close(fig)
+    fig, ax = figure()
+    _draw_gripper(ax, upper, lower)
+    return _finish(ax, fig, path, title)
 
 
 def plot_fit(upper, lower, fit, path, title: str = "") -> Path:
     """Bend lines, gripping zone, the fitted object and the parts of each finger surface in contact."""
     from .contact import finger_surfaces, measure_contact
 
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7.5, 5.0))
-    try:
-        _draw_gripper(ax, upper, lower)
-        b = np.vstack([fit.boundary, fit.boundary[:1]])
-        ax.fill(b[:, 0], b[:, 1], color="#f2c14e", alpha=0.45, lw=0, zorder=2)
-        ax.plot(b[:, 0], b[:, 1], color="#8a6d1d", lw=1.2, label=f"fitted {fit.shape}", zorder=4)
-        surfaces = finger_surfaces(upper, lower)
-        m = measure_contact(fit.geometry, *surfaces, fit.delta_c, fit.delta_p)
-        for k, (surface, d) in enumerate(zip(surfaces, m.clearances)):
-            pts = np.where((np.abs(d) <= fit.delta_c)[:, None], surface.points, np.nan)
-            ax.plot(pts[:, 0], pts[:, 1], color="#2a9d3f", lw=4, solid_capstyle="butt", zorder=5,
-                    label=f"contact ({m.contact_length:.4g} in all)" if k == 0 else None)
-        return _finish(ax, fig, path, title)
-    finally:
-        plt.close(fig)
+    fig, ax = figure()
+    _draw_gripper(ax, upper, lower)
+    b = np.vstack([fit.boundary, fit.boundary[:1]])
+    ax.fill(b[:, 0], b[:, 1], color="#f2c14e", alpha=0.45, lw=0, zorder=2)
+    ax.plot(b[:, 0], b[:, 1], color="#8a6d1d", lw=1.2, label=f"fitted {fit.shape}", zorder=4)
+    surfaces = finger_surfaces(upper, lower)
+    m = measure_contact(fit.geometry, *surfaces, fit.delta_c, fit.delta_p)
+    for k, (surface, d) in enumerate(zip(surfaces, m.clearances)):
+        pts = np.where((np.abs(d) <= fit.delta_c)[:, None], surface.points, np.nan)
+        ax.plot(pts[:, 0], pts[:, 1], color="#2a9d3f", lw=4, solid_capstyle="butt", zorder=5,
+                label=f"contact ({m.contact_length:.4g} in all)" if k == 0 else None)
+    return _finish(ax, fig, path, title)
+

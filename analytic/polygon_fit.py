@@ -23,8 +23,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .contact import Polygon, check_zone, finger_surfaces, inside_polygon, measure_contact, tolerances
+from .contact import (
+    ContactMeasure,
+    HasContact,
+    Polygon,
+    check_zone,
+    finger_surfaces,
+    inside_polygon,
+    measure_contact,
+    tolerances,
+)
 from .errors import ParameterError, require_finite
+from .frozen import freeze_arrays
 from .rod import BendLine
 
 GRIPS = ("transposed", "symmetric", "parallel")
@@ -34,12 +44,13 @@ APPROACHES = ("segments", "range")
 
 
 @dataclass(frozen=True)
-class RectangleFit:
+class RectangleFit(HasContact):
     """A fitted rectangle and its contact with the fingers.
 
     corners: (4, 2), counter-clockwise from the upper side's first end. center, width (along the
-    primary lines), height (across), angle (rad, of the primary direction). contact_length (total),
-    contact_lengths (upper, lower), contact_intervals, min_clearance, corner_clearances (each
+    primary lines), height (across), angle (rad, of the primary direction). contact: the
+    ``ContactMeasure`` (contact_length (total), contact_lengths (upper, lower), contact_intervals,
+    min_clearance, delta_c and delta_p read it); arrays are read-only. corner_clearances (each
     corner's least distance to a finger surface), slopes (L1, L3, upper segment, lower segment) and
     slopes_within_tol, history (the end searches).
     """
@@ -49,18 +60,24 @@ class RectangleFit:
     width: float
     height: float
     angle: float
-    contact_length: float
-    contact_lengths: tuple[float, float]
-    contact_intervals: tuple[list, list]
-    min_clearance: float
+    contact: ContactMeasure
     corner_clearances: np.ndarray
     slopes: dict
     slopes_within_tol: bool
     grip: str
     approach: str
-    delta_c: float
-    delta_p: float
     history: list = field(default_factory=list, repr=False)
+
+    def __post_init__(self):
+        freeze_arrays(self)
+
+    @property
+    def delta_c(self) -> float:
+        return self.contact.delta_c
+
+    @property
+    def delta_p(self) -> float:
+        return self.contact.delta_p
 
     @property
     def boundary(self) -> np.ndarray:
@@ -263,28 +280,34 @@ def fit_rectangle(upper: BendLine, lower: BendLine, grip: str = "transposed", ap
     corner_gap = _corner_gap(c)
     center = c.mean(axis=0)
     return RectangleFit(c, (float(center[0]), float(center[1])), float(t1 - t0), float(hu - hl), float(angle),
-                        m.contact_length, m.contact_lengths, m.contact_intervals, m.min_clearance, corner_gap,
-                        slopes, bool(within), grip, approach, delta_c, delta_p, history)
+                        m, corner_gap, slopes, bool(within), grip, approach, history)
 
 
 @dataclass(frozen=True)
-class TriangleFit:
-    """A fitted triangle: vertices (3, 2) (V0 where the lines L1 and L2 meet, V1 on L1, V2 on L2),
-    centroid (eq. 32), contact_length, contact_lengths (upper, lower), contact_intervals,
-    min_clearance, slopes (L1, L2 and the segments'), segments (the reinforced segment index used on
-    each finger), history (every pair of segments tried)."""
+class TriangleFit(HasContact):
+    """A fitted triangle: vertices (3, 2) (V0 where the lines L1 and L2 meet, V1 on L1, V2 on L2;
+    read-only), centroid (eq. 32), contact: the ``ContactMeasure`` (contact_length, contact_lengths
+    (upper, lower), contact_intervals, min_clearance, delta_c, delta_p read it), slopes (L1, L2 and
+    the segments'), segments (the reinforced segment index used on each finger), history (every
+    pair of segments tried)."""
 
     vertices: np.ndarray
     centroid: tuple[float, float]
-    contact_length: float
-    contact_lengths: tuple[float, float]
-    contact_intervals: tuple[list, list]
-    min_clearance: float
+    contact: ContactMeasure
     slopes: dict
     segments: tuple[int, int]
-    delta_c: float
-    delta_p: float
     history: list = field(default_factory=list, repr=False)
+
+    def __post_init__(self):
+        freeze_arrays(self)
+
+    @property
+    def delta_c(self) -> float:
+        return self.contact.delta_c
+
+    @property
+    def delta_p(self) -> float:
+        return self.contact.delta_p
 
     shape = "triangle"
 
@@ -410,13 +433,8 @@ def fit_triangle(upper: BendLine, lower: BendLine, segments=(None, None), corner
     return TriangleFit(
         tri,
         (float(G[0]), float(G[1])),
-        m.contact_length,
-        m.contact_lengths,
-        m.contact_intervals,
-        m.min_clearance,
+        m,
         slopes,
         (a["index"], b["index"]),
-        delta_c,
-        delta_p,
         history,
     )

@@ -1,33 +1,22 @@
 """leafgrip.sim: the gripper simulated in MuJoCo (>= 4.0) with elastic rod fingers and the object,
 built on the types of ``analytic`` (GripperConfig, Finger, Ellipse, Polygon).
 
-Rendering is headless: unless MUJOCO_GL is set (or a display is there), the first import picks
-EGL when libEGL is found and falls back to OSMesa (Debian's libosmesa6).
+Rendering is headless: each renderer (``sim.render.OffscreenRenderer``) chooses its OpenGL
+backend when it is made: the one asked for, else MUJOCO_GL, else EGL when libEGL is found, else
+OSMesa (Debian's libosmesa6). Importing leafgrip changes no environment variable.
 
 MuJoCo is imported on first use of a name that needs it (``sim.simulate_grip``, say), not by
 ``import sim``: the command line's analytic subcommands run without it, and a MuJoCo that cannot be
 loaded is reported as an environment problem (``load_mujoco``)."""
 
-import ctypes.util as _ctypes_util
 import os as _os
 
+from .errors import SimulationError
+from .objects import GraspObject
+from .settings import SimSettings
 
-def _pick_gl() -> None:
-    if _os.environ.get("MUJOCO_GL") or _os.environ.get("DISPLAY"):
-        return
-    for backend, library in (("egl", "EGL"), ("osmesa", "OSMesa")):
-        if _ctypes_util.find_library(library):
-            _os.environ["MUJOCO_GL"] = backend
-            return
-
-
-_pick_gl()
-
-from .errors import SimulationError  # noqa: E402
-from .objects import GraspObject  # noqa: E402
-from .settings import SimSettings  # noqa: E402
-
-_LAZY = {"Contacts": "simulate", "GripResult": "simulate", "PullTest": "simulate", "simulate_grip": "simulate"}
+_LAZY = {"Contacts": "results", "GripResult": "results", "PullOutcome": "results", "PullTest": "results",
+         "simulate_grip": "protocol"}
 
 
 def load_mujoco():
@@ -56,4 +45,5 @@ def __getattr__(name):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-__all__ = ["Contacts", "GraspObject", "GripResult", "PullTest", "SimSettings", "SimulationError", "simulate_grip"]
+__all__ = ["Contacts", "GraspObject", "GripResult", "PullOutcome", "PullTest", "SimSettings", "SimulationError",
+           "simulate_grip"]

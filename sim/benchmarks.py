@@ -12,9 +12,9 @@ import numpy as np
 
 from ..analytic.catalogue import default_gripper
 from ..analytic.gripper import bend_lines
+from .protocol import simulate_grip
 from .report import ideal_object
 from .settings import SimSettings
-from .simulate import simulate_grip
 
 LOAD_TARGET_S = 10.0
 GRIP_TARGET_S = 30.0

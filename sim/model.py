@@ -17,9 +17,10 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from ..analytic.contact import signed_area
 from ..analytic.errors import ParameterError
 from ..analytic.finger import Finger
-from ..analytic.gripper import GripperConfig
+from ..analytic.gripper import Arrangement, GripperConfig, Model
 from .errors import SimulationError
 from .named import flex_id
 from .objects import GraspObject
@@ -80,17 +81,17 @@ class Placement:
 
 def placements(config: GripperConfig) -> tuple[Placement, Placement]:
     """The upper and lower finger placements of a configuration (docs/model.md arrangements)."""
-    pinned = config.model == "clamped-pinned"
+    pinned = config.model is Model.CLAMPED_PINNED
     phi0 = None if pinned else float(config.phi0 or 0.0)
     upper = Placement("upper", config.finger, config.model, config.y0, phi0, +1, config.branch)
-    if config.arrangement == "symmetric":
+    if config.arrangement is Arrangement.SYMMETRIC:
         lower = Placement("lower", config.finger, config.model, -config.y0, None if pinned else -phi0, +1,
                           -config.branch)
-    elif config.arrangement == "transposed":
+    elif config.arrangement is Arrangement.TRANSPOSED:
         lower = Placement("lower", config.finger, config.model, -config.y0, phi0, -1, -config.branch)
     else:
         lw = config.lower
-        lp = None if lw.model == "clamped-pinned" else float(lw.phi0 or 0.0)
+        lp = None if lw.model is Model.CLAMPED_PINNED else float(lw.phi0 or 0.0)
         if lw.base_side == "left":
             lower = Placement("lower", lw.finger, lw.model, -lw.y0, None if lp is None else -lp, +1, -lw.branch)
         else:
@@ -273,7 +274,7 @@ def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings) -> Fin
 
 
 def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: SimSettings) -> tuple[str, str]:
-    c = obj.center
+    c = obj.shape.centroid
     body = spec.worldbody.add_body(name="object", pos=[float(c[0]), float(c[1]), 0.0])
     # The object moves in the plane (x, y, yaw) and along z; it does not tilt out of the plane:
     # the model is planar and the strips are as wide as the object.
@@ -284,9 +285,9 @@ def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: S
     # pose (a fixture, or friction the in-plane model leaves out) when the grip is solved so.
     for joint in ("object_z", *HELD_JOINTS):
         _joint_equality(spec, f"{joint}_lock", joint, settings).active = False
-    kind = obj.kind
+    kind = obj.shape.kind
     geom = body.add_geom(default=spec.find_default("object"), name="object")
-    area = polygon_area(obj.outline_local())
+    area = abs(signed_area(obj.shape.outline_local()))
     if kind == "circle":
         geom.type = mujoco.mjtGeom.mjGEOM_CYLINDER
         geom.size = [float(obj.shape.semi_axes[0]), 0.5 * depth, 0.0]
@@ -303,7 +304,7 @@ def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: S
         _prism_inertia(body, obj, depth, area)
         _add_prism(spec, body, obj, depth, "object_visual", contype=0, conaffinity=0, density=0.0)
     elif kind == "rectangle":
-        v = obj.outline_local()
+        v = obj.shape.outline_local()
         e0, e1 = v[1] - v[0], v[2] - v[1]
         geom.type = mujoco.mjtGeom.mjGEOM_BOX
         geom.size = [0.5 * float(np.hypot(*e0)), 0.5 * float(np.hypot(*e1)), 0.5 * depth]
@@ -321,7 +322,7 @@ def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: S
 
 def _prism_mesh(spec: mujoco.MjSpec, obj: GraspObject, depth: float) -> str:
     """A convex mesh of the object's cross-section extruded over ``depth`` (m), centred on z = 0."""
-    v = obj.outline_local()
+    v = obj.shape.outline_local()
     prism = np.concatenate([np.column_stack([v, np.full(len(v), z)]) for z in (-0.5 * depth, 0.5 * depth)])
     spec.add_mesh(name="object_prism", uservert=prism.ravel().tolist())
     return "object_prism"
@@ -340,11 +341,6 @@ def _add_prism(spec, body, obj, depth, name, **attrs):
 ELLIPSOID_DEPTH = 10.0
 """Semi-axis along z of an elliptic object's ellipsoid, in strip widths: a z-slip of 0.5 mm changes
 its mid-plane section of a 10 mm strip by (0.05 / 100)^2 / 2 = 1e-7 of the semi-axes."""
-
-
-def polygon_area(v: np.ndarray) -> float:
-    """Area of a polygon (K, 2) (m^2)."""
-    return 0.5 * abs(float(np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1])))
 
 
 def _prism_inertia(body, obj: GraspObject, depth: float, area: float) -> None:

@@ -3,9 +3,9 @@ written as MP4 (imageio-ffmpeg), GIF and a PNG of the final state; files appear 
 
 from __future__ import annotations
 
+import ctypes.util
 import os
 import tempfile
-import warnings
 from pathlib import Path
 
 import mujoco
@@ -35,30 +35,115 @@ def clip_paths(clip=None, gif=None) -> dict:
     return out
 
 
-def check_renderer() -> None:
-    """EnvironmentProblem unless an offscreen OpenGL context can be made here (MUJOCO_GL): found
-    before a long run, not after it."""
-    spec = mujoco.MjSpec()
-    spec.worldbody.add_geom(size=[0.01, 0.0, 0.0])
-    model = spec.compile()
-    try:
-        with warnings.catch_warnings():  # GLFW warns before it fails; the error below says it all
-            warnings.simplefilter("ignore")
-            renderer = mujoco.Renderer(model, 16, 16)
-    except Exception as exc:
+GL_BACKENDS = ("egl", "osmesa", "glfw")
+"""OpenGL backends an offscreen renderer can use on Linux: EGL (libEGL, headless, GPU or Mesa),
+OSMesa (Debian's libosmesa6, software) and GLFW (needs a display)."""
+
+
+def choose_backend(backend: str | None = None) -> str:
+    """The OpenGL backend of a new renderer: ``backend`` if given, else the environment's
+    MUJOCO_GL, else EGL when libEGL is found, else OSMesa when libOSMesa is found. Chosen here,
+    when a renderer is made, not when a module is imported; EnvironmentProblem when none fits."""
+    source = "backend"
+    if backend is None:
+        backend, source = os.environ.get("MUJOCO_GL", "").strip().lower() or None, "MUJOCO_GL"
+    if backend is None:
+        for name, library in (("egl", "EGL"), ("osmesa", "OSMesa")):
+            if ctypes.util.find_library(library):
+                return name
         raise EnvironmentProblem(
-            f"offscreen rendering (MUJOCO_GL={os.environ.get('MUJOCO_GL', '')!r})",
-            f"no OpenGL context ({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})",
+            "offscreen rendering", "neither libEGL nor libOSMesa is installed",
+            "install libegl1 (or libosmesa6), or run without clips",
+        )
+    if backend not in GL_BACKENDS:
+        raise EnvironmentProblem(
+            f"offscreen rendering ({source}={backend!r})", f"not one of {', '.join(GL_BACKENDS)}",
+            "use egl or osmesa, or unset MUJOCO_GL to let leafgrip choose",
+        )
+    return backend
+
+
+def _gl_context(backend: str, width: int, height: int):
+    """A current OpenGL context of ``backend`` (its module imported only now). PyOpenGL binds one
+    platform per process: a second backend in the same process fails with a clear error."""
+    import importlib
+
+    try:
+        module = importlib.import_module(f"mujoco.{backend}")
+        context = module.GLContext(width, height)
+        context.make_current()
+    except Exception as exc:
+        loaded = os.environ.get("PYOPENGL_PLATFORM")
+        raise EnvironmentProblem(
+            f"offscreen rendering (MUJOCO_GL={backend!r})",
+            f"no OpenGL context ({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})"
+            + (f"; this process already renders with {loaded!r}" if loaded and loaded != backend else ""),
             "install libegl1 (or libosmesa6) and set MUJOCO_GL=egl (or osmesa), or run without clips",
         ) from None
+    return context
+
+
+class OffscreenRenderer:
+    """Renders a model's scene from one of its cameras into an RGB array, offscreen, with the
+    OpenGL backend ``choose_backend(backend)`` picks now. ``width`` x ``height`` pixels, within the
+    model's offscreen buffer (models/scene.xml: 1280 x 720)."""
+
+    def __init__(self, model, width: int, height: int, backend: str | None = None):
+        if not (16 <= width <= model.vis.global_.offwidth and 16 <= height <= model.vis.global_.offheight):
+            raise ParameterError(
+                "width/height", (width, height),
+                f"16..{model.vis.global_.offwidth} x 16..{model.vis.global_.offheight} pixels (the model's "
+                "offscreen buffer)",
+            )
+        self.backend = choose_backend(backend)
+        self.model, self.width, self.height = model, int(width), int(height)
+        self._context = _gl_context(self.backend, self.width, self.height)
+        self._scene = mujoco.MjvScene(model, maxgeom=10000)
+        self._option = mujoco.MjvOption()
+        self._camera = mujoco.MjvCamera()
+        self._perturb = mujoco.MjvPerturb()
+        self._mjr = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._mjr)
+        self._rect = mujoco.MjrRect(0, 0, self.width, self.height)
+        self._pixels = np.empty((self.height, self.width, 3), dtype=np.uint8)
+
+    def render(self, data, camera: str = CAMERA) -> np.ndarray:
+        """The picture (height, width, 3) uint8 of ``data`` seen from the model's camera ``camera``."""
+        self._camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
+        self._camera.fixedcamid = self.model.camera(camera).id
+        self._context.make_current()
+        mujoco.mjv_updateScene(self.model, data, self._option, self._perturb, self._camera,
+                               mujoco.mjtCatBit.mjCAT_ALL.value, self._scene)
+        mujoco.mjr_render(self._rect, self._scene, self._mjr)
+        mujoco.mjr_readPixels(self._pixels, None, self._rect, self._mjr)
+        return np.flipud(self._pixels).copy()
+
+    def close(self) -> None:
+        if self._context is not None:
+            self._context.make_current()
+            self._mjr.free()
+            self._context.free()
+            self._context = None
+
+
+def check_renderer(backend: str | None = None) -> str:
+    """The backend a renderer would use here (``choose_backend``), after making one: an
+    EnvironmentProblem is found before a long run, not after it."""
+    spec = mujoco.MjSpec()
+    spec.worldbody.add_geom(size=[0.01, 0.0, 0.0])
+    spec.worldbody.add_camera(name=CAMERA)
+    renderer = OffscreenRenderer(spec.compile(), 16, 16, backend)
     renderer.close()
+    return renderer.backend
 
 
 class ClipRecorder:
     """Captures a frame every ``frame_time`` seconds of simulated time (the default gives a clip of
-    about 15 s at ``fps`` for a full grip with both pulls). ``width`` x ``height`` pixels."""
+    about 15 s at ``fps`` for a full grip with both pulls). ``width`` x ``height`` pixels; ``backend``:
+    the OpenGL backend (``choose_backend``: None takes MUJOCO_GL or finds one), chosen at ``start``."""
 
-    def __init__(self, width: int = 640, height: int = 360, frame_time: float = 0.05, fps: int = 30):
+    def __init__(self, width: int = 640, height: int = 360, frame_time: float = 0.05, fps: int = 30,
+                 backend: str | None = None):
         if not (16 <= width <= 1280 and 16 <= height <= 720):
             raise ParameterError(
                 "width/height", (width, height), "16..1280 x 16..720 pixels (models/scene.xml offscreen buffer)"
@@ -68,19 +153,13 @@ class ClipRecorder:
         if not 1 <= fps <= 120:
             raise ParameterError("fps", fps, "1..120")
         self.width, self.height, self.frame_time, self.fps = int(width), int(height), float(frame_time), int(fps)
+        self.backend = backend
         self.frames: list[np.ndarray] = []
         self.renderer = None
         self._next = 0.0
 
     def start(self, sim) -> None:
-        try:
-            self.renderer = mujoco.Renderer(sim.m, self.height, self.width)
-        except Exception as exc:
-            raise EnvironmentProblem(
-                f"offscreen rendering (MUJOCO_GL={os.environ.get('MUJOCO_GL', '')!r})",
-                f"no OpenGL context ({type(exc).__name__}: {exc})",
-                "install libegl1 (or libosmesa6) and set MUJOCO_GL=egl (or osmesa)",
-            ) from None
+        self.renderer = OffscreenRenderer(sim.m, self.width, self.height, self.backend)
         self._next = sim.d.time
         self.maybe_capture(sim)
 
@@ -91,8 +170,7 @@ class ClipRecorder:
         self._next = sim.d.time + self.frame_time
 
     def capture(self, sim) -> np.ndarray:
-        self.renderer.update_scene(sim.d, camera=CAMERA)
-        frame = self.renderer.render().copy()
+        frame = self.renderer.render(sim.d, CAMERA)
         self.frames.append(frame)
         return frame
 

@@ -12,8 +12,9 @@ from ..analytic.gripper import GripperConfig, bend_lines
 from ..analytic.report import bend_report_config
 from .model import placements
 from .objects import GraspObject
+from .protocol import simulate_grip
+from .results import GripResult
 from .settings import SimSettings
-from .simulate import GripResult, simulate_grip
 
 SHAPES = ("circle", "ellipse", "rectangle", "triangle")
 MAX_PRELOAD_L = 0.1
@@ -99,7 +100,7 @@ def simulate_report(config: GripperConfig, shape: str | None = None, settings: S
         "object": None
         if obj is None
         else {
-            "shape": obj.kind,
+            "shape": obj.shape.kind,
             "fit": fit.to_dict() if hasattr(fit, "to_dict") else None,
             "friction": obj.friction,
             "density": obj.density,
@@ -125,7 +126,7 @@ def simulate_report(config: GripperConfig, shape: str | None = None, settings: S
     else:
         pose = result.object_pose
         rows += [
-            ("object", f"{obj.kind}, mu = {obj.friction:g}, preload {1e3 * preload:+.3f} mm"),
+            ("object", f"{obj.shape.kind}, mu = {obj.friction:g}, preload {1e3 * preload:+.3f} mm"),
             ("drive force (N)", f"{result.drive_force:.4f}"),
             (
                 "contact length (mm) up/low",

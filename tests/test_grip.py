@@ -7,7 +7,8 @@ import tolerances as tol
 
 from leafgrip.analytic import ParameterError, bend_lines, fit_ellipse, measure_contact
 from leafgrip.analytic.catalogue import default_gripper
-from leafgrip.analytic.grip import GripSettings, pullout, solve_grip
+from leafgrip.analytic.grip import GripSettings, solve_grip
+from leafgrip.analytic.pullout import pullout
 
 CFG = default_gripper()
 L = CFG.finger.length
@@ -98,7 +99,7 @@ def test_the_ideal_ellipse_turns_out_of_a_preloaded_grip():
 
 @pytest.mark.slow
 def test_frictionless_pullout_is_reversible(circle):
-    from leafgrip.analytic.grip import pullout
+    from leafgrip.analytic.pullout import pullout
 
     curve = pullout(CFG, circle, PRELOAD, mu=0.0, settings=GripSettings(elements=40), steps=6, path=0.02 * L,
                     back=True)
@@ -114,7 +115,7 @@ def test_pullout_friction_is_coulomb_sliding_and_fed_back(circle):
     """One pull-out step with mu = 0.5: the friction loads are mu times the contact pressure,
     tangential, opposing the object's slip along -x; the object (y free, x prescribed) balances
     in y with them; the fingers' shapes and N change against the frictionless step."""
-    from leafgrip.analytic.grip import FRICTION_TOL, _pull_forces, _sliding_grip
+    from leafgrip.analytic.pullout import FRICTION_TOL, _pull_forces, _sliding_grip
 
     s = GripSettings(elements=40)
     shift = -0.005 * L
@@ -142,7 +143,7 @@ def test_pullout_friction_is_coulomb_sliding_and_fed_back(circle):
 def test_pullout_of_a_circle_wider_than_the_opening_says_it_jams(circle):
     """The ideal circle (diameter 53 mm) cannot leave through the 20 mm base opening: the force
     climbs steeply and the curve ends with the reason instead of extrapolating."""
-    from leafgrip.analytic.grip import pullout
+    from leafgrip.analytic.pullout import pullout
 
     curve = pullout(CFG, circle, PRELOAD, mu=0.5, settings=GripSettings(elements=40), steps=20, path=0.1 * L)
     assert curve.outcome in ("solver", "base", "jump") and curve.reason

@@ -401,13 +401,13 @@ def test_no_force_where_the_unloaded_fingers_overlap_the_object_is_a_simulation_
 
     from leafgrip.analytic.catalogue import default_gripper
     from leafgrip.sim import SimSettings, SimulationError
+    from leafgrip.sim.protocol import _check_grip
     from leafgrip.sim.report import ideal_object
-    from leafgrip.sim.simulate import _check_grip
 
     cfg = default_gripper()
     obj, _ = ideal_object(cfg, "circle")
     fake = SimpleNamespace(gm=SimpleNamespace(obj=obj, object_body="object"), settings=SimSettings())
-    result = SimpleNamespace(object_pose=(*obj.center, 0.0), normal_force_total=0.0,
+    result = SimpleNamespace(object_pose=(*obj.shape.centroid, 0.0), normal_force_total=0.0,
                              diagnostics={"object_in_zone": True})
     with pytest.raises(SimulationError, match="overlaps it by .* at the grip stroke"):
         _check_grip(fake, cfg, result, cfg.stroke - 0.005 * cfg.finger.length)
@@ -521,7 +521,7 @@ def test_a_failed_analytic_pullout_never_counts_as_agreement():
     had climbed; MuJoCo kept the object. That was counted as 'both keep the object'."""
     from types import SimpleNamespace
 
-    from leafgrip.analytic.grip import PulloutCurve
+    from leafgrip.analytic.pullout import PulloutCurve
     from leafgrip.validation.study import Targets
 
     curve = PulloutCurve(np.array([0.0, 1e-3, 2e-3]), np.array([1.0, 8.0, 30.0]), np.zeros(3), np.full(3, 2.0),

@@ -8,7 +8,7 @@ from simcases import L
 
 from leafgrip.analytic import Finger, GripperConfig, ParameterError, Polygon, bend_lines, measure_contact
 from leafgrip.analytic.catalogue import default_gripper
-from leafgrip.sim import GraspObject, SimSettings, SimulationError, simulate_grip
+from leafgrip.sim import GraspObject, PullOutcome, SimSettings, SimulationError, simulate_grip
 from leafgrip.sim.report import ideal_object
 
 pytestmark = pytest.mark.slow  # every test simulates a grip (10-50 s each)
@@ -103,7 +103,7 @@ def test_axial_pull_records_its_curve():
     assert np.all(np.diff(p.time) > 0)
     # the circle (diameter 2 r) is wider than the base opening 2 y0 - t: it cannot leave, and says so
     assert 2 * obj.shape.semi_axes[0] > 2 * cfg.y0
-    assert not p.left_grip and "still held" in p.criterion
+    assert p.outcome is PullOutcome.STILL_HELD and not p.left_grip
 
 
 def _touching(cfg, outline):
@@ -130,7 +130,7 @@ def test_other_shapes_grip(shape):
         obj, _ = ideal_object(cfg, "ellipse")
     else:
         obj = GraspObject(_touching(cfg, [[0.25, -0.1], [0.45, -0.1], [0.45, 0.1], [0.25, 0.1]]))
-        assert obj.kind == shape
+        assert obj.shape.kind == shape
     r = simulate_grip(cfg, obj, preload=PRELOAD, pulls=False)
     assert r.normal_force_total > 0
     assert r.diagnostics["max_penetration"] <= tol.SIM_PENETRATION_T * cfg.finger.thickness
@@ -197,7 +197,7 @@ def test_held_pose_locks_report_the_holder_force_and_a_released_wedge():
     obj = GraspObject(fit_triangle(*bend_lines(case.config)).geometry)
     r = simulate_grip(case.config, obj, preload=case.preloads[0], pulls={"x"}, hold_pose=True)
     assert r.normal_force_total > 0 and r.holder_force is not None
-    assert np.hypot(*(np.array(r.object_pose[:2]) - obj.center)) <= tol.SIM_HELD_POSE_L * L
+    assert np.hypot(*(np.array(r.object_pose[:2]) - obj.shape.centroid)) <= tol.SIM_HELD_POSE_L * L
     c = r.contacts
     on_object = c.normal_force[:, None] * c.normal[:, :2]
     arm = c.point[:, :2] - np.array(r.object_pose[:2])
@@ -206,7 +206,7 @@ def test_held_pose_locks_report_the_holder_force_and_a_released_wedge():
     assert np.hypot(*(holder[:2] + on_object.sum(axis=0))) <= tol.SIM_OBJECT_BALANCE * r.normal_force_total
     assert abs(holder[2] + moment) <= tol.SIM_OBJECT_BALANCE * r.normal_force_total * L
     assert holder[0] > 0.5 * r.normal_force_total  # the fingers push it towards -x
-    assert r.pull_x.left_grip and "released" in r.pull_x.criterion
+    assert r.pull_x.outcome is PullOutcome.RELEASED and r.pull_x.left_grip
     assert r.pullout_force_x <= 0.01 * r.normal_force_total
 
 
@@ -216,13 +216,13 @@ def test_held_rectangle_jams_in_the_axial_pull():
     along -x only presses it into the fingers' curved parts, so the pull stops as jammed once the
     lock force passes JAM_FORCE times N_total, and says it is a lower bound."""
     from leafgrip.analytic.polygon_fit import fit_rectangle
-    from leafgrip.sim.simulate import JAM_FORCE
+    from leafgrip.sim.pulls import JAM_FORCE
     from leafgrip.validation.study import load_study
 
     case = next(c for c in load_study().cases if c.shape == "rectangle")
     obj = GraspObject(fit_rectangle(*bend_lines(case.config), grip=case.rectangle_grip).geometry)
     r = simulate_grip(case.config, obj, preload=case.preloads[0], pulls={"x"}, hold_pose=True)
-    assert not r.pull_x.left_grip and "jammed" in r.pull_x.criterion
+    assert r.pull_x.outcome is PullOutcome.JAMMED and not r.pull_x.left_grip
     assert r.pullout_force_x > JAM_FORCE * r.normal_force_total
     assert np.all(np.diff(r.pull_x.displacement) >= -1e-12)  # the prescribed x only moves along -x
 
@@ -232,7 +232,7 @@ def test_a_jump_along_z_is_reported_as_stick_slip():
     """The default study's turned ellipse sticks while its contacts share the pull unevenly, then
     jumps along z: the pull says stick-slip and reports the force just before the jump, not the
     mean over the transient that crossed the sliding window."""
-    from leafgrip.sim.simulate import JUMP_SPEED
+    from leafgrip.sim.pulls import JUMP_SPEED
     from leafgrip.validation.run import ideal_shape
     from leafgrip.validation.study import load_study
 
@@ -240,7 +240,7 @@ def test_a_jump_along_z_is_reported_as_stick_slip():
     _, shape = ideal_shape(case, *bend_lines(case.config))
     r = simulate_grip(case.config, GraspObject(shape, friction=case.friction), preload=case.preloads[0], pulls={"z"})
     p = r.pull_z
-    assert p.left_grip and "stick-slip" in p.criterion
+    assert p.outcome is PullOutcome.STICK_SLIP and p.left_grip
     speed = np.diff(p.displacement) / np.diff(p.time)
     pull_speed = p.rate / (20.0 * r.normal_force_total / L)
     first = int(np.flatnonzero(speed > JUMP_SPEED * pull_speed)[0])

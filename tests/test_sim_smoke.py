@@ -12,7 +12,7 @@ from simcases import L, config, custom_config
 from leafgrip.analytic import Ellipse, Polygon
 from leafgrip.sim import GraspObject, SimSettings
 from leafgrip.sim.model import build_model, models_dir
-from leafgrip.sim.simulate import GripperSim
+from leafgrip.sim.runtime import GripperSim
 
 STEPS = 50
 MJCF = sorted(Path(models_dir()).glob("*.xml"))

@@ -10,9 +10,9 @@ import numpy as np
 
 from ..analytic.catalogue import default_gripper
 from ..analytic.errors import ParameterError
+from ..sim.protocol import simulate_grip
 from ..sim.report import ideal_object
 from ..sim.settings import SimSettings
-from ..sim.simulate import simulate_grip
 
 STUDY_TARGET_S = 600.0
 

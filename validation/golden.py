@@ -11,8 +11,8 @@ from ..analytic.fit import fit_ellipse
 from ..analytic.grip import GripSettings, solve_grip
 from ..analytic.gripper import GripperConfig, bend_lines
 from ..sim.objects import GraspObject
+from ..sim.protocol import simulate_grip
 from ..sim.settings import SimSettings
-from ..sim.simulate import simulate_grip
 
 L = 0.1
 

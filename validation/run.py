@@ -17,14 +17,15 @@ import numpy as np
 from ..analytic.contact import Ellipse
 from ..analytic.errors import ConvergenceError, ParameterError
 from ..analytic.fit import fit_ellipse
-from ..analytic.grip import GripSettings, pullout, solve_grip
+from ..analytic.grip import GripSettings, solve_grip
 from ..analytic.gripper import bend_lines
 from ..analytic.polygon_fit import fit_rectangle, fit_triangle
+from ..analytic.pullout import pullout
 from ..analytic.rollover import ContactLoad, grip_rollover, triangle_rollover
 from ..analytic.strength import bend_line_strength, strength_check
 from ..sim.errors import SimulationError, with_settings_hint
 from ..sim.objects import GraspObject
-from ..sim.simulate import simulate_grip
+from ..sim.protocol import simulate_grip
 from .reportdir import ReportFolder
 from .study import Case, Study, run_folder
 
@@ -305,8 +306,8 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         roll_an = grip_rollover(base, case.friction) if base.loaded else None
         roll_sim = None
         if held and finest.normal_force_total > 0:
-            pose, c = finest.object_pose, obj.center
-            vertices = obj.placed(pose[0] - c[0], pose[1] - c[1], pose[2]).vertices
+            pose, c = finest.object_pose, obj.shape.centroid
+            vertices = obj.shape.moved(pose[0] - c[0], pose[1] - c[1], pose[2]).vertices
             roll_sim = triangle_rollover(vertices, _sim_loads(finest), 1, case.friction)
         result["rollover"] = {"analytic": _rollover_dict(roll_an), "simulation": _rollover_dict(roll_sim)}
     result["pass"] = all(m["pass"] for m in metrics.values())
@@ -436,15 +437,10 @@ def _pull_curves(sim, pull_an) -> dict:
 
 
 def _plots(case, preload, fine, finest, sim, pull_an, grips, conv, study, out_dir) -> list[str]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from ..analytic.plot import save_figure
+    from ..analytic.plot import figure, save_figure
 
     files = []
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = figure(figsize=(7, 4.5))
     for k, (f, pts) in enumerate(zip(fine.fingers, finest.centerlines)):
         ax.plot(
             1e3 * f.points[:, 0], 1e3 * f.points[:, 1], "-", color="C0", lw=1.5, label="analytic" if k == 0 else None
@@ -467,9 +463,8 @@ def _plots(case, preload, fine, finest, sim, pull_an, grips, conv, study, out_di
     ax.set_title(f"{case.name}, preload {1e3 * preload:+.2f} mm: grip")
     ax.legend(loc="best", fontsize=8)
     files.append(save_figure(fig, out_dir / "grip.png").name)
-    plt.close(fig)
 
-    fig, axes = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+    fig, axes = figure(2, 1, figsize=(7, 5.5), sharex=True)
     for k, (ax, name) in enumerate(zip(axes, ("upper", "lower"))):
         f = fine.fingers[k]
         n = f.normal_force
@@ -483,9 +478,8 @@ def _plots(case, preload, fine, finest, sim, pull_an, grips, conv, study, out_di
     axes[0].set_title("contact force along the fingers")
     axes[1].set_xlabel("arc length s (mm)")
     files.append(save_figure(fig, out_dir / "contact_force.png").name)
-    plt.close(fig)
 
-    fig, ax = plt.subplots(figsize=(7, 4))
+    fig, ax = figure(figsize=(7, 4))
     ax.plot(1e3 * pull_an.displacement, pull_an.force, "-o", ms=3, label=f"analytic ({pull_an.outcome})")
     if sim.pull_x is not None:
         ax.plot(1e3 * sim.pull_x.displacement, sim.pull_x.force, "-", label="MuJoCo pull along -x")
@@ -495,9 +489,8 @@ def _plots(case, preload, fine, finest, sim, pull_an, grips, conv, study, out_di
     ax.set_title("axial pull-out")
     ax.legend(fontsize=8)
     files.append(save_figure(fig, out_dir / "pullout.png").name)
-    plt.close(fig)
 
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = figure(figsize=(6, 4))
     ax.plot(study.analytic_elements, [g.normal_force_total for g in grips], "o-", label="analytic")
     ax.plot([study.elements, *study.convergence_elements], [r.normal_force_total for r in conv], "s-", label="MuJoCo")
     ax.set_xscale("log")
@@ -506,7 +499,6 @@ def _plots(case, preload, fine, finest, sim, pull_an, grips, conv, study, out_di
     ax.set_title("convergence")
     ax.legend(fontsize=8)
     files.append(save_figure(fig, out_dir / "convergence.png").name)
-    plt.close(fig)
     return files
 
 
