@@ -425,8 +425,9 @@ def _validate(args) -> int:
     from .sim.errors import SimulationError, with_settings_hint
 
     load_mujoco()
-    from .validation.run import run_study, table
+    from .validation.run import run_study
     from .validation.study import load_study
+    from .validation.views import table
 
     study = load_study(args.config)
     say = None if args.quiet else _progress_line()
@@ -436,9 +437,9 @@ def _validate(args) -> int:
         raise with_settings_hint(err, "validate") from None
     if not args.quiet and sys.stderr.isatty():
         sys.stderr.write("\n")
-    print("\n".join(table(report["results"])))
+    print("\n".join(table(report.results)))
     print(f"report: {args.out}/summary.md, {args.out}/report.json")
-    return 0 if report["pass"] else 1
+    return 0 if report.passed else 1
 
 
 def _progress_line():

@@ -526,12 +526,16 @@ def test_a_failed_analytic_pullout_never_counts_as_agreement():
 
     curve = PulloutCurve(np.array([0.0, 1e-3, 2e-3]), np.array([1.0, 8.0, 30.0]), np.zeros(3), np.full(3, 2.0),
                          0.5, "solver", "grip solve did not converge: Iteration limit reached")
+    from leafgrip.sim.results import PullOutcome
+    from leafgrip.validation.metrics import pullout_metric
+
     sim = SimpleNamespace(pull_x=SimpleNamespace(left_grip=False, criterion="peak (still held)",
+                                                 outcome=PullOutcome.STILL_HELD,
                                                  displacement=np.array([0.0, 2e-3]), force=np.array([1.0, 9.0])),
                           pullout_force_x=9.0)
     study = SimpleNamespace(elements=40, analytic_elements=(40,))
-    m = validate._pullout_metric(sim, curve, 1.0, Targets(), study)
-    assert m["pass"] is False and m["value"] is None and "failed" in m["note"]
+    m = pullout_metric(sim, curve, 1.0, Targets(), study)
+    assert m.passed is False and m.value is None and "failed" in m.note
 
 
 # -- clean errors -----------------------------------------------------------------------------------

@@ -9,6 +9,7 @@ from simcases import L
 from leafgrip.analytic import Finger, GripperConfig, ParameterError, Polygon, bend_lines, measure_contact
 from leafgrip.analytic.catalogue import default_gripper
 from leafgrip.sim import GraspObject, PullOutcome, SimSettings, SimulationError, simulate_grip
+from leafgrip.sim.pulls import JUMP_SPEED, PULL_STIFFNESS_N
 from leafgrip.sim.report import ideal_object
 
 pytestmark = pytest.mark.slow  # every test simulates a grip (10-50 s each)
@@ -70,6 +71,11 @@ def test_grip_result_does_not_depend_on_speedups(circle_grip):
         assert other.normal_force_total == pytest.approx(ref.normal_force_total, rel=tol.SIM_GRIP_FORCE_REL), option
 
 
+def _spring(r):
+    """The z pull spring's stiffness (N/m) of a run with the default settings."""
+    return PULL_STIFFNESS_N * r.normal_force_total / r.config.finger.length
+
+
 @pytest.mark.slow
 def test_holding_force_scales_with_friction():
     cfg = default_gripper()
@@ -78,15 +84,22 @@ def test_holding_force_scales_with_friction():
         obj, _ = ideal_object(cfg, "circle", friction=mu)
         r = simulate_grip(cfg, obj, preload=PRELOAD, pulls={"z"})
         assert r.pull_z is not None and r.pull_z.left_grip
-        start, end = (w * cfg.finger.length for w in r.settings.slide_window_L)
-        sliding = (r.pull_z.displacement > start) & (r.pull_z.displacement <= end)
-        assert r.pull_z.value == pytest.approx(np.mean(r.pull_z.force[sliding]))
+        p = r.pull_z
+        if p.outcome is PullOutcome.SLID:  # the mean force over the sliding window
+            start, end = (w * cfg.finger.length for w in r.settings.slide_window_L)
+            read = (p.displacement > start) & (p.displacement <= end)
+        else:  # it held until its capacity and then slipped at once: the largest force before the slip
+            assert p.outcome is PullOutcome.STICK_SLIP
+            speed = np.diff(p.displacement) / np.diff(p.time)
+            first = int(np.flatnonzero(speed > JUMP_SPEED * p.rate / _spring(r))[0])
+            read = np.arange(len(p.force)) == int(np.argmax(p.force[: first + 1]))
+        assert p.value == pytest.approx(np.mean(p.force[read]))
         assert r.holding_force_z == pytest.approx(mu * r.normal_force_total, rel=tol.SIM_SLIDING_FORCE_REL)
         # Coulomb's law where the force was read, with the normal force measured there
-        assert len(r.pull_z.normal_force) == len(r.pull_z.force)
+        assert len(p.normal_force) == len(p.force)
         # the pull's cheap normal-force sum starts where the grip's contacts() sum left it
-        assert r.pull_z.normal_force[0] == pytest.approx(r.normal_force_total, rel=tol.SIM_GRIP_FORCE_REL)
-        assert r.pull_z.normal_force_at_value == pytest.approx(np.mean(r.pull_z.normal_force[sliding]))
+        assert p.normal_force[0] == pytest.approx(r.normal_force_total, rel=tol.SIM_GRIP_FORCE_REL)
+        assert p.normal_force_at_value == pytest.approx(np.mean(p.normal_force[read]))
         assert r.holding_force_z == pytest.approx(mu * r.pull_z.normal_force_at_value, rel=tol.SIM_SLIDING_FORCE_REL)
         forces[mu] = r.holding_force_z / r.normal_force_total
     assert forces[0.5] / forces[0.25] == pytest.approx(2.0, rel=tol.SIM_FRICTION_SCALING)
@@ -242,7 +255,7 @@ def test_a_jump_along_z_is_reported_as_stick_slip():
     p = r.pull_z
     assert p.outcome is PullOutcome.STICK_SLIP and p.left_grip
     speed = np.diff(p.displacement) / np.diff(p.time)
-    pull_speed = p.rate / (20.0 * r.normal_force_total / L)
+    pull_speed = p.rate / _spring(r)
     first = int(np.flatnonzero(speed > JUMP_SPEED * pull_speed)[0])
     assert p.value == pytest.approx(p.force[: first + 1].max())
     assert p.normal_force_at_value == p.normal_force[int(np.argmax(p.force[: first + 1]))]

@@ -7,6 +7,7 @@ import pytest
 
 import leafgrip.validation.run as validate
 from leafgrip.cli import main
+from leafgrip.validation.metrics import extrapolate
 
 TINY = """
 [study]
@@ -122,9 +123,9 @@ def test_extrapolation_recovers_the_limit_and_reports_its_order():
     elements = [40, 80, 160]
     for order in (1.2, 1.7, 2.0, 3.0):
         values = [9.0 + 5.0 * (1.0 / n) ** order for n in elements]
-        limit, used = validate._extrapolate(values, elements)
+        limit, used = extrapolate(values, elements)
         assert limit == pytest.approx(9.0, rel=1e-12) and used == pytest.approx(order, rel=1e-9)
     # differences that change sign say nothing of an order: second order from the finest two
-    limit, used = validate._extrapolate([9.5, 8.9, 9.1], elements)
+    limit, used = extrapolate([9.5, 8.9, 9.1], elements)
     assert used == 2.0 and limit == pytest.approx(9.1 + 0.2 / 3.0)
-    assert validate._extrapolate([7.0], [40]) == (7.0, None)
+    assert extrapolate([7.0], [40]) == (7.0, None)

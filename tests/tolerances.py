@@ -71,10 +71,10 @@ SIM_HELD_POSE_L = 1e-6
 SIM_FRICTION_SCALING = 0.03
 """F_z(mu) / F_z(mu / 2) may differ from 2 by this (friction is Coulomb, regularised)."""
 SIM_SLIDING_FORCE_REL = 0.03
-"""The simulated sliding force F_z against Coulomb's mu N_total, N of the grip or N measured while
-it slides (default circle, measured 0.985 at 40 elements, 0.982 at 160, N unchanged while sliding:
-MuJoCo's regularised cone saturates just below mu N, and the spring-mass pull oscillates by +-6%
-around its mean while sliding)."""
+"""The simulated F_z against Coulomb's mu N_total, N of the grip or N measured where F_z was read
+(default circle at 40 elements, with the model's constants recomputed after the object's armature
+is removed: it holds until 1.011 mu N (mu 0.5) and 1.015 mu N (mu 0.25), then slips at once at over
+360 times the spring's speed; before that fix it crept and slid steadily at 0.985-0.993 mu N)."""
 
 # Analytic grip condition (issue 5).
 GRIP_BALANCE = 1e-6

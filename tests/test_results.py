@@ -1,0 +1,163 @@
+"""Typed results: frozen, read-only arrays, enums, and report.json as a documented view of one typed
+case result (every key it writes is in docs/report-schema.md)."""
+
+import dataclasses
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from leafgrip.analytic import (
+    Arrangement,
+    GripperConfig,
+    Model,
+    ParameterError,
+    PulloutCurve,
+    PulloutOutcome,
+    bend_lines,
+    fit_ellipse,
+    solve_grip,
+)
+from leafgrip.analytic.catalogue import default_finger, default_gripper
+from leafgrip.analytic.grip import GripSettings
+from leafgrip.analytic.rollover import RolloverCheck
+from leafgrip.analytic.strength import bend_line_strength
+from leafgrip.sim.results import Contacts, GripResult, PullOutcome, PullTest
+from leafgrip.sim.settings import SimSettings
+from leafgrip.validation.results import (
+    METRICS,
+    REPORT_SCHEMA,
+    AnalyticSide,
+    CaseResult,
+    HolderForce,
+    Metric,
+    SimulationSide,
+    StudyReport,
+)
+from leafgrip.validation.views import markdown, report_json, table
+
+SCHEMA_DOC = (Path(__file__).resolve().parents[1] / "docs" / "report-schema.md").read_text()
+
+
+def _pull(direction, outcome):
+    t = np.linspace(0.0, 1.0, 5)
+    return PullTest(direction, t, 2.0 * t, 1e-3 * t, 2.0, outcome, "test", 1.0,
+                    np.full(5, 4.0) if direction == "+z" else None, 4.0 if direction == "+z" else None)
+
+
+def _case_result() -> CaseResult:
+    curve = PulloutCurve(np.array([0.0, 1e-3]), np.array([1.0, 2.0]), np.zeros(2), np.full(2, 4.0), 0.5,
+                         PulloutOutcome.BASE, "the object reached the base supports")
+    side = dict(normal_force_total=(4.0, 4.1), normal_force_extrapolated=4.13, order=2.0,
+                contact_lengths=((0.01, 0.01), (0.011, 0.011)), contact_lengths_extrapolated=(0.0113, 0.0113),
+                drive_force=(-30.0, -30.1), object_pose=((0.04, 0.0, 0.0), (0.04, 0.0, 0.0)), holding_force_z=2.06)
+    cfg = default_gripper()
+    upper, _ = bend_lines(cfg)
+    metric = Metric(0.01, 0.05, True, "sim 40 vs analytic 40", details={"sim": 1.0, "analytic": 0.99})
+    return CaseResult(
+        case="synthetic", preload=-5e-4, folder="synthetic/preload-m0.5000mm", shape="triangle", pose="held",
+        friction=0.5, strip="steel", object={"fit_contact_length": 0.02, "vertices": [[0, 0], [1, 0], [0, 1]]},
+        analytic=AnalyticSide(elements=(40, 80), **side, pullout=curve, kkt_residual=(1e-9, 1e-9)),
+        simulation=SimulationSide(elements=(40, 80), **side, reported_elements=40, holding_force_z_reported=2.0,
+                                  pullout_force_x=2.0, pull_z=_pull("+z", PullOutcome.SLID),
+                                  pull_x=_pull("-x", PullOutcome.STILL_HELD), diagnostics={"steps": 10}),
+        drive_force_cross_check={"analytic": -30.0, "simulation": -30.1, "rel": 0.003},
+        strength={"load_upper": bend_line_strength(upper, 2e9)},
+        metrics={name: metric for name in METRICS},
+        holder=HolderForce((1.0, 0.0, 0.0), (1.1, 0.0, 0.0), 0.25, 0.27),
+        rollover=(RolloverCheck(np.zeros(2), 0.0, 0.01, 0.2, 1.2, 1.0, 0.0, [], True), None),
+        files=("grip.png",), wall_s=1.0,
+    )
+
+
+def _json_keys(value, prefix=""):
+    """Every key of a JSON object, recursively (lists of objects looked into)."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            yield k
+            yield from _json_keys(v)
+    elif isinstance(value, list):
+        for v in value:
+            yield from _json_keys(v)
+
+
+def test_every_key_report_json_writes_is_documented():
+    report = StudyReport({"source": "synthetic", "targets": {}, "cases": []}, {"python": "3"}, {"elements": 40},
+                         (_case_result(), CaseResult("broken", -5e-4, "broken/x", error="ConvergenceError: no")))
+    data = json.loads(report_json(report))
+    assert data["schema"] == REPORT_SCHEMA and data["pass"] is False
+    documented = set(re.findall(r"`([a-z_A-Z0-9]+)`", SCHEMA_DOC))
+    skip = {"steps", "python", "elements", "source", "targets", "cases", "fit_contact_length"}  # the test's inputs
+    missing = {k for k in _json_keys(data) if k not in documented} - skip
+    assert not missing, f"report.json keys not in docs/report-schema.md: {sorted(missing)}"
+
+
+def test_table_summary_and_json_are_views_of_the_same_result():
+    r = _case_result()
+    report = StudyReport({"source": "synthetic"}, {}, {}, (r,))
+    rows = table(report.results)
+    assert rows[2].startswith("synthetic") and rows[2].rstrip().endswith("yes")
+    assert "non-rollover (thesis eq. 33): analytic margin +1 N (holds)" in "\n".join(rows)
+    md = markdown(report)
+    assert "| holding_force_z | +1.00% | 5% | yes |" in md and "grip.png" in md
+    data = json.loads(report_json(report))["results"][0]
+    assert data["metrics"]["holding_force_z"] == {"value": 0.01, "target": 0.05, "pass": True,
+                                                  "at": "sim 40 vs analytic 40", "sim": 1.0, "analytic": 0.99}
+    assert data["simulation"]["pull_x"]["outcome"] == "still held" and data["analytic"]["pullout"]["outcome"] == "base"
+
+
+def test_results_are_frozen_and_their_arrays_read_only():
+    r = _case_result()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        r.preload = 0.0  # type: ignore[misc]
+    with pytest.raises(TypeError):
+        r.metrics["shape_L"] = None  # type: ignore[index]
+    with pytest.raises(ValueError, match="read-only"):
+        r.simulation.pull_z.force[0] = 1.0
+    with pytest.raises(ValueError, match="read-only"):
+        r.analytic.pullout.displacement[0] = 1.0
+    c = Contacts(np.zeros(1, dtype=int), np.zeros(1), np.zeros((1, 3)), np.zeros((1, 3)), np.ones(1), np.zeros(1),
+                 np.zeros(1))
+    line = np.zeros((3, 2))
+    g = GripResult(default_gripper(), SimSettings(), 0.0, 0.015, (line, line), (np.zeros(3), np.zeros(3)), -30.0, c,
+                   diagnostics={"steps": 1})
+    with pytest.raises(ValueError, match="read-only"):
+        g.centerlines[0][0, 0] = 1.0
+    line[0, 0] = 1.0  # whoever made the array keeps a writeable one
+    with pytest.raises(TypeError):
+        g.diagnostics["steps"] = 2  # type: ignore[index]
+    assert g.contact_length == 0.0 and g.holding_force_z is None  # no object, no contact, no pull
+
+
+def test_analytic_results_hold_their_contact_measure_and_are_frozen():
+    cfg = default_gripper()
+    upper, lower = bend_lines(cfg)
+    fit = fit_ellipse(upper, lower, shape="circle")
+    assert fit.contact_length == fit.contact.contact_length and fit.delta_c == fit.contact.delta_c
+    grip = solve_grip(cfg, fit.ellipse, -5e-4, settings=GripSettings(elements=20))
+    assert grip.contact_lengths == grip.contact.contact_lengths
+    with pytest.raises(ValueError, match="read-only"):
+        grip.fingers[0].points[0, 0] = 1.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        grip.normal_force_total = 0.0  # type: ignore[misc]
+
+
+def test_models_and_arrangements_are_enums_that_read_as_their_text():
+    cfg = GripperConfig("clamped-pinned", 0.01, 0.015, default_finger())
+    assert cfg.model is Model.CLAMPED_PINNED and cfg.model == "clamped-pinned" and f"{cfg.model}" == "clamped-pinned"
+    assert cfg.arrangement is Arrangement.SYMMETRIC and json.dumps(cfg.arrangement) == '"symmetric"'
+    with pytest.raises(ParameterError, match="arrangement.*one of \\('symmetric', 'transposed', 'custom'\\)"):
+        GripperConfig("clamped-pinned", 0.01, 0.015, default_finger(), arrangement="mirrored")
+    with pytest.raises(ParameterError, match="model"):
+        GripperConfig("pinned", 0.01, 0.015, default_finger())
+
+
+def test_outcomes_say_whether_the_object_left():
+    assert {o for o in PullOutcome if o.left_grip} == {PullOutcome.SLID, PullOutcome.STICK_SLIP,
+                                                       PullOutcome.PASSED_BASE, PullOutcome.RELEASED}
+    assert {o for o in PulloutOutcome if o.came_out} == {PulloutOutcome.PATH_END, PulloutOutcome.RELEASED}
+    assert {o for o in PulloutOutcome if o.jammed} == {PulloutOutcome.BASE, PulloutOutcome.JUMP}
+    with pytest.raises(ValueError):
+        PulloutCurve(np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1), 0.5, "gave up")

@@ -1,0 +1,159 @@
+"""The metric policy of a validation: how the simulated and the analytic grip of a case are
+compared (which resolutions, extrapolated or not, when a pull-out counts as compared), and against
+which target. Pure functions of the solvers' results: ``Metric`` values, no files."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..analytic.grip import GripPrediction
+from ..analytic.pullout import PulloutCurve
+from ..sim.results import GripResult
+from .results import Metric
+from .study import Study, Targets
+
+NEGLIGIBLE_PULLOUT_MU_N = 0.01
+"""Both pull-out peaks below this fraction of mu N: the fingers push the object out by themselves,
+F_x = 0 in both (relative differences of two near-zero forces mean nothing)."""
+
+
+def rel(a, b) -> float | None:
+    """a / b - 1 (None when either is missing; inf for a nonzero a against b = 0)."""
+    if a is None or b is None:
+        return None
+    return float(a) / float(b) - 1.0 if b != 0 else (0.0 if a == 0 else float("inf"))
+
+
+def extrapolate(values, elements) -> tuple[float, float | None]:
+    """Richardson extrapolation of a discretised quantity to infinitely many elements, and the order
+    used: with three or more resolutions refined by a constant ratio, the order observed on the
+    finest three (when the differences keep their sign and the order lies in [0.5, 4]), else order
+    2 from the finest two; one resolution gives its value (order None)."""
+    v = [float(x) for x in values]
+    if len(v) < 2:
+        return v[-1], None
+    r = elements[-1] / elements[-2]
+    order = 2.0
+    if len(v) >= 3 and abs(elements[-2] / elements[-3] - r) < 1e-9:
+        d1, d2 = v[-2] - v[-3], v[-1] - v[-2]
+        if d1 != 0.0 and d2 != 0.0 and (d1 > 0) == (d2 > 0):
+            p = math.log(d1 / d2) / math.log(r)
+            if 0.5 <= p <= 4.0:
+                order = p
+    return v[-1] + (v[-1] - v[-2]) / (r**order - 1.0), order
+
+
+def centerline_distance(sim: GripResult, grip: GripPrediction) -> float:
+    """Largest distance (m) between the simulated centrelines and the analytic ones at the same s."""
+    out = 0.0
+    for pts, s, f in zip(sim.centerlines, sim.arc_lengths, grip.fingers):
+        x = np.interp(s, f.s, f.points[:, 0])
+        y = np.interp(s, f.s, f.points[:, 1])
+        out = max(out, float(np.max(np.hypot(pts[:, 0] - x, pts[:, 1] - y))))
+    return out
+
+
+def compare(value: float | None, target: float, at: str, note: str = "", **details) -> Metric:
+    """A metric that passes when ``value`` is a finite number within +-``target``."""
+    ok = value is not None and math.isfinite(value) and abs(value) <= target
+    return Metric(value, target, bool(ok), at, note, details)
+
+
+def holding_force_metric(finest: GripResult, mu: float, n_sim: float, n_an: float, elements: int,
+                         target: float) -> Metric:
+    """F_z: the finest simulation's z-pull force carried by Coulomb's law to the extrapolated N
+    (F_z * N_extrapolated / N_finest) against mu N of the extrapolated analytic grip. Details: the
+    sliding force against mu N of the grip (sliding_ratio) and against mu N where it was read
+    (coulomb_ratio; normal_force_change, how far N had moved from the grip's)."""
+    fz_an = mu * n_an
+    sliding_ratio = fz_sim = coulomb_ratio = normal_change = None
+    pz = finest.pull_z
+    if pz is not None and pz.left_grip and finest.normal_force_total > 0:
+        sliding_ratio = pz.value / (mu * finest.normal_force_total)
+        fz_sim = pz.value * n_sim / finest.normal_force_total
+        if pz.normal_force_at_value:  # Coulomb's law in MuJoCo, apart from the change of N during the pull
+            coulomb_ratio = pz.value / (mu * pz.normal_force_at_value)
+            normal_change = pz.normal_force_at_value / finest.normal_force_total - 1.0
+    ratio = "n/a" if sliding_ratio is None else f"{sliding_ratio:.3f}"
+    return compare(
+        rel(fz_sim, fz_an), target,
+        f"sim {elements} (z pull, sliding force / (mu N) = {ratio}) times extrapolated N, "
+        "vs mu N analytic extrapolated",
+        sim=fz_sim, analytic=fz_an, sliding_ratio=sliding_ratio, coulomb_ratio=coulomb_ratio,
+        normal_force_change=normal_change, criterion=pz.criterion if pz else None,
+        outcome=pz.outcome.value if pz else None,
+    )
+
+
+def pull_curves(sim: GripResult, pull_an: PulloutCurve) -> dict:
+    """Both pull-out curves at the analytic steps past the start that the simulated pull reached
+    (the simulated force interpolated at the analytic displacement): how far apart the curves are
+    where both followed the object, whether or not it came out."""
+    out: dict[str, list[float]] = {"displacement": [], "sim": [], "analytic": [], "rel": []}
+    p = sim.pull_x
+    if p is None or len(p.displacement) < 2:
+        return out
+    reach = float(np.max(p.displacement))
+    order = np.argsort(p.displacement, kind="stable")
+    for u, fa in zip(pull_an.displacement, pull_an.force):
+        if 0.0 < u <= reach and fa > 0.0:
+            fs = float(np.interp(u, p.displacement[order], p.force[order]))
+            out["displacement"].append(float(u))
+            out["sim"].append(fs)
+            out["analytic"].append(float(fa))
+            out["rel"].append(fs / float(fa) - 1.0)
+    return out
+
+
+def pullout_metric(sim: GripResult, pull_an: PulloutCurve, mu_n: float, targets: Targets, study: Study) -> Metric:
+    """F_x is a number to compare only when both say the object came out; an object that neither can
+    pull through the base opening agrees in kind, and its "peak" is just where each stopped. An object
+    that the fingers push out by themselves (both peaks below NEGLIGIBLE_PULLOUT_MU_N of mu N) has
+    F_x = 0 in both. A jam is an analytic curve that ends at the base or in a jump. An analytic curve
+    whose solver gave up is a failure, never an agreement, however high its force had climbed: a
+    solver that stops proves nothing about the object."""
+    sim_out = sim.pull_x is not None and sim.pull_x.left_grip
+    an_out = pull_an.outcome.came_out
+    note = f"sim: {sim.pull_x.criterion if sim.pull_x else 'no pull'}; analytic: {pull_an.outcome}" + (
+        f" ({pull_an.reason})" if pull_an.reason else ""
+    )
+    f = pull_an.force
+    curve = pull_curves(sim, pull_an)
+    curve_note = (
+        "; the curves at equal displacement, sim / analytic - 1: "
+        + ", ".join(f"{r:+.0%} at {1e3 * u:.3g} mm" for u, r in zip(curve["displacement"], curve["rel"]))
+        if curve["displacement"]
+        else ""
+    )
+    at = f"sim {study.elements} vs analytic {study.analytic_elements[0]}"
+    details = {"sim": sim.pullout_force_x, "analytic": pull_an.peak,
+               "sim_outcome": sim.pull_x.outcome.value if sim.pull_x else None,
+               "analytic_outcome": pull_an.outcome.value, "curves": curve}
+    target = targets.pullout_force_rel
+    if not an_out and not pull_an.outcome.jammed:
+        climbed = (
+            f" after its force had climbed to {pull_an.peak:.3g} N ({pull_an.peak / f[0]:.3g} times its "
+            "start; a jam is likely, not shown)"
+            if len(f) >= 2 and f[0] > 0
+            else ""
+        )
+        return Metric(None, target, False, at,
+                      note + f"; not compared: the analytic pull-out failed{climbed}, and a failed solver "
+                      "counts as a miss, never as agreement" + curve_note, details)
+    value: float | None
+    if sim_out and an_out and max(sim.pullout_force_x or 0.0, pull_an.peak) <= NEGLIGIBLE_PULLOUT_MU_N * mu_n:
+        value, ok = None, True
+        note += "; both near 0 (below 1% of mu N): the fingers push the object out, it needs no pull"
+    elif sim_out and an_out:
+        value = rel(sim.pullout_force_x, pull_an.peak)
+        ok = value is not None and abs(value) <= target
+    else:
+        value, ok = None, sim_out == an_out
+        note += "; not compared: " + (
+            "both keep the object (it cannot leave through the base opening)"
+            if ok
+            else "one solver lets the object out, the other does not"
+        )
+    return Metric(value, target, bool(ok), at, note + curve_note, details)

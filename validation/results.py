@@ -1,0 +1,240 @@
+"""The typed result of a validation: ``CaseResult`` per case and preload, ``StudyReport`` for a
+study. report.json (``StudyReport.to_json``, schema ``REPORT_SCHEMA``, documented in
+docs/report-schema.md), summary.md and the terminal table (``validation.views``) are views of it.
+
+SI units throughout (m, N, rad, s); relative differences are sim / analytic - 1."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+from ..analytic.pullout import PulloutCurve
+from ..analytic.rollover import RolloverCheck
+from ..analytic.strength import StrengthCheck
+from ..sim.results import PullTest
+
+REPORT_SCHEMA = "leafgrip-report/2"
+"""The version of report.json's layout: raised whenever a key changes meaning, moves or goes."""
+
+METRICS = ("shape_L", "contact_length_upper", "contact_length_lower", "normal_force_total", "holding_force_z",
+           "pullout_force_x")
+"""The metrics of every case, in the order of the table."""
+
+
+def _frozen_map(value) -> MappingProxyType:
+    return MappingProxyType(dict(value or {}))
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One comparison: ``value`` (sim / analytic - 1, or the shape distance in L; None when not
+    compared), its ``target`` (the largest |value| that passes), ``passed``, ``at`` (the
+    resolutions compared), ``note`` (why it was or was not compared) and ``details`` (the numbers
+    behind it, by name: docs/report-schema.md lists them per metric)."""
+
+    value: float | None
+    target: float
+    passed: bool
+    at: str
+    note: str = ""
+    details: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self):
+        object.__setattr__(self, "details", _frozen_map(self.details))
+
+    def to_json(self) -> dict:
+        out = {"value": self.value, "target": self.target, "pass": self.passed, "at": self.at}
+        if self.note:
+            out["note"] = self.note
+        return {**out, **self.details}
+
+
+@dataclass(frozen=True)
+class SolverSide:
+    """One solver's grips of a case over its resolutions (``elements`` per finger): the total normal
+    force (N) at each and extrapolated (Richardson, with the ``order`` observed; None: one
+    resolution), the (upper, lower) contact lengths (m) at each and extrapolated, the drive force
+    (N), the object's pose (x, y, angle), and F_z (N) as this side reports it."""
+
+    elements: tuple[int, ...]
+    normal_force_total: tuple[float, ...]
+    normal_force_extrapolated: float
+    order: float | None
+    contact_lengths: tuple[tuple[float, float], ...]
+    contact_lengths_extrapolated: tuple[float, float]
+    drive_force: tuple[float, ...]
+    object_pose: tuple[tuple[float, float, float], ...]
+    holding_force_z: float | None
+
+    def to_json(self) -> dict:
+        return {
+            "elements": list(self.elements),
+            "normal_force_total": list(self.normal_force_total),
+            "normal_force_extrapolated": self.normal_force_extrapolated,
+            "order": self.order,
+            "contact_lengths": [list(c) for c in self.contact_lengths],
+            "contact_lengths_extrapolated": list(self.contact_lengths_extrapolated),
+            "drive_force": list(self.drive_force),
+            "object_pose": [list(p) for p in self.object_pose],
+            "holding_force_z": self.holding_force_z,
+        }
+
+
+@dataclass(frozen=True)
+class AnalyticSide(SolverSide):
+    """The analytic side: F_z = mu N extrapolated; the pull-out curve at the coarsest resolution;
+    each grip's KKT residual."""
+
+    pullout: PulloutCurve
+    kkt_residual: tuple[float, ...]
+
+    def to_json(self) -> dict:
+        return {**super().to_json(), "pullout": self.pullout.to_dict(), "kkt_residual": list(self.kkt_residual)}
+
+
+@dataclass(frozen=True)
+class SimulationSide(SolverSide):
+    """The MuJoCo side: F_z of the finest run's z pull (``pull_z``); the reported run (the first,
+    ``reported_elements``) with both pulls: its F_z (``holding_force_z_reported``), its -x pull
+    (``pull_x``, peak ``pullout_force_x``) and its diagnostics."""
+
+    reported_elements: int
+    holding_force_z_reported: float | None
+    pullout_force_x: float | None
+    pull_z: PullTest | None
+    pull_x: PullTest | None
+    diagnostics: Mapping[str, Any]
+
+    def __post_init__(self):
+        object.__setattr__(self, "diagnostics", _frozen_map(self.diagnostics))
+
+    def to_json(self) -> dict:
+        return {
+            **super().to_json(),
+            "reported_elements": self.reported_elements,
+            "holding_force_z_reported": self.holding_force_z_reported,
+            "pullout_force_x": self.pullout_force_x,
+            "pull_z": None if self.pull_z is None else self.pull_z.to_dict(),
+            "pull_x": None if self.pull_x is None else self.pull_x.to_dict(),
+            "diagnostics": dict(self.diagnostics),
+        }
+
+
+@dataclass(frozen=True)
+class HolderForce:
+    """What holds an object at its pose: the holder's (Fx, Fy, Mz) on the object (N, N m) by each
+    solver, and the friction coefficient that would let the fingers' friction supply it."""
+
+    analytic: tuple[float, float, float]
+    simulation: tuple[float, float, float]
+    mu_needed_analytic: float | None
+    mu_needed_simulation: float | None
+
+    def to_json(self) -> dict:
+        return {"analytic": list(self.analytic), "simulation": list(self.simulation),
+                "mu_needed_analytic": self.mu_needed_analytic, "mu_needed_simulation": self.mu_needed_simulation}
+
+
+def _rollover_json(r: RolloverCheck | None) -> dict | None:
+    if r is None:
+        return None
+    return {"holds": bool(r.holds), "margin": r.margin, "friction_needed": r.friction_needed,
+            "friction_available": r.friction_available, "moment_about_G": r.moment_about_G,
+            "centroid": list(r.centroid)}
+
+
+@dataclass(frozen=True)
+class CaseResult:
+    """One case of a study at one preload (m): every number of the comparison, or the ``error``
+    that stopped it (then only case, preload and folder are set). ``object``: the ideal object
+    (its fit's contact length and geometry); ``strength``: the bending stress checks by name;
+    ``holder``: for an object held at its pose; ``rollover``: (analytic, simulation) non-rollover
+    checks of a triangle (thesis eq. 33); ``files``: what was written into its ``folder``."""
+
+    case: str
+    preload: float
+    folder: str = ""
+    error: str | None = None
+    shape: str = ""
+    pose: str = ""
+    friction: float = 0.0
+    strip: str = ""
+    object: Mapping[str, Any] = field(default_factory=dict)
+    analytic: AnalyticSide | None = None
+    simulation: SimulationSide | None = None
+    drive_force_cross_check: Mapping[str, Any] = field(default_factory=dict)
+    strength: Mapping[str, StrengthCheck] = field(default_factory=dict)
+    metrics: Mapping[str, Metric] = field(default_factory=dict)
+    holder: HolderForce | None = None
+    rollover: tuple[RolloverCheck | None, RolloverCheck | None] | None = None
+    files: tuple[str, ...] = ()
+    wall_s: float = 0.0
+
+    def __post_init__(self):
+        for name in ("object", "drive_force_cross_check", "strength", "metrics"):
+            object.__setattr__(self, name, _frozen_map(getattr(self, name)))
+        object.__setattr__(self, "files", tuple(self.files))
+
+    @property
+    def passed(self) -> bool:
+        """Every metric within its target (a failed case never passes)."""
+        return self.error is None and all(m.passed for m in self.metrics.values())
+
+    def to_json(self) -> dict:
+        if self.error is not None:
+            return {"case": self.case, "preload": self.preload, "folder": self.folder, "error": self.error,
+                    "metrics": {}, "pass": False, "files": list(self.files)}
+        assert self.analytic is not None and self.simulation is not None
+        out = {
+            "case": self.case,
+            "preload": self.preload,
+            "folder": self.folder,
+            "shape": self.shape,
+            "pose": self.pose,
+            "friction": self.friction,
+            "strip": self.strip,
+            "object": dict(self.object),
+            "analytic": self.analytic.to_json(),
+            "simulation": self.simulation.to_json(),
+            "drive_force_cross_check": dict(self.drive_force_cross_check),
+            "strength": {k: v.to_dict() for k, v in self.strength.items()},
+            "metrics": {k: m.to_json() for k, m in self.metrics.items()},
+            "files": list(self.files),
+            "pass": self.passed,
+            "wall_s": self.wall_s,
+        }
+        if self.holder is not None:
+            out["holder"] = self.holder.to_json()
+        if self.rollover is not None:
+            out["rollover"] = {"analytic": _rollover_json(self.rollover[0]),
+                               "simulation": _rollover_json(self.rollover[1])}
+        return out
+
+
+@dataclass(frozen=True)
+class StudyReport:
+    """A study's report: its inputs (``study``), the package versions and machine, the simulation
+    settings actually used, and a ``CaseResult`` per case and preload."""
+
+    study: Mapping[str, Any]
+    versions: Mapping[str, Any]
+    settings: Mapping[str, Any]
+    results: tuple[CaseResult, ...]
+    schema: str = REPORT_SCHEMA
+
+    def __post_init__(self):
+        for name in ("study", "versions", "settings"):
+            object.__setattr__(self, name, _frozen_map(getattr(self, name)))
+        object.__setattr__(self, "results", tuple(self.results))
+
+    @property
+    def passed(self) -> bool:
+        return all(r.passed for r in self.results)
+
+    def to_json(self) -> dict:
+        return {"schema": self.schema, "study": dict(self.study), "versions": dict(self.versions),
+                "settings": dict(self.settings), "results": [r.to_json() for r in self.results],
+                "pass": self.passed}

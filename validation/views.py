@@ -1,0 +1,150 @@
+"""Views of a validation's typed result: the terminal table, summary.md and report.json's text.
+Each reads ``CaseResult`` / ``StudyReport`` and computes nothing of its own."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+
+import numpy as np
+
+from .results import CaseResult, Metric, StudyReport
+
+
+def _pct(v: float | None) -> str:
+    return "n/a" if v is None else f"{100 * v:+.2f}%"
+
+
+def table(results: Sequence[CaseResult]) -> list[str]:
+    """The terminal table: one row per case and preload, relative differences sim vs analytic."""
+    head = (f"{'case':32s} {'preload':>8s} {'shape':>9s} {'contact up':>11s} {'contact lo':>11s} "
+            f"{'N_total':>9s} {'F_z':>9s} {'F_x':>9s}  ok")
+    rows = [head, "-" * len(head)]
+    for r in results:
+        if r.error is not None:
+            rows.append(f"{r.case:32s} {1e3 * r.preload:+7.2f}m  failed: {r.error}")
+            continue
+        m = r.metrics
+
+        def mark(k: str) -> str:
+            return " " if m[k].passed else "*"
+
+        shape = m["shape_L"].value
+        rows.append(
+            f"{r.case:32s} {1e3 * r.preload:+7.2f}m "
+            f"{'n/a' if shape is None else f'{100 * shape:8.3f}%'}{mark('shape_L')}"
+            f"{_pct(m['contact_length_upper'].value):>10s}{mark('contact_length_upper')}"
+            f"{_pct(m['contact_length_lower'].value):>10s}{mark('contact_length_lower')}"
+            f"{_pct(m['normal_force_total'].value):>8s}{mark('normal_force_total')}"
+            f"{_pct(m['holding_force_z'].value):>8s}{mark('holding_force_z')}"
+            f"{_pct(m['pullout_force_x'].value):>8s}{mark('pullout_force_x')}"
+            f"  {'yes' if r.passed else 'NO'}"
+        )
+    rows.append("(* outside its target; shape in % of L; the rest sim / analytic - 1)")
+    rows += [line for r in results for line in held_lines(r)]
+    return rows
+
+
+def held_lines(r: CaseResult) -> list[str]:
+    """What a held object needs from its holder, and the triangle's non-rollover check (eq. 33)."""
+    out = []
+    h = r.holder
+    if h is not None and h.mu_needed_analytic is not None and h.mu_needed_simulation is not None:
+        out.append(
+            f"{r.case}: held at its pose; the holder pushes ({h.analytic[0]:+.3g}, {h.analytic[1]:+.3g}) N "
+            f"analytic, ({h.simulation[0]:+.3g}, {h.simulation[1]:+.3g}) N sim: friction alone holds it "
+            f"only for mu >= {h.mu_needed_analytic:.3f} / {h.mu_needed_simulation:.3f} "
+            f"(case mu {r.friction:g})"
+        )
+    if r.rollover is not None:
+        parts = [
+            f"{who} margin {v.margin:+.3g} N ({'holds' if v.holds else 'ROLLS'})"
+            for who, v in zip(("analytic", "sim"), r.rollover)
+            if v is not None
+        ]
+        out.append(f"{r.case}: non-rollover (thesis eq. 33): " + ("; ".join(parts) if parts else "no load"))
+    return out
+
+
+def fz_line(m: Metric, elements: int) -> str:
+    """How the simulated F_z came about: the z pull's criterion, the force against mu N of the grip,
+    and against mu N where it was read (the pull drags the fingers along z, which changes N)."""
+    d = m.details
+    if d.get("sliding_ratio") is None:
+        return f"F_z: MuJoCo ({elements} elements): {d.get('criterion') or 'no z pull'}."
+    line = f"F_z: MuJoCo ({elements} elements), {d['criterion']}: {d['sliding_ratio']:.3f} mu N of the grip"
+    if d.get("coulomb_ratio") is not None:
+        line += (
+            f"; N there was {d['normal_force_change']:+.1%} off the grip's, so the force is "
+            f"{d['coulomb_ratio']:.3f} mu N at that moment"
+        )
+    return line + "."
+
+
+READING_GUIDE = (
+    "How to read it: each row compares the MuJoCo grip with the analytic prediction of the same grip "
+    "(same stroke, the object's pose found by both). Shape compares the finest runs of both; contact "
+    "lengths and N_total compare both sides extrapolated to infinitely many elements (Richardson, the "
+    "order observed over the resolutions). F_z is the finest simulation run's sliding force along z, "
+    "carried to the extrapolated N by Coulomb's law, against mu N of the extrapolated analytic grip; F_x "
+    "compares the pull-outs of the reported (coarsest) runs, and only where both let the object out. "
+    "Plots and the clip of each run are in its folder."
+)
+
+
+def markdown(report: StudyReport) -> str:
+    """summary.md: the table, then per case its metrics, the numbers behind them and its plots."""
+    lines = [
+        "# leafgrip validation report",
+        "",
+        f"Study: `{report.study['source']}`; {len(report.results)} runs; "
+        f"all within targets: **{'yes' if report.passed else 'no'}**.",
+        "",
+        READING_GUIDE,
+        "",
+        "```",
+        *table(report.results),
+        "```",
+        "",
+    ]
+    for r in report.results:
+        title = f"## {r.case}, preload {1e3 * r.preload:+.3f} mm"
+        if r.error is not None:
+            lines += [title, "", f"Failed: {r.error}", ""]
+            continue
+        assert r.analytic is not None and r.simulation is not None
+        lines += [title, "", "| metric | sim vs analytic | target | within |", "|---|---|---|---|"]
+        for k, m in r.metrics.items():
+            v = "n/a" if m.value is None else (f"{100 * m.value:.3f}% of L" if k == "shape_L" else _pct(m.value))
+            lines.append(f"| {k} | {v} | {100 * m.target:g}% | {'yes' if m.passed else 'no'} |")
+        a, s = r.analytic, r.simulation
+        lines += [
+            "",
+            f"N_total analytic {', '.join(f'{v:.4g}' for v in a.normal_force_total)} N at "
+            f"{list(a.elements)} elements (extrapolated {a.normal_force_extrapolated:.4g} N); MuJoCo "
+            f"{', '.join(f'{v:.4g}' for v in s.normal_force_total)} N at {list(s.elements)} elements.",
+            fz_line(r.metrics["holding_force_z"], s.elements[-1]),
+            f"Pull-out: {r.metrics['pullout_force_x'].note}.",
+            *[f"{line}." for line in held_lines(r)],
+            "Strength: "
+            + ", ".join(f"{k} {v.max_stress / 1e6:.0f} MPa (margin {v.margin:.2f})" for k, v in r.strength.items())
+            + ".",
+            "",
+            f"![grip]({r.folder}/grip.png) ![contact force]({r.folder}/contact_force.png)",
+            f"![pull-out]({r.folder}/pullout.png) ![convergence]({r.folder}/convergence.png)",
+            "",
+        ]
+    return "\n".join(lines)
+
+
+def _json_default(o):
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    raise TypeError(type(o).__name__)
+
+
+def report_json(report: StudyReport) -> str:
+    """report.json's text (schema ``report.schema``, docs/report-schema.md)."""
+    return json.dumps(report.to_json(), indent=2, default=_json_default)
