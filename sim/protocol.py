@@ -112,11 +112,15 @@ def simulate_grip(
     diag["settle_time_placed"] = sim.settle("object placement settle")
     sim.ramp_drive(grip_stroke, settings.ramp_time, "grip ramp")
     diag["settle_time_grip"] = sim.settle("grip settle")
+    # the armature only kept the object from chattering while it found its pose: the grip is
+    # measured, and pulled, with the object's own inertia and the model's constants for it
+    sim.set_object_armature(0.0)
+    sim.drag = sim.finger_drag + sim.object_drag
+    diag["settle_time_own_inertia"] = sim.settle("grip settle at the object's own inertia")
     result = _measure(sim, config, settings, preload, diag)
     _check_grip(sim, config, result, grip_stroke)
     if wanted and result.normal_force_total > 0.0:
         sim.set_friction(True)
-        sim.set_object_armature(0.0)
         sim.drag = sim.finger_drag.copy()
         state = sim.snapshot()
         if "z" in wanted:

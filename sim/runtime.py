@@ -76,8 +76,8 @@ class GripperSim:
             self.object_dofs = self.named.body_dofs(self.gm.object_body)
             b = m.body(self.gm.object_body).id
             arm = m.dof_armature[self.object_dofs]
-            own = np.array([m.body_mass[b]] * 3 + [inertia_about_z(m, b)])
-            self.object_drag[self.object_dofs] = g * (own + arm)
+            self.object_own_inertia = np.array([m.body_mass[b]] * 3 + [inertia_about_z(m, b)])
+            self.object_drag[self.object_dofs] = g * (self.object_own_inertia + arm)
         self.drag = self.finger_drag.copy()
         self.held = False
 
@@ -132,9 +132,10 @@ class GripperSim:
     def set_object_armature(self, armature) -> None:
         """The object's dof armature (kg, kg m^2 for yaw; 0: its own inertia only), with the model's
         constants that depend on it (the inverse weights that scale constraint softness) computed
-        anew, on a scratch MjData so that the state is untouched."""
+        anew, on a scratch MjData so that the state is untouched, and its settling drag to match."""
         self.m.dof_armature[self.object_dofs] = armature
         mujoco.mj_setConst(self.m, mujoco.MjData(self.m))
+        self.object_drag[self.object_dofs] = self.settings.drag * (self.object_own_inertia + armature)
 
     def snapshot(self) -> Snapshot:
         """The state now, with every model field the protocol changes (PROTOCOL_MODEL_FIELDS)."""
