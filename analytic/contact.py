@@ -506,6 +506,26 @@ class HasContact:
         return float("inf") if self.contact is None else self.contact.min_clearance
 
 
+class FittedContact(HasContact):
+    """A fit's contact: its ``ContactMeasure`` and the tolerances it was measured with; the fit's
+    arrays are read-only."""
+
+    contact: ContactMeasure
+
+    def __post_init__(self):
+        freeze_arrays(self)
+
+    @property
+    def delta_c(self) -> float:
+        """Contact tolerance (length)."""
+        return self.contact.delta_c
+
+    @property
+    def delta_p(self) -> float:
+        """Penetration tolerance (length)."""
+        return self.contact.delta_p
+
+
 def contact_on_surface(surface: Surface, d: np.ndarray, delta_c: float):
     """Contact length and intervals of one surface whose samples are at signed distances ``d``."""
     g = delta_c - np.abs(d)

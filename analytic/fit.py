@@ -22,7 +22,7 @@ from scipy.optimize import least_squares, minimize
 from .contact import (
     ContactMeasure,
     Ellipse,
-    HasContact,
+    FittedContact,
     Surface,
     check_zone,
     ellipse_signed_distance,
@@ -34,7 +34,6 @@ from .contact import (
     zone_closure,
 )
 from .errors import ParameterError
-from .frozen import freeze_arrays
 
 METHODS = ("max-contact", "thesis")
 SHAPES = ("ellipse", "circle")
@@ -43,7 +42,7 @@ RATIO_RANGE = (0.1, 10.0)
 
 
 @dataclass(frozen=True)
-class EllipseFit(HasContact):
+class EllipseFit(FittedContact):
     """A fitted ellipse (circle: equal semi-axes) and its contact with the fingers.
 
     center (x, y), semi_axes (a, b) (a along ``angle``), angle (rad), contact: the
@@ -62,17 +61,6 @@ class EllipseFit(HasContact):
     shape: str
     symmetric: bool
     history: list = field(default_factory=list, repr=False)
-
-    def __post_init__(self):
-        freeze_arrays(self)
-
-    @property
-    def delta_c(self) -> float:
-        return self.contact.delta_c
-
-    @property
-    def delta_p(self) -> float:
-        return self.contact.delta_p
 
     @property
     def ellipse(self) -> Ellipse:

@@ -25,7 +25,7 @@ import numpy as np
 
 from .contact import (
     ContactMeasure,
-    HasContact,
+    FittedContact,
     Polygon,
     check_zone,
     finger_surfaces,
@@ -34,7 +34,6 @@ from .contact import (
     tolerances,
 )
 from .errors import ParameterError, require_finite
-from .frozen import freeze_arrays
 from .rod import BendLine
 
 GRIPS = ("transposed", "symmetric", "parallel")
@@ -44,7 +43,7 @@ APPROACHES = ("segments", "range")
 
 
 @dataclass(frozen=True)
-class RectangleFit(HasContact):
+class RectangleFit(FittedContact):
     """A fitted rectangle and its contact with the fingers.
 
     corners: (4, 2), counter-clockwise from the upper side's first end. center, width (along the
@@ -67,17 +66,6 @@ class RectangleFit(HasContact):
     grip: str
     approach: str
     history: list = field(default_factory=list, repr=False)
-
-    def __post_init__(self):
-        freeze_arrays(self)
-
-    @property
-    def delta_c(self) -> float:
-        return self.contact.delta_c
-
-    @property
-    def delta_p(self) -> float:
-        return self.contact.delta_p
 
     @property
     def boundary(self) -> np.ndarray:
@@ -284,7 +272,7 @@ def fit_rectangle(upper: BendLine, lower: BendLine, grip: str = "transposed", ap
 
 
 @dataclass(frozen=True)
-class TriangleFit(HasContact):
+class TriangleFit(FittedContact):
     """A fitted triangle: vertices (3, 2) (V0 where the lines L1 and L2 meet, V1 on L1, V2 on L2;
     read-only), centroid (eq. 32), contact: the ``ContactMeasure`` (contact_length, contact_lengths
     (upper, lower), contact_intervals, min_clearance, delta_c, delta_p read it), slopes (L1, L2 and
@@ -297,17 +285,6 @@ class TriangleFit(HasContact):
     slopes: dict
     segments: tuple[int, int]
     history: list = field(default_factory=list, repr=False)
-
-    def __post_init__(self):
-        freeze_arrays(self)
-
-    @property
-    def delta_c(self) -> float:
-        return self.contact.delta_c
-
-    @property
-    def delta_p(self) -> float:
-        return self.contact.delta_p
 
     shape = "triangle"
 

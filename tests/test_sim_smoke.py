@@ -100,3 +100,36 @@ def test_reinforced_cells_are_stiffer_by_the_harmonic_factor():
     expected = np.where((np.arange(1, n + 1) > 6) & (np.arange(1, n + 1) <= 12), 10.0, 1.0)
     np.testing.assert_allclose(ratio, expected, rtol=1e-12)
     assert math.isclose(k_plain[0], 200e9 * 0.01 * 0.3e-3**3 / 12 / (2 * L / 20), rel_tol=1e-9)
+
+
+def test_restore_puts_back_every_model_field_the_protocol_changes():
+    """snapshot/restore cover the state and the model fields the protocol changes (equality targets,
+    contact affinity, friction, armature and the constants derived from it): stepping on from a
+    restored snapshot repeats the first continuation exactly."""
+    from leafgrip.sim.runtime import PROTOCOL_MODEL_FIELDS
+
+    cfg = config("clamped-clamped", 0.1, math.radians(23.0))
+    obj = GraspObject(Ellipse((0.4 * L, 0.0), (0.05 * L, 0.05 * L)))
+    sim = GripperSim(build_model(cfg, obj, SimSettings(elements=12)))
+    sim.start_from(cfg, 0.5 * cfg.stroke)
+    sim.set_object_contact(True)
+    sim.step(STEPS)
+    snap = sim.snapshot()
+    fields = {name: getattr(sim.m, name).copy() for name in PROTOCOL_MODEL_FIELDS}
+    invweight = sim.m.body_invweight0.copy()
+    sim.step(STEPS)
+    after = sim.d.qpos.copy()
+    # what the protocol changes between phases
+    sim.named.set_target("drive", sim.named.target("drive") - 1e-3)
+    sim.set_friction(True)
+    sim.set_object_contact(False)
+    sim.set_object_armature(0.0)
+    assert not np.array_equal(sim.m.body_invweight0, invweight)  # mj_setConst saw the new armature
+    sim.hold_object(True)
+    sim.step(STEPS)
+    sim.restore(snap)
+    for name, value in fields.items():
+        assert np.array_equal(getattr(sim.m, name), value), name
+    assert np.array_equal(sim.m.body_invweight0, invweight) and not sim.held
+    sim.step(STEPS)
+    assert np.array_equal(sim.d.qpos, after)

@@ -169,27 +169,13 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         "pullout_force_x": pullout_metric(sim, pull_an, case.friction * fine.normal_force_total, t, study),
     }
     analytic = AnalyticSide(
-        elements=tuple(study.analytic_elements),
-        normal_force_total=tuple(g.normal_force_total for g in grips),
-        normal_force_extrapolated=n_an,
-        order=order_an,
-        contact_lengths=tuple(tuple(g.contact_lengths) for g in grips),
-        contact_lengths_extrapolated=cl_an,
-        drive_force=tuple(g.drive_force for g in grips),
-        object_pose=tuple(tuple(g.object_pose) for g in grips),
+        **_side(grips, study.analytic_elements, (n_an, order_an), cl_an),
         holding_force_z=case.friction * n_an,
         pullout=pull_an,
         kkt_residual=tuple(g.kkt_residual for g in grips),
     )
     simulation = SimulationSide(
-        elements=elements_sim,
-        normal_force_total=tuple(r.normal_force_total for r in conv),
-        normal_force_extrapolated=n_sim,
-        order=order_sim,
-        contact_lengths=tuple(tuple(r.contact_lengths) for r in conv),
-        contact_lengths_extrapolated=cl_sim,
-        drive_force=tuple(r.drive_force for r in conv),
-        object_pose=tuple(tuple(r.object_pose) for r in conv),
+        **_side(conv, elements_sim, (n_sim, order_sim), cl_sim),
         holding_force_z=finest.holding_force_z,
         reported_elements=study.elements,
         holding_force_z_reported=sim.holding_force_z,
@@ -248,6 +234,21 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         files=tuple(files),
         wall_s=time.perf_counter() - t0,
     )
+
+
+def _side(grips, elements, normal_force, contact_lengths) -> dict:
+    """The numbers both solvers report over their resolutions, for ``SolverSide``: ``normal_force``
+    is (extrapolated, order), ``contact_lengths`` the extrapolated (upper, lower)."""
+    return {
+        "elements": tuple(elements),
+        "normal_force_total": tuple(g.normal_force_total for g in grips),
+        "normal_force_extrapolated": normal_force[0],
+        "order": normal_force[1],
+        "contact_lengths": tuple(tuple(g.contact_lengths) for g in grips),
+        "contact_lengths_extrapolated": contact_lengths,
+        "drive_force": tuple(g.drive_force for g in grips),
+        "object_pose": tuple(tuple(g.object_pose) for g in grips),
+    }
 
 
 def _object_dict(shape, fit) -> dict:
