@@ -15,7 +15,7 @@ import numpy as np
 from ..analytic.contact import inside_polygon, measure_contact, zone_polygon
 from ..analytic.errors import ParameterError, require_finite
 from ..analytic.gripper import GripperConfig, smallest_stroke
-from ..analytic.placement import clear_stroke, placement_overlap
+from ..analytic.placement import CLEAR_SEARCH_STEP_L, CLEAR_SEARCH_STEPS, clear_stroke, placement_overlap
 from .errors import SimulationError
 from .model import HELD_JOINTS, build_model
 from .objects import GraspObject
@@ -43,8 +43,8 @@ def _check_placement(config: GripperConfig, obj: GraspObject, stroke: float, set
             f"{obj.shape.kind} centred at ({1e3 * c[0]:.4g}, {1e3 * c[1]:.4g}) mm",
             f"clear of both fingers where it is placed: it overlaps the {finger} finger by "
             f"{1e3 * depth:.4g} mm at the placement stroke {1e3 * stroke:.4g} mm, and no stroke "
-            f"within 0.2 L clears it (smaller than the gripping zone? the ideal object of "
-            f"this gripper fits)",
+            f"within {CLEAR_SEARCH_STEPS * CLEAR_SEARCH_STEP_L:g} L clears it (smaller than the gripping "
+            "zone? the ideal object of this gripper fits)",
         )
 
 

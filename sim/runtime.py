@@ -28,6 +28,8 @@ saves them with the state, a restore puts them back."""
 
 RAMP_CHECKS = 20
 """A ramp checks for warnings and reports progress this many times."""
+SETTLE_CHECK_WINDOWS = 4
+"""A settle checks for warnings and reports progress every this many of its speed windows."""
 
 
 @dataclass(frozen=True)
@@ -230,7 +232,7 @@ class GripperSim:
             previous = now
             where = int(np.argmax(moved))
             speed = float(moved[where]) / (window * self.m.opt.timestep)
-            if k % (4 * window) == 0:
+            if k % (SETTLE_CHECK_WINDOWS * window) == 0:
                 self.check_warnings(phase)
                 self.report(phase, k / max_steps)
             if speed < limit:
