@@ -112,15 +112,17 @@ def simulate_grip(
     diag["settle_time_placed"] = sim.settle("object placement settle")
     sim.ramp_drive(grip_stroke, settings.ramp_time, "grip ramp")
     diag["settle_time_grip"] = sim.settle("grip settle")
-    # the armature only kept the object from chattering while it found its pose: the grip is
-    # measured, and pulled, with the object's own inertia and the model's constants for it
-    sim.set_object_armature(0.0)
-    sim.drag = sim.finger_drag + sim.object_drag
-    diag["settle_time_own_inertia"] = sim.settle("grip settle at the object's own inertia")
     result = _measure(sim, config, settings, preload, diag)
     _check_grip(sim, config, result, grip_stroke)
     if wanted and result.normal_force_total > 0.0:
+        # The pulls move the real object: its armature (the statics' aid against chatter, which
+        # also makes its contacts stiffer, closer to the rigid contact of the analytic grip) comes
+        # off, the model's constants follow (mj_setConst), and the grip settles again with friction
+        # on; the pulls start from that equilibrium (pull_z.normal_force[0] is its N).
         sim.set_friction(True)
+        sim.set_object_armature(0.0)
+        sim.drag = sim.finger_drag + sim.object_drag
+        pull_settle = sim.settle("settle before the pulls")
         sim.drag = sim.finger_drag.copy()
         state = sim.snapshot()
         if "z" in wanted:
@@ -128,6 +130,7 @@ def simulate_grip(
             sim.restore(state)
         if "x" in wanted:
             result = replace(result, pull_x=pull_x(sim, result, settings))
+        result = replace(result, diagnostics={**result.diagnostics, "settle_time_pulls": pull_settle})
     return replace(result, diagnostics={**result.diagnostics, **sim.timing()})
 
 

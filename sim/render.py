@@ -6,6 +6,7 @@ from __future__ import annotations
 import ctypes.util
 import os
 import tempfile
+import warnings
 from pathlib import Path
 
 import mujoco
@@ -69,9 +70,11 @@ def _gl_context(backend: str, width: int, height: int):
     import importlib
 
     try:
-        module = importlib.import_module(f"mujoco.{backend}")
-        context = module.GLContext(width, height)
-        context.make_current()
+        with warnings.catch_warnings():  # GLFW warns before it fails; the error below says it all
+            warnings.simplefilter("ignore")
+            module = importlib.import_module(f"mujoco.{backend}")
+            context = module.GLContext(width, height)
+            context.make_current()
     except Exception as exc:
         loaded = os.environ.get("PYOPENGL_PLATFORM")
         raise EnvironmentProblem(
@@ -102,8 +105,16 @@ class OffscreenRenderer:
         self._option = mujoco.MjvOption()
         self._camera = mujoco.MjvCamera()
         self._perturb = mujoco.MjvPerturb()
-        self._mjr = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
-        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._mjr)
+        try:  # a backend may hand out a context that is none (GLFW without a display only warns)
+            self._mjr = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
+            mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._mjr)
+        except Exception as exc:
+            self._context = None
+            raise EnvironmentProblem(
+                f"offscreen rendering (MUJOCO_GL={self.backend!r})",
+                f"no OpenGL context ({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})",
+                "install libegl1 (or libosmesa6) and set MUJOCO_GL=egl (or osmesa), or run without clips",
+            ) from None
         self._rect = mujoco.MjrRect(0, 0, self.width, self.height)
         self._pixels = np.empty((self.height, self.width, 3), dtype=np.uint8)
 

@@ -97,8 +97,9 @@ def test_holding_force_scales_with_friction():
         assert r.holding_force_z == pytest.approx(mu * r.normal_force_total, rel=tol.SIM_SLIDING_FORCE_REL)
         # Coulomb's law where the force was read, with the normal force measured there
         assert len(p.normal_force) == len(p.force)
-        # the pull's cheap normal-force sum starts where the grip's contacts() sum left it
-        assert p.normal_force[0] == pytest.approx(r.normal_force_total, rel=tol.SIM_GRIP_FORCE_REL)
+        # the pull's cheap normal-force sum starts near the grip's contacts() sum (re-settled at the
+        # object's own inertia)
+        assert p.normal_force[0] == pytest.approx(r.normal_force_total, rel=tol.SIM_PULL_START_REL)
         assert p.normal_force_at_value == pytest.approx(np.mean(p.normal_force[read]))
         assert r.holding_force_z == pytest.approx(mu * r.pull_z.normal_force_at_value, rel=tol.SIM_SLIDING_FORCE_REL)
         forces[mu] = r.holding_force_z / r.normal_force_total

@@ -70,6 +70,10 @@ SIM_HELD_POSE_L = 1e-6
 """How far the locks of a held object may let its centre move, in L."""
 SIM_FRICTION_SCALING = 0.03
 """F_z(mu) / F_z(mu / 2) may differ from 2 by this (friction is Coulomb, regularised)."""
+SIM_PULL_START_REL = 0.01
+"""N where the pulls start against N of the grip: the pulls take the object's armature off (mj_setConst
+recomputes the constraint softness for its own inertia, softer) and settle again with friction on
+(default circle at 40 elements: 11.453 against 11.483 N, -0.26%)."""
 SIM_SLIDING_FORCE_REL = 0.03
 """The simulated F_z against Coulomb's mu N_total, N of the grip or N measured where F_z was read
 (default circle at 40 elements, with the model's constants recomputed after the object's armature
