@@ -9,7 +9,7 @@ from leafgrip.sim.benchmarks import run_all
 
 def main() -> int:
     r = run_all()
-    print(f"default gripper (sim.defaults), {r['elements']} elements per finger, {os.cpu_count()} CPUs")
+    print(f"default gripper (analytic.catalogue), {r['elements']} elements per finger, {os.cpu_count()} CPUs")
     print(f"  analytic load condition (baseline)   {r['analytic_load_s'] * 1e3:9.1f} ms")
     for name, label in (("load", "load condition"), ("grip", "circle grip + z and x pulls")):
         f = r[name]
