@@ -34,8 +34,15 @@ def _median_time(fn, repeats):
 
 
 def _clear_caches():
-    for f in (rod._system, rod._uniform_sampling_matrix, chebyshev.lobatto, chebyshev.antiderivative_matrix,
-              chebyshev.antiderivative_coefficients, chebyshev.refinement, chebyshev.derivative_matrix):
+    for f in (
+        rod._system,
+        rod._uniform_sampling_matrix,
+        chebyshev.lobatto,
+        chebyshev.antiderivative_matrix,
+        chebyshev.antiderivative_coefficients,
+        chebyshev.refinement,
+        chebyshev.derivative_matrix,
+    ):
         f.cache_clear()
 
 
@@ -52,8 +59,9 @@ def _bvp(finger, base, drive, guess_theta, guess_Q, tol):
         return np.vstack([Y[1] / finger.EI, p[0] * np.sin(Y[0]) - p[1] * np.cos(Y[0]), np.cos(Y[0]), np.sin(Y[0])])
 
     def bc(ya, yb, p):
-        return np.array([ya[0] - base.angle, ya[2] - base.x, ya[3] - base.y, yb[0] - drive.angle,
-                         yb[2] - drive.x, yb[3] - drive.y])
+        return np.array(
+            [ya[0] - base.angle, ya[2] - base.x, ya[3] - base.y, yb[0] - drive.angle, yb[2] - drive.x, yb[3] - drive.y]
+        )
 
     sol = solve_bvp(rhs, bc, s, Y0, p=guess_Q, tol=tol, max_nodes=100000)
     if not sol.success:
@@ -64,8 +72,9 @@ def _bvp(finger, base, drive, guess_theta, guess_Q, tol):
 def cold_solve_benchmark(repeats: int = 30, bvp_repeats: int = 5) -> dict:
     """One cold solve (no guess) of the thesis's Model 2 finger at tol 1e-8 against solve_bvp at 1e-10."""
     finger = Finger(1.0, 1.0)
-    base, drive = upper_supports(THESIS_CONFIG["model"], THESIS_CONFIG["y0"], THESIS_CONFIG["phi0"],
-                                 1.0 - THESIS_CONFIG["stroke"])
+    base, drive = upper_supports(
+        THESIS_CONFIG["model"], THESIS_CONFIG["y0"], THESIS_CONFIG["phi0"], 1.0 - THESIS_CONFIG["stroke"]
+    )
     ref = solve_finger(finger, base, drive, tol=1e-13)
     s = np.linspace(0.0, 1.0, 2001)
     r = ref.at(s)
@@ -81,17 +90,28 @@ def cold_solve_benchmark(repeats: int = 30, bvp_repeats: int = 5) -> dict:
 
     # The same cold guess the spectral solver starts from, handed to solve_bvp.
     sys = rod._system(finger.pieces(), (60,), True, True)
-    u0 = rod._cold_guess(sys, float(np.arctan2(drive.y - base.y, drive.x - base.x)),
-                         float(np.hypot(drive.x - base.x, drive.y - base.y)), base.angle, drive.angle, 1)
+    u0 = rod._cold_guess(
+        sys,
+        float(np.arctan2(drive.y - base.y, drive.x - base.x)),
+        float(np.hypot(drive.x - base.x, drive.y - base.y)),
+        base.angle,
+        drive.angle,
+        1,
+    )
     guess_theta = (sys.s, sys.theta(u0))
     t_bvp, sol = _median_time(lambda: _bvp(finger, base, drive, guess_theta, u0[-2:], 1e-10), bvp_repeats)
     Y = sol.sol(s)
     err_bvp = float(np.max(np.hypot(Y[2] - r.x, Y[3] - r.y)))
     return {
         "problem": "Model 2 (clamped-clamped), y0 = 0.1 L, phi0 = 23 deg, d = 0.15 L, element A",
-        "spectral_cold_s": t_cold, "spectral_cached_grid_s": t_cached, "spectral_error_L": err,
-        "spectral_nodes": bend.nodes, "spectral_newton_iterations": bend.iterations,
-        "solve_bvp_s": t_bvp, "solve_bvp_error_L": err_bvp, "solve_bvp_nodes": int(sol.x.size),
+        "spectral_cold_s": t_cold,
+        "spectral_cached_grid_s": t_cached,
+        "spectral_error_L": err,
+        "spectral_nodes": bend.nodes,
+        "spectral_newton_iterations": bend.iterations,
+        "solve_bvp_s": t_bvp,
+        "solve_bvp_error_L": err_bvp,
+        "solve_bvp_nodes": int(sol.x.size),
         "speedup_vs_solve_bvp": t_bvp / t_cold,
     }
 
@@ -100,15 +120,22 @@ def sweep_benchmark(repeats: int = 5) -> dict:
     """Warm-started continuation along 200 strokes up to 0.4 L."""
     out = {}
     cases = {
-        "y0 = 0, phi0 = 0, d in (0, 0.4]": (GripperConfig(Model.CLAMPED_CLAMPED, 0.0, 0.1, Finger(1.0, 1.0)),
-                                             np.linspace(0.0, 0.4, 201)[1:]),
+        "y0 = 0, phi0 = 0, d in (0, 0.4]": (
+            GripperConfig(Model.CLAMPED_CLAMPED, 0.0, 0.1, Finger(1.0, 1.0)),
+            np.linspace(0.0, 0.4, 201)[1:],
+        ),
         "thesis Model 2 (y0 = 0.1, phi0 = 23 deg), d in [0.01, 0.4]": (
-            GripperConfig(finger=Finger(1.0, 1.0), **THESIS_CONFIG), np.linspace(0.01, 0.4, 200)),
+            GripperConfig(finger=Finger(1.0, 1.0), **THESIS_CONFIG),
+            np.linspace(0.01, 0.4, 200),
+        ),
     }
     for name, (cfg, strokes) in cases.items():
         t, result = _median_time(lambda: stroke_sweep(cfg, strokes), repeats)
-        out[name] = {"strokes": int(strokes.size), "seconds": t,
-                     "max_residual": float(max(u.residual for u, _ in result))}
+        out[name] = {
+            "strokes": int(strokes.size),
+            "seconds": t,
+            "max_residual": float(max(u.residual for u, _ in result)),
+        }
     return out
 
 
@@ -117,13 +144,18 @@ def fit_benchmark(repeats: int = 5) -> dict:
     thesis's cases: Models 1 and 2, y0 0 and 0.1, strokes 0.10-0.25, element A."""
     from .fit import fit_ellipse
 
-    cases = [GripperConfig(model, y0, d, Finger(1.0, 1.0), phi0=phi)
-             for model, phi in ((Model.CLAMPED_PINNED, None), (Model.CLAMPED_CLAMPED, np.radians(23.0)))
-             for y0 in (0.0, 0.1) for d in (0.10, 0.15, 0.20, 0.25)]
+    cases = [
+        GripperConfig(model, y0, d, Finger(1.0, 1.0), phi0=phi)
+        for model, phi in ((Model.CLAMPED_PINNED, None), (Model.CLAMPED_CLAMPED, np.radians(23.0)))
+        for y0 in (0.0, 0.1)
+        for d in (0.10, 0.15, 0.20, 0.25)
+    ]
     out = {}
-    runs: list[tuple[str, dict[str, Any]]] = [("ellipse, max-contact", {"shape": "ellipse"}),
-                                              ("circle, max-contact", {"shape": "circle"}),
-                                              ("ellipse, thesis (mode 3, n = 5)", {"method": "thesis"})]
+    runs: list[tuple[str, dict[str, Any]]] = [
+        ("ellipse, max-contact", {"shape": "ellipse"}),
+        ("circle, max-contact", {"shape": "circle"}),
+        ("ellipse, thesis (mode 3, n = 5)", {"method": "thesis"}),
+    ]
     for name, kw in runs:
         per_case = []
         for cfg in cases:
@@ -135,11 +167,20 @@ def fit_benchmark(repeats: int = 5) -> dict:
 
 
 def machine() -> dict:
-    return {"python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__,
-            "cpus": os.cpu_count(), "processor": platform.processor() or platform.machine()}
+    return {
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "cpus": os.cpu_count(),
+        "processor": platform.processor() or platform.machine(),
+    }
 
 
 def run_all() -> dict:
     bend_lines(GripperConfig(finger=Finger(1.0, 1.0), **THESIS_CONFIG))  # import-time costs out of the way
-    return {"machine": machine(), "cold_solve": cold_solve_benchmark(), "sweep": sweep_benchmark(),
-            "fit": fit_benchmark()}
+    return {
+        "machine": machine(),
+        "cold_solve": cold_solve_benchmark(),
+        "sweep": sweep_benchmark(),
+        "fit": fit_benchmark(),
+    }

@@ -30,15 +30,24 @@ class Strip:
 
     def finger(self, reinforcements=()) -> Finger:
         """A finger cut from this strip with the given reinforced segments."""
-        return Finger.from_strip(self.length, self.width, self.thickness, self.youngs_modulus,
-                                 tuple(reinforcements), density=self.density)
+        return Finger.from_strip(
+            self.length, self.width, self.thickness, self.youngs_modulus, tuple(reinforcements), density=self.density
+        )
 
 
 STRIPS = {
-    "steel": Strip("steel", width=0.010, thickness=0.3e-3, length=0.100, youngs_modulus=200e9, density=7850.0,
-                   yield_strength=1.6e9),
-    "polyester": Strip("polyester", width=0.010, thickness=1.0e-3, length=0.100, youngs_modulus=4.0e9,
-                       density=1390.0, yield_strength=80e6),
+    "steel": Strip(
+        "steel", width=0.010, thickness=0.3e-3, length=0.100, youngs_modulus=200e9, density=7850.0, yield_strength=1.6e9
+    ),
+    "polyester": Strip(
+        "polyester",
+        width=0.010,
+        thickness=1.0e-3,
+        length=0.100,
+        youngs_modulus=4.0e9,
+        density=1390.0,
+        yield_strength=80e6,
+    ),
 }
 """Spring steel 100 x 10 x 0.3 mm (the default), and a 1 mm polyester strip."""
 
@@ -89,5 +98,10 @@ def default_gripper(reinforcements=()) -> GripperConfig:
     """The embedded default gripper (SI): Model 2, y0 = 0.1 L, phi0 = 23 deg, d = 0.15 L, symmetric,
     on the default steel strip."""
     L = DEFAULT_STRIP.length
-    return GripperConfig(model=Model.CLAMPED_CLAMPED, y0=DEFAULT_Y0_L * L, stroke=DEFAULT_STROKE_L * L,
-                         finger=default_finger(reinforcements), phi0=math.radians(DEFAULT_PHI0_DEG))
+    return GripperConfig(
+        model=Model.CLAMPED_CLAMPED,
+        y0=DEFAULT_Y0_L * L,
+        stroke=DEFAULT_STROKE_L * L,
+        finger=default_finger(reinforcements),
+        phi0=math.radians(DEFAULT_PHI0_DEG),
+    )

@@ -61,8 +61,11 @@ class Surface:
         # Ordered along the finger: no step may jump across a large part of the curve's extent.
         diagonal = float(np.hypot(*np.ptp(p, axis=0)))
         if len(p) > 8 and np.max(seg) > 0.25 * diagonal:
-            raise ParameterError(name or "surface", "unordered points",
-                                 "points ordered along the finger (a step longer than 1/4 of its extent)")
+            raise ParameterError(
+                name or "surface",
+                "unordered points",
+                "points ordered along the finger (a step longer than 1/4 of its extent)",
+            )
         return cls(p, arc.copy(), arc, name)
 
     @classmethod
@@ -73,10 +76,8 @@ class Surface:
         arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
         return cls(pts, s, arc, name)
 
-
     @classmethod
-    def from_centerline(cls, points, s, other_points, thickness: float, refine: int = 8,
-                        name="") -> "Surface":
+    def from_centerline(cls, points, s, other_points, thickness: float, refine: int = 8, name="") -> "Surface":
         """A polyline centreline (vertices ``points`` (N, 2) at arc lengths ``s``, length) offset by
         ``thickness / 2`` towards ``other_points`` (the other finger's centreline), along the normal
         averaged from the two edges at each vertex; each edge is split into ``refine`` straight pieces
@@ -110,12 +111,16 @@ def finger_surfaces(upper, lower, samples: int = SURFACE_SAMPLES) -> tuple[Surfa
         raise ParameterError("lower", type(lower).__name__, "the same kind as upper (BendLine or array)")
     if isinstance(upper, BendLine):
         check_fingers_apart(upper, lower)
-        return trim_at_crossings(Surface.from_bendline(upper, lower, samples, "upper"),
-                                 Surface.from_bendline(lower, upper, samples, "lower"))
+        return trim_at_crossings(
+            Surface.from_bendline(upper, lower, samples, "upper"), Surface.from_bendline(lower, upper, samples, "lower")
+        )
     up, lo = Surface.from_points(upper, "upper"), Surface.from_points(lower, "lower")
     if np.mean(up.points[:, 1]) <= np.mean(lo.points[:, 1]):
-        raise ParameterError("upper/lower", "the upper surface below the lower one",
-                             "the upper surface first, the lower one second (swapped arguments?)")
+        raise ParameterError(
+            "upper/lower",
+            "the upper surface below the lower one",
+            "the upper surface first, the lower one second (swapped arguments?)",
+        )
     return up, lo
 
 
@@ -178,8 +183,11 @@ def trim_at_crossings(upper: Surface, lower: Surface) -> tuple[Surface, Surface]
     def q_end_near(point):
         return 0.0 if np.hypot(*(lower.points[0] - point)) <= np.hypot(*(lower.points[-1] - point)) else float(n_q)
 
-    bounds = [(0.0, q_end_near(upper.points[0]))] + [(h[0], h[1]) for h in hits] + \
-             [(float(n_p), q_end_near(upper.points[-1]))]
+    bounds = (
+        [(0.0, q_end_near(upper.points[0]))]
+        + [(h[0], h[1]) for h in hits]
+        + [(float(n_p), q_end_near(upper.points[-1]))]
+    )
     arc = np.interp([b[0] for b in bounds], np.arange(n_p + 1), upper.arc)
     k = int(np.argmax(np.diff(arc)))
     (p0, q0), (p1, q1) = bounds[k], bounds[k + 1]
@@ -205,7 +213,7 @@ def inside_polygon(points, polygon) -> np.ndarray:
     p = np.atleast_2d(points)
     a, b = polygon[:-1], polygon[1:]
     px, py = p[:, 0:1], p[:, 1:2]
-    crosses = ((a[:, 1] > py) != (b[:, 1] > py))
+    crosses = (a[:, 1] > py) != (b[:, 1] > py)
     with np.errstate(divide="ignore", invalid="ignore"):
         x_at = a[:, 0] + (py - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
     return np.sum(crosses & (px < x_at), axis=1) % 2 == 1
@@ -233,7 +241,7 @@ def check_zone(upper: Surface, lower: Surface) -> np.ndarray:
 def _polylines_cross(p, q) -> bool:
     """Whether two polylines properly intersect (coarse pre-filter by bounding boxes, exact test)."""
     step = max(1, len(p) // 200)
-    p, q = p[::step], q[::max(1, len(q) // 200)]
+    p, q = p[::step], q[:: max(1, len(q) // 200)]
     a, b = p[:-1, None, :], p[1:, None, :]
     c, d = q[None, :-1, :], q[None, 1:, :]
 
@@ -289,7 +297,7 @@ class Ellipse:
 
     @property
     def kind(self) -> str:
-        """"circle" (equal semi-axes to 1e-12) or "ellipse"."""
+        """ "circle" (equal semi-axes to 1e-12) or "ellipse"."""
         a, b = self.semi_axes
         return "circle" if abs(a - b) <= 1e-12 * max(a, b) else "ellipse"
 
@@ -408,7 +416,7 @@ class Polygon:
 
     @property
     def kind(self) -> str:
-        """"triangle", "rectangle" (four right angles to 1e-9) or "polygon"."""
+        """ "triangle", "rectangle" (four right angles to 1e-9) or "polygon"."""
         v = np.asarray(self.vertices, dtype=float)
         if len(v) == 3:
             return "triangle"
@@ -531,9 +539,11 @@ def contact_on_surface(surface: Surface, d: np.ndarray, delta_c: float):
     g = delta_c - np.abs(d)
     g0, g1 = g[:-1], g[1:]
     seg = np.diff(surface.arc)
-    frac = np.where((g0 >= 0) & (g1 >= 0), 1.0,
-                    np.where((g0 < 0) & (g1 < 0), 0.0,
-                             np.maximum(g0, g1) / np.maximum(np.abs(g0 - g1), 1e-300)))
+    frac = np.where(
+        (g0 >= 0) & (g1 >= 0),
+        1.0,
+        np.where((g0 < 0) & (g1 < 0), 0.0, np.maximum(g0, g1) / np.maximum(np.abs(g0 - g1), 1e-300)),
+    )
     length = float(np.sum(frac * seg))
     intervals = []
     inside = g >= 0
@@ -570,8 +580,9 @@ def tolerances(upper, surfaces, delta_c=None, delta_p=None, length_scale=None):
     return length_scale, delta_c, delta_p
 
 
-def measure_contact(shape, upper, lower, delta_c: float | None = None, delta_p: float | None = None,
-                    length_scale: float | None = None) -> ContactMeasure:
+def measure_contact(
+    shape, upper, lower, delta_c: float | None = None, delta_p: float | None = None, length_scale: float | None = None
+) -> ContactMeasure:
     """Contact of ``shape`` (an Ellipse, a Polygon, or a closed (M, 2) boundary array) with both
     finger surfaces (BendLines, offset by t/2, or plain (N, 2) arrays used as given).
 

@@ -47,8 +47,7 @@ def ellipeinc(phi, m):
     r = phi - j * np.pi
     sn, cs = np.sin(r), np.cos(r)
     d = 1.0 - m * sn * sn
-    return (2.0 * j * ellipe(m) + sn * elliprf(cs * cs, d, 1.0)
-            - (m / 3.0) * sn**3 * elliprd(cs * cs, d, 1.0))
+    return 2.0 * j * ellipe(m) + sn * elliprf(cs * cs, d, 1.0) - (m / 3.0) * sn**3 * elliprd(cs * cs, d, 1.0)
 
 
 @dataclass(frozen=True)
@@ -92,8 +91,9 @@ def _modulus_for_symmetric(dn: float) -> float:
     """m with 2 (1 - E(m)/K(m)) = dn (nondimensional shortening of the pinned-pinned elastica)."""
     if not 0.0 < dn < 2.0:
         raise ParameterError("stroke", dn, "in (0, 2 L) for the pinned-pinned elastica")
-    return brentq(lambda m: 2.0 * (1.0 - ellipe(m) / ellipk(m)) - dn, 1e-300, 1.0 - 1e-16, xtol=1e-300,
-                  rtol=1e-15, maxiter=500)
+    return brentq(
+        lambda m: 2.0 * (1.0 - ellipe(m) / ellipk(m)) - dn, 1e-300, 1.0 - 1e-16, xtol=1e-300, rtol=1e-15, maxiter=500
+    )
 
 
 def pinned_pinned(stroke, length=1.0, EI=1.0) -> ElasticaSolution:
@@ -113,8 +113,19 @@ def pinned_pinned(stroke, length=1.0, EI=1.0) -> ElasticaSolution:
         theta = 2.0 * np.arcsin(k * sn)
         return x, y, theta
 
-    return ElasticaSolution("pinned-pinned", float(stroke), L, float(EI), float(k), float(P),
-                            np.array([-P, 0.0]), float(k * L / K), 0.0, 0.0, shape)
+    return ElasticaSolution(
+        "pinned-pinned",
+        float(stroke),
+        L,
+        float(EI),
+        float(k),
+        float(P),
+        np.array([-P, 0.0]),
+        float(k * L / K),
+        0.0,
+        0.0,
+        shape,
+    )
 
 
 def clamped_clamped(stroke, length=1.0, EI=1.0) -> ElasticaSolution:
@@ -136,8 +147,19 @@ def clamped_clamped(stroke, length=1.0, EI=1.0) -> ElasticaSolution:
 
     # theta' = 2 k lambda at both clamps: the base pushes counter-clockwise, the drive clockwise.
     M_clamp = 2.0 * k * lam * EI
-    return ElasticaSolution("clamped-clamped", float(stroke), L, float(EI), float(k), float(P),
-                            np.array([-P, 0.0]), float(k * L / K), -M_clamp, M_clamp, shape)
+    return ElasticaSolution(
+        "clamped-clamped",
+        float(stroke),
+        L,
+        float(EI),
+        float(k),
+        float(P),
+        np.array([-P, 0.0]),
+        float(k * L / K),
+        -M_clamp,
+        M_clamp,
+        shape,
+    )
 
 
 def _clamped_pinned_frame(k, phi1):
@@ -152,6 +174,7 @@ def _clamped_pinned_frame(k, phi1):
 
 def _clamp_amplitude(k):
     """End amplitude phi1 where the tangent is parallel to (and along) the chord from the pin."""
+
     def mismatch(phi1):
         X, Y, tangent = _clamped_pinned_frame(k, phi1)
         return np.angle(np.exp(1j * (np.arctan2(Y, X) - tangent)))
@@ -180,8 +203,7 @@ def clamped_pinned(stroke, length=1.0, EI=1.0) -> ElasticaSolution:
     d_hi = _clamped_pinned_shortening(k_hi)[0]
     if dn >= d_hi:
         raise ParameterError("stroke", stroke, f"< {d_hi:.4f} L for the clamped-pinned closed form")
-    k = brentq(lambda kk: _clamped_pinned_shortening(kk)[0] - dn, 1e-9, k_hi, xtol=1e-16, rtol=1e-15,
-               maxiter=500)
+    k = brentq(lambda kk: _clamped_pinned_shortening(kk)[0] - dn, 1e-9, k_hi, xtol=1e-16, rtol=1e-15, maxiter=500)
     _, phi1 = _clamped_pinned_shortening(k)
     m = k * k
     K, E = ellipk(m), ellipe(m)
@@ -209,8 +231,19 @@ def clamped_pinned(stroke, length=1.0, EI=1.0) -> ElasticaSolution:
     x, y, _ = shape(ss)
     i = int(np.argmax(y))
     ymax = brentq(lambda t: _slope(shape, t), ss[max(i - 1, 0)], ss[min(i + 1, len(ss) - 1)], xtol=1e-15)
-    return ElasticaSolution("clamped-pinned", float(stroke), L, float(EI), float(k), float(P), force,
-                            float(shape(ymax)[1]), 0.0, float(EI * dtheta), shape)
+    return ElasticaSolution(
+        "clamped-pinned",
+        float(stroke),
+        L,
+        float(EI),
+        float(k),
+        float(P),
+        force,
+        float(shape(ymax)[1]),
+        0.0,
+        float(EI * dtheta),
+        shape,
+    )
 
 
 def _slope(shape, s):

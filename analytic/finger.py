@@ -67,13 +67,20 @@ class Finger:
         object.__setattr__(self, "length", require_positive("length", self.length))
         object.__setattr__(self, "EI", require_positive("EI", self.EI))
         if not MIN_SCALE <= self.length <= MAX_SCALE:
-            raise ParameterError("length", self.length, f"in [{MIN_SCALE:g}, {MAX_SCALE:g}]",
-                                 "its squares and cubes must stay finite in double precision")
+            raise ParameterError(
+                "length",
+                self.length,
+                f"in [{MIN_SCALE:g}, {MAX_SCALE:g}]",
+                "its squares and cubes must stay finite in double precision",
+            )
         force_scale = self.EI / self.length**2
         if not MIN_SCALE**2 <= force_scale <= MAX_SCALE**2:
-            raise ParameterError("EI", self.EI, f"such that EI / L^2 (here {force_scale:.3g}) is in "
-                                 f"[{MIN_SCALE**2:g}, {MAX_SCALE**2:g}]",
-                                 "forces and energies must stay finite in double precision")
+            raise ParameterError(
+                "EI",
+                self.EI,
+                f"such that EI / L^2 (here {force_scale:.3g}) is in [{MIN_SCALE**2:g}, {MAX_SCALE**2:g}]",
+                "forces and energies must stay finite in double precision",
+            )
         t = require_finite("thickness", self.thickness)
         if t < 0.0:
             raise ParameterError("thickness", self.thickness, ">= 0")
@@ -94,16 +101,20 @@ class Finger:
         for a, b in zip(ordered, ordered[1:]):
             if b.start < a.end:
                 raise ParameterError(
-                    "reinforcements", segments,
-                    "disjoint segments", f"[{a.start}, {a.end}] overlaps [{b.start}, {b.end}]",
+                    "reinforcements",
+                    segments,
+                    "disjoint segments",
+                    f"[{a.start}, {a.end}] overlaps [{b.start}, {b.end}]",
                 )
         edges = [0.0] + [e for r in ordered for e in (r.start, r.end)] + [1.0]
         for a, b in zip(edges, edges[1:]):
             if 0.0 < b - a < MIN_PIECE:
                 raise ParameterError(
-                    "reinforcements", segments,
+                    "reinforcements",
+                    segments,
                     f"segments and the gaps between them (and the finger ends) either 0 or >= {MIN_PIECE:g} L",
-                    f"a piece [{a}, {b}] of the finger is {b - a:.3g} L long")
+                    f"a piece [{a}, {b}] of the finger is {b - a:.3g} L long",
+                )
         object.__setattr__(self, "reinforcements", tuple(ordered))
 
     @classmethod
@@ -114,13 +125,24 @@ class Finger:
         t = require_positive("thickness", thickness)
         E = require_positive("youngs_modulus", youngs_modulus)
         try:
-            return cls(length=length, EI=E * w * t**3 / 12.0, reinforcements=tuple(reinforcements),
-                       thickness=t, width=w, youngs_modulus=E, density=density)
+            return cls(
+                length=length,
+                EI=E * w * t**3 / 12.0,
+                reinforcements=tuple(reinforcements),
+                thickness=t,
+                width=w,
+                youngs_modulus=E,
+                density=density,
+            )
         except ParameterError as err:
             if err.parameter != "EI":
                 raise
-            raise ParameterError("youngs_modulus", youngs_modulus, err.bound.replace("EI / L^2", "E w t^3 / (12 L^2)"),
-                                 err.args[0].split("(")[-1].rstrip(")")) from None
+            raise ParameterError(
+                "youngs_modulus",
+                youngs_modulus,
+                err.bound.replace("EI / L^2", "E w t^3 / (12 L^2)"),
+                err.args[0].split("(")[-1].rstrip(")"),
+            ) from None
 
     def pieces(self) -> tuple[tuple[float, float, float], ...]:
         """The finger as uniform pieces ``(s_start, s_end, stiffness factor)`` in fractions of L."""

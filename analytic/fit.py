@@ -72,12 +72,20 @@ class EllipseFit(FittedContact):
         return self.ellipse
 
     def to_dict(self) -> dict:
-        return {"shape": self.shape, "method": self.method, "center": list(self.center),
-                "semi_axes": list(self.semi_axes), "angle": self.angle, "contact_length": self.contact_length,
-                "contact_lengths": list(self.contact_lengths),
-                "contact_intervals": [list(map(list, iv)) for iv in self.contact_intervals],
-                "min_clearance": self.min_clearance, "symmetric": self.symmetric,
-                "delta_c": self.delta_c, "delta_p": self.delta_p}
+        return {
+            "shape": self.shape,
+            "method": self.method,
+            "center": list(self.center),
+            "semi_axes": list(self.semi_axes),
+            "angle": self.angle,
+            "contact_length": self.contact_length,
+            "contact_lengths": list(self.contact_lengths),
+            "contact_intervals": [list(map(list, iv)) for iv in self.contact_intervals],
+            "min_clearance": self.min_clearance,
+            "symmetric": self.symmetric,
+            "delta_c": self.delta_c,
+            "delta_p": self.delta_p,
+        }
 
 
 GRID = (24, 10, 15)
@@ -165,9 +173,11 @@ class _Problem:
                 d[near] = ellipse_signed_distance_near(u[near], v[near], A[rows, 0], B[rows, 0], iterations=3)
             g = self.delta_c - np.abs(d)
             g0, g1 = g[:, :-1], g[:, 1:]
-            frac = np.where((g0 >= 0) & (g1 >= 0), 1.0,
-                            np.where((g0 < 0) & (g1 < 0), 0.0,
-                                     np.maximum(g0, g1) / np.maximum(np.abs(g0 - g1), 1e-300)))
+            frac = np.where(
+                (g0 >= 0) & (g1 >= 0),
+                1.0,
+                np.where((g0 < 0) & (g1 < 0), 0.0, np.maximum(g0, g1) / np.maximum(np.abs(g0 - g1), 1e-300)),
+            )
             total += frac @ seg
         if self.symmetric:
             total *= 2.0
@@ -182,8 +192,16 @@ def _is_mirror(up: Surface, lo: Surface, scale: float) -> bool:
     return bool(min(np.max(np.abs(mirrored - lo.points)), np.max(np.abs(mirrored[::-1] - lo.points))) < 1e-9 * scale)
 
 
-def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse", symmetric: bool | None = None,
-                delta_c: float | None = None, delta_p: float | None = None, settings=None) -> EllipseFit:
+def fit_ellipse(
+    upper,
+    lower,
+    method: str = "max-contact",
+    shape: str = "ellipse",
+    symmetric: bool | None = None,
+    delta_c: float | None = None,
+    delta_p: float | None = None,
+    settings=None,
+) -> EllipseFit:
     """The ellipse (``shape="circle"``: circle) in the gripping zone with the largest contact length.
 
     upper, lower: BendLines (surfaces offset by t/2 towards each other) or (N, 2) surface points
@@ -240,13 +258,17 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(axes))
     if symmetric:
         grid = np.vstack([grid, _window_candidates(prob.surfaces[0], circle)])
+
     def coarse_scores(chunk):
         centers, ratios, angles_ = unpack(chunk)
         return prob.batch(centers, ratios, angles_, coarse=True)[0]
 
     scores = np.concatenate([coarse_scores(chunk) for chunk in np.array_split(grid, max(1, len(grid) // 400))])
-    steps = np.array([xs[1] - xs[0]] + ([] if symmetric else [ys[1] - ys[0]])
-                     + ([] if circle else [qs[1] - qs[0]] + ([] if symmetric else [angles[1] - angles[0]])))
+    steps = np.array(
+        [xs[1] - xs[0]]
+        + ([] if symmetric else [ys[1] - ys[0]])
+        + ([] if circle else [qs[1] - qs[0]] + ([] if symmetric else [angles[1] - angles[0]]))
+    )
     # Starts: the best candidates that lie at least two grid steps from each other (nearby starts
     # would refine the same peak).
     order: list[int] = []
@@ -260,15 +282,24 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
     for i in order:
         p0 = grid[i]
         simplex = np.vstack([p0] + [p0 + np.eye(len(p0))[k] * steps[k] for k in range(len(p0))])
-        res = minimize(objective, p0, method="Nelder-Mead",
-                       options={"initial_simplex": simplex, "xatol": 1e-6 * scale, "fatol": 1e-7 * scale,
-                                "maxfev": MAX_FEV if symmetric else 4 * MAX_FEV})
+        res = minimize(
+            objective,
+            p0,
+            method="Nelder-Mead",
+            options={
+                "initial_simplex": simplex,
+                "xatol": 1e-6 * scale,
+                "fatol": 1e-7 * scale,
+                "maxfev": MAX_FEV if symmetric else 4 * MAX_FEV,
+            },
+        )
         if res.fun < best_v:
             best_p, best_v = res.x, res.fun
     history.append({"stage": "nelder-mead", "evaluations": prob.evaluations, "contact_length": float(-best_v)})
     if best_p is None or not -best_v > 0:
-        raise ParameterError("upper/lower", "no ellipse touches the fingers",
-                             "a gripping zone that holds an ellipse with contact")
+        raise ParameterError(
+            "upper/lower", "no ellipse touches the fingers", "a gripping zone that holds an ellipse with contact"
+        )
     centers, ratios, angs = unpack(best_p)
     _, a_, b_ = prob.batch(centers, ratios, angs)
     best = (centers[0], float(a_[0]), float(b_[0]), float(angs[0]), -best_v)
@@ -283,10 +314,21 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
         a, b = prob.touching(center, b / a, angle)
         ell = Ellipse((float(center[0]), float(center[1])), (float(a), float(b)), float(angle))
         m = measure_contact(ell, up, lo, delta_c, delta_p)
-        history.append({"stage": stage, "evaluations": prob.evaluations, "contact_length": m.contact_length,
-                        "center": list(ell.center), "semi_axes": list(ell.semi_axes), "angle": ell.angle})
-        if final is None or m.contact_length > final[1].contact_length + 1e-12 * scale or (
-                stage == "geometric polish" and m.contact_length >= (1.0 - CONTACT_TIE) * final[1].contact_length):
+        history.append(
+            {
+                "stage": stage,
+                "evaluations": prob.evaluations,
+                "contact_length": m.contact_length,
+                "center": list(ell.center),
+                "semi_axes": list(ell.semi_axes),
+                "angle": ell.angle,
+            }
+        )
+        if (
+            final is None
+            or m.contact_length > final[1].contact_length + 1e-12 * scale
+            or (stage == "geometric polish" and m.contact_length >= (1.0 - CONTACT_TIE) * final[1].contact_length)
+        ):
             final = (ell, m)
     assert final is not None  # candidates always holds the grid's best start
     ell, m = final
@@ -297,8 +339,11 @@ def fit_ellipse(upper, lower, method: str = "max-contact", shape: str = "ellipse
         ang = float(np.pi / 2 - np.mod(np.pi / 2 - ang, np.pi))
         ell = Ellipse(ell.center, (a, b), ang)
     if m.penetrates:
-        raise ParameterError("upper/lower", f"min clearance {m.min_clearance:.3g}",
-                             f"a fit without penetration beyond delta_p = {delta_p:g}")
+        raise ParameterError(
+            "upper/lower",
+            f"min clearance {m.min_clearance:.3g}",
+            f"a fit without penetration beyond delta_p = {delta_p:g}",
+        )
     assert m.delta_c == delta_c and m.delta_p == delta_p  # measured with the fit's own tolerances
     return EllipseFit(ell.center, ell.semi_axes, ell.angle, m, ell.boundary(), method, shape, bool(symmetric), history)
 
@@ -384,8 +429,16 @@ def _polish(prob: _Problem, best, symmetric: bool, circle: bool):
 
     # Robust loss: points of the surface that only pass within delta_c of the ellipse (where it leaves
     # the arc) must not pull the fit off the arc it matches.
-    res = least_squares(residual, np.array(p0, dtype=float), loss="soft_l1", f_scale=0.05 * prob.delta_c,
-                        xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=200)
+    res = least_squares(
+        residual,
+        np.array(p0, dtype=float),
+        loss="soft_l1",
+        f_scale=0.05 * prob.delta_c,
+        xtol=1e-14,
+        ftol=1e-14,
+        gtol=1e-14,
+        max_nfev=200,
+    )
     c, aa, bb, ang = unpack(res.x)
     if not (aa > 0 and bb > 0):
         return None

@@ -162,9 +162,13 @@ class _Finger:
     def node_angles(self, th):
         a0 = th[0] if self.base_angle is None else self.base_angle
         a1 = th[-1] if self.drive_angle is None else self.drive_angle
-        return np.concatenate([[0.5 * (a0 + th[0]) if self.base_angle is not None else th[0]],
-                               0.5 * (th[:-1] + th[1:]),
-                               [0.5 * (th[-1] + a1)]])
+        return np.concatenate(
+            [
+                [0.5 * (a0 + th[0]) if self.base_angle is not None else th[0]],
+                0.5 * (th[:-1] + th[1:]),
+                [0.5 * (th[-1] + a1)],
+            ]
+        )
 
     def energy_and_grad(self, th):
         d = np.diff(th)
@@ -333,11 +337,19 @@ class _PolygonObject:
         return self.center0 + pose[:2]
 
 
-def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, mu: float = 0.5,
-               settings: GripSettings = GripSettings(), hold_angle: bool = False,
-               object_shift_x: float | None = None, guess: GripPrediction | None = None,
-               start_rotation: float = 0.0, hold_pose: bool = False,
-               surface_loads: tuple[np.ndarray, np.ndarray] | None = None) -> GripPrediction:
+def solve_grip(
+    config: GripperConfig,
+    shape: Ellipse | Polygon,
+    preload: float,
+    mu: float = 0.5,
+    settings: GripSettings = GripSettings(),
+    hold_angle: bool = False,
+    object_shift_x: float | None = None,
+    guess: GripPrediction | None = None,
+    start_rotation: float = 0.0,
+    hold_pose: bool = False,
+    surface_loads: tuple[np.ndarray, np.ndarray] | None = None,
+) -> GripPrediction:
     """The grip of the ellipse (or circle) or convex polygon ``shape``, placed at its pose, by ``config``
     driven to ``config.stroke + preload`` (length units of the config; preload signed). ``mu``:
     Coulomb friction for F_z = mu N_total (the in-plane grip itself is frictionless). hold_angle:
@@ -358,8 +370,9 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
         if not shape.is_convex():
             raise ParameterError("shape", "a non-convex polygon", "a convex Polygon")
     elif not isinstance(shape, Ellipse):
-        raise ParameterError("shape", type(shape).__name__,
-                             "an analytic Ellipse (circle: equal semi-axes) or a convex Polygon")
+        raise ParameterError(
+            "shape", type(shape).__name__, "an analytic Ellipse (circle: equal semi-axes) or a convex Polygon"
+        )
     preload = require_finite("preload", preload)
     mu = require_finite("mu", mu)
     if mu < 0:
@@ -558,8 +571,11 @@ def solve_grip(config: GripperConfig, shape: Ellipse | Polygon, preload: float, 
         carriage += (
             float(o.drive_force[0])
             if on_carriage_drive
-            else float(-o.drive_force[0] - o.contact_force[:, 0].sum()
-                       - (0.0 if o.surface_load is None else o.surface_load[:, 0].sum()))
+            else float(
+                -o.drive_force[0]
+                - o.contact_force[:, 0].sum()
+                - (0.0 if o.surface_load is None else o.surface_load[:, 0].sum())
+            )
         )
     return GripPrediction(
         config,

@@ -79,9 +79,12 @@ def _check_span(finger: Finger, y0: float, stroke: float, span_length: float, na
     dist = float(np.hypot(span_length - stroke, y0))
     if not dist < finger.length:
         d_min = _least_stroke(finger, y0, span_length)
-        raise ParameterError("stroke", stroke,
-                             f"> {d_min:.6g} so that the supports are closer than the finger length "
-                             f"{finger.length:g} (distance {dist:.6g} with {name_y0} = {y0:g})")
+        raise ParameterError(
+            "stroke",
+            stroke,
+            f"> {d_min:.6g} so that the supports are closer than the finger length "
+            f"{finger.length:g} (distance {dist:.6g} with {name_y0} = {y0:g})",
+        )
 
 
 @dataclass(frozen=True)
@@ -174,6 +177,7 @@ class GripperConfig:
     def with_stroke(self, stroke) -> "GripperConfig":
         """The same gripper at another stroke."""
         from dataclasses import replace
+
         return replace(self, stroke=stroke)
 
 
@@ -198,8 +202,9 @@ def _solve_upper_style(finger, model, y0, phi0, span, branch, guess, tol) -> Ben
     return solve_finger(finger, base, drive, branch=branch, guess=guess, tol=tol)
 
 
-def bend_lines(config: GripperConfig, tol: float = DEFAULT_TOL,
-               guess: tuple[BendLine, BendLine] | None = None) -> tuple[BendLine, BendLine]:
+def bend_lines(
+    config: GripperConfig, tol: float = DEFAULT_TOL, guess: tuple[BendLine, BendLine] | None = None
+) -> tuple[BendLine, BendLine]:
     """Load-condition bend lines ``(upper, lower)`` of both fingers (docs/model.md arrangements).
 
     ``guess``: the bend lines of the same gripper at a nearby stroke, to warm-start the solver.
@@ -211,8 +216,9 @@ def bend_lines(config: GripperConfig, tol: float = DEFAULT_TOL,
         g_upper = guess[0]
         if config.lower is not None:
             g_lower = _unplace(guess[1], config.lower.base_side)
-    upper = _solve_upper_style(config.finger, config.model, config.y0, config.phi0, config.span,
-                               config.branch, g_upper, tol)
+    upper = _solve_upper_style(
+        config.finger, config.model, config.y0, config.phi0, config.span, config.branch, g_upper, tol
+    )
     if config.arrangement is Arrangement.SYMMETRIC:
         lower = upper.mirrored()
     elif config.arrangement is Arrangement.TRANSPOSED:
@@ -282,12 +288,18 @@ def check_fingers_apart(upper: BendLine, lower: BendLine) -> None:
     crossings = finger_crossings(upper, lower)
     if crossings:
         x, y = crossings[0]
-        raise ParameterError("upper/lower", f"fingers crossing at ({x:.6g}, {y:.6g})",
-                             "fingers that do not cross each other: they enclose no gripping zone",
-                             "branch -1 bows a finger towards the axis; raise y0 or use branch +1")
+        raise ParameterError(
+            "upper/lower",
+            f"fingers crossing at ({x:.6g}, {y:.6g})",
+            "fingers that do not cross each other: they enclose no gripping zone",
+            "branch -1 bows a finger towards the axis; raise y0 or use branch +1",
+        )
     if np.mean(upper.y) <= np.mean(lower.y):
-        raise ParameterError("upper/lower", "the upper finger below the lower one",
-                             "the upper finger first, the lower one second (swapped arguments?)")
+        raise ParameterError(
+            "upper/lower",
+            "the upper finger below the lower one",
+            "the upper finger first, the lower one second (swapped arguments?)",
+        )
 
 
 def gripping_zone(upper: BendLine, lower: BendLine) -> np.ndarray:

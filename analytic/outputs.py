@@ -17,8 +17,9 @@ def probe_folder(folder: str | Path, name: str) -> Path:
     try:
         fd, tmp = tempfile.mkstemp(prefix=".leafgrip-probe.", dir=folder)
     except OSError as err:
-        raise EnvironmentProblem(f"{name} {str(folder)!r}", f"cannot write there ({err.strerror or err})",
-                                 "choose a writable folder") from None
+        raise EnvironmentProblem(
+            f"{name} {str(folder)!r}", f"cannot write there ({err.strerror or err})", "choose a writable folder"
+        ) from None
     os.close(fd)
     os.unlink(tmp)
     return folder

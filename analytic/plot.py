@@ -104,7 +104,13 @@ def plot_fit(upper, lower, fit, path, title: str = "") -> Path:
     m = measure_contact(fit.geometry, *surfaces, fit.delta_c, fit.delta_p)
     for k, (surface, d) in enumerate(zip(surfaces, m.clearances)):
         pts = np.where((np.abs(d) <= fit.delta_c)[:, None], surface.points, np.nan)
-        ax.plot(pts[:, 0], pts[:, 1], color="#2a9d3f", lw=4, solid_capstyle="butt", zorder=5,
-                label=f"contact ({m.contact_length:.4g} in all)" if k == 0 else None)
+        ax.plot(
+            pts[:, 0],
+            pts[:, 1],
+            color="#2a9d3f",
+            lw=4,
+            solid_capstyle="butt",
+            zorder=5,
+            label=f"contact ({m.contact_length:.4g} in all)" if k == 0 else None,
+        )
     return _finish(ax, fig, path, title)
-

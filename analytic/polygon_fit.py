@@ -78,13 +78,23 @@ class RectangleFit(FittedContact):
     shape = "rectangle"
 
     def to_dict(self) -> dict:
-        return {"shape": "rectangle", "grip": self.grip, "approach": self.approach,
-                "corners": self.corners.tolist(), "center": list(self.center), "width": self.width,
-                "height": self.height, "angle": self.angle, "contact_length": self.contact_length,
-                "contact_lengths": list(self.contact_lengths),
-                "contact_intervals": [list(map(list, iv)) for iv in self.contact_intervals],
-                "min_clearance": self.min_clearance, "corner_clearances": self.corner_clearances.tolist(),
-                "slopes": self.slopes, "slopes_within_tol": self.slopes_within_tol}
+        return {
+            "shape": "rectangle",
+            "grip": self.grip,
+            "approach": self.approach,
+            "corners": self.corners.tolist(),
+            "center": list(self.center),
+            "width": self.width,
+            "height": self.height,
+            "angle": self.angle,
+            "contact_length": self.contact_length,
+            "contact_lengths": list(self.contact_lengths),
+            "contact_intervals": [list(map(list, iv)) for iv in self.contact_intervals],
+            "min_clearance": self.min_clearance,
+            "corner_clearances": self.corner_clearances.tolist(),
+            "slopes": self.slopes,
+            "slopes_within_tol": self.slopes_within_tol,
+        }
 
 
 def _segment_for(bend: BendLine, index):
@@ -108,9 +118,18 @@ def _line_fit(points):
     return float(m), float(b)
 
 
-def fit_rectangle(upper: BendLine, lower: BendLine, grip: str = "transposed", approach: str = "segments",
-                  segments=(None, None), range_extension: float = 0.5, corner_clearance: float | None = None,
-                  slope_tol: float = 1e-3, delta_c: float | None = None, delta_p: float | None = None) -> RectangleFit:
+def fit_rectangle(
+    upper: BendLine,
+    lower: BendLine,
+    grip: str = "transposed",
+    approach: str = "segments",
+    segments=(None, None),
+    range_extension: float = 0.5,
+    corner_clearance: float | None = None,
+    slope_tol: float = 1e-3,
+    delta_c: float | None = None,
+    delta_p: float | None = None,
+) -> RectangleFit:
     """The rectangle held between the reinforced segments of two fingers (thesis 5.3).
 
     grip: "transposed" (fig. 5.1), "symmetric" (fig. 5.2) or "parallel" (fig. 5.3). approach:
@@ -140,8 +159,11 @@ def fit_rectangle(upper: BendLine, lower: BendLine, grip: str = "transposed", ap
     for name, bend, surf, idx in (("upper", upper, up, segments[0]), ("lower", lower, lo, segments[1])):
         seg = _segment_for(bend, idx)
         if seg is None:
-            raise ParameterError(f"{name}.finger.reinforcements", (), "at least one reinforced segment for a "
-                                 "rectangle fit (thesis 5.3 uses the reinforced segments)")
+            raise ParameterError(
+                f"{name}.finger.reinforcements",
+                (),
+                "at least one reinforced segment for a rectangle fit (thesis 5.3 uses the reinforced segments)",
+            )
         a, b = seg.start * bend.length, seg.end * bend.length
         if approach == "range":
             grow = ext * (b - a)
@@ -153,10 +175,22 @@ def fit_rectangle(upper: BendLine, lower: BendLine, grip: str = "transposed", ap
         m_es = (p1.y - p0.y) / (p1.x - p0.x)
         # Corners must keep clear of the fingers; with sides flush on the segments (first approach)
         # the segment itself is where the side lies, so only the rest of the finger counts.
-        fits.append({"m": m, "b": c, "m_es": float(m_es), "points": pts, "surface": surf,
-                     "rest": surf.points[~flush] if approach == "segments" else surf.points})
-    slopes = {"L1": fits[0]["m"], "L3": fits[1]["m"], "upper_segment": fits[0]["m_es"],
-              "lower_segment": fits[1]["m_es"]}
+        fits.append(
+            {
+                "m": m,
+                "b": c,
+                "m_es": float(m_es),
+                "points": pts,
+                "surface": surf,
+                "rest": surf.points[~flush] if approach == "segments" else surf.points,
+            }
+        )
+    slopes = {
+        "L1": fits[0]["m"],
+        "L3": fits[1]["m"],
+        "upper_segment": fits[0]["m_es"],
+        "lower_segment": fits[1]["m_es"],
+    }
     within = all(abs(f["m"] - f["m_es"]) <= slope_tol * max(abs(f["m_es"]), 1.0) for f in fits)
 
     if grip == "symmetric":
@@ -235,8 +269,11 @@ def fit_rectangle(upper: BendLine, lower: BendLine, grip: str = "transposed", ap
             ts = end - sign * np.linspace(0.0, 0.5 * (start[1] - start[0]), SCAN)
         valid = np.array([ok(x) for x in ts])
         if not valid.any():
-            raise ParameterError("upper/lower", "no rectangle", "a gripping zone that holds a rectangle between the "
-                                 f"primary lines with corner clearance {clearance:g}")
+            raise ParameterError(
+                "upper/lower",
+                "no rectangle",
+                f"a gripping zone that holds a rectangle between the primary lines with corner clearance {clearance:g}",
+            )
         k = int(np.argmax(valid))
         if approach == "segments":
             while k + 1 < len(ts) and valid[k + 1]:
@@ -255,20 +292,44 @@ def fit_rectangle(upper: BendLine, lower: BendLine, grip: str = "transposed", ap
             t0 = float(good)
         else:
             t1 = float(good)
-        history.append({"end": "first" if which == 0 else "second", "approach": approach, "t": float(good),
-                        "moved": float(sign * (good - end))})
+        history.append(
+            {
+                "end": "first" if which == 0 else "second",
+                "approach": approach,
+                "t": float(good),
+                "moved": float(sign * (good - end)),
+            }
+        )
     if not end_ok(t0, t1, 0) or not end_ok(t0, t1, 1):
-        raise ParameterError("upper/lower", "no rectangle", "a gripping zone that holds a rectangle between the "
-                             f"segments with corner clearance {clearance:g}")
+        raise ParameterError(
+            "upper/lower",
+            "no rectangle",
+            f"a gripping zone that holds a rectangle between the segments with corner clearance {clearance:g}",
+        )
     c, hu, hl = corners(t0, t1)
     m = measure_contact(Polygon(c), up, lo, delta_c, delta_p)
     if m.penetrates:
-        raise ParameterError("upper/lower", f"min clearance {m.min_clearance:.3g}",
-                             f"a rectangle without penetration beyond delta_p = {delta_p:g}")
+        raise ParameterError(
+            "upper/lower",
+            f"min clearance {m.min_clearance:.3g}",
+            f"a rectangle without penetration beyond delta_p = {delta_p:g}",
+        )
     corner_gap = _corner_gap(c)
     center = c.mean(axis=0)
-    return RectangleFit(c, (float(center[0]), float(center[1])), float(t1 - t0), float(hu - hl), float(angle),
-                        m, corner_gap, slopes, bool(within), grip, approach, history)
+    return RectangleFit(
+        c,
+        (float(center[0]), float(center[1])),
+        float(t1 - t0),
+        float(hu - hl),
+        float(angle),
+        m,
+        corner_gap,
+        slopes,
+        bool(within),
+        grip,
+        approach,
+        history,
+    )
 
 
 @dataclass(frozen=True)
@@ -297,10 +358,17 @@ class TriangleFit(FittedContact):
         return Polygon(self.vertices)
 
     def to_dict(self) -> dict:
-        return {"shape": "triangle", "vertices": self.vertices.tolist(), "centroid": list(self.centroid),
-                "contact_length": self.contact_length, "contact_lengths": list(self.contact_lengths),
-                "contact_intervals": [list(map(list, iv)) for iv in self.contact_intervals],
-                "min_clearance": self.min_clearance, "slopes": self.slopes, "segments": list(self.segments)}
+        return {
+            "shape": "triangle",
+            "vertices": self.vertices.tolist(),
+            "centroid": list(self.centroid),
+            "contact_length": self.contact_length,
+            "contact_lengths": list(self.contact_lengths),
+            "contact_intervals": [list(map(list, iv)) for iv in self.contact_intervals],
+            "min_clearance": self.min_clearance,
+            "slopes": self.slopes,
+            "segments": list(self.segments),
+        }
 
 
 def _intersect(p, d, q, e):
@@ -327,8 +395,14 @@ def _far_vertex(v0, line, clearance, zone, tries: int = 200):
     return None
 
 
-def fit_triangle(upper: BendLine, lower: BendLine, segments=(None, None), corner_clearance: float | None = None,
-                 delta_c: float | None = None, delta_p: float | None = None) -> TriangleFit:
+def fit_triangle(
+    upper: BendLine,
+    lower: BendLine,
+    segments=(None, None),
+    corner_clearance: float | None = None,
+    delta_c: float | None = None,
+    delta_p: float | None = None,
+) -> TriangleFit:
     """The triangle of thesis 5.4 (fig. 5.8-5.9): side L1 along a reinforced segment of the upper
     finger, side L2 along a straight (reinforced) segment of the lower finger, both least-squares lines
     (eq. 29) moved onto the zone side of their segments' points; V0 where they meet, V1 and V2 on

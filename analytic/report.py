@@ -44,17 +44,23 @@ def require_finite_summary(summary, where: str = "") -> None:
         for i, value in enumerate(summary):
             require_finite_summary(value, f"{where}[{i}]")
     elif isinstance(summary, float) and not np.isfinite(summary):
-        raise ConvergenceError(f"{where} came out {summary} (the inputs' scale overflows double precision)",
-                               float("inf"))
+        raise ConvergenceError(
+            f"{where} came out {summary} (the inputs' scale overflows double precision)", float("inf")
+        )
 
 
 def bend_report_config(config: GripperConfig) -> dict:
     """The inputs of a gripper as plain numbers (angles in degrees)."""
     return {
-        "model": config.model, "y0": config.y0, "stroke": config.stroke,
+        "model": config.model,
+        "y0": config.y0,
+        "stroke": config.stroke,
         "phi0_deg": None if config.phi0 is None else float(np.degrees(config.phi0)),
-        "arrangement": config.arrangement, "branch": config.branch,
-        "length": config.finger.length, "EI": config.finger.EI, "thickness": config.finger.thickness,
+        "arrangement": config.arrangement,
+        "branch": config.branch,
+        "length": config.finger.length,
+        "EI": config.finger.EI,
+        "thickness": config.finger.thickness,
         "reinforcements": [[r.start, r.end, r.factor] for r in config.finger.reinforcements],
     }
 
@@ -68,17 +74,25 @@ def bend_report(config: GripperConfig, out=None) -> dict:
         gripper.update(zone_height=None, zone_x_range=None)
     else:
         zone = gripping_zone(upper, lower)
-        gripper.update(zone_height=float(zone[:, 1].max() - zone[:, 1].min()),
-                       zone_x_range=[float(zone[:, 0].min()), float(zone[:, 0].max())])
-    summary: dict = {"config": bend_report_config(config), "upper": finger_summary(upper),
-                     "lower": finger_summary(lower), "gripper": gripper}
+        gripper.update(
+            zone_height=float(zone[:, 1].max() - zone[:, 1].min()),
+            zone_x_range=[float(zone[:, 0].min()), float(zone[:, 0].max())],
+        )
+    summary: dict = {
+        "config": bend_report_config(config),
+        "upper": finger_summary(upper),
+        "lower": finger_summary(lower),
+        "gripper": gripper,
+    }
     require_finite_summary(summary)
     if out is not None:
         from .plot import plot_bend_lines
 
         phi = "" if config.phi0 is None else f", phi0 = {np.degrees(config.phi0):g} deg"
-        title = (f"{config.model}, {config.arrangement}: y0 = {config.y0:g}, d = {config.stroke:g}{phi}, "
-                 f"L = {config.finger.length:g}")
+        title = (
+            f"{config.model}, {config.arrangement}: y0 = {config.y0:g}, d = {config.stroke:g}{phi}, "
+            f"L = {config.finger.length:g}"
+        )
         summary["plot"] = str(plot_bend_lines(upper, lower, out, title=title))
     return summary
 
@@ -107,7 +121,7 @@ def fit_report(config: GripperConfig, shape: str = "ellipse", method: str = "max
         from .plot import plot_fit
 
         phi = "" if config.phi0 is None else f", phi0 = {np.degrees(config.phi0):g} deg"
-        title = (f"ideal {shape} ({method}): {config.model}, y0 = {config.y0:g}, d = {config.stroke:g}{phi}")
+        title = f"ideal {shape} ({method}): {config.model}, y0 = {config.y0:g}, d = {config.stroke:g}{phi}"
         summary["plot"] = str(plot_fit(upper, lower, fit, out, title=title))
     return summary
 
@@ -133,12 +147,20 @@ def ellipse_method_table() -> list[dict]:
     rows = []
     for cfg in thesis_fit_cases():
         upper, lower = bend_lines(cfg)
-        row = {"model": cfg.model, "y0": cfg.y0, "phi0_deg": None if cfg.phi0 is None else float(np.degrees(cfg.phi0)),
-               "stroke": cfg.stroke}
+        row = {
+            "model": cfg.model,
+            "y0": cfg.y0,
+            "phi0_deg": None if cfg.phi0 is None else float(np.degrees(cfg.phi0)),
+            "stroke": cfg.stroke,
+        }
         for method in ("thesis", "max-contact"):
             fit = fit_ellipse(upper, lower, method=method)
-            row[method] = {"contact_length": fit.contact_length, "center_x": fit.center[0],
-                           "semi_axes": list(fit.semi_axes), "min_clearance": fit.min_clearance}
+            row[method] = {
+                "contact_length": fit.contact_length,
+                "center_x": fit.center[0],
+                "semi_axes": list(fit.semi_axes),
+                "min_clearance": fit.min_clearance,
+            }
             if method == "thesis":
                 row[method]["shrink"] = fit.history[-1]["shrink"]
                 row[method]["exit_condition_met"] = fit.history[-1]["exit_condition_met"]

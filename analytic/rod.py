@@ -76,10 +76,10 @@ class _Piece:
     def from_angle(cls, s0, s1, EI, c_theta, c_x, c_y, c_M):
         n = len(c_theta)
         coef = np.zeros((4, n + 1))
-        coef[0, :len(c_x)] = c_x
-        coef[1, :len(c_y)] = c_y
+        coef[0, : len(c_x)] = c_x
+        coef[1, : len(c_y)] = c_y
         coef[2, :n] = c_theta
-        coef[3, :len(c_M)] = c_M
+        coef[3, : len(c_M)] = c_M
         coef.setflags(write=False)
         return cls(s0, s1, EI, coef)
 
@@ -112,8 +112,19 @@ class BendLine:
     ``theta`` is continuous along s (not wrapped to (-pi, pi]).
     """
 
-    def __init__(self, finger: Finger, base: Support, drive: Support, branch: int, pieces, Q,
-                 residual: float, error_estimate: float, nodes: int, iterations: int):
+    def __init__(
+        self,
+        finger: Finger,
+        base: Support,
+        drive: Support,
+        branch: int,
+        pieces,
+        Q,
+        residual: float,
+        error_estimate: float,
+        nodes: int,
+        iterations: int,
+    ):
         self.finger = finger
         self.base = base
         self.drive = drive
@@ -207,8 +218,9 @@ class BendLine:
         lo, hi = self.s[max(i - 1, 0)], self.s[min(i + 1, len(self.s) - 1)]
         from scipy.optimize import minimize_scalar
 
-        res = minimize_scalar(lambda s: -distance(s), bounds=(lo, hi), method="bounded",
-                              options={"xatol": 1e-12 * self.finger.length})
+        res = minimize_scalar(
+            lambda s: -distance(s), bounds=(lo, hi), method="bounded", options={"xatol": 1e-12 * self.finger.length}
+        )
         if -res.fun >= d[i]:
             return float(-res.fun), float(res.x)
         return float(d[i]), float(self.s[i])
@@ -225,7 +237,8 @@ class BendLine:
         for p in self._pieces:
             n = p.coef.shape[1]
             offset = c[0] * (p.coef[1] - np.r_[self.base.y, np.zeros(n - 1)]) - c[1] * (
-                p.coef[0] - np.r_[self.base.x, np.zeros(n - 1)])
+                p.coef[0] - np.r_[self.base.x, np.zeros(n - 1)]
+            )
             area += 0.5 * (p.s1 - p.s0) * float(moments[:n] @ offset)
         return area
 
@@ -268,13 +281,25 @@ class BendLine:
             ang = None if sp.angle is None else theta_sign * sp.angle + theta_shift
             return Support(xy[0], xy[1], ang)
 
-        return BendLine(self.finger, support(self.base), support(self.drive), int(round(det)) * self.branch,
-                        pieces, R @ self.Q, self.residual, self.error_estimate, self.nodes, self.iterations)
+        return BendLine(
+            self.finger,
+            support(self.base),
+            support(self.drive),
+            int(round(det)) * self.branch,
+            pieces,
+            R @ self.Q,
+            self.residual,
+            self.error_estimate,
+            self.nodes,
+            self.iterations,
+        )
 
     def __repr__(self):
-        return (f"BendLine(L={self.finger.length:g}, base=({self.base.x:g}, {self.base.y:g}), "
-                f"drive=({self.drive.x:g}, {self.drive.y:g}), drive_force=({self.Q[0]:.6g}, {self.Q[1]:.6g}), "
-                f"max_deflection={self.max_deflection:.6g}, residual={self.residual:.1e})")
+        return (
+            f"BendLine(L={self.finger.length:g}, base=({self.base.x:g}, {self.base.y:g}), "
+            f"drive=({self.drive.x:g}, {self.drive.y:g}), drive_force=({self.Q[0]:.6g}, {self.Q[1]:.6g}), "
+            f"max_deflection={self.max_deflection:.6g}, residual={self.residual:.1e})"
+        )
 
 
 def _stiffness_at_pieces(s, pieces) -> np.ndarray:
@@ -286,7 +311,6 @@ def _stiffness_at_pieces(s, pieces) -> np.ndarray:
         lo = hi
     out[lo:] = pieces[-1].EI
     return out
-
 
 
 def _sample(pieces):
@@ -329,12 +353,12 @@ class _System:
         for j, ((s0, s1, z), o, m) in enumerate(zip(pieces, self.offsets, counts)):
             x, D, wl, _ = cheb.lobatto(m)
             h = 0.5 * (s1 - s0)
-            D1[o:o + m, o:o + m] = D / h
-            D2[o:o + m, o:o + m] = (D @ D) / h**2
-            w[o:o + m] = wl * h
-            inv_z[o:o + m] = 1.0 / z
-            piece[o:o + m] = j
-            s_nodes[o:o + m] = s0 + h * (x + 1.0)
+            D1[o : o + m, o : o + m] = D / h
+            D2[o : o + m, o : o + m] = (D @ D) / h**2
+            w[o : o + m] = wl * h
+            inv_z[o : o + m] = 1.0 / z
+            piece[o : o + m] = j
+            s_nodes[o : o + m] = s0 + h * (x + 1.0)
             interior.extend(range(o + 1, o + m - 1))
         self.w, self.inv_z, self.piece, self.s = w, inv_z, piece, s_nodes
         inner = np.array(interior, dtype=np.int64)
@@ -361,16 +385,16 @@ class _System:
             J0[start, :n] = D1[end] - D1[start]
         for j in range(J):
             o, m = self.offsets[j], counts[j]
-            J0[n + j, o:o + m] = w[o:o + m]
+            J0[n + j, o : o + m] = w[o : o + m]
         self.linear_rows = np.r_[np.setdiff1d(np.arange(n), inner), np.arange(n, n + J)]
-        self.A_lin = J0[self.linear_rows, :n + J].copy()
+        self.A_lin = J0[self.linear_rows, : n + J].copy()
         self.J0 = J0
         self.diag_flat = inner * size + inner
         self.mean_flat = inner * size + n + piece[inner]
         self.base_clamped, self.drive_clamped = base_clamped, drive_clamped
 
     def theta(self, u):
-        return u[self.n + self.piece] + u[:self.n] * self.inv_z
+        return u[self.n + self.piece] + u[: self.n] * self.inv_z
 
     def from_theta(self, theta, Q):
         """Unknown vector for node angles ``theta`` and nondimensional force ``Q``."""
@@ -395,7 +419,7 @@ class _System:
         inner = self.inner
         F[inner] = self.D2_inner @ u[:n] - (qx * sn[inner] - qy * cs[inner])
         lin, dx, dy = targets
-        F[self.linear_rows] = self.A_lin @ u[:n + J] - lin
+        F[self.linear_rows] = self.A_lin @ u[: n + J] - lin
         F[n + J] = self.w @ cs - dx
         F[n + J + 1] = self.w @ sn - dy
         return F, sn, cs
@@ -412,15 +436,15 @@ class _System:
         Jm[inner, n + J + 1] = cs[inner]
         ws, wc = self.w * sn, self.w * cs
         Jm[n + J, :n] = -ws * self.inv_z
-        Jm[n + J, n:n + J] = -np.bincount(self.piece, weights=ws, minlength=J)
+        Jm[n + J, n : n + J] = -np.bincount(self.piece, weights=ws, minlength=J)
         Jm[n + J + 1, :n] = wc * self.inv_z
-        Jm[n + J + 1, n:n + J] = np.bincount(self.piece, weights=wc, minlength=J)
+        Jm[n + J + 1, n : n + J] = np.bincount(self.piece, weights=wc, minlength=J)
         return Jm
 
     def blocks(self, u):
         """Per piece: (psi node values, theta node values)."""
         th = self.theta(u)
-        return [(u[o:o + m], th[o:o + m]) for o, m in zip(self.offsets, self.counts)]
+        return [(u[o : o + m], th[o : o + m]) for o, m in zip(self.offsets, self.counts)]
 
     def tail(self, u):
         """Per-piece error estimate: trailing Chebyshev coefficients of psi, scaled to theta where softer."""
@@ -432,7 +456,7 @@ class _System:
 
     def resampled(self, u, new_counts):
         parts = [cheb.resample(psi, m) for (psi, _), m in zip(self.blocks(u), new_counts)]
-        return np.concatenate(parts + [u[self.n:]])
+        return np.concatenate(parts + [u[self.n :]])
 
     def defect(self, u):
         """Relative ODE defect ``|psi'' - f| / (1 + |f|)`` of the polynomial solution on a grid twice as
@@ -484,8 +508,11 @@ def _newton(sys: _System, u, targets):
             u_new = u + step * du
             F_new, sn_new, cs_new = sys.residual(u_new, targets)
             norm_new = np.max(np.abs(F_new))
-            if step == 1.0 and np.isfinite(norm_new) and (
-                    size < _STEP_TOL or (size < _STALL_TOL and norm_new > 0.5 * norm)):
+            if (
+                step == 1.0
+                and np.isfinite(norm_new)
+                and (size < _STEP_TOL or (size < _STALL_TOL and norm_new > 0.5 * norm))
+            ):
                 return u_new, it, float(size)
             if np.isfinite(norm_new) and (norm_new < (1.0 - 0.25 * step) * norm or step < 1e-3):
                 break
@@ -500,8 +527,12 @@ def _newton(sys: _System, u, targets):
 # Initial guesses
 # --------------------------------------------------------------------------------------------
 _LAMBDA_PC = 4.493409457909064  # first root of tan(x) = x: pinned-clamped buckling
-_CRITICAL_LOAD = {(True, True): 4.0 * np.pi**2, (False, True): _LAMBDA_PC**2,
-                  (True, False): _LAMBDA_PC**2, (False, False): np.pi**2}
+_CRITICAL_LOAD = {
+    (True, True): 4.0 * np.pi**2,
+    (False, True): _LAMBDA_PC**2,
+    (True, False): _LAMBDA_PC**2,
+    (False, False): np.pi**2,
+}
 """First buckling loads (EI / L^2) by (base clamped, drive clamped)."""
 
 
@@ -556,9 +587,12 @@ def _validate_supports(finger: Finger, base: Support, drive: Support, branch):
         raise ParameterError("branch", branch, "+1 or -1")
     dist = float(np.hypot(drive.x - base.x, drive.y - base.y))
     if not dist < finger.length:
-        raise ParameterError("drive", (drive.x, drive.y),
-                             f"closer to the base than the finger length {finger.length:g}",
-                             f"distance between supports {dist:.6g}")
+        raise ParameterError(
+            "drive",
+            (drive.x, drive.y),
+            f"closer to the base than the finger length {finger.length:g}",
+            f"distance between supports {dist:.6g}",
+        )
     if dist <= 1e-9 * finger.length:
         raise ParameterError("drive", (drive.x, drive.y), "distinct from the base support")
 
@@ -586,18 +620,25 @@ def _solve_nondimensional(pieces, base_angle, drive_angle, dx, dy, branch, tol, 
         tail = sys.tail(u)
         if np.all(tail <= tol):
             return sys, u, iterations, max(float(np.max(tail)), last_step)
-        new_counts = tuple(min(_MAX_NODES, int(np.ceil(1.5 * m))) if e > tol else m
-                           for m, e in zip(counts, tail))
+        new_counts = tuple(min(_MAX_NODES, int(np.ceil(1.5 * m))) if e > tol else m for m, e in zip(counts, tail))
         if new_counts == counts or sum(new_counts) > _MAX_TOTAL_NODES:
-            raise ConvergenceError(f"rod solver needs more than {sum(counts)} nodes to reach tol {tol:g} "
-                                   "(a very sharp bend: is a stiff segment too close to a clamp?)",
-                                   float(np.max(tail)))
+            raise ConvergenceError(
+                f"rod solver needs more than {sum(counts)} nodes to reach tol {tol:g} "
+                "(a very sharp bend: is a stiff segment too close to a clamp?)",
+                float(np.max(tail)),
+            )
         u = sys.resampled(u, new_counts)
         counts = new_counts
 
 
-def solve_finger(finger: Finger, base: Support, drive: Support, branch: int = +1, guess: BendLine | None = None,
-                 tol: float = DEFAULT_TOL) -> BendLine:
+def solve_finger(
+    finger: Finger,
+    base: Support,
+    drive: Support,
+    branch: int = +1,
+    guess: BendLine | None = None,
+    tol: float = DEFAULT_TOL,
+) -> BendLine:
     """Equilibrium bend line of ``finger`` from ``base`` (s = 0) to ``drive`` (s = L).
 
     ``branch=+1`` picks the equilibrium that bows to the left of the chord from base to drive (for the
@@ -627,8 +668,9 @@ def solve_finger(finger: Finger, base: Support, drive: Support, branch: int = +1
     last_error = None
     for start, counts in attempts:
         try:
-            sys, u, its, tail = _solve_nondimensional(pieces, base.angle, drive.angle, dx, dy, branch, tol,
-                                                      start=start, counts=counts)
+            sys, u, its, tail = _solve_nondimensional(
+                pieces, base.angle, drive.angle, dx, dy, branch, tol, start=start, counts=counts
+            )
         except ConvergenceError as err:
             last_error = err
             continue
@@ -662,8 +704,8 @@ def _continuation(pieces, base_angle, drive_angle, dx, dy, branch, tol, last_err
         t_next = min(1.0, t + dt)
         try:
             sys_n, u_n, its, tail = _solve_nondimensional(
-                *problem(t_next), branch, tol,
-                start=lambda new, old=sys, u=u: _carry(old, u, new), counts=sys.counts)
+                *problem(t_next), branch, tol, start=lambda new, old=sys, u=u: _carry(old, u, new), counts=sys.counts
+            )
         except ConvergenceError as err:
             dt *= 0.5
             if dt < 1e-4:
@@ -672,7 +714,9 @@ def _continuation(pieces, base_angle, drive_angle, dx, dy, branch, tol, last_err
                     f"{'left' if branch > 0 else 'right'} of the chord from base to drive): the continuation "
                     f"from a plain, nearly straight finger stopped at t = {t:.4f} of the way; close to full "
                     "extension with a clamp angle across the chord the finger may only bend the other way, "
-                    "and very stiff segments next to a clamp need a larger stroke", err.residual) from err
+                    "and very stiff segments next to a clamp need a larger stroke",
+                    err.residual,
+                ) from err
             continue
         total += its
         sys, u, t = sys_n, u_n, t_next
@@ -691,6 +735,7 @@ def _carry(old: _System, u, new: _System):
 def _start_from_bendline(guess: BendLine, L, EI):
     def start(sys: _System):
         return sys.from_theta(guess.at(sys.s * L).theta, guess.Q * L**2 / EI)
+
     return start
 
 

@@ -114,8 +114,17 @@ def non_rollover(vertices, loads, base_load: int, mu: float) -> RolloverCheck:
     available = mu * max(n_base, 0.0)
     applied = float(np.clip(needed, -available, available))
     balance = moment + applied * arm
-    return RolloverCheck(G, moment, lever, needed, available, available - abs(needed), balance,
-                         [q.center_of_pressure for q in loads], available - abs(needed) >= 0.0)
+    return RolloverCheck(
+        G,
+        moment,
+        lever,
+        needed,
+        available,
+        available - abs(needed),
+        balance,
+        [q.center_of_pressure for q in loads],
+        available - abs(needed) >= 0.0,
+    )
 
 
 def _distance_to_side(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:

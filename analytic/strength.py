@@ -31,8 +31,14 @@ class StrengthCheck:
         return self.margin < 1.0
 
     def to_dict(self) -> dict:
-        return {"max_stress": self.max_stress, "s_max": self.s_max, "kappa_max": self.kappa_max,
-                "yield_strength": self.yield_strength, "margin": self.margin, "exceeded": self.exceeded}
+        return {
+            "max_stress": self.max_stress,
+            "s_max": self.s_max,
+            "kappa_max": self.kappa_max,
+            "yield_strength": self.yield_strength,
+            "margin": self.margin,
+            "exceeded": self.exceeded,
+        }
 
 
 def bending_stress(finger: Finger, kappa) -> np.ndarray:
@@ -49,11 +55,20 @@ def strength_check(finger: Finger, s, kappa, yield_strength: float, name: str = 
     y = require_positive("yield_strength", yield_strength)
     sigma = bending_stress(finger, kappa)
     k = int(np.argmax(sigma))
-    check = StrengthCheck(float(sigma[k]), float(np.asarray(s)[k]), float(abs(np.asarray(kappa)[k])), y,
-                          y / float(sigma[k]) if sigma[k] > 0 else float("inf"))
+    check = StrengthCheck(
+        float(sigma[k]),
+        float(np.asarray(s)[k]),
+        float(abs(np.asarray(kappa)[k])),
+        y,
+        y / float(sigma[k]) if sigma[k] > 0 else float("inf"),
+    )
     if check.exceeded:
-        warnings.warn(f"{name}: peak bending stress {check.max_stress:.4g} at s = {check.s_max:.4g} exceeds the "
-                      f"yield strength {y:.4g} (margin {check.margin:.3f})", YieldWarning, stacklevel=2)
+        warnings.warn(
+            f"{name}: peak bending stress {check.max_stress:.4g} at s = {check.s_max:.4g} exceeds the "
+            f"yield strength {y:.4g} (margin {check.margin:.3f})",
+            YieldWarning,
+            stacklevel=2,
+        )
     return check
 
 

@@ -111,8 +111,14 @@ def _new_geometry(ellipse, upper, lower, tol_y):
     return np.vstack(new), count
 
 
-def thesis_ellipse(upper, lower, settings: ThesisSettings | None = None, stroke: float | None = None,
-                   delta_c: float | None = None, delta_p: float | None = None):
+def thesis_ellipse(
+    upper,
+    lower,
+    settings: ThesisSettings | None = None,
+    stroke: float | None = None,
+    delta_c: float | None = None,
+    delta_p: float | None = None,
+):
     """Run the thesis algorithm; returns (Ellipse, contact measure, history, info).
 
     upper, lower: BendLines or (N, 2) arrays of bend-line points. stroke: d (length), needed for the
@@ -141,14 +147,21 @@ def thesis_ellipse(upper, lower, settings: ThesisSettings | None = None, stroke:
     starts = [first] if s.mode in (1, 2) else range(0, n_pts - width + 1, s.step)
     history, best = [], None
     for i in starts:
-        data = np.vstack([up_pts[i:i + width], lo_pts[i:i + width]])
+        data = np.vstack([up_pts[i : i + width], lo_pts[i : i + width]])
         for k in range(iterations):
             ell = conic_ellipse(data, d / L, s.major_axis_stroke)
             if ell is None:
                 break
             data, count = _new_geometry(ell, up_pts, lo_pts, tol_y)
-            history.append({"range_start": int(i), "iteration": k + 1, "center": [ell[0], ell[1]],
-                            "semi_axes": [ell[2], ell[3]], "matching_points": count})
+            history.append(
+                {
+                    "range_start": int(i),
+                    "iteration": k + 1,
+                    "center": [ell[0], ell[1]],
+                    "semi_axes": [ell[2], ell[3]],
+                    "matching_points": count,
+                }
+            )
             if best is None or count > best[1]:
                 best = (ell, count, i, k + 1)
             if count >= s.exit_count:
@@ -175,6 +188,13 @@ def _finish(ell, upper, lower, history, exited, i, k, delta_c, delta_p):
     if shrink < 1.0:
         ellipse = Ellipse((x0, y0), (a_x * shrink, b_y * shrink), 0.0)
         m = measure_contact(ellipse, *surfaces, delta_c, delta_p)
-    info = {"exit_condition_met": exited, "range_start": int(i), "iteration": int(k),
-            "thesis_semi_axes": [a_x, b_y], "shrink": shrink, "delta_c": delta_c, "delta_p": delta_p}
+    info = {
+        "exit_condition_met": exited,
+        "range_start": int(i),
+        "iteration": int(k),
+        "thesis_semi_axes": [a_x, b_y],
+        "shrink": shrink,
+        "delta_c": delta_c,
+        "delta_p": delta_p,
+    }
     return ellipse, m, history, info

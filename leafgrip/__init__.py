@@ -32,8 +32,9 @@ class _CheckoutFinder(importlib.abc.MetaPathFinder):
         if prefix != __name__ or name not in _SUBPACKAGES:
             return None
         folder = _HERE.parent / name
-        return importlib.util.spec_from_file_location(fullname, folder / "__init__.py",
-                                                      submodule_search_locations=[str(folder)])
+        return importlib.util.spec_from_file_location(
+            fullname, folder / "__init__.py", submodule_search_locations=[str(folder)]
+        )
 
 
 if not (_HERE / "analytic").is_dir() and (_HERE.parent / "analytic" / "__init__.py").is_file():

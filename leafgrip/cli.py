@@ -38,19 +38,38 @@ def _gripper_arguments() -> argparse.ArgumentParser:
     g = argparse.ArgumentParser(add_help=False)
     g.add_argument("--model", choices=MODELS, default="clamped-clamped")
     g.add_argument("--y0", type=float, default=0.1, help="base offset from the axis (length units)")
-    g.add_argument("--phi0", type=float, default=None,
-                   help="base clamp angle in DEGREES (Model 2 only; default 23 for clamped-clamped)")
+    g.add_argument(
+        "--phi0",
+        type=float,
+        default=None,
+        help="base clamp angle in DEGREES (Model 2 only; default 23 for clamped-clamped)",
+    )
     g.add_argument("--stroke", type=float, default=0.15, help="stroke d: drive at x = L - d (length units)")
     g.add_argument("--arrangement", choices=[a for a in ARRANGEMENTS if a != "custom"], default="symmetric")
     g.add_argument("--branch", type=int, choices=(1, -1), default=1, help="+1: fingers bow away from the axis")
     g.add_argument("--length", type=float, default=1.0, help="finger length L")
     g.add_argument("--EI", type=float, default=None, help="bending stiffness (default 1, or E w t^3/12 with --strip)")
-    g.add_argument("--thickness", type=float, default=None,
-                   help="strip thickness t for the contact surfaces (default 0, or the --strip thickness)")
-    g.add_argument("--strip", nargs=3, type=float, metavar=("WIDTH", "THICKNESS", "E"),
-                   help="SI strip: width (m), thickness (m), Young's modulus (Pa); then --length is in m")
-    g.add_argument("--reinforce", type=_reinforcement, action="append", default=[], metavar="START:END:FACTOR",
-                   help="reinforced segment (fractions of L) with stiffness factor; repeatable")
+    g.add_argument(
+        "--thickness",
+        type=float,
+        default=None,
+        help="strip thickness t for the contact surfaces (default 0, or the --strip thickness)",
+    )
+    g.add_argument(
+        "--strip",
+        nargs=3,
+        type=float,
+        metavar=("WIDTH", "THICKNESS", "E"),
+        help="SI strip: width (m), thickness (m), Young's modulus (Pa); then --length is in m",
+    )
+    g.add_argument(
+        "--reinforce",
+        type=_reinforcement,
+        action="append",
+        default=[],
+        metavar="START:END:FACTOR",
+        help="reinforced segment (fractions of L) with stiffness factor; repeatable",
+    )
     return g
 
 
@@ -67,8 +86,11 @@ EXIT_CODES = (
     (2, "bad input: the message names the parameter or option and its bound"),
     (3, "the analytic solver failed"),
     (4, "the simulation failed (the message says what happened and what to change)"),
-    (5, "an environment problem: an output folder that cannot be written, no offscreen renderer, a report "
-        "folder another run is writing"),
+    (
+        5,
+        "an environment problem: an output folder that cannot be written, no offscreen renderer, a report "
+        "folder another run is writing",
+    ),
     (70, "an internal error (a bug): rerun with --debug and report the traceback"),
     (130, "interrupted (Ctrl-C); 143: terminated (SIGTERM); an earlier report is left as it was"),
 )
@@ -77,9 +99,12 @@ EXIT_CODES = (
 
 def build_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]:
     """The ``leafgrip`` parser with the analytic subcommands, and its subparsers for more."""
-    p = argparse.ArgumentParser(prog="leafgrip", description="Leaf-spring gripper design and validation.",
-                                epilog="exit status: " + "; ".join(f"{c} {m.split(':')[0]}" for c, m in EXIT_CODES),
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        prog="leafgrip",
+        description="Leaf-spring gripper design and validation.",
+        epilog="exit status: " + "; ".join(f"{c} {m.split(':')[0]}" for c, m in EXIT_CODES),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     sub = p.add_subparsers(dest="command", required=True)
     common = _gripper_arguments()
     b = sub.add_parser(

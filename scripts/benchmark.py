@@ -12,11 +12,15 @@ def main() -> int:
     print(f"machine: {m['cpus']} CPUs, {m['processor']}, Python {m['python']}, numpy {m['numpy']}, scipy {m['scipy']}")
     c = r["cold_solve"]
     print(f"\ncold solve, {c['problem']}")
-    print(f"  spectral, tol 1e-8, empty caches   {c['spectral_cold_s'] * 1e3:8.3f} ms   "
-          f"error {c['spectral_error_L']:.1e} L, {c['spectral_nodes']} nodes, {c['spectral_newton_iterations']} Newton")
+    print(
+        f"  spectral, tol 1e-8, empty caches   {c['spectral_cold_s'] * 1e3:8.3f} ms   "
+        f"error {c['spectral_error_L']:.1e} L, {c['spectral_nodes']} nodes, {c['spectral_newton_iterations']} Newton"
+    )
     print(f"  spectral, tol 1e-8, grid cached    {c['spectral_cached_grid_s'] * 1e3:8.3f} ms")
-    print(f"  scipy solve_bvp, tol 1e-10         {c['solve_bvp_s'] * 1e3:8.3f} ms   "
-          f"error {c['solve_bvp_error_L']:.1e} L, {c['solve_bvp_nodes']} mesh nodes")
+    print(
+        f"  scipy solve_bvp, tol 1e-10         {c['solve_bvp_s'] * 1e3:8.3f} ms   "
+        f"error {c['solve_bvp_error_L']:.1e} L, {c['solve_bvp_nodes']} mesh nodes"
+    )
     print(f"  speed-up (cold vs solve_bvp)       {c['speedup_vs_solve_bvp']:8.0f} x")
     print("\nwarm-started stroke sweeps (bend_lines of both fingers per stroke)")
     for name, s in r["sweep"].items():

@@ -16,10 +16,14 @@ def main() -> int:
         p.error(f"--repeats must be >= 1, got {repeats}")
     r = validate_study(repeats)
     print(f"default validation study, {os.cpu_count()} CPUs, median of {len(r['all_study_s'])} runs")
-    print(f"  baseline: default circle grip + pulls   {r['baseline_grip_s']:8.2f} s; runs "
-          + ", ".join(f"{w:.2f}" for w in r["all_baseline_grip_s"]))
-    print(f"  whole study with report                 {r['study_s']:8.1f} s (target <= {r['target_s']:g} s); runs "
-          + ", ".join(f"{w:.1f}" for w in r["all_study_s"]))
+    print(
+        f"  baseline: default circle grip + pulls   {r['baseline_grip_s']:8.2f} s; runs "
+        + ", ".join(f"{w:.2f}" for w in r["all_baseline_grip_s"])
+    )
+    print(
+        f"  whole study with report                 {r['study_s']:8.1f} s (target <= {r['target_s']:g} s); runs "
+        + ", ".join(f"{w:.1f}" for w in r["all_study_s"])
+    )
     for name, wall in r["cases_s"].items():
         print(f"    {name:40s} {wall:8.1f} s")
     return 0

@@ -13,13 +13,17 @@ def main() -> int:
     circle = fit_ellipse(*bend_lines(cfg), shape="circle").ellipse
     rows = grip_convergence(cfg, circle, -0.005 * cfg.finger.length)
     print("default gripper, ideal circle, preload -0.005 L (SI units)")
-    print(f"  {'method':9s} {'elements':>8s} {'N_total (N)':>12s} {'drive (N)':>11s} {'object x (mm)':>14s} "
-          f"{'contact up/low (mm)':>21s} {'wall (s)':>9s}")
+    print(
+        f"  {'method':9s} {'elements':>8s} {'N_total (N)':>12s} {'drive (N)':>11s} {'object x (mm)':>14s} "
+        f"{'contact up/low (mm)':>21s} {'wall (s)':>9s}"
+    )
     for method, runs in rows.items():
         for r in runs:
             cu, cl = (1e3 * c for c in r["contact_lengths"])
-            print(f"  {method:9s} {r['elements']:8d} {r['normal_force_total']:12.4f} {r['drive_force']:11.4f} "
-                  f"{1e3 * r['object_x']:14.4f} {cu:10.3f} / {cl:8.3f} {r['wall_s']:9.1f}")
+            print(
+                f"  {method:9s} {r['elements']:8d} {r['normal_force_total']:12.4f} {r['drive_force']:11.4f} "
+                f"{1e3 * r['object_x']:14.4f} {cu:10.3f} / {cl:8.3f} {r['wall_s']:9.1f}"
+            )
     return 0
 
 

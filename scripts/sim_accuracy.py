@@ -19,8 +19,12 @@ def main() -> int:
     for name, s in studies.items():
         orders = np.log2(np.array(s["shape_L"][:-1]) / np.array(s["shape_L"][1:]))
         print(f"convergence, {name}: elements {s['elements']}")
-        print("  centreline " + ", ".join(f"{e:.2e}" for e in s["shape_L"]) + " L; orders "
-              + ", ".join(f"{o:.2f}" for o in orders))
+        print(
+            "  centreline "
+            + ", ".join(f"{e:.2e}" for e in s["shape_L"])
+            + " L; orders "
+            + ", ".join(f"{o:.2f}" for o in orders)
+        )
         print("  drive force " + ", ".join(f"{100 * f:+.3f}%" for f in s["force_rel"]))
     return 0
 

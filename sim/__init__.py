@@ -15,8 +15,13 @@ from .errors import SimulationError
 from .objects import GraspObject
 from .settings import SimSettings
 
-_LAZY = {"Contacts": "results", "GripResult": "results", "PullOutcome": "results", "PullTest": "results",
-         "simulate_grip": "protocol"}
+_LAZY = {
+    "Contacts": "results",
+    "GripResult": "results",
+    "PullOutcome": "results",
+    "PullTest": "results",
+    "simulate_grip": "protocol",
+}
 
 
 def load_mujoco():
@@ -29,8 +34,11 @@ def load_mujoco():
     except ImportError as err:
         raise EnvironmentProblem("mujoco", f"cannot be imported ({err})", 'pip install "mujoco>=4.0,<5"') from None
     except RuntimeError as err:  # MuJoCo checks MUJOCO_GL when it is imported
-        raise EnvironmentProblem(f"MUJOCO_GL={_os.environ.get('MUJOCO_GL', '')!r}", str(err),
-                                 "use egl or osmesa, or unset it to let leafgrip choose") from None
+        raise EnvironmentProblem(
+            f"MUJOCO_GL={_os.environ.get('MUJOCO_GL', '')!r}",
+            str(err),
+            "use egl or osmesa, or unset it to let leafgrip choose",
+        ) from None
     return mujoco
 
 
@@ -45,5 +53,13 @@ def __getattr__(name):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-__all__ = ["Contacts", "GraspObject", "GripResult", "PullOutcome", "PullTest", "SimSettings", "SimulationError",
-           "simulate_grip"]
+__all__ = [
+    "Contacts",
+    "GraspObject",
+    "GripResult",
+    "PullOutcome",
+    "PullTest",
+    "SimSettings",
+    "SimulationError",
+    "simulate_grip",
+]

@@ -33,9 +33,14 @@ def _figures(walls, results) -> dict:
     k = int(np.argsort(walls)[len(walls) // 2])
     r = results[k]
     d = r.diagnostics
-    return {"wall_s": float(np.median(walls)), "all_wall_s": [float(w) for w in walls],
-            "simulated_s": d["simulated_time"], "steps": d["steps"],
-            "stepping_wall_s": d["wall_time"], "real_time_factor": d["real_time_factor"]}
+    return {
+        "wall_s": float(np.median(walls)),
+        "all_wall_s": [float(w) for w in walls],
+        "simulated_s": d["simulated_time"],
+        "steps": d["steps"],
+        "stepping_wall_s": d["wall_time"],
+        "real_time_factor": d["real_time_factor"],
+    }
 
 
 def run_all(repeats: int = 3, elements: int = 40) -> dict:

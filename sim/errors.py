@@ -16,8 +16,10 @@ class SimulationError(RuntimeError):
         super().__init__(f"{what} at {where}: {advice}")
 
 
-SETTINGS_HINT = {"simulate": "simulation settings are set with --sim-setting NAME=VALUE",
-                 "validate": "simulation settings are set in the study's [simulation] table"}
+SETTINGS_HINT = {
+    "simulate": "simulation settings are set with --sim-setting NAME=VALUE",
+    "validate": "simulation settings are set in the study's [simulation] table",
+}
 """How each command sets the SimSettings fields that an error's advice may name."""
 
 

@@ -45,8 +45,10 @@ def models_dir() -> Path:
     for candidate in (here / "models", here.parent / "models"):
         if (candidate / SCENE_FILE).is_file():
             return candidate
-    raise FileNotFoundError(f"no {SCENE_FILE} in {here / 'models'} or {here.parent / 'models'}: "
-                            "the MJCF of models/ was not installed with sim")
+    raise FileNotFoundError(
+        f"no {SCENE_FILE} in {here / 'models'} or {here.parent / 'models'}: "
+        "the MJCF of models/ was not installed with sim"
+    )
 
 
 def scene_path() -> Path:
@@ -85,8 +87,9 @@ def placements(config: GripperConfig) -> tuple[Placement, Placement]:
     phi0 = None if pinned else float(config.phi0 or 0.0)
     upper = Placement("upper", config.finger, config.model, config.y0, phi0, +1, config.branch)
     if config.arrangement is Arrangement.SYMMETRIC:
-        lower = Placement("lower", config.finger, config.model, -config.y0, None if pinned else -phi0, +1,
-                          -config.branch)
+        lower = Placement(
+            "lower", config.finger, config.model, -config.y0, None if pinned else -phi0, +1, -config.branch
+        )
     elif config.arrangement is Arrangement.TRANSPOSED:
         lower = Placement("lower", config.finger, config.model, -config.y0, phi0, -1, -config.branch)
     else:

@@ -35,7 +35,7 @@ class Named:
     def set_qpos(self, joint: str, value) -> None:
         adr = self.qpos_adr(joint)
         v = np.atleast_1d(np.asarray(value, dtype=float))
-        self.data.qpos[adr: adr + len(v)] = v
+        self.data.qpos[adr : adr + len(v)] = v
 
     def body_dofs(self, body: str) -> np.ndarray:
         """The dof indices of a body's own joints."""
@@ -68,11 +68,11 @@ class Named:
         """World positions (N, 3) of a flex's vertices (m)."""
         f = flex_id(self.model, flex)
         adr, num = int(self.model.flex_vertadr[f]), int(self.model.flex_vertnum[f])
-        return self.data.flexvert_xpos[adr: adr + num].copy()
+        return self.data.flexvert_xpos[adr : adr + num].copy()
 
     def flex_edge_strain(self, flex: str) -> np.ndarray:
         """Relative stretch of a flex's edges against their reference lengths."""
         f = flex_id(self.model, flex)
         adr, num = int(self.model.flex_edgeadr[f]), int(self.model.flex_edgenum[f])
-        L0 = self.model.flexedge_length0[adr: adr + num]
-        return self.data.flexedge_length[adr: adr + num] / L0 - 1.0
+        L0 = self.model.flexedge_length0[adr : adr + num]
+        return self.data.flexedge_length[adr : adr + num] / L0 - 1.0

@@ -202,8 +202,18 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
     delta_c = settings.delta_c_L * L
     diag.update(sim.timing())
     if sim.gm.obj is None:
-        return GripResult(config, settings, preload, stroke, centerlines, arc_lengths, drive, contacts,
-                          delta_c=delta_c, diagnostics=diag)
+        return GripResult(
+            config,
+            settings,
+            preload,
+            stroke,
+            centerlines,
+            arc_lengths,
+            drive,
+            contacts,
+            delta_c=delta_c,
+            diagnostics=diag,
+        )
     pose = sim.object_pose()
     holder = None
     if sim.held:
@@ -220,7 +230,14 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
         ext.append(float(np.ptp(s)) if len(s) else 0.0)
     diag["normal_force_std"] = float(np.std(normal_samples))
     return GripResult(
-        config, settings, preload, stroke, centerlines, arc_lengths, drive, contacts,
+        config,
+        settings,
+        preload,
+        stroke,
+        centerlines,
+        arc_lengths,
+        drive,
+        contacts,
         contact=cm,
         contact_extent=(ext[0], ext[1]),
         normal_force_total=float(np.mean(normal_samples)),

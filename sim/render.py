@@ -53,12 +53,14 @@ def choose_backend(backend: str | None = None) -> str:
             if ctypes.util.find_library(library):
                 return name
         raise EnvironmentProblem(
-            "offscreen rendering", "neither libEGL nor libOSMesa is installed",
+            "offscreen rendering",
+            "neither libEGL nor libOSMesa is installed",
             "install libegl1 (or libosmesa6), or run without clips",
         )
     if backend not in GL_BACKENDS:
         raise EnvironmentProblem(
-            f"offscreen rendering ({source}={backend!r})", f"not one of {', '.join(GL_BACKENDS)}",
+            f"offscreen rendering ({source}={backend!r})",
+            f"not one of {', '.join(GL_BACKENDS)}",
             "use egl or osmesa, or unset MUJOCO_GL to let leafgrip choose",
         )
     return backend
@@ -94,7 +96,8 @@ class OffscreenRenderer:
     def __init__(self, model, width: int, height: int, backend: str | None = None):
         if not (16 <= width <= model.vis.global_.offwidth and 16 <= height <= model.vis.global_.offheight):
             raise ParameterError(
-                "width/height", (width, height),
+                "width/height",
+                (width, height),
                 f"16..{model.vis.global_.offwidth} x 16..{model.vis.global_.offheight} pixels (the model's "
                 "offscreen buffer)",
             )
@@ -123,8 +126,9 @@ class OffscreenRenderer:
         self._camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
         self._camera.fixedcamid = self.model.camera(camera).id
         self._context.make_current()
-        mujoco.mjv_updateScene(self.model, data, self._option, self._perturb, self._camera,
-                               mujoco.mjtCatBit.mjCAT_ALL.value, self._scene)
+        mujoco.mjv_updateScene(
+            self.model, data, self._option, self._perturb, self._camera, mujoco.mjtCatBit.mjCAT_ALL.value, self._scene
+        )
         mujoco.mjr_render(self._rect, self._scene, self._mjr)
         mujoco.mjr_readPixels(self._pixels, None, self._rect, self._mjr)
         return np.flipud(self._pixels).copy()
@@ -153,8 +157,9 @@ class ClipRecorder:
     about 15 s at ``fps`` for a full grip with both pulls). ``width`` x ``height`` pixels; ``backend``:
     the OpenGL backend (``choose_backend``: None takes MUJOCO_GL or finds one), chosen at ``start``."""
 
-    def __init__(self, width: int = 640, height: int = 360, frame_time: float = 0.05, fps: int = 30,
-                 backend: str | None = None):
+    def __init__(
+        self, width: int = 640, height: int = 360, frame_time: float = 0.05, fps: int = 30, backend: str | None = None
+    ):
         if not (16 <= width <= 1280 and 16 <= height <= 720):
             raise ParameterError(
                 "width/height", (width, height), "16..1280 x 16..720 pixels (models/scene.xml offscreen buffer)"

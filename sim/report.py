@@ -40,8 +40,9 @@ def carriage_force(config: GripperConfig, upper, lower) -> float:
     return total
 
 
-def ideal_object(config: GripperConfig, shape: str, upper=None, lower=None, friction: float = 0.5,
-                 density: float = 1200.0) -> tuple[GraspObject, object]:
+def ideal_object(
+    config: GripperConfig, shape: str, upper=None, lower=None, friction: float = 0.5, density: float = 1200.0
+) -> tuple[GraspObject, object]:
     """The analytic ideal object of ``shape`` for the load condition of ``config`` and its fit."""
     from ..analytic.fit import fit_ellipse
     from ..analytic.polygon_fit import fit_rectangle, fit_triangle
@@ -60,9 +61,18 @@ def ideal_object(config: GripperConfig, shape: str, upper=None, lower=None, fric
     return GraspObject.from_fit(fit, density=density, friction=friction), fit
 
 
-def simulate_report(config: GripperConfig, shape: str | None = None, settings: SimSettings = SimSettings(),
-                    preload: float | None = None, friction: float = 0.5, object_density: float = 1200.0,
-                    pulls: bool = True, clip=None, gif=None, progress=None) -> dict:
+def simulate_report(
+    config: GripperConfig,
+    shape: str | None = None,
+    settings: SimSettings = SimSettings(),
+    preload: float | None = None,
+    friction: float = 0.5,
+    object_density: float = 1200.0,
+    pulls: bool = True,
+    clip=None,
+    gif=None,
+    progress=None,
+) -> dict:
     """Simulate ``config`` (the load condition, or the grip of the ideal ``shape`` with ``preload``,
     default -0.005 L), render ``clip``/``gif`` if asked, and summarise (JSON-ready, plus "table":
     rows for the terminal)."""
@@ -84,8 +94,9 @@ def simulate_report(config: GripperConfig, shape: str | None = None, settings: S
         preload = 0.0 if preload is None else preload
     recorder = ClipRecorder() if clips else None
     try:
-        result = simulate_grip(config, obj, settings, preload=preload, pulls=pulls, progress=progress,
-                               recorder=recorder)
+        result = simulate_grip(
+            config, obj, settings, preload=preload, pulls=pulls, progress=progress, recorder=recorder
+        )
         files = []
         if recorder is not None:
             files = [str(p) for p in recorder.write(**clips)]

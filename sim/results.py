@@ -104,11 +104,19 @@ class PullTest:
         return self.outcome.left_grip
 
     def to_dict(self) -> dict:
-        return {"direction": self.direction, "value": self.value, "outcome": self.outcome.value,
-                "criterion": self.criterion, "rate": self.rate, "left_grip": self.left_grip,
-                "normal_force_at_value": self.normal_force_at_value,
-                "time": self.time.tolist(), "force": self.force.tolist(), "displacement": self.displacement.tolist(),
-                "normal_force": None if self.normal_force is None else self.normal_force.tolist()}
+        return {
+            "direction": self.direction,
+            "value": self.value,
+            "outcome": self.outcome.value,
+            "criterion": self.criterion,
+            "rate": self.rate,
+            "left_grip": self.left_grip,
+            "normal_force_at_value": self.normal_force_at_value,
+            "time": self.time.tolist(),
+            "force": self.force.tolist(),
+            "displacement": self.displacement.tolist(),
+            "normal_force": None if self.normal_force is None else self.normal_force.tolist(),
+        }
 
 
 @dataclass(frozen=True)
@@ -164,11 +172,18 @@ class GripResult(HasContact):
     def summary(self) -> dict:
         """The scalar results (JSON-ready)."""
         return {
-            "stroke": self.stroke, "preload": self.preload, "drive_force": self.drive_force,
-            "contact_length": self.contact_length, "contact_lengths": list(self.contact_lengths),
-            "contact_extent": list(self.contact_extent), "normal_force_total": self.normal_force_total,
-            "holding_force_z": self.holding_force_z, "pullout_force_x": self.pullout_force_x,
+            "stroke": self.stroke,
+            "preload": self.preload,
+            "drive_force": self.drive_force,
+            "contact_length": self.contact_length,
+            "contact_lengths": list(self.contact_lengths),
+            "contact_extent": list(self.contact_extent),
+            "normal_force_total": self.normal_force_total,
+            "holding_force_z": self.holding_force_z,
+            "pullout_force_x": self.pullout_force_x,
             "object_pose": None if self.object_pose is None else list(self.object_pose),
             "holder_force": None if self.holder_force is None else list(self.holder_force),
-            "contacts": len(self.contacts), "delta_c": self.delta_c, "diagnostics": dict(self.diagnostics),
+            "contacts": len(self.contacts),
+            "delta_c": self.delta_c,
+            "diagnostics": dict(self.diagnostics),
         }

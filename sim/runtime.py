@@ -42,6 +42,7 @@ class Snapshot:
     drag: np.ndarray
     held: bool
 
+
 class GripperSim:
     """A running simulation of a GripperModel: state, the protocol's phases and the checks."""
 
@@ -96,7 +97,7 @@ class GripperSim:
             for i in rod.free_vertices:
                 dofs = nm.body_dofs(f"{rod.name}_{i}")
                 q0 = self.m.jnt_qposadr[self.m.dof_jntid[dofs[0]]]
-                self.d.qpos[q0: q0 + 3] = [st.x[i] - ref[i, 0], st.y[i] - ref[i, 1], 0.0]
+                self.d.qpos[q0 : q0 + 3] = [st.x[i] - ref[i, 0], st.y[i] - ref[i, 1], 0.0]
             nm.set_qpos(rod.base_mount_joint, p.y0)
             nm.set_target(rod.base_y_eq, p.y0)
             if rod.base_angle_eq is not None:

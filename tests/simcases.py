@@ -10,13 +10,15 @@ REINFORCED = element("B")
 """Element B: one segment whose ends fall on cell boundaries at 10, 20, 40, 80 and 160 elements."""
 
 
-def config(model="clamped-clamped", y0=0.1, stroke=0.15, phi0_deg=None, element="A", arrangement="symmetric",
-           lower=None):
+def config(
+    model="clamped-clamped", y0=0.1, stroke=0.15, phi0_deg=None, element="A", arrangement="symmetric", lower=None
+):
     """A gripper with y0 and stroke in units of L; phi0 in degrees (Model 2 only, default 0)."""
     finger = default_finger(REINFORCED if element == "B" else ())
     phi0 = None if model == "clamped-pinned" else math.radians(phi0_deg or 0.0)
-    return GripperConfig(model=model, y0=y0 * L, stroke=stroke * L, finger=finger, phi0=phi0,
-                         arrangement=arrangement, lower=lower)
+    return GripperConfig(
+        model=model, y0=y0 * L, stroke=stroke * L, finger=finger, phi0=phi0, arrangement=arrangement, lower=lower
+    )
 
 
 def custom_config():

@@ -13,8 +13,12 @@ from leafgrip.cli import main
 
 def test_bend_default_plots_and_prints(tmp_path, capsys):
     out = tmp_path / "bend.png"
-    assert main(["bend", "--model", "clamped-clamped", "--y0", "0.1", "--phi0", "23", "--stroke", "0.15",
-                 "--out", str(out)]) == 0
+    assert (
+        main(
+            ["bend", "--model", "clamped-clamped", "--y0", "0.1", "--phi0", "23", "--stroke", "0.15", "--out", str(out)]
+        )
+        == 0
+    )
     text = capsys.readouterr().out
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "max deflection from chord" in text and "phi0 = 23 deg" in text
@@ -22,10 +26,28 @@ def test_bend_default_plots_and_prints(tmp_path, capsys):
 
 
 def test_bend_json_matches_the_library(capsys):
-    assert main(["bend", "--model", "clamped-pinned", "--y0", "0.1", "--stroke", "0.2", "--reinforce", "0.3:0.6:10",
-                 "--out", "none", "--json"]) == 0
+    assert (
+        main(
+            [
+                "bend",
+                "--model",
+                "clamped-pinned",
+                "--y0",
+                "0.1",
+                "--stroke",
+                "0.2",
+                "--reinforce",
+                "0.3:0.6:10",
+                "--out",
+                "none",
+                "--json",
+            ]
+        )
+        == 0
+    )
     summary = json.loads(capsys.readouterr().out)
     from leafgrip.analytic import Reinforcement
+
     cfg = GripperConfig("clamped-pinned", 0.1, 0.2, Finger(1.0, 1.0, (Reinforcement(0.3, 0.6, 10.0),)))
     upper, lower = bend_lines(cfg)
     assert summary["upper"]["max_deflection"] == pytest.approx(upper.max_deflection, rel=1e-12)
@@ -35,19 +57,41 @@ def test_bend_json_matches_the_library(capsys):
 
 def test_bend_strip_in_si_units_reports_stress(capsys):
     """100 x 10 x 0.3 mm spring steel at d = 0.15 L: peak bending stress E t kappa / 2 is printed."""
-    assert main(["bend", "--strip", "0.01", "0.0003", "210e9", "--length", "0.1", "--y0", "0.01",
-                 "--stroke", "0.015", "--out", "none", "--json"]) == 0
+    assert (
+        main(
+            [
+                "bend",
+                "--strip",
+                "0.01",
+                "0.0003",
+                "210e9",
+                "--length",
+                "0.1",
+                "--y0",
+                "0.01",
+                "--stroke",
+                "0.015",
+                "--out",
+                "none",
+                "--json",
+            ]
+        )
+        == 0
+    )
     summary = json.loads(capsys.readouterr().out)
     stress = summary["upper"]["peak_bending_stress"]
     assert 0.5e9 < stress < 5e9  # MODEL/issue: about 1.5 GPa at d = 0.15 L for this strip
 
 
-@pytest.mark.parametrize("args, parameter", [
-    (["--stroke", "1.5"], "stroke"),
-    (["--y0", "0.5", "--stroke", "0.01"], "stroke"),
-    (["--length", "-1"], "length"),
-    (["--model", "clamped-pinned", "--phi0", "10"], "phi0"),
-])
+@pytest.mark.parametrize(
+    "args, parameter",
+    [
+        (["--stroke", "1.5"], "stroke"),
+        (["--y0", "0.5", "--stroke", "0.01"], "stroke"),
+        (["--length", "-1"], "length"),
+        (["--model", "clamped-pinned", "--phi0", "10"], "phi0"),
+    ],
+)
 def test_bad_input_exits_2_and_names_the_parameter(tmp_path, capsys, args, parameter):
     out = tmp_path / "bend.png"
     assert main(["bend", *args, "--out", str(out)]) == 2
@@ -70,16 +114,37 @@ def test_plot_to_missing_folder_is_a_named_error(tmp_path, capsys):
 
 def test_runs_as_a_module_headless(tmp_path):
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "MPLBACKEND", "WAYLAND_DISPLAY")}
-    r = subprocess.run([sys.executable, "-m", "leafgrip", "bend", "--arrangement", "transposed", "--out",
-                        str(tmp_path / "t.png")], capture_output=True, text=True, env=env, cwd=tmp_path)
+    r = subprocess.run(
+        [sys.executable, "-m", "leafgrip", "bend", "--arrangement", "transposed", "--out", str(tmp_path / "t.png")],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path,
+    )
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "t.png").stat().st_size > 10_000
 
 
 def test_fit_prints_json_and_plots(tmp_path, capsys):
     out = tmp_path / "fit.png"
-    assert main(["fit", "--shape", "circle", "--model", "clamped-pinned", "--y0", "0.1", "--stroke", "0.15",
-                 "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "fit",
+                "--shape",
+                "circle",
+                "--model",
+                "clamped-pinned",
+                "--y0",
+                "0.1",
+                "--stroke",
+                "0.15",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     summary = json.loads(capsys.readouterr().out)
     fit = summary["fit"]
     assert fit["shape"] == "circle" and fit["semi_axes"][0] == fit["semi_axes"][1]

@@ -48,8 +48,10 @@ def test_dimensional_scaling(kind):
     assert np.max(np.abs(bend.drive_force - ref.drive_force)) < tol.FORCE_REL * ref.load
 
 
-@pytest.mark.parametrize("kind, critical", [("pinned-pinned", np.pi**2), ("clamped-clamped", 4 * np.pi**2),
-                                            ("clamped-pinned", 4.493409457909064**2)])
+@pytest.mark.parametrize(
+    "kind, critical",
+    [("pinned-pinned", np.pi**2), ("clamped-clamped", 4 * np.pi**2), ("clamped-pinned", 4.493409457909064**2)],
+)
 def test_closed_forms_approach_the_critical_load(kind, critical):
     """Small shortening: P / P_cr = 1 + O(d) and the lateral deflection ~ sqrt(d) (references.md)."""
     loads = np.array([exact.SOLUTIONS[kind](d).load for d in (1e-6, 1e-5)])
@@ -89,6 +91,7 @@ def test_clamped_pinned_has_a_lateral_reaction():
 def test_carlson_incomplete_integrals_match_quadrature():
     """The Carlson-form F and E (used because scipy 1.17.1's ellipeinc fails at isolated amplitudes)."""
     from scipy.integrate import quad
+
     m = 0.546431942622192
     for phi in (0.3, 1.8963787042515918, 5.0, -2.0):
         F = quad(lambda t: 1 / np.sqrt(1 - m * np.sin(t) ** 2), 0, phi, epsabs=1e-12, epsrel=1e-12)[0]

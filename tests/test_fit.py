@@ -168,8 +168,12 @@ def test_thesis_operation_modes_and_settings():
     two = fit_ellipse(upper, lower, method="thesis", settings=ThesisSettings(mode=2, n=5))
     assert len([h for h in one.history if "iteration" in h and "stage" not in h]) <= 2
     assert len([h for h in two.history if "iteration" in h and "stage" not in h]) <= 10
-    for bad, parameter in ((dict(mode=4), "mode"), (dict(n=0), "n"), (dict(window=1.5), "window"),
-                           (dict(tol_y=0.0), "tol_y")):
+    for bad, parameter in (
+        (dict(mode=4), "mode"),
+        (dict(n=0), "n"),
+        (dict(window=1.5), "window"),
+        (dict(tol_y=0.0), "tol_y"),
+    ):
         with pytest.raises(ParameterError) as info:
             ThesisSettings(**bad)
         assert info.value.parameter == parameter

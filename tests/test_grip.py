@@ -47,8 +47,13 @@ def test_ideal_object_at_zero_preload_touches_without_force(grip, circle):
     errors = []
     for n in (40, 80):
         g = solve_grip(CFG, circle, 0.0, settings=GripSettings(elements=n))
-        errors.append(max(np.max(np.hypot(*(pts - np.column_stack([b.at(s).x, b.at(s).y])).T))
-                          for pts, s, b in zip(g.centerlines, g.arc_lengths, (upper, lower))) / L)
+        errors.append(
+            max(
+                np.max(np.hypot(*(pts - np.column_stack([b.at(s).x, b.at(s).y])).T))
+                for pts, s, b in zip(g.centerlines, g.arc_lengths, (upper, lower))
+            )
+            / L
+        )
         assert g.normal_force_total <= tol.GRIP_ZERO_PRELOAD * grip.normal_force_total
         assert g.contact_length > 0.25 * L  # most of the ideal circle's 0.29 L of contact
     assert errors[1] <= tol.GRIP_LOAD_SHAPE_L and errors[0] / errors[1] >= tol.GRIP_CONVERGENCE_RATIO
@@ -101,8 +106,7 @@ def test_the_ideal_ellipse_turns_out_of_a_preloaded_grip():
 def test_frictionless_pullout_is_reversible(circle):
     from leafgrip.analytic.pullout import pullout
 
-    curve = pullout(CFG, circle, PRELOAD, mu=0.0, settings=GripSettings(elements=40), steps=6, path=0.02 * L,
-                    back=True)
+    curve = pullout(CFG, circle, PRELOAD, mu=0.0, settings=GripSettings(elements=40), steps=6, path=0.02 * L, back=True)
     assert curve.outcome == "path end" and len(curve.displacement) == 13
     forward, backward = curve.force[:7], curve.force[6:][::-1]
     np.testing.assert_allclose(backward, forward, rtol=tol.GRIP_REVERSIBLE, atol=tol.GRIP_REVERSIBLE * forward.max())

@@ -47,8 +47,9 @@ def test_no_module_imports_a_layer_above_its_own(package, path):
     for line, name in _imports(path, package if package != "cli" else ""):
         layer = _layer(name)
         assert layer is None or layer <= own, f"{path.relative_to(ROOT)}:{line} imports {name}"
-        assert not name.startswith(("analytic", "sim", "validation")), \
+        assert not name.startswith(("analytic", "sim", "validation")), (
             f"{path.relative_to(ROOT)}:{line} imports {name}: use the leafgrip namespace (or a relative import)"
+        )
         if package == "analytic":
             assert name.split(".")[0] != "mujoco", f"{path.relative_to(ROOT)}:{line} imports mujoco"
 

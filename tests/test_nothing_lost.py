@@ -122,6 +122,7 @@ def unwritable(tmp_path):
 
 # -- the report folder ---------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("out", [".", "", "{cwd}/..", "{cwd}/sub/.."])
 def test_out_never_replaces_the_current_folder(tmp_path, monkeypatch, capsys, quick, out):
     work = tmp_path / "work"
@@ -222,8 +223,9 @@ sys.exit(main(["validate", "--config", sys.argv[1], "--out", sys.argv[2], "--qui
 
 
 def _start_slow_run(cfg: Path, out: Path) -> subprocess.Popen:
-    proc = subprocess.Popen([sys.executable, "-c", SLOW_RUN, str(cfg), str(out)], cwd=str(REPO),
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", SLOW_RUN, str(cfg), str(out)], cwd=str(REPO), stderr=subprocess.PIPE, text=True
+    )
     deadline = time.monotonic() + 60
     while not list(out.parent.glob(f".{out.name}.tmp.*/quick/*/started")):
         assert proc.poll() is None, proc.stderr.read()
@@ -293,14 +295,18 @@ def test_validate_into_an_unwritable_folder_fails_before_running(unwritable, tmp
 
 # -- the study, checked before anything runs ------------------------------------------------------
 
-@pytest.mark.parametrize("name, preloads, key", [
-    ("twice", "[-0.005, -0.0050001]", "cases[0].preloads[1]"),
-    ("twice", "[-0.005, -0.005]", "cases[0].preloads[1]"),
-    ("..", "[-0.005]", "cases[0].name"),
-    (".hidden", "[-0.005]", "cases[0].name"),
-    ("x" * 300, "[-0.005]", "cases[0].name"),
-    ("a/b", "[-0.005]", "cases[0].name"),
-])
+
+@pytest.mark.parametrize(
+    "name, preloads, key",
+    [
+        ("twice", "[-0.005, -0.0050001]", "cases[0].preloads[1]"),
+        ("twice", "[-0.005, -0.005]", "cases[0].preloads[1]"),
+        ("..", "[-0.005]", "cases[0].name"),
+        (".hidden", "[-0.005]", "cases[0].name"),
+        ("x" * 300, "[-0.005]", "cases[0].name"),
+        ("a/b", "[-0.005]", "cases[0].name"),
+    ],
+)
 def test_case_folders_are_safe_and_distinct(tmp_path, capsys, quick, name, preloads, key):
     cfg = study_file(tmp_path, name=name, preloads=preloads)
     assert main(["validate", "--config", str(cfg), "--out", str(tmp_path / "r"), "--quiet"]) == 2
@@ -317,17 +323,20 @@ def test_case_names_that_differ_only_in_case_collide():
         parse_study(tomllib.loads(text))
 
 
-@pytest.mark.parametrize("edit, key", [
-    (("convergence_elements = [16]", "convergence_elements = 80"), "study.convergence_elements"),
-    (("analytic_elements = [20, 40]", "analytic_elements = 40"), "study.analytic_elements"),
-    (('shape = "circle"', 'shape = "circle"\nelement = ["A"]'), "cases[0].element"),
-    (('strip = "steel"', 'strip = ["steel"]'), "cases[0].strip"),
-    (('model = "clamped-clamped"', 'model = "clamped"'), "cases[0].model"),
-    (('model = "clamped-clamped"', "model = 2"), "cases[0].model"),
-    (('shape = "circle"', 'shape = ["circle"]'), "cases[0].shape"),
-    (("[study]", "study = 5\n[targets]"), "study"),
-    (("[[cases]]", "cases = 3\n[[nothing]]"), ""),
-])
+@pytest.mark.parametrize(
+    "edit, key",
+    [
+        (("convergence_elements = [16]", "convergence_elements = 80"), "study.convergence_elements"),
+        (("analytic_elements = [20, 40]", "analytic_elements = 40"), "study.analytic_elements"),
+        (('shape = "circle"', 'shape = "circle"\nelement = ["A"]'), "cases[0].element"),
+        (('strip = "steel"', 'strip = ["steel"]'), "cases[0].strip"),
+        (('model = "clamped-clamped"', 'model = "clamped"'), "cases[0].model"),
+        (('model = "clamped-clamped"', "model = 2"), "cases[0].model"),
+        (('shape = "circle"', 'shape = ["circle"]'), "cases[0].shape"),
+        (("[study]", "study = 5\n[targets]"), "study"),
+        (("[[cases]]", "cases = 3\n[[nothing]]"), ""),
+    ],
+)
 def test_study_values_of_the_wrong_shape_are_named(tmp_path, capsys, quick, edit, key):
     text = STUDY.format(name="quick", preloads="[-0.005]").replace(*edit)
     cfg = tmp_path / "bad.toml"
@@ -359,17 +368,40 @@ def test_too_many_runs_are_refused_with_an_estimate(tmp_path, capsys):
 def test_the_simulation_table_is_checked_and_used(tmp_path, capsys):
     from leafgrip.validation.study import load_study
 
-    assert main(["validate", "--config", str(study_file(tmp_path, extra="[simulation]\ndrag = -1\n")),
-                 "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert (
+        main(
+            [
+                "validate",
+                "--config",
+                str(study_file(tmp_path, extra="[simulation]\ndrag = -1\n")),
+                "--out",
+                str(tmp_path / "r"),
+                "--quiet",
+            ]
+        )
+        == 2
+    )
     assert "simulation.drag = -1" in capsys.readouterr().err
-    assert main(["validate", "--config", str(study_file(tmp_path, extra="[simulation]\nelements = 80\n")),
-                 "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert (
+        main(
+            [
+                "validate",
+                "--config",
+                str(study_file(tmp_path, extra="[simulation]\nelements = 80\n")),
+                "--out",
+                str(tmp_path / "r"),
+                "--quiet",
+            ]
+        )
+        == 2
+    )
     assert "simulation.elements" in capsys.readouterr().err
     study = load_study(study_file(tmp_path, extra="[simulation]\nsettle_time_limit = 20.0\n"))
     assert study.simulation.settle_time_limit == 20.0
 
 
 # -- the simulation checks the grip it measures ---------------------------------------------------
+
 
 @pytest.mark.slow
 def test_an_object_the_coarse_fingers_let_through_is_a_simulation_error(capsys):
@@ -407,8 +439,9 @@ def test_no_force_where_the_unloaded_fingers_overlap_the_object_is_a_simulation_
     cfg = default_gripper()
     obj, _ = ideal_object(cfg, "circle")
     fake = SimpleNamespace(gm=SimpleNamespace(obj=obj, object_body="object"), settings=SimSettings())
-    result = SimpleNamespace(object_pose=(*obj.shape.centroid, 0.0), normal_force_total=0.0,
-                             diagnostics={"object_in_zone": True})
+    result = SimpleNamespace(
+        object_pose=(*obj.shape.centroid, 0.0), normal_force_total=0.0, diagnostics={"object_in_zone": True}
+    )
     with pytest.raises(SimulationError, match="overlaps it by .* at the grip stroke"):
         _check_grip(fake, cfg, result, cfg.stroke - 0.005 * cfg.finger.length)
 
@@ -433,6 +466,7 @@ def test_an_object_that_does_not_fit_is_refused_before_the_run(scale, shift, wha
 
 # -- clips ------------------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("clip", ["same.png", "run.v1/clip", "out.avi", ""])
 def test_the_clip_extension_decides_the_format_and_is_checked_first(tmp_path, monkeypatch, capsys, clip):
     monkeypatch.chdir(tmp_path)
@@ -452,8 +486,14 @@ def test_a_clip_into_an_unwritable_folder_fails_before_the_run(unwritable, capsy
 
 def _leafgrip(*args, env=None, cwd=None):
     code = "import sys; from leafgrip.cli import main; sys.exit(main(sys.argv[1:]))"
-    return subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=120,
-                          env={**os.environ, **(env or {})}, cwd=cwd)
+    return subprocess.run(
+        [sys.executable, "-c", code, *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, **(env or {})},
+        cwd=cwd,
+    )
 
 
 @pytest.mark.slow
@@ -469,6 +509,7 @@ def test_no_renderer_is_an_environment_problem_before_the_run(tmp_path):
 
 
 # -- silently wrong answers -----------------------------------------------------------------------
+
 
 def test_crossing_fingers_have_no_gripping_zone(tmp_path, capsys):
     assert analytic_main(["bend", "--branch", "-1", "--out", str(tmp_path / "b.png"), "--json"]) == 0
@@ -495,16 +536,39 @@ def test_swapped_fingers_are_refused_and_reversed_surfaces_give_the_same_ideal_o
         assert np.max(np.abs(np.subtract(other.center, same.center))) < tol.FIT_ORDER_L
 
 
-@pytest.mark.parametrize("args", [((float("nan"), 0.0), (1.0, 1.0)), ((0.0, 0.0), (1.0, float("inf"))),
-                                  ((0.0, 0.0), (1.0, 1.0), float("nan")), ((0.0, 0.0, 0.0), (1.0, 1.0))])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ((float("nan"), 0.0), (1.0, 1.0)),
+        ((0.0, 0.0), (1.0, float("inf"))),
+        ((0.0, 0.0), (1.0, 1.0), float("nan")),
+        ((0.0, 0.0, 0.0), (1.0, 1.0)),
+    ],
+)
 def test_an_ellipse_with_non_finite_values_is_refused(args):
     with pytest.raises(ParameterError):
         Ellipse(*args)
 
 
 def test_a_huge_modulus_is_refused_not_printed_as_infinity(capsys):
-    code = analytic_main(["bend", "--strip", "0.01", "0.0003", "1e300", "--length", "0.1", "--y0", "0.01",
-                          "--stroke", "0.015", "--out", "none", "--json"])
+    code = analytic_main(
+        [
+            "bend",
+            "--strip",
+            "0.01",
+            "0.0003",
+            "1e300",
+            "--length",
+            "0.1",
+            "--y0",
+            "0.01",
+            "--stroke",
+            "0.015",
+            "--out",
+            "none",
+            "--json",
+        ]
+    )
     assert code == 2 and "youngs_modulus = 1e+300" in capsys.readouterr().err
 
 
@@ -524,21 +588,35 @@ def test_a_failed_analytic_pullout_never_counts_as_agreement():
     from leafgrip.analytic.pullout import PulloutCurve
     from leafgrip.validation.study import Targets
 
-    curve = PulloutCurve(np.array([0.0, 1e-3, 2e-3]), np.array([1.0, 8.0, 30.0]), np.zeros(3), np.full(3, 2.0),
-                         0.5, "solver", "grip solve did not converge: Iteration limit reached")
+    curve = PulloutCurve(
+        np.array([0.0, 1e-3, 2e-3]),
+        np.array([1.0, 8.0, 30.0]),
+        np.zeros(3),
+        np.full(3, 2.0),
+        0.5,
+        "solver",
+        "grip solve did not converge: Iteration limit reached",
+    )
     from leafgrip.sim.results import PullOutcome
     from leafgrip.validation.metrics import pullout_metric
 
-    sim = SimpleNamespace(pull_x=SimpleNamespace(left_grip=False, criterion="peak (still held)",
-                                                 outcome=PullOutcome.STILL_HELD,
-                                                 displacement=np.array([0.0, 2e-3]), force=np.array([1.0, 9.0])),
-                          pullout_force_x=9.0)
+    sim = SimpleNamespace(
+        pull_x=SimpleNamespace(
+            left_grip=False,
+            criterion="peak (still held)",
+            outcome=PullOutcome.STILL_HELD,
+            displacement=np.array([0.0, 2e-3]),
+            force=np.array([1.0, 9.0]),
+        ),
+        pullout_force_x=9.0,
+    )
     study = SimpleNamespace(elements=40, analytic_elements=(40,))
     m = pullout_metric(sim, curve, 1.0, Targets(), study)
     assert m.passed is False and m.value is None and "failed" in m.note
 
 
 # -- clean errors -----------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("command", ["bend", "fit"])
 def test_plots_into_an_unwritable_folder_are_an_environment_problem(unwritable, capsys, command):
@@ -547,25 +625,31 @@ def test_plots_into_an_unwritable_folder_are_an_environment_problem(unwritable, 
     assert "environment problem: --out" in err and err.count("\n") == 1
 
 
-@pytest.mark.parametrize("args, says", [
-    (["--length", "1e200"], "length = 1e+200"),
-    (["--phi0", "90"], "--phi0 = 90.0 is invalid: must be in (-90, 90) degrees"),
-    (["--y0", "nan"], "y0 = nan is invalid"),
-    (["--model", "clamped-pinned", "--phi0", "10"], "--phi0 = 10.0"),
-])
+@pytest.mark.parametrize(
+    "args, says",
+    [
+        (["--length", "1e200"], "length = 1e+200"),
+        (["--phi0", "90"], "--phi0 = 90.0 is invalid: must be in (-90, 90) degrees"),
+        (["--y0", "nan"], "y0 = nan is invalid"),
+        (["--model", "clamped-pinned", "--phi0", "10"], "--phi0 = 10.0"),
+    ],
+)
 def test_bad_values_are_named_in_the_units_they_were_given(capsys, args, says):
     assert analytic_main(["bend", *args, "--out", "none"]) == 2
     err = capsys.readouterr().err
     assert says in err and "np.float64" not in err
 
 
-@pytest.mark.parametrize("args, says", [
-    (["--object-density", "-1"], "object_density = -1.0"),
-    (["--object", "circle", "--preload", "0.06"], "preload = 0.06 is invalid: must be within +-0.1 L"),
-    (["--sim-setting", "drag=-1"], "--sim-setting drag = -1"),
-    (["--sim-setting", "no_such=1"], "--sim-setting = 'no_such=1'"),
-    (["--phi0", "90"], "in (-90, 90) degrees"),
-])
+@pytest.mark.parametrize(
+    "args, says",
+    [
+        (["--object-density", "-1"], "object_density = -1.0"),
+        (["--object", "circle", "--preload", "0.06"], "preload = 0.06 is invalid: must be within +-0.1 L"),
+        (["--sim-setting", "drag=-1"], "--sim-setting drag = -1"),
+        (["--sim-setting", "no_such=1"], "--sim-setting = 'no_such=1'"),
+        (["--phi0", "90"], "in (-90, 90) degrees"),
+    ],
+)
 def test_simulate_bad_values_are_named(capsys, args, says):
     assert main(["simulate", *args, "--quiet"]) == 2
     assert says in capsys.readouterr().err
@@ -582,7 +666,7 @@ def test_the_exit_codes_are_documented_in_the_readme():
     from leafgrip.cli import EXIT_CODES
 
     readme = (REPO / "README.md").read_text()
-    table = readme[readme.index("## Exit codes"):]
+    table = readme[readme.index("## Exit codes") :]
     for code, _ in EXIT_CODES:
         assert f"| {code} |" in table
 

@@ -60,8 +60,15 @@ def check_solution(cfg, upper, lower):
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(grippers(y0_max=0.2, phi0_range=(0.0, np.radians(35)), stroke_range=(0.02, 0.4), slack=0.02,
-                segments=fingers(factors=(1.0, 1e6), margin=0.05, min_length=0.05, max_length=0.25)))
+@given(
+    grippers(
+        y0_max=0.2,
+        phi0_range=(0.0, np.radians(35)),
+        stroke_range=(0.02, 0.4),
+        slack=0.02,
+        segments=fingers(factors=(1.0, 1e6), margin=0.05, min_length=0.05, max_length=0.25),
+    )
+)
 def test_thesis_range_always_solves(cfg):
     """Thesis-like grippers (y0 <= 0.2 L, phi0 0-35 deg, strokes 0.02-0.4 L, elements A-D with segments
     of 0.05-0.25 L): always an equilibrium, meeting its supports, in moment balance, on the requested
@@ -73,8 +80,11 @@ def test_thesis_range_always_solves(cfg):
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @pytest.mark.slow  # hypothesis draws hundreds of hard grippers: 4.5 min here
-@given(grippers(y0_max=0.3, phi0_range=(-0.5, 1.0), stroke_range=(1e-3, 0.6), slack=1e-4,
-                segments=fingers(factors=(0.1, 1e6))))
+@given(
+    grippers(
+        y0_max=0.3, phi0_range=(-0.5, 1.0), stroke_range=(1e-3, 0.6), slack=1e-4, segments=fingers(factors=(0.1, 1e6))
+    )
+)
 def test_every_valid_input_solves_or_says_why(cfg):
     """Anywhere in the valid ranges: a checked solution or a ConvergenceError with a finite residual;
     never a NaN, never a wrong branch returned silently."""

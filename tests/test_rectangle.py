@@ -81,8 +81,15 @@ def test_triangle_wedged_between_two_reinforced_segments():
     """Element D on both fingers: the triangle's sides L1, L2 lie on a segment of each finger, V0 where
     their lines meet inside the zone; centroid by eq. 32; nothing crosses a finger."""
     finger = Finger(1.0, 1.0, ELEMENT_D)
-    cfg = GripperConfig("clamped-clamped", 0.1, 0.15, finger, phi0=np.radians(23), arrangement="custom",
-                        lower=LowerFinger(finger, "clamped-clamped", 0.0, 0.0))
+    cfg = GripperConfig(
+        "clamped-clamped",
+        0.1,
+        0.15,
+        finger,
+        phi0=np.radians(23),
+        arrangement="custom",
+        lower=LowerFinger(finger, "clamped-clamped", 0.0, 0.0),
+    )
     upper, lower = bend_lines(cfg)
     tri = fit_triangle(upper, lower)
     assert tri.centroid == pytest.approx(tuple(tri.vertices.mean(axis=0)), abs=1e-15)

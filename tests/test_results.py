@@ -43,32 +43,70 @@ SCHEMA_DOC = (Path(__file__).resolve().parents[1] / "docs" / "report-schema.md")
 
 def _pull(direction, outcome):
     t = np.linspace(0.0, 1.0, 5)
-    return PullTest(direction, t, 2.0 * t, 1e-3 * t, 2.0, outcome, "test", 1.0,
-                    np.full(5, 4.0) if direction == "+z" else None, 4.0 if direction == "+z" else None)
+    return PullTest(
+        direction,
+        t,
+        2.0 * t,
+        1e-3 * t,
+        2.0,
+        outcome,
+        "test",
+        1.0,
+        np.full(5, 4.0) if direction == "+z" else None,
+        4.0 if direction == "+z" else None,
+    )
 
 
 def _case_result() -> CaseResult:
-    curve = PulloutCurve(np.array([0.0, 1e-3]), np.array([1.0, 2.0]), np.zeros(2), np.full(2, 4.0), 0.5,
-                         PulloutOutcome.BASE, "the object reached the base supports")
-    side = dict(normal_force_total=(4.0, 4.1), normal_force_extrapolated=4.13, order=2.0,
-                contact_lengths=((0.01, 0.01), (0.011, 0.011)), contact_lengths_extrapolated=(0.0113, 0.0113),
-                drive_force=(-30.0, -30.1), object_pose=((0.04, 0.0, 0.0), (0.04, 0.0, 0.0)), holding_force_z=2.06)
+    curve = PulloutCurve(
+        np.array([0.0, 1e-3]),
+        np.array([1.0, 2.0]),
+        np.zeros(2),
+        np.full(2, 4.0),
+        0.5,
+        PulloutOutcome.BASE,
+        "the object reached the base supports",
+    )
+    side = dict(
+        normal_force_total=(4.0, 4.1),
+        normal_force_extrapolated=4.13,
+        order=2.0,
+        contact_lengths=((0.01, 0.01), (0.011, 0.011)),
+        contact_lengths_extrapolated=(0.0113, 0.0113),
+        drive_force=(-30.0, -30.1),
+        object_pose=((0.04, 0.0, 0.0), (0.04, 0.0, 0.0)),
+        holding_force_z=2.06,
+    )
     cfg = default_gripper()
     upper, _ = bend_lines(cfg)
     metric = Metric(0.01, 0.05, True, "sim 40 vs analytic 40", details={"sim": 1.0, "analytic": 0.99})
     return CaseResult(
-        case="synthetic", preload=-5e-4, folder="synthetic/preload-m0.5000mm", shape="triangle", pose="held",
-        friction=0.5, strip="steel", object={"fit_contact_length": 0.02, "vertices": [[0, 0], [1, 0], [0, 1]]},
+        case="synthetic",
+        preload=-5e-4,
+        folder="synthetic/preload-m0.5000mm",
+        shape="triangle",
+        pose="held",
+        friction=0.5,
+        strip="steel",
+        object={"fit_contact_length": 0.02, "vertices": [[0, 0], [1, 0], [0, 1]]},
         analytic=AnalyticSide(elements=(40, 80), **side, pullout=curve, kkt_residual=(1e-9, 1e-9)),
-        simulation=SimulationSide(elements=(40, 80), **side, reported_elements=40, holding_force_z_reported=2.0,
-                                  pullout_force_x=2.0, pull_z=_pull("+z", PullOutcome.SLID),
-                                  pull_x=_pull("-x", PullOutcome.STILL_HELD), diagnostics={"steps": 10}),
+        simulation=SimulationSide(
+            elements=(40, 80),
+            **side,
+            reported_elements=40,
+            holding_force_z_reported=2.0,
+            pullout_force_x=2.0,
+            pull_z=_pull("+z", PullOutcome.SLID),
+            pull_x=_pull("-x", PullOutcome.STILL_HELD),
+            diagnostics={"steps": 10},
+        ),
         drive_force_cross_check={"analytic": -30.0, "simulation": -30.1, "rel": 0.003},
         strength={"load_upper": bend_line_strength(upper, 2e9)},
         metrics={name: metric for name in METRICS},
         holder=HolderForce((1.0, 0.0, 0.0), (1.1, 0.0, 0.0), 0.25, 0.27),
         rollover=(RolloverCheck(np.zeros(2), 0.0, 0.01, 0.2, 1.2, 1.0, 0.0, [], True), None),
-        files=("grip.png",), wall_s=1.0,
+        files=("grip.png",),
+        wall_s=1.0,
     )
 
 
@@ -84,8 +122,12 @@ def _json_keys(value, prefix=""):
 
 
 def test_every_key_report_json_writes_is_documented():
-    report = StudyReport({"source": "synthetic", "targets": {}, "cases": []}, {"python": "3"}, {"elements": 40},
-                         (_case_result(), CaseResult("broken", -5e-4, "broken/x", error="ConvergenceError: no")))
+    report = StudyReport(
+        {"source": "synthetic", "targets": {}, "cases": []},
+        {"python": "3"},
+        {"elements": 40},
+        (_case_result(), CaseResult("broken", -5e-4, "broken/x", error="ConvergenceError: no")),
+    )
     data = json.loads(report_json(report))
     assert data["schema"] == REPORT_SCHEMA and data["pass"] is False
     documented = set(re.findall(r"`([a-z_A-Z0-9]+)`", SCHEMA_DOC))
@@ -103,8 +145,14 @@ def test_table_summary_and_json_are_views_of_the_same_result():
     md = markdown(report)
     assert "| holding_force_z | +1.00% | 5% | yes |" in md and "grip.png" in md
     data = json.loads(report_json(report))["results"][0]
-    assert data["metrics"]["holding_force_z"] == {"value": 0.01, "target": 0.05, "pass": True,
-                                                  "at": "sim 40 vs analytic 40", "sim": 1.0, "analytic": 0.99}
+    assert data["metrics"]["holding_force_z"] == {
+        "value": 0.01,
+        "target": 0.05,
+        "pass": True,
+        "at": "sim 40 vs analytic 40",
+        "sim": 1.0,
+        "analytic": 0.99,
+    }
     assert data["simulation"]["pull_x"]["outcome"] == "still held" and data["analytic"]["pullout"]["outcome"] == "base"
 
 
@@ -118,11 +166,21 @@ def test_results_are_frozen_and_their_arrays_read_only():
         r.simulation.pull_z.force[0] = 1.0
     with pytest.raises(ValueError, match="read-only"):
         r.analytic.pullout.displacement[0] = 1.0
-    c = Contacts(np.zeros(1, dtype=int), np.zeros(1), np.zeros((1, 3)), np.zeros((1, 3)), np.ones(1), np.zeros(1),
-                 np.zeros(1))
+    c = Contacts(
+        np.zeros(1, dtype=int), np.zeros(1), np.zeros((1, 3)), np.zeros((1, 3)), np.ones(1), np.zeros(1), np.zeros(1)
+    )
     line = np.zeros((3, 2))
-    g = GripResult(default_gripper(), SimSettings(), 0.0, 0.015, (line, line), (np.zeros(3), np.zeros(3)), -30.0, c,
-                   diagnostics={"steps": 1})
+    g = GripResult(
+        default_gripper(),
+        SimSettings(),
+        0.0,
+        0.015,
+        (line, line),
+        (np.zeros(3), np.zeros(3)),
+        -30.0,
+        c,
+        diagnostics={"steps": 1},
+    )
     with pytest.raises(ValueError, match="read-only"):
         g.centerlines[0][0, 0] = 1.0
     line[0, 0] = 1.0  # whoever made the array keeps a writeable one
@@ -155,8 +213,12 @@ def test_models_and_arrangements_are_enums_that_read_as_their_text():
 
 
 def test_outcomes_say_whether_the_object_left():
-    assert {o for o in PullOutcome if o.left_grip} == {PullOutcome.SLID, PullOutcome.STICK_SLIP,
-                                                       PullOutcome.PASSED_BASE, PullOutcome.RELEASED}
+    assert {o for o in PullOutcome if o.left_grip} == {
+        PullOutcome.SLID,
+        PullOutcome.STICK_SLIP,
+        PullOutcome.PASSED_BASE,
+        PullOutcome.RELEASED,
+    }
     assert {o for o in PulloutOutcome if o.came_out} == {PulloutOutcome.PATH_END, PulloutOutcome.RELEASED}
     assert {o for o in PulloutOutcome if o.jammed} == {PulloutOutcome.BASE, PulloutOutcome.JUMP}
     with pytest.raises(ValueError):

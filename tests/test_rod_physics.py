@@ -24,10 +24,12 @@ ELEMENTS = {  # thesis elements A-D (positions of the reinforced segments are fr
     "C": (Reinforcement(0.15, 0.35, 5.0), Reinforcement(0.55, 0.8, 20.0)),
     "D": (Reinforcement(0.1, 0.3, 50.0), Reinforcement(0.4, 0.6, 50.0), Reinforcement(0.7, 0.9, 50.0)),
 }
-CONFIGS = [(model, y0, phi0, element)
-           for model, phi0 in (("clamped-pinned", None), ("clamped-clamped", PHI0))
-           for y0 in (0.0, 0.1)
-           for element in ELEMENTS]
+CONFIGS = [
+    (model, y0, phi0, element)
+    for model, phi0 in (("clamped-pinned", None), ("clamped-clamped", PHI0))
+    for y0 in (0.0, 0.1)
+    for element in ELEMENTS
+]
 
 
 def config(model, y0, phi0, element, stroke=0.15, **kw):
@@ -57,8 +59,7 @@ def test_supports_and_equilibrium_of_every_subpiece(case):
     lever = (upper.x - upper.x[0]) * Q[1] - (upper.y - upper.y[0]) * Q[0]
     assert np.max(np.abs(upper.M - upper.M[0] + lever)) < tol.EQUILIBRIUM * P
     # The whole finger: base and drive reactions and moments sum to zero.
-    moment_about_base = upper.base_moment + upper.drive_moment + (
-        (end.x - start.x) * Q[1] - (end.y - start.y) * Q[0])
+    moment_about_base = upper.base_moment + upper.drive_moment + ((end.x - start.x) * Q[1] - (end.y - start.y) * Q[0])
     assert abs(moment_about_base) < tol.EQUILIBRIUM * P
     assert np.allclose(upper.base_force + upper.drive_force, 0.0, atol=0)
 
@@ -104,9 +105,11 @@ def test_stiff_segment_stays_straight():
 
 def test_stiff_limit_converges_like_one_over_factor():
     """Solutions for factors 1e4, 1e5, 1e6 approach the rigid-link limit with differences ~ 1/z."""
+
     def y_mid(z):
         f = Finger(1.0, 1.0, (Reinforcement(0.35, 0.65, z),))
         return bend_lines(GripperConfig("clamped-clamped", 0.1, 0.2, f, phi0=PHI0))[0].at(0.5).y
+
     y4, y5, y6 = (y_mid(z) for z in (1e4, 1e5, 1e6))
     assert abs(y4 - y5) / abs(y5 - y6) == pytest.approx(10.0, rel=0.05)
 
@@ -138,16 +141,24 @@ def test_arrangements_are_exact_images(model, phi0, element):
 def test_custom_arrangement_solves_each_finger_on_its_own():
     plain = Finger(1.0, 1.0)
     stiff = Finger(1.0, 1.0, ELEMENTS["D"])
-    cfg = GripperConfig("clamped-pinned", 0.1, 0.15, plain, arrangement="custom",
-                        lower=LowerFinger(stiff, "clamped-clamped", 0.05, PHI0, base_side="right"))
+    cfg = GripperConfig(
+        "clamped-pinned",
+        0.1,
+        0.15,
+        plain,
+        arrangement="custom",
+        lower=LowerFinger(stiff, "clamped-clamped", 0.05, PHI0, base_side="right"),
+    )
     upper, lower = bend_lines(cfg)
     alone = bend_lines(GripperConfig("clamped-clamped", 0.05, 0.15, stiff, phi0=PHI0, arrangement="transposed"))[1]
     assert np.max(np.hypot(alone.x - lower.x, alone.y - lower.y)) < tol.IMAGE
     assert upper.base.angle is None and np.max(lower.y) <= 1e-12  # lower finger stays below the axis
 
 
-@pytest.mark.parametrize("model, phi0, element", [("clamped-pinned", None, "B"), ("clamped-clamped", PHI0, "C"),
-                                                  ("clamped-clamped", PHI0, "D")])
+@pytest.mark.parametrize(
+    "model, phi0, element",
+    [("clamped-pinned", None, "B"), ("clamped-clamped", PHI0, "C"), ("clamped-clamped", PHI0, "D")],
+)
 def test_error_control_and_tolerance_halving(model, phi0, element):
     """Halving the tolerance ten times: the error against a tol = 1e-13 reference stays below
     ERROR_CONTROL * tol at every level, and falls by more than three decades overall."""
@@ -167,6 +178,7 @@ def test_error_control_and_tolerance_halving(model, phi0, element):
 def test_spectral_convergence_with_nodes():
     """On fixed grids the error falls geometrically with the node count (exponential order)."""
     from leafgrip.analytic.rod import _solve_nondimensional
+
     finger = Finger(1.0, 1.0, ELEMENTS["C"])
     base, drive = upper_supports("clamped-clamped", 0.1, PHI0, 0.8)
     pieces = finger.pieces()
@@ -174,8 +186,9 @@ def test_spectral_convergence_with_nodes():
     ref = solve_finger(finger, base, drive, tol=1e-13)
     for per_piece in (6, 9, 12, 16):
         counts = tuple(per_piece for _ in pieces)
-        sys, u, _, _ = _solve_nondimensional(pieces, base.angle, drive.angle, drive.x, drive.y - base.y, 1, 1.0,
-                                             counts=counts)
+        sys, u, _, _ = _solve_nondimensional(
+            pieces, base.angle, drive.angle, drive.x, drive.y - base.y, 1, 1.0, counts=counts
+        )
         errs.append(abs(u[-2] - ref.drive_force[0]) / abs(ref.drive_force[0]))
     rates = np.log(np.array(errs[:-1]) / np.array(errs[1:])) / np.diff([6, 9, 12, 16])
     assert np.all(rates > 0.5)  # each added node gains > 0.5 e-fold: exponential, not algebraic
@@ -192,8 +205,7 @@ def _solve_bvp_reference(finger, base, drive):
 
     def bc(ya, yb, p):
         first = ya[0] - base.angle if base.angle is not None else ya[1]
-        return np.array([first, ya[2] - base.x, ya[3] - base.y, yb[0] - drive.angle, yb[2] - drive.x,
-                         yb[3] - drive.y])
+        return np.array([first, ya[2] - base.x, ya[3] - base.y, yb[0] - drive.angle, yb[2] - drive.x, yb[3] - drive.y])
 
     edges = sorted({0.0, L} | {r.start * L for r in finger.reinforcements} | {r.end * L for r in finger.reinforcements})
     s = np.unique(np.concatenate([np.linspace(a, b, 40) for a, b in zip(edges, edges[1:])]))

@@ -17,8 +17,23 @@ def test_simulate_default_prints_the_comparison(capsys):
 def test_simulate_object_json_and_clip(tmp_path, capsys):
     (tmp_path / "run.v1").mkdir()
     clip = tmp_path / "run.v1" / "grip.mp4"  # the final frame lands beside the clip, a dotted folder or not
-    assert main(["simulate", "--object", "circle", "--no-pulls", "--elements", "20", "--json", "--quiet",
-                 "--clip", str(clip)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--object",
+                "circle",
+                "--no-pulls",
+                "--elements",
+                "20",
+                "--json",
+                "--quiet",
+                "--clip",
+                str(clip),
+            ]
+        )
+        == 0
+    )
     summary = json.loads(capsys.readouterr().out)
     r = summary["result"]
     assert r["normal_force_total"] > 0 and r["contact_length"] > 0

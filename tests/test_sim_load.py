@@ -34,10 +34,16 @@ def test_load_condition_matches_analytic(model, y0, stroke, element):
     assert max(d["upper_edge_strain"], d["lower_edge_strain"]) < SimSettings().max_edge_strain
 
 
-@pytest.mark.parametrize("cfg", [config("clamped-clamped", 0.1, 0.15, 23.0), config("clamped-pinned", 0.1, 0.2),
-                                 config("clamped-clamped", 0.1, 0.15, 10.0, arrangement="transposed"),
-                                 custom_config()],
-                         ids=["model2-phi23", "model1", "transposed", "custom"])
+@pytest.mark.parametrize(
+    "cfg",
+    [
+        config("clamped-clamped", 0.1, 0.15, 23.0),
+        config("clamped-pinned", 0.1, 0.2),
+        config("clamped-clamped", 0.1, 0.15, 10.0, arrangement="transposed"),
+        custom_config(),
+    ],
+    ids=["model2-phi23", "model1", "transposed", "custom"],
+)
 def test_arrangements_match_analytic(cfg):
     _, shape, force = _errors(cfg)
     assert shape <= tol.SIM_SHAPE_L
@@ -45,8 +51,11 @@ def test_arrangements_match_analytic(cfg):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("cfg", [config("clamped-pinned", 0.0, 0.15), config("clamped-clamped", 0.1, 0.15, 23.0, "B")],
-                         ids=["model1-A-y0=0", "model2-B-y0=0.1"])
+@pytest.mark.parametrize(
+    "cfg",
+    [config("clamped-pinned", 0.0, 0.15), config("clamped-clamped", 0.1, 0.15, 23.0, "B")],
+    ids=["model1-A-y0=0", "model2-B-y0=0.1"],
+)
 def test_refinement_converges_at_second_order(cfg):
     elements = [10, 20, 40, 80, 160]
     shape, force = [], []
@@ -66,9 +75,19 @@ def reference():
     return cfg, simulate_grip(cfg)
 
 
-@pytest.mark.parametrize("option", [{"mass_scale": 1e4}, {"drag": 5.0}, {"drag": 30.0}, {"timestep": 5e-4},
-                                    {"start_fraction": 0.2}, {"start_fraction": 0.9}, {"settle_speed_L": 1e-6}],
-                         ids=lambda o: "-".join(f"{k}={v:g}" for k, v in o.items()))
+@pytest.mark.parametrize(
+    "option",
+    [
+        {"mass_scale": 1e4},
+        {"drag": 5.0},
+        {"drag": 30.0},
+        {"timestep": 5e-4},
+        {"start_fraction": 0.2},
+        {"start_fraction": 0.9},
+        {"settle_speed_L": 1e-6},
+    ],
+    ids=lambda o: "-".join(f"{k}={v:g}" for k, v in o.items()),
+)
 def test_static_answer_does_not_depend_on_speedups_or_start(reference, option):
     cfg, ref = reference
     other = simulate_grip(cfg, settings=SimSettings(**option))

@@ -93,8 +93,8 @@ def test_reinforced_cells_are_stiffer_by_the_harmonic_factor():
     fid = flex_id(plain, "upper")
     adr = int(plain.flex_bendingadr[fid])
     n = int(plain.flex_bending[adr])
-    k_plain = plain.flex_bending[adr + 1: adr + 1 + RECORD * n].reshape(n, RECORD)[:, 4]
-    k_stiff = stiff.flex_bending[adr + 1: adr + 1 + RECORD * n].reshape(n, RECORD)[:, 4]
+    k_plain = plain.flex_bending[adr + 1 : adr + 1 + RECORD * n].reshape(n, RECORD)[:, 4]
+    k_stiff = stiff.flex_bending[adr + 1 : adr + 1 + RECORD * n].reshape(n, RECORD)[:, 4]
     ratio = k_stiff / k_plain
     # 20 cells of L/20; cells 7..12 (s in [0.3, 0.6] L) lie inside the factor-10 segment.
     expected = np.where((np.arange(1, n + 1) > 6) & (np.arange(1, n + 1) <= 12), 10.0, 1.0)

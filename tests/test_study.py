@@ -33,29 +33,33 @@ def test_embedded_default_loads():
     assert all(p > 0 for p in tri.preloads)
 
 
-@pytest.mark.parametrize("edit, key", [
-    (lambda d: d["cases"][0].update(colour="red"), "cases[0].colour"),
-    (lambda d: d["cases"][1].pop("stroke"), "cases[1].stroke"),
-    (lambda d: d["cases"][0].update(stroke=-0.1), "cases[0].stroke"),
-    (lambda d: d["cases"][0].update(y0=0.6), "cases[0].y0"),
-    (lambda d: d["cases"][0].update(strip="titanium"), "cases[0].strip"),
-    (lambda d: d["cases"][0].update(shape="square"), "cases[0].shape"),
-    (lambda d: d["cases"][0].update(pose="glued"), "cases[0].pose"),
-    (lambda d: d["cases"][0].update(rectangle_grip="symmetric"), "cases[0].rectangle_grip"),
-    (lambda d: d["cases"][0].update(arrangement="custom"), "cases[0].lower"),
-    (lambda d: d["cases"][-1]["lower"].update(colour="red"), "cases[-1].lower.colour"),
-    (lambda d: d["cases"][-1]["lower"].pop("y0"), "cases[-1].lower.y0"),
-    (lambda d: d["cases"][-1]["lower"].update(branch=2), "cases[-1].lower.branch"),
-    (lambda d: d["cases"][1].update(phi0=10.0), "cases[1].phi0"),
-    (lambda d: d["cases"][0].update(preloads=[0.5]), "cases[0].preloads[0]"),
-    (lambda d: d["strips"]["steel"].update(youngs_modulus=-1.0), "strips.steel.youngs_modulus"),
-    (lambda d: d["strips"]["steel"].pop("density"), "strips.steel.density"),
-    (lambda d: d["study"].update(elements=1), "study.elements"),
-    (lambda d: d["targets"].update(shape_L=0.0), "targets.shape_L"),
-    (lambda d: d.update(extra={}), "extra"),
-    (lambda d: d["cases"][1].update(name=d["cases"][0]["name"]), "cases[1].name"),
-    (lambda d: d["cases"][0].update(element="E"), "cases[0].element"),
-], ids=lambda x: x if isinstance(x, str) else "")
+@pytest.mark.parametrize(
+    "edit, key",
+    [
+        (lambda d: d["cases"][0].update(colour="red"), "cases[0].colour"),
+        (lambda d: d["cases"][1].pop("stroke"), "cases[1].stroke"),
+        (lambda d: d["cases"][0].update(stroke=-0.1), "cases[0].stroke"),
+        (lambda d: d["cases"][0].update(y0=0.6), "cases[0].y0"),
+        (lambda d: d["cases"][0].update(strip="titanium"), "cases[0].strip"),
+        (lambda d: d["cases"][0].update(shape="square"), "cases[0].shape"),
+        (lambda d: d["cases"][0].update(pose="glued"), "cases[0].pose"),
+        (lambda d: d["cases"][0].update(rectangle_grip="symmetric"), "cases[0].rectangle_grip"),
+        (lambda d: d["cases"][0].update(arrangement="custom"), "cases[0].lower"),
+        (lambda d: d["cases"][-1]["lower"].update(colour="red"), "cases[-1].lower.colour"),
+        (lambda d: d["cases"][-1]["lower"].pop("y0"), "cases[-1].lower.y0"),
+        (lambda d: d["cases"][-1]["lower"].update(branch=2), "cases[-1].lower.branch"),
+        (lambda d: d["cases"][1].update(phi0=10.0), "cases[1].phi0"),
+        (lambda d: d["cases"][0].update(preloads=[0.5]), "cases[0].preloads[0]"),
+        (lambda d: d["strips"]["steel"].update(youngs_modulus=-1.0), "strips.steel.youngs_modulus"),
+        (lambda d: d["strips"]["steel"].pop("density"), "strips.steel.density"),
+        (lambda d: d["study"].update(elements=1), "study.elements"),
+        (lambda d: d["targets"].update(shape_L=0.0), "targets.shape_L"),
+        (lambda d: d.update(extra={}), "extra"),
+        (lambda d: d["cases"][1].update(name=d["cases"][0]["name"]), "cases[1].name"),
+        (lambda d: d["cases"][0].update(element="E"), "cases[0].element"),
+    ],
+    ids=lambda x: x if isinstance(x, str) else "",
+)
 def test_errors_name_the_key(edit, key):
     data = copy.deepcopy(_default())
     edit(data)

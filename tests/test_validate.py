@@ -73,8 +73,14 @@ def test_report_is_complete(report, capsys):
     code, out, _ = report
     data = json.loads((out / "report.json").read_text())
     r = data["results"][0]
-    assert set(r["metrics"]) == {"shape_L", "contact_length_upper", "contact_length_lower", "normal_force_total",
-                                 "holding_force_z", "pullout_force_x"}
+    assert set(r["metrics"]) == {
+        "shape_L",
+        "contact_length_upper",
+        "contact_length_lower",
+        "normal_force_total",
+        "holding_force_z",
+        "pullout_force_x",
+    }
     assert data["versions"]["mujoco"] and data["study"]["cases"][0]["name"] == "tiny"
     assert r["analytic"]["elements"] == [20, 40] and r["simulation"]["elements"] == [12, 16]
     folder = out / r["folder"]

@@ -57,14 +57,21 @@ def test_reinforcement_bounds():
 
 
 def test_overlapping_segments_are_rejected():
-    err = raises("reinforcements", "disjoint", Finger, 1.0, 1.0,
-                 (Reinforcement(0.1, 0.5, 2.0), Reinforcement(0.4, 0.6, 3.0)))
+    err = raises(
+        "reinforcements", "disjoint", Finger, 1.0, 1.0, (Reinforcement(0.1, 0.5, 2.0), Reinforcement(0.4, 0.6, 3.0))
+    )
     assert "overlaps" in str(err)
 
 
 def test_supports_farther_apart_than_the_length():
-    raises("drive", "closer to the base than the finger length", solve_finger, Finger(1.0, 1.0),
-           Support(0, 0, 0), Support(1.0, 0, 0))
+    raises(
+        "drive",
+        "closer to the base than the finger length",
+        solve_finger,
+        Finger(1.0, 1.0),
+        Support(0, 0, 0),
+        Support(1.0, 0, 0),
+    )
     raises("drive", "closer to the base", solve_finger, Finger(1.0, 1.0), Support(0, 0.5, 0), Support(0.9, 0, 0))
 
 
@@ -73,8 +80,9 @@ def test_stroke_bounds():
     raises("stroke", "< finger length", GripperConfig, "clamped-clamped", 0.0, 1.0, f)
     raises("stroke", "> 0", GripperConfig, "clamped-clamped", 0.0, 0.0, f)
     # y0 = 0.1 needs d > 1 - sqrt(0.99) = 0.005 for the supports to be closer than L.
-    err = raises("stroke", "supports are closer than the finger length", GripperConfig, "clamped-clamped", 0.1,
-                 0.004, f)
+    err = raises(
+        "stroke", "supports are closer than the finger length", GripperConfig, "clamped-clamped", 0.1, 0.004, f
+    )
     assert "0.00501" in str(err)
     GripperConfig("clamped-clamped", 0.1, 0.006, f)
 
@@ -118,7 +126,13 @@ def test_results_are_read_only():
 
 
 def test_pieces_shorter_than_the_solver_resolves_are_rejected():
-    raises("reinforcements", "either 0 or >=", Finger, 1.0, 1.0,
-           (Reinforcement(0.1, 0.3, 2.0), Reinforcement(0.3 + 1e-9, 0.5, 3.0)))
+    raises(
+        "reinforcements",
+        "either 0 or >=",
+        Finger,
+        1.0,
+        1.0,
+        (Reinforcement(0.1, 0.3, 2.0), Reinforcement(0.3 + 1e-9, 0.5, 3.0)),
+    )
     raises("reinforcements", "either 0 or >=", Finger, 1.0, 1.0, (Reinforcement(1e-8, 0.3, 2.0),))
     Finger(1.0, 1.0, (Reinforcement(0.0, 0.3, 2.0), Reinforcement(0.3, 1.0, 3.0)))  # touching is fine

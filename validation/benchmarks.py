@@ -43,6 +43,11 @@ def validate_study(repeats: int = 3) -> dict:
             walls.append(time.perf_counter() - t)
         for r in report.results:
             cases.setdefault(f"{r.case} {1e3 * r.preload:+.2f} mm", []).append(r.wall_s)
-    return {"study_s": float(np.median(walls)), "all_study_s": walls, "baseline_grip_s": float(np.median(baselines)),
-            "all_baseline_grip_s": baselines, "cases_s": {k: float(np.median(v)) for k, v in cases.items()},
-            "target_s": STUDY_TARGET_S}
+    return {
+        "study_s": float(np.median(walls)),
+        "all_study_s": walls,
+        "baseline_grip_s": float(np.median(baselines)),
+        "all_baseline_grip_s": baselines,
+        "cases_s": {k: float(np.median(v)) for k, v in cases.items()},
+        "target_s": STUDY_TARGET_S,
+    }

@@ -61,8 +61,9 @@ def compare(value: float | None, target: float, at: str, note: str = "", **detai
     return Metric(value, target, bool(ok), at, note, details)
 
 
-def holding_force_metric(finest: GripResult, mu: float, n_sim: float, n_an: float, elements: int,
-                         target: float) -> Metric:
+def holding_force_metric(
+    finest: GripResult, mu: float, n_sim: float, n_an: float, elements: int, target: float
+) -> Metric:
     """F_z: the finest simulation's z-pull force carried by Coulomb's law to the extrapolated N
     (F_z * N_extrapolated / N_finest) against mu N of the extrapolated analytic grip. Details: the
     sliding force against mu N of the grip (sliding_ratio) and against mu N where it was read
@@ -78,11 +79,16 @@ def holding_force_metric(finest: GripResult, mu: float, n_sim: float, n_an: floa
             normal_change = pz.normal_force_at_value / finest.normal_force_total - 1.0
     ratio = "n/a" if sliding_ratio is None else f"{sliding_ratio:.3f}"
     return compare(
-        rel(fz_sim, fz_an), target,
+        rel(fz_sim, fz_an),
+        target,
         f"sim {elements} (z pull, sliding force / (mu N) = {ratio}) times extrapolated N, "
         "vs mu N analytic extrapolated",
-        sim=fz_sim, analytic=fz_an, sliding_ratio=sliding_ratio, coulomb_ratio=coulomb_ratio,
-        normal_force_change=normal_change, criterion=pz.criterion if pz else None,
+        sim=fz_sim,
+        analytic=fz_an,
+        sliding_ratio=sliding_ratio,
+        coulomb_ratio=coulomb_ratio,
+        normal_force_change=normal_change,
+        criterion=pz.criterion if pz else None,
         outcome=pz.outcome.value if pz else None,
     )
 
@@ -128,9 +134,13 @@ def pullout_metric(sim: GripResult, pull_an: PulloutCurve, mu_n: float, targets:
         else ""
     )
     at = f"sim {study.elements} vs analytic {study.analytic_elements[0]}"
-    details = {"sim": sim.pullout_force_x, "analytic": pull_an.peak,
-               "sim_outcome": sim.pull_x.outcome.value if sim.pull_x else None,
-               "analytic_outcome": pull_an.outcome.value, "curves": curve}
+    details = {
+        "sim": sim.pullout_force_x,
+        "analytic": pull_an.peak,
+        "sim_outcome": sim.pull_x.outcome.value if sim.pull_x else None,
+        "analytic_outcome": pull_an.outcome.value,
+        "curves": curve,
+    }
     target = targets.pullout_force_rel
     if not an_out and not pull_an.outcome.jammed:
         climbed = (
@@ -139,9 +149,15 @@ def pullout_metric(sim: GripResult, pull_an: PulloutCurve, mu_n: float, targets:
             if len(f) >= 2 and f[0] > 0
             else ""
         )
-        return Metric(None, target, False, at,
-                      note + f"; not compared: the analytic pull-out failed{climbed}, and a failed solver "
-                      "counts as a miss, never as agreement" + curve_note, details)
+        return Metric(
+            None,
+            target,
+            False,
+            at,
+            note + f"; not compared: the analytic pull-out failed{climbed}, and a failed solver "
+            "counts as a miss, never as agreement" + curve_note,
+            details,
+        )
     value: float | None
     if sim_out and an_out and max(sim.pullout_force_x or 0.0, pull_an.peak) <= NEGLIGIBLE_PULLOUT_MU_N * mu_n:
         value, ok = None, True

@@ -12,8 +12,15 @@ from ..sim.results import GripResult
 from .study import Case, Study
 
 
-def case_plots(case: Case, preload: float, grips: list[GripPrediction], conv: list[GripResult],
-               pull_an: PulloutCurve, study: Study, out_dir: Path) -> list[str]:
+def case_plots(
+    case: Case,
+    preload: float,
+    grips: list[GripPrediction],
+    conv: list[GripResult],
+    pull_an: PulloutCurve,
+    study: Study,
+    out_dir: Path,
+) -> list[str]:
     """The plots of one case into ``out_dir``: the grip (both solvers' finest centrelines and the
     object), the contact force along the fingers, the pull-out curves and the convergence of N
     over elements. ``grips``: the analytic grips by resolution; ``conv``: the simulated runs, the

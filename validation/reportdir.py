@@ -66,8 +66,11 @@ class ReportFolder:
     def __init__(self, out: str | Path, force: bool = False):
         text = str(out)
         if not text.strip():
-            raise ParameterError("--out", text, "a folder path (an empty value, e.g. an unset shell variable, "
-                                 "would mean the current folder)")
+            raise ParameterError(
+                "--out",
+                text,
+                "a folder path (an empty value, e.g. an unset shell variable, would mean the current folder)",
+            )
         self.out = Path(os.path.abspath(text))
         self.force = bool(force)
         self.build: Path | None = None
@@ -81,17 +84,25 @@ class ReportFolder:
         out, cwd = self.out, Path(os.getcwd()).resolve()
         real = out.resolve()
         if real == cwd or real in cwd.parents or out.name in ("", ".", ".."):
-            raise ParameterError("--out", str(out), "a folder that is not the current folder or one above it "
-                                 "(the report replaces the folder whole)")
+            raise ParameterError(
+                "--out",
+                str(out),
+                "a folder that is not the current folder or one above it (the report replaces the folder whole)",
+            )
         if out.is_symlink():
             if not self.force:
-                raise ParameterError("--out", str(out), "not a symbolic link (--force replaces the link, "
-                                     "not what it points to)")
+                raise ParameterError(
+                    "--out", str(out), "not a symbolic link (--force replaces the link, not what it points to)"
+                )
         elif out.is_dir():
             if not is_report(out) and any(out.iterdir()) and not self.force:
-                raise ParameterError("--out", str(out), f"a new path, an empty folder or an earlier leafgrip "
-                                     f"report (it holds {MARKER}): this folder holds other files; choose another "
-                                     "--out, or --force to replace it whole")
+                raise ParameterError(
+                    "--out",
+                    str(out),
+                    f"a new path, an empty folder or an earlier leafgrip "
+                    f"report (it holds {MARKER}): this folder holds other files; choose another "
+                    "--out, or --force to replace it whole",
+                )
         elif out.exists():
             if not self.force:
                 raise ParameterError("--out", str(out), "a folder path, not an existing file (--force replaces it)")
@@ -101,8 +112,9 @@ class ReportFolder:
         try:
             parent.mkdir(parents=True, exist_ok=True)
         except OSError as err:
-            raise EnvironmentProblem(f"--out {str(out)!r}", f"cannot create its folder ({err.strerror or err})",
-                                     "choose a writable folder") from None
+            raise EnvironmentProblem(
+                f"--out {str(out)!r}", f"cannot create its folder ({err.strerror or err})", "choose a writable folder"
+            ) from None
         probe_folder(parent, "--out")
 
     # -- the lock -------------------------------------------------------------------------------

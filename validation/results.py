@@ -19,8 +19,14 @@ from ..sim.results import PullTest
 REPORT_SCHEMA = "leafgrip-report/2"
 """The version of report.json's layout: raised whenever a key changes meaning, moves or goes."""
 
-METRICS = ("shape_L", "contact_length_upper", "contact_length_lower", "normal_force_total", "holding_force_z",
-           "pullout_force_x")
+METRICS = (
+    "shape_L",
+    "contact_length_upper",
+    "contact_length_lower",
+    "normal_force_total",
+    "holding_force_z",
+    "pullout_force_x",
+)
 """The metrics of every case, in the order of the table."""
 
 
@@ -134,16 +140,25 @@ class HolderForce:
     mu_needed_simulation: float | None
 
     def to_json(self) -> dict:
-        return {"analytic": list(self.analytic), "simulation": list(self.simulation),
-                "mu_needed_analytic": self.mu_needed_analytic, "mu_needed_simulation": self.mu_needed_simulation}
+        return {
+            "analytic": list(self.analytic),
+            "simulation": list(self.simulation),
+            "mu_needed_analytic": self.mu_needed_analytic,
+            "mu_needed_simulation": self.mu_needed_simulation,
+        }
 
 
 def _rollover_json(r: RolloverCheck | None) -> dict | None:
     if r is None:
         return None
-    return {"holds": bool(r.holds), "margin": r.margin, "friction_needed": r.friction_needed,
-            "friction_available": r.friction_available, "moment_about_G": r.moment_about_G,
-            "centroid": list(r.centroid)}
+    return {
+        "holds": bool(r.holds),
+        "margin": r.margin,
+        "friction_needed": r.friction_needed,
+        "friction_available": r.friction_available,
+        "moment_about_G": r.moment_about_G,
+        "centroid": list(r.centroid),
+    }
 
 
 @dataclass(frozen=True)
@@ -185,8 +200,15 @@ class CaseResult:
 
     def to_json(self) -> dict:
         if self.error is not None:
-            return {"case": self.case, "preload": self.preload, "folder": self.folder, "error": self.error,
-                    "metrics": {}, "pass": False, "files": list(self.files)}
+            return {
+                "case": self.case,
+                "preload": self.preload,
+                "folder": self.folder,
+                "error": self.error,
+                "metrics": {},
+                "pass": False,
+                "files": list(self.files),
+            }
         assert self.analytic is not None and self.simulation is not None
         out = {
             "case": self.case,
@@ -209,8 +231,10 @@ class CaseResult:
         if self.holder is not None:
             out["holder"] = self.holder.to_json()
         if self.rollover is not None:
-            out["rollover"] = {"analytic": _rollover_json(self.rollover[0]),
-                               "simulation": _rollover_json(self.rollover[1])}
+            out["rollover"] = {
+                "analytic": _rollover_json(self.rollover[0]),
+                "simulation": _rollover_json(self.rollover[1]),
+            }
         return out
 
 
@@ -235,6 +259,11 @@ class StudyReport:
         return all(r.passed for r in self.results)
 
     def to_json(self) -> dict:
-        return {"schema": self.schema, "study": dict(self.study), "versions": dict(self.versions),
-                "settings": dict(self.settings), "results": [r.to_json() for r in self.results],
-                "pass": self.passed}
+        return {
+            "schema": self.schema,
+            "study": dict(self.study),
+            "versions": dict(self.versions),
+            "settings": dict(self.settings),
+            "results": [r.to_json() for r in self.results],
+            "pass": self.passed,
+        }

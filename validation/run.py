@@ -158,14 +158,25 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     t = study.targets
     converged = f"sim {list(elements_sim)} vs analytic {list(study.analytic_elements)}, both extrapolated"
     metrics = {
-        "shape_L": compare(centerline_distance(finest, fine) / L, t.shape_L,
-                           f"sim {elements_sim[-1]} vs analytic {study.analytic_elements[-1]}"),
+        "shape_L": compare(
+            centerline_distance(finest, fine) / L,
+            t.shape_L,
+            f"sim {elements_sim[-1]} vs analytic {study.analytic_elements[-1]}",
+        ),
         "contact_length_upper": compare(rel(cl_sim[0], cl_an[0]), t.contact_length_rel, converged),
         "contact_length_lower": compare(rel(cl_sim[1], cl_an[1]), t.contact_length_rel, converged),
-        "normal_force_total": compare(rel(n_sim, n_an), t.normal_force_rel, converged, sim=n_sim, analytic=n_an,
-                                      order_sim=order_sim, order_analytic=order_an),
-        "holding_force_z": holding_force_metric(finest, case.friction, n_sim, n_an, elements_sim[-1],
-                                                t.holding_force_rel),
+        "normal_force_total": compare(
+            rel(n_sim, n_an),
+            t.normal_force_rel,
+            converged,
+            sim=n_sim,
+            analytic=n_an,
+            order_sim=order_sim,
+            order_analytic=order_an,
+        ),
+        "holding_force_z": holding_force_metric(
+            finest, case.friction, n_sim, n_an, elements_sim[-1], t.holding_force_rel
+        ),
         "pullout_force_x": pullout_metric(sim, pull_an, case.friction * fine.normal_force_total, t, study),
     }
     analytic = AnalyticSide(
@@ -225,8 +236,11 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         object=_object_dict(shape, fit),
         analytic=analytic,
         simulation=simulation,
-        drive_force_cross_check={"analytic": fine.drive_force, "simulation": finest.drive_force,
-                                 "rel": rel(finest.drive_force, fine.drive_force)},
+        drive_force_cross_check={
+            "analytic": fine.drive_force,
+            "simulation": finest.drive_force,
+            "rel": rel(finest.drive_force, fine.drive_force),
+        },
         strength=strength,
         metrics=metrics,
         holder=holder,

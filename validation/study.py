@@ -113,8 +113,24 @@ def _duration(seconds: float) -> str:
 _STUDY_KEYS = {"elements", "convergence_elements", "analytic_elements", "pullout_steps", "clips"}
 _SIM_KEYS = {f.name for f in fields(SimSettings)} - {"elements"}
 _STRIP_KEYS = {"width", "thickness", "length", "youngs_modulus", "density", "yield_strength"}
-_CASE_KEYS = {"name", "model", "y0", "phi0", "stroke", "element", "reinforcements", "arrangement", "shape",
-              "preloads", "strip", "friction", "object_density", "pose", "rectangle_grip", "lower"}
+_CASE_KEYS = {
+    "name",
+    "model",
+    "y0",
+    "phi0",
+    "stroke",
+    "element",
+    "reinforcements",
+    "arrangement",
+    "shape",
+    "preloads",
+    "strip",
+    "friction",
+    "object_density",
+    "pose",
+    "rectangle_grip",
+    "lower",
+}
 _LOWER_KEYS = {"model", "y0", "phi0", "element", "reinforcements", "branch", "base_side"}
 _REQUIRED_CASE = {"name", "model", "y0", "stroke", "shape", "preloads", "strip"}
 
@@ -143,8 +159,12 @@ def _integers(value, where: str, lo: int, hi: int) -> tuple[int, ...]:
 def _unknown(table: dict, allowed: set, where: str) -> None:
     for key in table:
         if key not in allowed:
-            raise ParameterError(f"{where}.{key}" if where else key, table[key],
-                                 f"one of the known keys {sorted(allowed)}", "unknown key")
+            raise ParameterError(
+                f"{where}.{key}" if where else key,
+                table[key],
+                f"one of the known keys {sorted(allowed)}",
+                "unknown key",
+            )
 
 
 def _number(table, key, where, lo=None, hi=None, integer=False, lo_open=False):
@@ -171,10 +191,16 @@ def parse_study(data: dict, source: str = "") -> Study:
     st = _table(data.get("study", {}), "study", "[study] with elements, convergence_elements, ...")
     _unknown(st, _STUDY_KEYS, "study")
     elements = _number(st, "elements", "study", 4, 400, integer=True) if "elements" in st else 40
-    conv = _integers(st["convergence_elements"], "study.convergence_elements", 4, 400) \
-        if "convergence_elements" in st else (80, 160)
-    ana = _integers(st["analytic_elements"], "study.analytic_elements", 8, 2000) \
-        if "analytic_elements" in st else (80, 160)
+    conv = (
+        _integers(st["convergence_elements"], "study.convergence_elements", 4, 400)
+        if "convergence_elements" in st
+        else (80, 160)
+    )
+    ana = (
+        _integers(st["analytic_elements"], "study.analytic_elements", 8, 2000)
+        if "analytic_elements" in st
+        else (80, 160)
+    )
     if not ana:
         raise ParameterError("study.analytic_elements", list(ana), "at least one resolution")
     steps = _number(st, "pullout_steps", "study", 1, 1000, integer=True) if "pullout_steps" in st else 20
@@ -211,8 +237,12 @@ def parse_study(data: dict, source: str = "") -> Study:
             raise ParameterError(f"{where}.{sorted(missing)[0]}", None, "given", "missing value")
         name = _case_name(c["name"], f"{where}.name")
         if name.lower() in names:
-            raise ParameterError(f"{where}.name", name, f"unique among the cases (cases[{names[name.lower()]}] has it; "
-                                 "names that differ only in case would share a folder)")
+            raise ParameterError(
+                f"{where}.name",
+                name,
+                f"unique among the cases (cases[{names[name.lower()]}] has it; "
+                "names that differ only in case would share a folder)",
+            )
         names[name.lower()] = i
         model = _string(c["model"], f"{where}.model", MODELS)
         strip = strips.get(_string(c["strip"], f"{where}.strip"))
@@ -230,9 +260,14 @@ def parse_study(data: dict, source: str = "") -> Study:
             _check(p, f"{where}.preloads[{j}]", -0.1, 0.1)
             folder = run_folder(name, p * strip.length)
             if folder in folders:
-                raise ParameterError(f"{where}.preloads[{j}]", p, f"at least 0.001 mm (in L: "
-                                     f"{1e-6 / strip.length:.3g}) from preloads[{folders[folder]}] = "
-                                     f"{preloads[folders[folder]]!r}", f"both would be reported in {folder}")
+                raise ParameterError(
+                    f"{where}.preloads[{j}]",
+                    p,
+                    f"at least 0.001 mm (in L: "
+                    f"{1e-6 / strip.length:.3g}) from preloads[{folders[folder]}] = "
+                    f"{preloads[folders[folder]]!r}",
+                    f"both would be reported in {folder}",
+                )
             folders[folder] = j
         phi0 = None
         if model == "clamped-clamped":
@@ -244,31 +279,46 @@ def parse_study(data: dict, source: str = "") -> Study:
         pose = _string(c.get("pose", "free"), f"{where}.pose", POSES)
         rect_grip = _string(c.get("rectangle_grip", "symmetric"), f"{where}.rectangle_grip", RECTANGLE_GRIPS)
         if "rectangle_grip" in c and shape != "rectangle":
-            raise ParameterError(f"{where}.rectangle_grip", rect_grip, "absent unless shape = \"rectangle\"")
+            raise ParameterError(f"{where}.rectangle_grip", rect_grip, 'absent unless shape = "rectangle"')
         L = strip.length
-        arrangement = _string(c.get("arrangement", "symmetric"), f"{where}.arrangement",
-                              ("symmetric", "transposed", "custom"))
+        arrangement = _string(
+            c.get("arrangement", "symmetric"), f"{where}.arrangement", ("symmetric", "transposed", "custom")
+        )
         lower = None
         if ("lower" in c) != (arrangement == "custom"):
-            raise ParameterError(f"{where}.lower", c.get("lower"), "a [cases.lower] table exactly when "
-                                 "arrangement = \"custom\"")
+            raise ParameterError(
+                f"{where}.lower", c.get("lower"), 'a [cases.lower] table exactly when arrangement = "custom"'
+            )
         if "lower" in c:
             lower = _lower_finger(c["lower"], f"{where}.lower", strip)
         try:
-            config = GripperConfig(model=model, y0=y0 * L, stroke=stroke * L, finger=strip.finger(segs),
-                                   phi0=phi0, arrangement=arrangement, lower=lower)
+            config = GripperConfig(
+                model=model,
+                y0=y0 * L,
+                stroke=stroke * L,
+                finger=strip.finger(segs),
+                phi0=phi0,
+                arrangement=arrangement,
+                lower=lower,
+            )
             for p in preloads:
                 config.with_stroke(config.stroke + p * L)
         except ParameterError as err:
-            raise ParameterError(f"{where}.{_case_key(err.parameter)}", err.value, err.bound,
-                                 "infeasible geometry") from None
-        cases.append(Case(name, config, shape, tuple(p * L for p in preloads), strip, friction, density, pose,
-                          rect_grip))
+            raise ParameterError(
+                f"{where}.{_case_key(err.parameter)}", err.value, err.bound, "infeasible geometry"
+            ) from None
+        cases.append(
+            Case(name, config, shape, tuple(p * L for p in preloads), strip, friction, density, pose, rect_grip)
+        )
     study = Study(tuple(cases), elements, conv, ana, steps, clips, targets, source, simulation)
     if study.runs > MAX_RUNS:
-        raise ParameterError("cases", f"{study.runs} runs (cases x preloads)", f"at most {MAX_RUNS} runs in one study",
-                             f"this one would take about {_duration(study.estimated_seconds())} on 2 cores; "
-                             "split it into several studies")
+        raise ParameterError(
+            "cases",
+            f"{study.runs} runs (cases x preloads)",
+            f"at most {MAX_RUNS} runs in one study",
+            f"this one would take about {_duration(study.estimated_seconds())} on 2 cores; "
+            "split it into several studies",
+        )
     return study
 
 
@@ -305,8 +355,9 @@ def _segments(c: dict, where: str) -> tuple[Reinforcement, ...]:
         try:
             return tuple(Reinforcement(*r) for r in c["reinforcements"])
         except (TypeError, ParameterError) as err:
-            raise ParameterError(f"{where}.reinforcements", c["reinforcements"],
-                                 "a list of [start, end, factor]", str(err)) from None
+            raise ParameterError(
+                f"{where}.reinforcements", c["reinforcements"], "a list of [start, end, factor]", str(err)
+            ) from None
     element = _string(c.get("element", "A"), f"{where}.element", tuple(sorted(ELEMENTS)))
     return tuple(Reinforcement(*r) for r in ELEMENTS[element])
 
@@ -326,15 +377,22 @@ def _lower_finger(table, where: str, strip: Strip) -> LowerFinger:
     elif "phi0" in table:
         raise ParameterError(f"{where}.phi0", table["phi0"], "absent for the clamped-pinned model")
     try:
-        return LowerFinger(strip.finger(_segments(table, where)), model, y0 * strip.length, phi0,
-                           table.get("branch", 1), table.get("base_side", "left"))
+        return LowerFinger(
+            strip.finger(_segments(table, where)),
+            model,
+            y0 * strip.length,
+            phi0,
+            table.get("branch", 1),
+            table.get("base_side", "left"),
+        )
     except ParameterError as err:
         raise ParameterError(f"{where}.{err.parameter.removeprefix('lower.')}", err.value, err.bound) from None
 
 
 def _case_key(parameter: str) -> str:
     return {"stroke": "stroke", "y0": "y0", "phi0": "phi0", "model": "model", "arrangement": "arrangement"}.get(
-        parameter, parameter)
+        parameter, parameter
+    )
 
 
 def load_study(path: str | Path | None = None) -> Study:

@@ -17,8 +17,10 @@ def _pct(v: float | None) -> str:
 
 def table(results: Sequence[CaseResult]) -> list[str]:
     """The terminal table: one row per case and preload, relative differences sim vs analytic."""
-    head = (f"{'case':32s} {'preload':>8s} {'shape':>9s} {'contact up':>11s} {'contact lo':>11s} "
-            f"{'N_total':>9s} {'F_z':>9s} {'F_x':>9s}  ok")
+    head = (
+        f"{'case':32s} {'preload':>8s} {'shape':>9s} {'contact up':>11s} {'contact lo':>11s} "
+        f"{'N_total':>9s} {'F_z':>9s} {'F_x':>9s}  ok"
+    )
     rows = [head, "-" * len(head)]
     for r in results:
         if r.error is not None:
