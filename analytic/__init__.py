@@ -3,6 +3,7 @@
 
 from .contact import ContactMeasure, Ellipse, Polygon, measure_contact
 from .errors import BranchError, ConvergenceError, ParameterError
+from .exact_grip import CentredCircleGrip, centred_circle_grip, largest_centred_radius
 from .finger import Finger, Reinforcement, Support
 from .fit import EllipseFit, fit_ellipse
 from .grip import GripPrediction, GripSettings, solve_grip
@@ -34,6 +35,9 @@ __all__ = [
     "Arrangement",
     "Model",
     "smallest_stroke",
+    "CentredCircleGrip",
+    "centred_circle_grip",
+    "largest_centred_radius",
     "ContactLoad",
     "RectangleFit",
     "RolloverCheck",

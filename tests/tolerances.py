@@ -116,3 +116,15 @@ AGREE_DRIVE_REL = 0.02
 FIT_ORDER_L = 1e-3
 """Contact length and centre of the ideal ellipse from surfaces given in either direction, in L: the
 same optimum, reached from other grid starts (the search's own resolution, delta_c = 1e-3 L)."""
+
+# The exact grip of a centred circle (issue 12's construction).
+EXACT_GRIP_REL = 1e-9
+"""Relative change of its forces when the rod tolerance is halved, and of the free piece's end
+moment against -EI / R_c (Brent's method on the arc start to 1e-14 L, spectral pieces to 1e-10)."""
+EXACT_GRIP_ENERGY_REL = 1e-7
+"""dU/dd against the drive force (issue 12's 1e-7; Richardson central differences, h = 1e-4 L)."""
+EXACT_GRIP_GAP_L = 1e-12
+"""How far the exact surfaces may come inside the object (round-off of the offset curve), in L."""
+EXACT_GRIP_DISCRETE_REL = 0.01
+"""The discrete grip's Richardson estimate from 40 and 80 elements against the exact grip
+(measured: N 240.45 against 241.58, -0.47%; the energy 11.8933 against 11.8957)."""
