@@ -125,6 +125,14 @@ EXACT_GRIP_ENERGY_REL = 1e-7
 """dU/dd against the drive force (issue 12's 1e-7; Richardson central differences, h = 1e-4 L)."""
 EXACT_GRIP_GAP_L = 1e-12
 """How far the exact surfaces may come inside the object (round-off of the offset curve), in L."""
+EXACT_GRIP_ZERO_FORCE = 1e-8
+"""Contact force of the exact grip at preload 0 (the circle touching the load condition), relative
+to the load condition's drive force (measured: 2.7e-10 against 42.7)."""
+EXACT_GRIP_SHAPE_L = 1e-9
+"""Its fingers against the load condition's, in L."""
+EXACT_GRIP_KINK = 0.5
+"""N's slope over the return stroke may rise by this much more where the contact turns from two
+points into an arc than over the next step (a jump of N there would be a missed contact state)."""
 EXACT_GRIP_DISCRETE_REL = 0.01
 """The discrete grip's Richardson estimate from 40 and 80 elements against the exact grip
 (measured: N 240.45 against 241.58, -0.47%; the energy 11.8933 against 11.8957)."""
