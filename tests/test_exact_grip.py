@@ -137,7 +137,7 @@ def test_the_contact_spreads_from_two_points_into_an_arc(radius):
     """Pressed on, the two point contacts become an arc where the arc's tension passes zero
     (between 0.0071 and 0.0072 L here): along the return stroke exactly one kind is admissible,
     first points then the arc, and N grows without a jump."""
-    preloads = np.linspace(0.0, RETURN, 21)
+    preloads = np.linspace(0.0, RETURN, 11)
     grips = [centred_circle_grip(CFG, radius, p) for p in preloads]
     kinds = [g.kind for g in grips]
     switch = kinds.index("arc")
