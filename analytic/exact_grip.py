@@ -97,7 +97,8 @@ class CentredCircleGrip(HasContact):
         freeze_arrays(self)
 
 
-def _check(config: GripperConfig, radius: float) -> tuple[float, float]:
+def _check_config(config: GripperConfig) -> None:
+    """The gripper this construction covers, or a ParameterError naming what differs."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
     if config.model is not Model.CLAMPED_CLAMPED or (config.phi0 or 0.0) != 0.0 or config.y0 != 0.0:
@@ -106,6 +107,10 @@ def _check(config: GripperConfig, radius: float) -> tuple[float, float]:
         )
     if config.arrangement is not Arrangement.SYMMETRIC or config.finger.reinforcements or config.branch != 1:
         raise ParameterError("config", "this arrangement or finger", "symmetric, uniform fingers, branch +1")
+
+
+def _check(config: GripperConfig, radius: float) -> tuple[float, float]:
+    _check_config(config)
     radius = require_finite("radius", radius)
     if radius <= 0.0:
         raise ParameterError("radius", radius, "> 0")
@@ -118,7 +123,7 @@ def largest_centred_radius(config: GripperConfig, tol: float = DEFAULT_TOL) -> f
     that centre to the upper surface (length; minimised on the exact bend line to 1e-14 L)."""
     from .gripper import bend_lines
 
-    _check(config, 1.0)
+    _check_config(config)
     upper, _ = bend_lines(config, tol=tol)
     f = config.finger
     center = np.array([0.5 * config.span, 0.0])

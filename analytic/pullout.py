@@ -7,18 +7,17 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from enum import Enum
 
 import numpy as np
 
 from .contact import Ellipse, Polygon
 from .errors import ConvergenceError, ParameterError, require_finite
-from .frozen import freeze_arrays
+from .frozen import TextEnum, freeze_arrays
 from .grip import GripPrediction, GripSettings, solve_grip
 from .gripper import GripperConfig
 
 
-class PulloutOutcome(str, Enum):
+class PulloutOutcome(TextEnum):
     """How an analytic pull-out ended (``PulloutCurve.outcome``)."""
 
     PATH_END = "path end"
@@ -42,9 +41,6 @@ class PulloutOutcome(str, Enum):
     def jammed(self) -> bool:
         """The object cannot be pulled out (the curve ends at the base or in a jump)."""
         return self in (PulloutOutcome.BASE, PulloutOutcome.JUMP)
-
-    def __str__(self) -> str:
-        return self.value
 
 
 RELEASE_LOAD_FRACTION = 0.05

@@ -201,19 +201,11 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
     arc_lengths = (lines[0][1], lines[1][1])
     delta_c = settings.delta_c_L * L
     diag.update(sim.timing())
+    load = GripResult(
+        config, settings, preload, stroke, centerlines, arc_lengths, drive, contacts, delta_c=delta_c, diagnostics=diag
+    )
     if sim.gm.obj is None:
-        return GripResult(
-            config,
-            settings,
-            preload,
-            stroke,
-            centerlines,
-            arc_lengths,
-            drive,
-            contacts,
-            delta_c=delta_c,
-            diagnostics=diag,
-        )
+        return load
     pose = sim.object_pose()
     holder = None
     if sim.held:
@@ -229,20 +221,12 @@ def _measure(sim: GripperSim, config, settings, preload, diag) -> GripResult:
         s = contacts.s[(contacts.finger == k) & loaded]
         ext.append(float(np.ptp(s)) if len(s) else 0.0)
     diag["normal_force_std"] = float(np.std(normal_samples))
-    return GripResult(
-        config,
-        settings,
-        preload,
-        stroke,
-        centerlines,
-        arc_lengths,
-        drive,
-        contacts,
+    return replace(
+        load,
         contact=cm,
         contact_extent=(ext[0], ext[1]),
         normal_force_total=float(np.mean(normal_samples)),
         object_pose=pose,
         holder_force=holder,
-        delta_c=delta_c,
         diagnostics=diag,
     )

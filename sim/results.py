@@ -8,18 +8,17 @@ to match."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
-from enum import Enum
 from types import MappingProxyType
 
 import numpy as np
 
 from ..analytic.contact import ContactMeasure, HasContact
-from ..analytic.frozen import freeze_arrays
+from ..analytic.frozen import TextEnum, freeze_arrays
 from ..analytic.gripper import GripperConfig
 from .settings import SimSettings
 
 
-class PullOutcome(str, Enum):
+class PullOutcome(TextEnum):
     """How a pull test ended. ``left_grip``: whether the object slid (z) or came out (x)."""
 
     SLID = "slid"
@@ -40,9 +39,6 @@ class PullOutcome(str, Enum):
     @property
     def left_grip(self) -> bool:
         return self in (PullOutcome.SLID, PullOutcome.STICK_SLIP, PullOutcome.PASSED_BASE, PullOutcome.RELEASED)
-
-    def __str__(self) -> str:
-        return self.value
 
 
 @dataclass(frozen=True)
