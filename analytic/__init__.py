@@ -1,9 +1,9 @@
 """leafgrip.analytic: bend lines of leaf-spring gripper fingers and the ideal objects they hold
 (numpy and scipy only; never imports mujoco)."""
 
+from .centred_circle import CentredCircleGrip, centred_circle_grip, largest_centred_radius
 from .contact import ContactMeasure, Ellipse, Polygon, measure_contact
 from .errors import BranchError, ConvergenceError, ParameterError
-from .exact_grip import CentredCircleGrip, centred_circle_grip, largest_centred_radius
 from .finger import Finger, Reinforcement, Support
 from .fit import EllipseFit, fit_ellipse
 from .grip import GripPrediction, GripSettings, solve_grip

@@ -166,6 +166,44 @@ def fit_benchmark(repeats: int = 5) -> dict:
     return out
 
 
+def exact_grip_benchmark(repeats: int = 3) -> dict:
+    """Issue 12's centred circle (unit rod, d = 0.15, y0 = 0, the largest centred circle, return
+    stroke 0.01 L): the general exact grip (object held and free; median of ``repeats``), the
+    centred closed construction, and the 160-element discrete grip as the baseline (one run), each
+    with N_total and its error against the construction."""
+    from .centred_circle import centred_circle_grip, largest_centred_radius
+    from .contact import Ellipse
+    from .exact_grip import solve_exact_grip
+    from .grip import GripSettings, solve_grip
+
+    config = GripperConfig(Model.CLAMPED_CLAMPED, 0.0, 0.15, Finger(1.0, 1.0, thickness=0.003))
+    preload = -0.01
+    radius = largest_centred_radius(config)
+    circle = Ellipse((0.5 * (config.span - preload), 0.0), (radius, radius))
+    t_ref, ref = _median_time(lambda: centred_circle_grip(config, radius, preload, contact="arc"), repeats)
+    out = {
+        "problem": "centred circle, unit rod, d = 0.15, y0 = 0, return stroke 0.01 L",
+        "N_reference": ref.normal_force_total,
+    }
+    rows = [("construction (arc)", t_ref, ref)]
+    for name, held in (("exact, object held", True), ("exact, object free", False)):
+        t, g = _median_time(lambda: solve_exact_grip(config, circle, preload, hold_pose=held), repeats)
+        rows.append((name, t, g))
+    t, g = _median_time(lambda: solve_grip(config, circle, preload, settings=GripSettings(elements=160)), 1)
+    rows.append(("discrete, 160 elements (baseline)", t, g))
+    out["rows"] = [
+        {
+            "method": name,
+            "seconds": t,
+            "N_total": g.normal_force_total,
+            "N_error_rel": g.normal_force_total / ref.normal_force_total - 1.0,
+        }
+        for name, t, g in rows
+    ]
+    out["speedup_vs_discrete_160"] = {r["method"]: rows[-1][1] / r["seconds"] for r in out["rows"][1:3]}
+    return out
+
+
 def machine() -> dict:
     return {
         "python": platform.python_version(),
@@ -183,4 +221,5 @@ def run_all() -> dict:
         "cold_solve": cold_solve_benchmark(),
         "sweep": sweep_benchmark(),
         "fit": fit_benchmark(),
+        "exact_grip": exact_grip_benchmark(),
     }

@@ -1,364 +1,1180 @@
-"""A grip solved exactly, not discretised: the centred circle of a symmetric gripper (issue 12's
-first construction, the reference its general exact grip is checked against).
+"""The exact grip: contact arcs and point contacts as unknowns of the fingers' boundary-value
+problem (issue 12), not a discretised energy minimisation.
 
-The gripper: Model 2 (clamped-clamped) with both clamps at angle 0 on the axis (y0 = 0, phi0 = 0),
-symmetric arrangement, uniform fingers; the object: a circle of radius R centred on the axis at the
-middle of the span. By symmetry about the span's middle and about the axis one half of the upper
-finger is solved, in one of two contact kinds:
+Each finger is a chain from its base support to its drive support: free pieces, on which the
+internal force Q is constant and the rod equations of ``rod.py`` hold (theta' = M / EI(s),
+M' = Qx sin(theta) - Qy cos(theta), x' = cos(theta), y' = sin(theta)), joined by contact items
+along the object's outline offset by t/2 (the curve the centreline follows when the surface touches):
 
-- ``"points"``: the finger touches the circle at s = b (and L - b), tangent to it; the surface
-  offset t/2 lies on the circle there. Two spectral elastica pieces (``solve_finger``): [0, b]
-  from the base clamp to the contact point and tangent, [b, L/2] from there to the span's middle
-  at angle 0 (symmetry) and a free height. Unknowns b, the contact's polar angle and that height;
-  equations: the moment continuous at b (no concentrated moment in a rod), the internal force's
-  tangential part continuous (frictionless: the point force is normal), no vertical internal
-  force at the middle (symmetry). Solved by Newton (scipy's hybrid method), continued from the
-  load condition (preload 0, zero force) to the preload.
-- ``"arc"``: the centreline follows the circle of radius R_c = R + t/2 on [a, L - a]. There
-  theta' = -1/R_c, so M = -EI / R_c is constant, M' = 0 and the internal force is a tension T along
-  the arc; the pressure is p = T / R_c, and the arc's ends carry point forces normal to the
-  surface. The free piece [0, a] is clamped to the arc's start point and tangent; the one unknown,
-  a, is the root of its end moment against -EI / R_c (Brent's method to 1e-14 L).
+- a point contact (``"point"``): the centreline on the offset curve and tangent to it at one s; a
+  force F >= 0 along the object's outward normal makes Q jump by -F n.
+- a contact arc (``"arc"``): on [s_a, s_b] the centreline follows the offset curve, so theta' is its
+  curvature kappa, M = EI kappa, the shear V = Q . n_left = -EI kappa', the tension T = Q . t obeys
+  T' = kappa V (T = T_a - EI (kappa^2 - kappa_a^2) / 2) and the pressure is
+  p = -side (T kappa + V') >= 0 (a circle: V = 0, p = T / R_c). Its ends carry point forces F_a,
+  F_b. On a flat side (kappa = 0) M = 0 along the arc: the rod lies straight on it and only the ends
+  press. A curved arc cannot cross a stiffness edge (M = EI kappa would jump: a concentrated
+  moment that a frictionless contact cannot give).
+- a corner contact (``"corner"``): the finger's surface on a polygon's vertex; the force is normal
+  to the finger's surface.
 
-A kind's answer is admissible when its pressure and point forces are non-negative and every free
-piece clears the object (checked densely); ``contact="auto"`` returns the admissible one (points
-first: they are the small preloads' contact, which spreads into an arc as the fingers are pressed
-on), and a ConvergenceError names what each kind violated when neither is.
+Unknowns per finger: the base's (M(0), Qx, Qy) (clamped; a pinned base: theta(0) instead of M(0)),
+then per item (s, sigma, F) for a point, (s_a, sigma_a, sigma_b, F_b) for an arc, (s, F) for a corner
+(sigma: the outline's parameter). Conditions: each item's position and tangent (an arc also its
+entry moment M = EI kappa), and the drive's position and angle. With the object free, its pose
+(x, y and, unless it is a circle, its angle) joins them with the object's balance. One Newton
+system (finite-difference Jacobian, backtracking) over both fingers and the pose; the free pieces
+are integrated with the 8th-order Dormand-Prince scheme at fixed steps fine enough that halving
+them changes nothing at 1e-12.
+
+An active-set loop starts from the load condition's bend lines at the grip stroke (one point where
+each finger would penetrate the object) and, after every solve, mends the first condition that
+fails: a pulling point force drops the point; an arc with a pulling end force or negative pressure
+becomes a point; a point contact where the rod would curve into the object (side * M / EI + k < 0)
+becomes an arc; a point on a polygon side beyond its end becomes a corner contact; a free piece or a
+vertex penetrating adds a contact at the deepest place. It returns only an admissible answer
+(gaps >= 0 densely, pressures and point forces >= 0, object balance or the holder's force) and
+raises ConvergenceError naming the last contact set and what it violated otherwise.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
+from scipy.integrate import ODEintWarning, odeint
 
-from .contact import SURFACE_SAMPLES, ContactMeasure, Ellipse, HasContact, Surface, measure_contact
+from .contact import ContactMeasure, Ellipse, HasContact, Polygon, Surface, measure_contact, signed_area
 from .errors import ConvergenceError, ParameterError, require_finite
-from .finger import Finger, Support
 from .frozen import freeze_arrays
-from .gripper import Arrangement, GripperConfig, Model
-from .rod import DEFAULT_TOL, BendLine, solve_finger
+from .gripper import GripperConfig, bend_lines
+from .rod import BendLine
 
-ARC_SCAN = 64
-"""Arc starts tried between the base and the span's middle to bracket the root of the moment
-condition before Brent's method refines it."""
-ARC_XTOL_L = 1e-14
-"""Brent's tolerance on the arc start, in L."""
-GAP_SAMPLES = 2001
-"""Points of each free piece checked for a positive gap to the object."""
+ODE_RTOL = 1e-13
+"""Relative tolerance of the free pieces' integration (LSODA)."""
+ODE_ATOL = 1e-14
+"""Absolute tolerance of the free pieces' integration (nondimensional)."""
+ODE_MXSTEP = 5000
+"""Most internal steps of one free piece's integration."""
+NEWTON_TOL = 1e-12
+"""Newton stops when the largest residual (positions in L, angles, moments in EI / L, forces in
+EI / L^2) is below this."""
+NEWTON_MAX = 30
+"""Newton iterations per contact set."""
+NEWTON_GROWTH = 4.0
+"""A full Newton step is taken while it leaves the residual's 2-norm below this factor times the last."""
+FD_STEP = 1e-7
+"""Relative finite-difference step of the Jacobian."""
+ACTIVE_SET_MAX = 24
+"""Contact sets tried before the solver gives up."""
+GAP_TOL = 1e-9
+"""Penetration (in L) below which a free piece counts as clear of the object."""
+FORCE_TOL = 1e-9
+"""Point forces and arc pressures (in EI / L^2) above -FORCE_TOL count as non-negative."""
+CURVATURE_TOL = 1e-9
+"""A point contact is admissible while side * M / EI + k_c > -CURVATURE_TOL (in 1 / L)."""
+GAP_SAMPLES_PER_L = 4000
+"""Samples per finger length of the free pieces' surfaces for the gap check and the contact measure."""
+CONTINUATION_STEPS = 4
+"""Strokes from where the object is first touched to the grip stroke; each solve starts from the last."""
+CONTINUATION_HALVINGS = 4
+"""Times a continuation step is halved when its contact sets fail before the solver gives up."""
+MERGE_GAP = 1e-4
+"""Two neighbouring point contacts that both curve into the object merge into one arc when the free
+rod between them stays this close to the object (in L); otherwise each becomes its own arc."""
+ARC_SEED = 0.01
+"""Half length (in L) of the arc that replaces a point contact when the rod would curve into the object."""
+QUADRATURE_NODES = 48
+"""Gauss-Legendre nodes of an ellipse arc's length and energy."""
+
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(QUADRATURE_NODES)
 
 
-CONTACT_KINDS = ("auto", "points", "arc")
-"""``centred_circle_grip(contact=...)``: the contact kinds it constructs."""
-CONTINUATION_STEPS = 8
-"""Preload steps from the load condition to the preload asked for (points): each Newton solve
-starts from the last."""
-NEWTON_XTOL = 1e-13
-"""Relative step tolerance of the points' Newton solve."""
+def _cross(a, b):
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def _wrap(a):
+    return np.arctan2(np.sin(a), np.cos(a))
+
+
+def _integrate(X, Q, EI, length, record=0):
+    """The free rod from states X (5, B) (x, y, theta, M, strain energy) over arc lengths ``length``
+    (B,) with the force Q (2, B) and stiffness EI (LSODA, tolerances ODE_RTOL / ODE_ATOL, in the
+    variable tau = (s - s0) / length in [0, 1]); record: also the states at that many + 1 equal
+    steps (record + 1, 5, B)."""
+    shape = X.shape
+    B = shape[1]
+    qx, qy = length * Q[0], length * Q[1]
+    lEI, hEI = length / EI, 0.5 * length / EI
+    out = np.empty(5 * B)
+
+    def rhs(_, y):
+        th, M = y[2 * B : 3 * B], y[3 * B : 4 * B]
+        sn, cs = np.sin(th), np.cos(th)
+        np.multiply(length, cs, out=out[:B])
+        np.multiply(length, sn, out=out[B : 2 * B])
+        np.multiply(lEI, M, out=out[2 * B : 3 * B])
+        out[3 * B : 4 * B] = qx * sn - qy * cs
+        out[4 * B :] = hEI * M * M
+        return out
+
+    ts = np.linspace(0.0, 1.0, record + 1) if record else np.array([0.0, 1.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ODEintWarning)
+        sol, info = odeint(
+            rhs, X.ravel(), ts, rtol=ODE_RTOL, atol=ODE_ATOL, mxstep=ODE_MXSTEP, tfirst=True, full_output=True
+        )
+    if info["message"] != "Integration successful.":  # a wild Newton iterate: let the line search back off
+        sol = np.full_like(sol, np.nan)
+    states = sol.reshape((len(ts),) + shape)
+    return states[-1], (states if record else None)
+
+
+# ----------------------------------------------------------------------------- the object
+
+
+class _Outline:
+    """The object's outline offset by h = t/2 (nondimensional), at poses (3, B) relative to its
+    placed pose (dx, dy, rotation about its centre). Curve features: "ellipse" (sigma: the ellipse's
+    angle parameter, counter-clockwise) or ("side", j) of a counter-clockwise polygon (sigma: length
+    from vertex j along the side); ("corner", i): vertex i."""
+
+    def __init__(self, shape: Ellipse | Polygon, scale: float):
+        self.shape = shape
+        self.scale = scale
+        if isinstance(shape, Ellipse):
+            self.kind = "ellipse"
+            self.c0 = np.asarray(shape.center, dtype=float) / scale
+            self.a, self.b = (float(v) / scale for v in shape.semi_axes)
+            self.phi0 = float(shape.angle)
+            self.circle = shape.kind == "circle"
+        else:
+            self.kind = "polygon"
+            v = np.asarray(shape.vertices, dtype=float) / scale
+            if signed_area(v) < 0:
+                v = v[::-1]
+            self.c0 = shape.centroid / scale
+            self.local_vertices = v - self.c0
+            self.circle = False
+            e = np.roll(v, -1, axis=0) - v
+            self.side_lengths = np.hypot(*e.T)
+
+    def center(self, pose):
+        return self.c0[:, None] + pose[:2]
+
+    def held(self, pose, h=0.0) -> Ellipse | Polygon:
+        """The shape at ``pose`` (3,) in the caller's units."""
+        return self.shape.moved(float(pose[0]) * self.scale, float(pose[1]) * self.scale, float(pose[2]))
+
+    def vertices(self, pose):
+        """(K, 2, B) world vertices."""
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        u, v = self.local_vertices[:, 0, None], self.local_vertices[:, 1, None]
+        return np.stack([self.c0[0] + pose[0] + c * u - s * v, self.c0[1] + pose[1] + s * u + c * v], axis=1)
+
+    def curve(self, feature, sigma, pose, h):
+        """Offset-curve point c (2, B), its counter-clockwise tangent angle tau, curvature k (>= 0),
+        dk/dsigma, speed |dc/dsigma| and the outward normal n (2, B) at sigma (B,)."""
+        if self.kind == "ellipse":
+            phi = self.phi0 + pose[2]
+            cp, sp = np.cos(phi), np.sin(phi)
+            cs, sn = np.cos(sigma), np.sin(sigma)
+            a, b = self.a, self.b
+            ex, ey = a * cs, b * sn
+            g2 = a * a * sn * sn + b * b * cs * cs
+            g = np.sqrt(g2)
+            nx, ny = b * cs / g, a * sn / g
+            k = a * b / (g2 * g)
+            dg = (a * a - b * b) * sn * cs / g
+            dk = -3.0 * a * b * dg / (g2 * g2)
+            px, py = ex + h * nx, ey + h * ny
+            c = self.center(pose) + np.stack([cp * px - sp * py, sp * px + cp * py])
+            n = np.stack([cp * nx - sp * ny, sp * nx + cp * ny])
+            tau = np.arctan2(n[0], -n[1])  # the tangent is the normal turned by -90 degrees
+            one = 1.0 + h * k
+            return c, tau, k / one, dk / one**2, g * one, n
+        j = feature[1]
+        v = self.vertices(pose)
+        p0, p1 = v[j], v[(j + 1) % len(v)]
+        u = (p1 - p0) / self.side_lengths[j]
+        n = np.stack([u[1], -u[0]])
+        c = p0 + sigma * u + h * n
+        tau = np.arctan2(u[1], u[0])
+        zero = np.zeros_like(sigma)
+        return c, tau, zero, zero, np.ones_like(sigma), n
+
+    def length(self, feature, s0, s1, h):
+        """Length of the offset curve from sigma s0 to s1 (signed, + counter-clockwise) and the
+        integral of k^2 over it (B,)."""
+        if self.kind == "polygon":
+            return s1 - s0, np.zeros_like(s0)
+        mid, half = 0.5 * (s0 + s1), 0.5 * (s1 - s0)
+        sig = mid[None, :] + half[None, :] * _GL_X[:, None]
+        zero = np.zeros((3, sig.size))
+        _, _, k, _, speed, _ = self.curve(feature, sig.ravel(), zero, h)
+        k, speed = k.reshape(sig.shape), speed.reshape(sig.shape)
+        return half * (_GL_W @ speed), half * (_GL_W @ (k * k * speed))
+
+    def nearest(self, points, pose):
+        """For surface points (2, M): the nearest feature and its parameter (for contact seeds)."""
+        held = self.held(pose)
+        if self.kind == "ellipse":
+            uv = held.local(points.T * self.scale) / self.scale
+            sig = np.arctan2(uv[:, 1] / self.b, uv[:, 0] / self.a)
+            return [("ellipse", float(s)) for s in sig]
+        v = self.vertices(pose[:, None])[..., 0]
+        out = []
+        for p in points.T:
+            best = None
+            for j in range(len(v)):
+                p0, p1 = v[j], v[(j + 1) % len(v)]
+                lj = self.side_lengths[j]
+                t = float(np.clip((p - p0) @ (p1 - p0) / lj**2, 0.0, 1.0))
+                d = float(np.hypot(*(p - p0 - t * (p1 - p0))))
+                if best is None or d < best[0]:
+                    if t <= 0.0:
+                        feat = ("corner", j, 0.0)
+                    elif t >= 1.0:
+                        feat = ("corner", (j + 1) % len(v), 0.0)
+                    else:
+                        feat = ("side", j, t * lj)
+                    best = (d, feat)
+            assert best is not None
+            out.append(best[1])
+        return out
+
+
+# ----------------------------------------------------------------------------- fingers and items
+
+
+@dataclass
+class _Item:
+    """One contact of a finger: kind "point", "arc" or "corner"; feature: the outline's; the
+    unknowns' start values; merged: an arc made of two point contacts."""
+
+    kind: str
+    feature: tuple
+    values: list
+    merged: bool = False
+    """An arc made of two point contacts (split again at its ends if it pulls)."""
+
+    @property
+    def size(self) -> int:
+        return {"point": 3, "arc": 4, "corner": 2}[self.kind]
+
+    def label(self) -> str:
+        where = "ellipse" if self.feature == ("ellipse",) else f"{self.feature[0]} {self.feature[1]}"
+        return f"{self.kind} at s = {self.values[0]:.4f} on the {where}"
+
+
+class _FingerModel:
+    """One finger (nondimensional: lengths / L, stiffness / EI of the upper finger): its stiffness
+    pieces, supports, which side the object lies on (+1: on the right of the direction of s) and
+    surface offset h = t/2."""
+
+    def __init__(self, bend: BendLine, L: float, EI: float, side: float):
+        f = bend.finger
+        self.bend = bend
+        self.length = f.length / L
+        self.pieces = [(a * self.length, b * self.length, z * f.EI / EI) for a, b, z in f.pieces()]
+        self.h = 0.5 * f.thickness / L
+        self.base = np.array([bend.base.x / L, bend.base.y / L])
+        self.base_angle = bend.base.angle
+        self.drive = np.array([bend.drive.x / L, bend.drive.y / L, bend.drive.angle])
+        self.side = side
+        st = bend.at(np.array([0.0]))
+        q = bend.Q / (EI / L**2)
+        first = float(st.theta[0]) if self.base_angle is None else float(st.M[0]) / (EI / L)
+        self.base_guess = [first, float(q[0]), float(q[1])]
+
+    def stiffness(self, s: float) -> float:
+        for a, b, z in self.pieces:
+            if a <= s <= b:
+                return z
+        return self.pieces[-1][2]
+
+    def edges_inside(self, s0: float, s1: float) -> bool:
+        lo, hi = min(s0, s1), max(s0, s1)
+        return any(lo < e < hi for a, b, _ in self.pieces for e in (a, b) if 0.0 < e < self.length)
+
+    def free(self, X, Q, s0, s1, record=False):
+        """Integrate the free piece [s0, s1] (B,) through the stiffness pieces."""
+        recs = []
+        for a, b, z in self.pieces:
+            lo, hi = np.clip(a, s0, s1), np.clip(b, s0, s1)
+            seg = hi - lo
+            longest = float(np.max(np.abs(seg)))
+            if longest <= 0.0:
+                continue
+            n = max(2, math.ceil(longest * GAP_SAMPLES_PER_L)) if record else 0
+            X, rec = _integrate(X, Q, z, seg, n)
+            if record:
+                recs.append((lo[0] + np.arange(n + 1) * seg[0] / n, rec[:, :, 0].T))
+        return X, recs
+
+
+class _System:
+    """Both fingers' chains and the object's pose as one nonlinear system."""
+
+    def __init__(self, fingers, outline: _Outline, free_pose: list[int], pose0: np.ndarray):
+        self.fingers = fingers
+        self.outline = outline
+        self.free_pose = free_pose
+        self.pose0 = pose0
+
+    def layout(self, items):
+        sizes = [3 + sum(it.size for it in its) for its in items]
+        return sizes, sum(sizes) + len(self.free_pose)
+
+    def chain(self, k, items, u, pose, record=False):
+        """Finger k's residuals (n_k, B), the force (2, B) and moment (B,) of the finger on the
+        object, and (record) the solved finger's samples and contact data (column 0)."""
+        fm = self.fingers[k]
+        B = u.shape[1]
+        side, h = fm.side, fm.h
+        X = np.zeros((5, B))
+        X[0], X[1] = fm.base[0], fm.base[1]
+        if fm.base_angle is None:
+            X[2] = u[0]
+        else:
+            X[2], X[3] = fm.base_angle, u[0]
+        Q = u[1:3].copy()
+        s = np.zeros(B)
+        res, idx = [], 3
+        force, moment = np.zeros((2, B)), np.zeros(B)
+        center = self.outline.center(pose)
+        pieces, contacts = [], []
+        arc_energy = np.zeros(B)
+        for it in items:
+            v = u[idx : idx + it.size]
+            idx += it.size
+            X, rec = fm.free(X, Q, s, v[0], record)
+            pieces += rec
+            s = v[0]
+            r, th, M = X[:2], X[2], X[3]
+            nl = np.stack([-np.sin(th), np.cos(th)])
+            before = M + _cross(r - center, Q)
+            Q_before = Q
+            if it.kind == "corner":
+                vert = self.outline.vertices(pose)[it.feature[1]]
+                res += list(r - side * h * nl - vert)
+                F = v[1]
+                Q = Q - F * side * nl
+                if record:
+                    contacts.append(dict(kind="corner", s=float(s[0]), force=float(F[0]), feature=it.feature))
+            else:
+                c, tau, kc, dkc, speed, n = self.outline.curve(it.feature, v[1], pose, h)
+                tau_rod = tau + (math.pi if side > 0 else 0.0)
+                res += list(r - c) + [_wrap(th - tau_rod)]
+                EI = fm.stiffness(float(s[0]) + 1e-12)
+                if it.kind == "point":
+                    F = v[2]
+                    Q = Q - F * n
+                    if record:
+                        contacts.append(
+                            dict(
+                                kind="point",
+                                s=float(s[0]),
+                                sigma=float(v[1][0]),
+                                force=float(F[0]),
+                                curvature_margin=float(side * M[0] / EI + kc[0]),
+                                feature=it.feature,
+                            )
+                        )
+                else:
+                    res.append(M + EI * side * kc)
+                    T_a = Q[0] * np.cos(th) + Q[1] * np.sin(th)
+                    V_a = -EI * dkc / speed
+                    F_a = side * (Q[0] * nl[0] + Q[1] * nl[1] - V_a)
+                    ccw, k2 = self.outline.length(it.feature, v[1], v[2], h)
+                    ell = -side * ccw
+                    cb, tau_b, kb, dkb, speed_b, n_b = self.outline.curve(it.feature, v[2], pose, h)
+                    th_b = th + _wrap(tau_b - tau)
+                    T_b = T_a - 0.5 * EI * (kb * kb - kc * kc)
+                    V_b = -EI * dkb / speed_b
+                    t_b = np.stack([np.cos(th_b), np.sin(th_b)])
+                    nl_b = np.stack([-np.sin(th_b), np.cos(th_b)])
+                    F_b = v[3]
+                    Q = T_b * t_b + V_b * nl_b - F_b * n_b
+                    energy = 0.5 * EI * np.abs(k2)
+                    arc_energy = arc_energy + energy
+                    X = np.stack([cb[0], cb[1], th_b, -EI * side * kb, X[4] + energy])
+                    if record:
+                        contacts.append(
+                            self._arc_record(it, fm, EI, float(s[0]), float(ell[0]), v[:, 0], pose[:, 0])
+                            | dict(force_start=float(F_a[0]), force_end=float(F_b[0]), tension_start=float(T_a[0]))
+                        )
+                    s = s + ell
+            r2, M2 = X[:2], X[3]
+            force += Q - Q_before
+            moment += M2 + _cross(r2 - center, Q) - before
+        X, rec = fm.free(X, Q, s, np.full(B, fm.length), record)
+        pieces += rec
+        res += [X[0] - fm.drive[0], X[1] - fm.drive[1], _wrap(X[2] - fm.drive[2])]
+        extra = None
+        if record:
+            extra = dict(
+                pieces=pieces,
+                contacts=contacts,
+                base_force=u[1:3, 0].copy(),
+                drive_force=Q[:, 0].copy(),
+                strain_energy=float(X[4, 0]),
+                end_state=X[:, 0].copy(),
+            )
+        return np.array(res), force, moment, extra
+
+    def _arc_record(self, it, fm, EI, s_a, ell, v, pose):
+        """The arc's samples: s, centreline, angle, moment, tension and pressure (column 0)."""
+        side, h = fm.side, fm.h
+        m = max(9, int(ell * GAP_SAMPLES_PER_L) + 1)
+        sig = np.linspace(v[1], v[2], m)
+        poses = np.repeat(pose[:, None], m, axis=1)
+        c, tau, kc, dkc, speed, n = self.outline.curve(it.feature, sig, poses, h)
+        ccw, _ = self.outline.length(it.feature, np.full(m, v[1]), sig, h)
+        s = s_a - side * ccw
+        V = -EI * dkc / speed
+        return dict(
+            kind="arc",
+            s=s_a,
+            length=ell,
+            sigma=(float(v[1]), float(v[2])),
+            feature=it.feature,
+            samples=(s, c, tau, kc, V, speed, sig),
+            EI=EI,
+        )
+
+    def residual(self, items, u_all, columns=None):
+        """All residuals for the unknown vectors u_all (n, B)."""
+        sizes, n = self.layout(items)
+        B = u_all.shape[1]
+        pose = np.repeat(self.pose0[:, None], B, axis=1).astype(float)
+        for j, d in enumerate(self.free_pose):
+            pose[d] = pose[d] + u_all[sum(sizes) + j]
+        out, force, moment, start = [], np.zeros((2, B)), np.zeros(B), 0
+        for k in range(2):
+            r, f, m, _ = self.chain(k, items[k], u_all[start : start + sizes[k]], pose)
+            start += sizes[k]
+            out.append(r)
+            force += f
+            moment += m
+        balance = np.stack([force[0], force[1], moment])[self.free_pose]
+        return np.vstack(out + [balance]) if len(self.free_pose) else np.vstack(out)
+
+    def jacobian(self, items, u):
+        """Residual at u (n,) and its finite-difference Jacobian, one batch per finger."""
+        sizes, n = self.layout(items)
+        npose = len(self.free_pose)
+        offsets = [0, sizes[0]]
+        pose_at = sum(sizes)
+        R = np.zeros(n)
+        J = np.zeros((n, n))
+        base_pose = self.pose0.astype(float).copy()
+        for j, d in enumerate(self.free_pose):
+            base_pose[d] += u[pose_at + j]
+        fb = np.zeros((2, 3))
+        fcols = []
+        for k in range(2):
+            own = list(range(offsets[k], offsets[k] + sizes[k]))
+            cols = own + list(range(pose_at, pose_at + npose))
+            steps = FD_STEP * (1.0 + np.abs(u[cols]))
+            U = np.repeat(u[:, None], len(cols) + 1, axis=1)
+            U[cols, np.arange(1, len(cols) + 1)] += steps
+            pose = np.repeat(base_pose[:, None], len(cols) + 1, axis=1)
+            for j, d in enumerate(self.free_pose):
+                pose[d] = base_pose[d] + (U[pose_at + j] - u[pose_at + j])
+            r, f, m, _ = self.chain(k, items[k], U[own], pose)
+            R[own] = r[:, 0]
+            J[np.ix_(own, cols)] = (r[:, 1:] - r[:, :1]) / steps
+            bal = np.stack([f[0], f[1], m])
+            fb[k] = bal[:, 0]
+            fcols.append((cols, (bal[:, 1:] - bal[:, :1]) / steps))
+        if npose:
+            rows = list(range(pose_at, pose_at + npose))
+            R[rows] = (fb[0] + fb[1])[self.free_pose]
+            for cols, d in fcols:
+                J[np.ix_(rows, cols)] += d[self.free_pose]
+        return R, J
+
+    def newton(self, items, u):
+        """Newton's method from u: full steps while the residual stays within NEWTON_GROWTH of the
+        last (the first steps after a change of stroke or contact set may raise it), halved steps
+        otherwise."""
+        R, J = self.jacobian(items, u)
+        norm = float(np.linalg.norm(R))
+        for _ in range(NEWTON_MAX):
+            if np.max(np.abs(R)) < NEWTON_TOL:
+                return u, float(np.max(np.abs(R)))
+            try:
+                du = np.linalg.solve(J, -R)
+            except np.linalg.LinAlgError:
+                du = np.linalg.lstsq(J, -R, rcond=None)[0]
+            alpha = 1.0
+            while True:
+                trial = u + alpha * du
+                Rt, Jt = self.jacobian(items, trial)
+                nt = float(np.linalg.norm(Rt))
+                if np.isfinite(nt) and nt < NEWTON_GROWTH * norm:
+                    break
+                alpha *= 0.5
+                if alpha < 1.0 / 64:
+                    raise ConvergenceError(f"Newton's steps stopped lowering the residual {norm:.3g}", norm)
+            u, R, J, norm = trial, Rt, Jt, nt
+        if np.max(np.abs(R)) < NEWTON_TOL:
+            return u, float(np.max(np.abs(R)))
+        raise ConvergenceError(f"Newton stopped at residual {float(np.max(np.abs(R))):.3g}", norm)
+
+
+# ----------------------------------------------------------------------------- results
 
 
 @dataclass(frozen=True)
-class CentredCircleGrip(HasContact):
-    """The exact grip of a centred circle (length and force units of the config; per finger unless
-    said). kind: "points" (two point contacts per finger) or "arc" (a contact arc with point forces
-    at its ends). contact_start: s of the first point contact, or where the arc begins (the contact
-    is symmetric about L/2). arc_length: the centreline's length on the arc, L - 2 contact_start
-    (0 for points). tension: T along the arc (> 0: tension; 0 for points). pressure: T / R_c, the
-    arc's contact force per centreline length. point_force: each point contact's force, or each
-    arc end's (normal to the surface, >= 0). normal_force_total: of both fingers. drive_force: x
-    force of the drive carriage on both fingers. strain_energy: both fingers. contact: the
-    ``ContactMeasure`` of docs/model.md's geometric definition on the exact surfaces
-    (``contact_length`` & co. read it: within delta_c, so longer than the arc). pieces: the upper
-    finger's elastica pieces of [0, L/2] that are not on the arc (bend lines in their own arc
-    length). min_gap: least distance from those pieces' surface to the object (>= 0). center: the
-    circle's."""
+class ExactContact:
+    """One contact of a finger (caller's units). kind: "point", "arc" or "corner". s_start, s_end:
+    where it begins and ends on the finger's centreline (equal for a point or corner). force: a
+    point's or corner's force (along the object's outward normal, resp. the finger's surface normal;
+    >= 0). force_start, force_end: an arc's end point forces. tension_start: T at the arc's start.
+    s, pressure: the arc's samples of the contact pressure p(s) (force per length, >= 0; empty for a
+    point). normal_force: the contact's whole normal force (points: force; arcs: both end forces
+    plus the integral of p). feature: "ellipse", "side j" or "corner i" of the object."""
 
-    config: GripperConfig
-    radius: float
-    preload: float
-    stroke: float
     kind: str
-    contact_start: float
-    arc_length: float
-    tension: float
-    pressure: float
-    point_force: float
-    normal_force_total: float
-    drive_force: float
-    strain_energy: float
-    contact: ContactMeasure
-    pieces: tuple[BendLine, ...]
-    min_gap: float
-    center: np.ndarray
+    s_start: float
+    s_end: float
+    force: float
+    force_start: float
+    force_end: float
+    tension_start: float
+    s: np.ndarray
+    pressure: np.ndarray
+    normal_force: float
+    feature: str
 
     def __post_init__(self):
         freeze_arrays(self)
 
 
-def _check_config(config: GripperConfig) -> None:
-    """The gripper this construction covers, or a ParameterError naming what differs."""
-    if not isinstance(config, GripperConfig):
-        raise ParameterError("config", config, "a GripperConfig")
-    if config.model is not Model.CLAMPED_CLAMPED or (config.phi0 or 0.0) != 0.0 or config.y0 != 0.0:
-        raise ParameterError(
-            "config", f"{config.model}, y0 = {config.y0:g}, phi0 = {config.phi0}", "clamped-clamped, y0 = 0, phi0 = 0"
-        )
-    if config.arrangement is not Arrangement.SYMMETRIC or config.finger.reinforcements or config.branch != 1:
-        raise ParameterError("config", "this arrangement or finger", "symmetric, uniform fingers, branch +1")
+@dataclass(frozen=True)
+class ExactFinger:
+    """One finger of the exact grip (caller's units): samples ``s``, ``points`` (M, 2) centreline,
+    ``theta``, ``M`` and ``surface`` (M, 2, the centreline offset by t/2 towards the object);
+    ``contacts`` in order of s; ``base_force`` Q(0) (what the base exerts is -Q(0)), ``drive_force``
+    Q(L) (the drive's force on the finger); ``strain_energy``; ``normal_force`` the sum of its
+    contacts' normal forces."""
+
+    s: np.ndarray
+    points: np.ndarray
+    theta: np.ndarray
+    M: np.ndarray
+    surface: np.ndarray
+    contacts: tuple[ExactContact, ...]
+    base_force: np.ndarray
+    drive_force: np.ndarray
+    strain_energy: float
+    normal_force: float
+
+    def __post_init__(self):
+        freeze_arrays(self)
 
 
-def _check(config: GripperConfig, radius: float) -> tuple[float, float]:
-    _check_config(config)
-    radius = require_finite("radius", radius)
-    if radius <= 0.0:
-        raise ParameterError("radius", radius, "> 0")
-    return radius, radius + 0.5 * config.finger.thickness
+@dataclass(frozen=True)
+class Admissibility:
+    """The residuals the active set was accepted on (caller's units): min_gap (least distance of a
+    free piece's surface, or a polygon's vertex, from the other body; >= -GAP_TOL L), min_pressure
+    (least arc pressure), min_point_force (least point or arc-end force), newton_residual
+    (nondimensional), contact_sets (how many sets were tried)."""
+
+    min_gap: float
+    min_pressure: float
+    min_point_force: float
+    newton_residual: float
+    contact_sets: int
 
 
-def largest_centred_radius(config: GripperConfig, tol: float = DEFAULT_TOL) -> float:
-    """The radius of the largest circle centred at ((L - d)/2, 0) that the load condition's finger
-    surfaces (centreline offset by t/2 towards the axis) leave room for: the least distance from
-    that centre to the upper surface (length; minimised on the exact bend line to 1e-14 L)."""
-    from .gripper import bend_lines
+@dataclass(frozen=True)
+class ExactGrip(HasContact):
+    """The exact grip (``solve_grip(method="exact")``), with ``GripPrediction``'s names: contact (the
+    ``ContactMeasure`` of docs/model.md's geometric definition, read by contact_length,
+    contact_lengths, contact_intervals), normal_force_total (both fingers), holding_force_z =
+    mu * normal_force_total, object_pose (x, y, angle of the centre), drive_force (x force of the
+    drive carriage on the fingers), loaded; plus fingers (``ExactFinger``: contact arcs, pressure,
+    point forces), holder_force (force (2,) and moment the holder exerts on the object; zero when it
+    is free) and admissibility."""
 
-    _check_config(config)
-    upper, _ = bend_lines(config, tol=tol)
-    f = config.finger
-    center = np.array([0.5 * config.span, 0.0])
+    config: GripperConfig
+    shape: Ellipse | Polygon
+    preload: float
+    stroke: float
+    fingers: tuple[ExactFinger, ExactFinger]
+    object_pose: tuple[float, float, float]
+    normal_force_total: float
+    holding_force_z: float
+    drive_force: float
+    contact: ContactMeasure
+    loaded: bool
+    holder_force: tuple[np.ndarray, float]
+    admissibility: Admissibility
+    held_shape: Ellipse | Polygon | None = field(default=None, repr=False)
+    method: str = "exact"
 
-    def surface(s) -> np.ndarray:
-        st = upper.at(s)
-        t = 0.5 * f.thickness
-        return np.column_stack([st.x + t * np.sin(st.theta), st.y - t * np.cos(st.theta)])
+    @property
+    def strain_energy(self) -> float:
+        """Strain energy of both fingers (force * length)."""
+        return self.fingers[0].strain_energy + self.fingers[1].strain_energy
 
-    def distance(s: float) -> float:
-        return float(np.hypot(*(surface(np.array([s]))[0] - center)))
+    @property
+    def centerlines(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.fingers[0].points, self.fingers[1].points
 
-    samples = np.linspace(0.0, f.length, GAP_SAMPLES)
-    k = int(np.argmin(np.hypot(*(surface(samples) - center).T)))
-    lo, hi = samples[max(k - 1, 0)], samples[min(k + 1, len(samples) - 1)]
-    best = minimize_scalar(distance, bounds=(lo, hi), method="bounded", options={"xatol": ARC_XTOL_L * f.length})
-    return float(best.fun)
+    def object_resultant(self) -> tuple[np.ndarray, float]:
+        """Resultant force (2,) and moment about the object's centre of the finger forces on the
+        object (force, force * length): zero in equilibrium unless the pose is held."""
+        f, m = self.holder_force
+        return -np.asarray(f), -m
 
 
-class _Problem:
-    """The half finger's geometry at the preload: the circle's centre, R_c, where the contact
-    point of polar angle beta (from the top, > 0 on the base's side) lies, and the gaps."""
+# ----------------------------------------------------------------------------- the active set
 
-    def __init__(self, config: GripperConfig, radius: float, preload: float, tol: float):
-        self.config, self.radius, self.preload, self.tol = config, radius, preload, tol
-        f = config.finger
-        self.L, self.EI, self.t = f.length, f.EI, f.thickness
-        self.rc = radius + 0.5 * self.t
+
+@dataclass
+class _Solved:
+    u: np.ndarray
+    residual: float
+    records: list
+    pose: np.ndarray
+
+
+def _feature_text(feature) -> str:
+    return "ellipse" if feature[0] == "ellipse" else f"{feature[0]} {feature[1]}"
+
+
+def _seed(outline: _Outline, s: float, point: np.ndarray, pose: np.ndarray) -> _Item:
+    """A zero-force contact at arc length s whose surface point is ``point`` (2,), on the nearest
+    feature of the outline."""
+    near = outline.nearest(point[:, None], pose)[0]
+    if near[0] == "ellipse":
+        return _Item("point", ("ellipse",), [s, near[1], 0.0])
+    if near[0] == "corner":
+        return _Item("corner", ("corner", near[1]), [s, 0.0])
+    return _Item("point", ("side", near[1]), [s, near[2], 0.0])
+
+
+class _Grip:
+    """The active-set loop around ``_System``, continued in the stroke from where the object is
+    first touched to the grip stroke."""
+
+    def __init__(self, config, shape, preload, hold_pose, hold_angle):
+        self.config, self.shape, self.preload = config, shape, preload
+        L, EI = config.finger.length, config.finger.EI
+        self.L, self.EI = L, EI
         self.stroke = config.stroke + preload
-        self.center = np.array([0.5 * (self.L - self.stroke), 0.0])
+        self.outline = _Outline(shape, L)
+        free = [] if hold_pose else [0, 1, 2]
+        if 2 in free and (self.outline.circle or hold_angle):
+            free.remove(2)
+        self.free_pose = free
+        self.tried = 0
+        self.at(preload)
 
-    def on_circle(self, beta: float) -> Support:
-        """The centreline point and tangent over the circle at polar angle ``beta``, clamped."""
-        return Support(self.center[0] - self.rc * math.sin(beta), self.rc * math.cos(beta), beta)
+    def at(self, preload: float) -> None:
+        """Set the system up at the stroke d + preload (the fingers' supports and free bend lines)."""
+        L, EI = self.L, self.EI
+        self.stroke_now = self.config.stroke + preload
+        upper, lower = bend_lines(self.config.with_stroke(self.stroke_now))
+        center = self.outline.c0
+        fingers = []
+        for bend in (upper, lower):
+            i = int(np.argmin(np.hypot(bend.x / L - center[0], bend.y / L - center[1])))
+            t = np.array([math.cos(bend.theta[i]), math.sin(bend.theta[i])])
+            side = 1.0 if _cross(t, center - np.array([bend.x[i], bend.y[i]]) / L) < 0 else -1.0
+            fingers.append(_FingerModel(bend, L, EI, side))
+        self.system = _System(fingers, self.outline, list(self.free_pose), np.zeros(3))
 
-    def piece(self, length: float, start: Support, end: Support, branch: int) -> BendLine:
-        return solve_finger(Finger(length, self.EI, thickness=self.t), start, end, branch, tol=self.tol)
+    def least_gap(self, preload: float) -> float:
+        """Least gap (in L) between the object at its placed pose and the free fingers at d + preload."""
+        self.at(preload)
+        out = math.inf
+        for fm in self.system.fingers:
+            s, X = self._free_samples(fm.bend)
+            gap = self.outline.held(np.zeros(3)).signed_distance(self._surface(fm, X).T * self.L) / self.L
+            out = min(out, float(np.min(gap)))
+        return out
 
-    def gap(self, bend: BendLine) -> float:
-        """Least distance from the piece's surface (offset t/2 towards the axis) to the circle."""
-        st = bend.at(np.linspace(0.0, bend.finger.length, GAP_SAMPLES))
-        x = st.x + 0.5 * self.t * np.sin(st.theta)
-        y = st.y - 0.5 * self.t * np.cos(st.theta)
-        return float(np.min(np.hypot(x - self.center[0], y)) - self.radius)
+    # the unknown vector <-> items
+    def pack(self, items, bases, pose_offsets):
+        parts = []
+        for k in range(2):
+            parts.append(bases[k])
+            for it in items[k]:
+                parts.append(it.values)
+        parts.append(pose_offsets)
+        return np.concatenate([np.asarray(p, dtype=float) for p in parts])
 
-    def result(self, kind, start, arc, tension, point, drive_x, energy, pieces, gap, violated) -> CentredCircleGrip:
-        if violated:
-            raise ConvergenceError(
-                f"{kind} contact from s = {start:.6g} is not admissible: " + "; ".join(violated), 0.0
-            )
-        pressure = tension / self.rc if arc > 0 else 0.0
-        per_finger = pressure * arc + 2.0 * point
-        return CentredCircleGrip(
-            config=self.config,
-            radius=self.radius,
-            preload=self.preload,
-            stroke=self.stroke,
-            kind=kind,
-            contact_start=start,
-            arc_length=arc,
-            tension=tension,
-            pressure=pressure,
-            point_force=point,
-            normal_force_total=2.0 * per_finger,
-            # the x component of the internal force is the same at s and L - s (mirror symmetry), so
-            # the drive's x force on each finger is the first piece's
-            drive_force=2.0 * drive_x,
-            strain_energy=2.0 * energy,
-            contact=measure_contact(
-                Ellipse((float(self.center[0]), 0.0), (self.radius, self.radius)),
-                *_surfaces(self, pieces, start, arc),
-                length_scale=self.L,
-            ),
-            pieces=tuple(pieces),
-            min_gap=max(gap, 0.0),
-            center=self.center,
+    def unpack(self, items, u):
+        idx, bases = 0, []
+        for k in range(2):
+            bases.append(list(u[idx : idx + 3]))
+            idx += 3
+            for it in items[k]:
+                it.values = list(u[idx : idx + it.size])
+                idx += it.size
+        return bases, u[idx:]
+
+    def pose_of(self, offsets):
+        pose = np.zeros(3)
+        for j, d in enumerate(self.system.free_pose):
+            pose[d] = offsets[j]
+        return pose
+
+    def _free_samples(self, bend: BendLine):
+        s = np.linspace(0.0, bend.finger.length, int(GAP_SAMPLES_PER_L * bend.finger.length / self.L) + 1)
+        st = bend.at(s)
+        return s / self.L, np.stack([st.x / self.L, st.y / self.L, st.theta])
+
+    def _surface(self, fm, X):
+        nl = np.stack([-np.sin(X[2]), np.cos(X[2])])
+        return X[:2] - fm.side * fm.h * nl
+
+    def _penetrations(self, fm, samples, pose, skip=()):
+        s, X = samples
+        surf = self._surface(fm, X)
+        held = self.outline.held(pose)
+        gap = held.signed_distance(surf.T * self.L) / self.L
+        out = []
+        inside = gap < -GAP_TOL
+        if not np.any(inside):
+            return out
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], inside.astype(int), [0]])))
+        for a, b in zip(edges[::2], edges[1::2]):
+            i = a + int(np.argmin(gap[a:b]))
+            out.append(_seed(self.outline, float(s[i]), surf[:, i], pose))
+        return out
+
+    def solve(self) -> _Solved:
+        """The admissible grip (the free fingers when the object is not touched at the grip stroke)."""
+        from scipy.optimize import brentq
+
+        if self.least_gap(self.preload) >= -GAP_TOL:
+            self.free_pose = self.system.free_pose = []
+            bases = [list(fm.base_guess) for fm in self.system.fingers]
+            solved, self.items, _, _ = self._active_set([[], []], bases, np.zeros(0))
+            return solved
+        start = 0.0
+        if self.least_gap(0.0) > 0.0:
+            start = float(brentq(self.least_gap, 0.0, self.preload, xtol=1e-12 * self.L))
+        lams = list(np.linspace(0.0, 1.0, CONTINUATION_STEPS + 1)[1:])
+        items: list[list[_Item]] = [[], []]
+        bases = None
+        offsets = np.zeros(len(self.free_pose))
+        done, depth = 0.0, 0
+        while lams:
+            lam = lams[0]
+            self.at(start + lam * (self.preload - start))
+            if bases is None:
+                bases = [list(fm.base_guess) for fm in self.system.fingers]
+            try:
+                solved, items_new, bases_new, offsets_new = self._active_set(items, bases, offsets)
+            except ConvergenceError:
+                if depth >= CONTINUATION_HALVINGS:
+                    raise
+                depth += 1
+                lams.insert(0, 0.5 * (done + lam))
+                continue
+            items, bases, offsets, done = items_new, bases_new, offsets_new, lam
+            lams.pop(0)
+        self.items = items
+        return solved
+
+    def _active_set(self, items, bases, offsets):
+        items = [[_Item(it.kind, it.feature, list(it.values), it.merged) for it in its] for its in items]
+        items = [sorted(its + self._new_seeds(k, its), key=lambda it: it.values[0]) for k, its in enumerate(items)]
+        seen = set()
+        last = "no contact set tried"
+        for attempt in range(ACTIVE_SET_MAX):
+            self.tried += 1
+            signature = tuple(tuple((it.kind, it.feature) for it in its) for its in items)
+            if signature in seen:
+                raise ConvergenceError(f"the contact sets cycle at {self._describe(items)} ({last})", float("nan"))
+            seen.add(signature)
+            u0 = self.pack(items, bases, offsets)
+            try:
+                u, norm = self.system.newton(items, u0)
+            except ConvergenceError as err:
+                raise ConvergenceError(f"{self._describe(items)}: {err.message}", err.residual) from None
+            bases, off = self.unpack(items, u)
+            offsets = np.asarray(off)
+            pose = self.pose_of(offsets)
+            records = [
+                self.system.chain(k, items[k], u_k[:, None], pose[:, None], record=True)[3]
+                for k, u_k in enumerate(self._split(items, u))
+            ]
+            fix, last = self._mend(items, records, pose)
+            if fix is None:
+                return _Solved(u, norm, records, pose), items, bases, offsets
+            items = fix
+        raise ConvergenceError(
+            f"no admissible contact set after {ACTIVE_SET_MAX}: {self._describe(items)} ({last})", float("nan")
         )
 
-    def admissible(self, point: float, gap: float, pressure: float | None = None) -> list[str]:
-        """What makes the answer inadmissible, in words (empty: nothing)."""
+    def _new_seeds(self, k, its):
+        """Seeds for the stretches of finger k's load-condition bend line (at this stroke) that
+        penetrate the object, away from its present contacts."""
+        if its:
+            return []
+        fm = self.system.fingers[k]
+        return self._penetrations(fm, self._free_samples(fm.bend), np.zeros(3))
+
+    def _split(self, items, u):
+        sizes, _ = self.system.layout(items)
+        return [u[: sizes[0]], u[sizes[0] : sizes[0] + sizes[1]]]
+
+    def _describe(self, items) -> str:
+        parts = []
+        for name, its in zip(("upper", "lower"), items):
+            parts.append(f"{name}: " + (", ".join(it.label() for it in its) or "no contact"))
+        return "contact set [" + "; ".join(parts) + "]"
+
+    # admissibility and its mending
+    def _mend(self, items, records, pose):
+        """The next contact set, or None when this one is admissible, and what was violated."""
+        new = [list(its) for its in items]
+        # 1 pulling point forces: drop each finger's worst
+        said = []
+        for k, rec in enumerate(records):
+            worst = None
+            for i, c in enumerate(rec["contacts"]):
+                f = c["force"] if c["kind"] != "arc" else min(c["force_start"], c["force_end"], _arc_pressure(c).min())
+                if f < -FORCE_TOL and (worst is None or f < worst[0]):
+                    worst = (f, i, c)
+            if worst is None:
+                continue
+            f, i, c = worst
+            it = new[k][i]
+            if c["kind"] == "arc" and it.merged and c["length"] > 4.0 * ARC_SEED:
+                fm = self.system.fingers[k]
+                (sa, sb), ell = c["sigma"], c["length"]
+                dsig = 2.0 * ARC_SEED * (sb - sa) / ell  # the curve's parameter per length along the arc
+                first = [c["s"], sa, sa + dsig, 0.5 * c["force_start"]]
+                second = [c["s"] + ell - 2.0 * ARC_SEED, sb - dsig, sb, c["force_end"]]
+                new[k][i : i + 1] = [_Item("arc", it.feature, first), _Item("arc", it.feature, second)]
+                said.append(f"the {it.label()} pulls ({f:.3g} EI/L^2): an arc at each of its ends instead")
+            elif c["kind"] == "arc":
+                sig = 0.5 * (c["sigma"][0] + c["sigma"][1])
+                new[k][i] = _Item("point", it.feature, [c["s"] + 0.5 * c["length"], sig, 0.0])
+                said.append(f"the {it.label()} pulls ({f:.3g} EI/L^2): it becomes a point")
+            else:
+                del new[k][i]
+                said.append(f"the {it.label()} pulls ({f:.3g} EI/L^2): dropped")
+        if said:
+            return new, "; ".join(said)
+        # 2 order of the contacts along each finger, arcs of positive length, sides within their ends
+        for k, rec in enumerate(records):
+            fm = self.system.fingers[k]
+            end = 0.0
+            for i, c in enumerate(rec["contacts"]):
+                it = new[k][i]
+                if i and c["s"] < end - GAP_TOL and c["feature"] == new[k][i - 1].feature:
+                    prev = new[k][i - 1]
+                    tail = [c["sigma"], c["force"]] if c["kind"] == "point" else list(it.values[2:])
+                    if prev.kind == "arc":
+                        merged = prev.values[:2] + tail
+                    else:
+                        merged = [prev.values[0], prev.values[1]] + tail
+                    new[k][i - 1 : i + 1] = [_Item("arc", it.feature, merged)]
+                    return new, f"the {prev.label()} and the {it.label()} overlap: one arc"
+                if c["s"] < end - GAP_TOL:
+                    raise ConvergenceError(
+                        f"{self._describe(items)}: the contacts overlap on the finger at s = {c['s']:.4g}", 0.0
+                    )
+                ell = c.get("length", 0.0)
+                if ell < -GAP_TOL:
+                    new[k][i] = _Item("point", it.feature, [c["s"], c["sigma"][0], 0.0])
+                    return new, f"the {it.label()} has a negative length: it becomes a point"
+                if c["kind"] == "arc" and c["feature"][0] == "ellipse" and fm.edges_inside(c["s"], c["s"] + ell):
+                    raise ConvergenceError(
+                        f"{self._describe(items)}: the curved arc at s = {c['s']:.4g} crosses a stiffness edge", 0.0
+                    )
+                if c["feature"][0] == "side":
+                    j = c["feature"][1]
+                    lj = self.outline.side_lengths[j]
+                    sig = c["sigma"] if c["kind"] == "arc" else (c["sigma"], c["sigma"])
+                    for sg in sig:
+                        if sg < -GAP_TOL or sg > lj + GAP_TOL:
+                            corner = j if sg < 0 else (j + 1) % len(self.outline.side_lengths)
+                            new[k][i] = _Item(
+                                "corner",
+                                ("corner", corner),
+                                [c["s"], max(c["force"] if c["kind"] != "arc" else c["force_start"], 0.0)],
+                            )
+                            return new, f"the {it.label()} runs off side {j}: a corner contact at vertex {corner}"
+                end = c["s"] + ell
+            if end > fm.length + GAP_TOL:
+                raise ConvergenceError(f"{self._describe(items)}: a contact lies beyond the finger's end", 0.0)
+        # 3 a point contact where the rod curves into the object becomes an arc (two such points
+        # with the rod between them lying on the curve: one arc between them)
+        for k, rec in enumerate(records):
+            cs = rec["contacts"]
+            fm = self.system.fingers[k]
+            for i, c in enumerate(cs):
+                if c["kind"] != "point" or c["curvature_margin"] >= -CURVATURE_TOL:
+                    continue
+                it = new[k][i]
+                nxt = cs[i + 1] if i + 1 < len(cs) else None
+                if (
+                    nxt is not None
+                    and nxt["kind"] == "point"
+                    and nxt["feature"] == c["feature"]
+                    and nxt["curvature_margin"] < -CURVATURE_TOL
+                    and self._largest_gap(fm, rec, c["s"], nxt["s"], pose) < MERGE_GAP
+                ):
+                    merged = [c["s"], c["sigma"], nxt["sigma"], nxt["force"]]
+                    new[k][i : i + 2] = [_Item("arc", it.feature, merged, merged=True)]
+                    said.append(f"the {it.label()} and the next curve into the object: one arc between them")
+                    break
+                speed = self.outline.curve(it.feature, np.array([c["sigma"]]), np.zeros((3, 1)), fm.h)[4][0]
+                dsig = ARC_SEED * fm.side / speed  # sigma decreases along s when the object is on the right
+                seed = [c["s"] - ARC_SEED, c["sigma"] + dsig, c["sigma"] - dsig, 0.5 * c["force"]]
+                new[k][i] = _Item("arc", it.feature, seed)
+                said.append(f"the {it.label()} curves into the object: it becomes an arc")
+                break
+        if said:
+            return new, "; ".join(said)
+        # 4 penetration of the free pieces, and of polygon vertices into the fingers
+        for k, rec in enumerate(records):
+            fm = self.system.fingers[k]
+            s = np.concatenate([p[0] for p in rec["pieces"]])
+            X = np.concatenate([p[1] for p in rec["pieces"]], axis=1)
+            found = self._penetrations(fm, (s, X), pose)
+            if self.outline.kind == "polygon":
+                found += self._vertex_penetrations(fm, s, X, pose, rec)
+            if found:
+                add = found[0]
+                new[k] = sorted(new[k] + [add], key=lambda it: it.values[0])
+                said.append(f"the {'upper' if k == 0 else 'lower'} finger penetrates near s = {add.values[0]:.4f}")
+        if said:
+            return new, "; ".join(said)
+        return None, "admissible"
+
+    def _largest_gap(self, fm, rec, s0, s1, pose) -> float:
+        """Largest gap (in L) between the object and finger k's free surface on (s0, s1)."""
+        s = np.concatenate([p[0] for p in rec["pieces"]])
+        X = np.concatenate([p[1] for p in rec["pieces"]], axis=1)
+        on = (s > s0) & (s < s1)
+        if not np.any(on):
+            return 0.0
+        surf = self._surface(fm, X[:, on])
+        return float(np.max(self.outline.held(pose).signed_distance(surf.T * self.L))) / self.L
+
+    def _vertex_penetrations(self, fm, s, X, pose, rec):
         out = []
-        if pressure is not None and pressure < 0.0:
-            out.append(f"tensile contact pressure {pressure:.3g}")
-        if point < 0.0:
-            out.append(f"a pulling point force {point:.3g}")
-        if gap < -ARC_XTOL_L * self.L - self.tol * self.L:
-            out.append(f"a free piece penetrating the object by {-gap:.3g}")
+        used = {c["feature"][1] for c in rec["contacts"] if c["kind"] == "corner"}
+        verts = self.outline.vertices(pose[:, None])[..., 0]
+        surf = self._surface(fm, X)
+        nl = np.stack([-np.sin(X[2]), np.cos(X[2])])
+        for i, v in enumerate(verts):
+            if i in used:
+                continue
+            j = int(np.argmin(np.hypot(*(surf - v[:, None]))))
+            if j == 0 or j == len(s) - 1:
+                continue
+            depth = float((v - surf[:, j]) @ (fm.side * nl[:, j]))
+            if depth > GAP_TOL:  # the vertex is past the surface, inside the finger
+                out.append(_Item("corner", ("corner", i), [float(s[j]), 0.0]))
         return out
 
 
-def _arc_grip(pb: _Problem) -> CentredCircleGrip:
-    L, EI, rc = pb.L, pb.EI, pb.rc
-
-    def free(a: float) -> BendLine:
-        """The free piece [0, a], clamped at the base and at the arc's start point and tangent: it
-        leaves the base level and rises to the arc below its own chord (branch -1)."""
-        return pb.piece(a, Support(0.0, 0.0, 0.0), pb.on_circle((0.5 * L - a) / rc), -1)
-
-    def moment_mismatch(a: float) -> float:
-        return (free(a).drive_moment + EI / rc) * L / EI
-
-    previous = None
-    bracket = None
-    for a in np.linspace(0.5 * L, 0.0, ARC_SCAN + 1)[1:-1]:  # from the top (no arc) towards the base
-        try:
-            value = moment_mismatch(float(a))
-        except (ParameterError, ConvergenceError):  # no such piece (its ends farther apart than a)
-            continue
-        if previous is not None and (value > 0) != (previous[1] > 0):
-            bracket = (float(a), previous[0])
-            break
-        previous = (float(a), value)
-    if bracket is None:
-        raise ConvergenceError("arc contact: the free elastica's end moment never meets -EI / R_c", float("nan"))
-    a = float(brentq(moment_mismatch, *bracket, xtol=ARC_XTOL_L * L, rtol=4 * np.finfo(float).eps))
-    bend = free(a)
-    alpha = (0.5 * L - a) / rc
-    Q = bend.drive_force  # what the arc part exerts on the free piece at s = a
-    tension = float(Q @ np.array([math.cos(alpha), math.sin(alpha)]))
-    point = float(Q @ np.array([-math.sin(alpha), math.cos(alpha)]))
-    arc = L - 2.0 * a
-    gap = pb.gap(bend)
-    energy = 2.0 * bend.strain_energy + 0.5 * EI / rc**2 * arc
-    violated = pb.admissible(point, gap, tension / rc)
-    return pb.result("arc", a, arc, tension, point, float(Q[0]), energy, [bend], gap, violated)
+def _arc_pressure(c) -> np.ndarray:
+    """p(s) on an arc's samples (nondimensional): T k + (dV/dsigma) / speed."""
+    s, _, _, kc, V, speed, sig = c["samples"]
+    T = c["tension_start"] - 0.5 * c["EI"] * (kc * kc - kc[0] * kc[0])
+    dV = np.gradient(V, sig) if len(sig) > 2 and sig[-1] != sig[0] else np.zeros_like(V)
+    return T * kc + dV / speed
 
 
-def _points_residual(pb: _Problem, u) -> tuple[np.ndarray, tuple[BendLine, BendLine]]:
-    b, beta, top = u
-    at = pb.on_circle(beta)
-    first = pb.piece(b, Support(0.0, 0.0, 0.0), at, -1)
-    second = pb.piece(0.5 * pb.L - b, at, Support(pb.center[0], top, 0.0), +1)
-    tangent = np.array([math.cos(beta), math.sin(beta)])
-    scale = pb.EI / pb.L**2
-    r = np.array(
-        [
-            (first.drive_moment - float(second.at(0.0).M)) / (scale * pb.L),
-            float((first.drive_force - second.drive_force) @ tangent) / scale,
-            float(second.drive_force[1]) / scale,
-        ]
-    )
-    return r, (first, second)
+def _arc_load(c, outline: _Outline, side: float, h: float) -> float:
+    """The integral of p over an arc (nondimensional): -side [int T k speed dsigma + V_b - V_a],
+    the first by Gauss-Legendre."""
+    s0, s1 = c["sigma"]
+    mid, half = 0.5 * (s0 + s1), 0.5 * (s1 - s0)
+    sig = mid + half * _GL_X
+    _, _, k, dk, speed, _ = outline.curve(c["feature"], sig, np.zeros((3, sig.size)), h)
+    _, _, ka, dka, spa, _ = outline.curve(c["feature"], np.array([s0, s1]), np.zeros((3, 2)), h)
+    T = c["tension_start"] - 0.5 * c["EI"] * (k * k - ka[0] ** 2)
+    V = -c["EI"] * dka / spa
+    return float(-side * (half * (_GL_W @ (T * k * speed)) + V[1] - V[0]))
 
 
-def _points_grip(pb: _Problem) -> CentredCircleGrip:
-    from scipy.optimize import root
-
-    from .gripper import bend_lines
-
-    upper, _ = bend_lines(pb.config, tol=pb.tol)  # the load condition: preload 0, zero force
-    s = np.linspace(0.0, 0.5 * pb.L, GAP_SAMPLES)
-    st = upper.at(s)
-    c0 = 0.5 * pb.config.span
-    k = int(np.argmin(np.hypot(st.x + 0.5 * pb.t * np.sin(st.theta) - c0, st.y - 0.5 * pb.t * np.cos(st.theta))))
-    u = np.array([s[k], float(st.theta[k]), float(upper.at(0.5 * pb.L).y)])
-    for preload in np.linspace(0.0, pb.preload, CONTINUATION_STEPS + 1)[1:]:
-        step = _Problem(pb.config, pb.radius, float(preload), pb.tol)
-        try:
-            sol = root(lambda v: _points_residual(step, v)[0], u, method="hybr", options={"xtol": NEWTON_XTOL})
-        except (ParameterError, ConvergenceError) as err:
-            raise ConvergenceError(
-                f"points contact: the pieces could not be solved at preload {preload:.6g} ({err})", float("nan")
-            ) from None
-        if not sol.success or np.max(np.abs(sol.fun)) > 1e-8:
-            raise ConvergenceError(
-                f"points contact: Newton stopped at preload {preload:.6g} ({sol.message})",
-                float(np.max(np.abs(sol.fun))),
+def _finger_result(grip: _Grip, k: int, rec, pose) -> tuple[ExactFinger, float, float]:
+    """Finger k's result in the caller's units, its least surface gap and least arc pressure."""
+    fm, outline = grip.system.fingers[k], grip.outline
+    L, EI = grip.L, grip.EI
+    F_scale = EI / L**2
+    parts = [(p[0], p[1][:4]) for p in rec["pieces"]]
+    contacts = []
+    min_p = math.inf
+    for c in rec["contacts"]:
+        if c["kind"] == "arc":
+            s, cpt, tau, kc, V, speed, sig = c["samples"]
+            theta = tau + (math.pi if fm.side > 0 else 0.0)
+            theta = theta - 2 * math.pi * np.round((theta[0] - _theta_near(parts, c["s"])) / (2 * math.pi))
+            parts.append((s, np.stack([cpt[0], cpt[1], theta, -c["EI"] * fm.side * kc])))
+            p = _arc_pressure(c)
+            min_p = min(min_p, float(p.min()))
+            load = _arc_load(c, outline, fm.side, fm.h) + c["force_start"] + c["force_end"]
+            contacts.append(
+                ExactContact(
+                    "arc",
+                    c["s"] * L,
+                    (c["s"] + c["length"]) * L,
+                    0.0,
+                    c["force_start"] * F_scale,
+                    c["force_end"] * F_scale,
+                    c["tension_start"] * F_scale,
+                    s * L,
+                    p * F_scale / L,
+                    load * F_scale,
+                    _feature_text(c["feature"]),
+                )
             )
-        u = sol.x
-    _, (first, second) = _points_residual(pb, u)
-    b, beta = float(u[0]), float(u[1])
-    point = float((first.drive_force - second.drive_force) @ np.array([-math.sin(beta), math.cos(beta)]))
-    gap = min(pb.gap(first), pb.gap(second))
-    energy = first.strain_energy + second.strain_energy
-    violated = pb.admissible(point, gap)
-    return pb.result(
-        "points", b, 0.0, 0.0, point, float(first.drive_force[0]), 2.0 * energy, [first, second], gap, violated
+        else:
+            contacts.append(
+                ExactContact(
+                    c["kind"],
+                    c["s"] * L,
+                    c["s"] * L,
+                    c["force"] * F_scale,
+                    0.0,
+                    0.0,
+                    0.0,
+                    np.zeros(0),
+                    np.zeros(0),
+                    c["force"] * F_scale,
+                    _feature_text(c["feature"]),
+                )
+            )
+    order = np.argsort([p[0][0] for p in parts], kind="stable")
+    s = np.concatenate([parts[i][0] for i in order])
+    X = np.concatenate([parts[i][1] for i in order], axis=1)
+    keep = np.concatenate([[True], np.diff(s) > 1e-13])
+    s, X = s[keep], X[:, keep]
+    surface = grip._surface(fm, X)
+    free = np.concatenate([p[0] for p in rec["pieces"]])
+    Xf = np.concatenate([p[1] for p in rec["pieces"]], axis=1)
+    held = outline.held(pose)
+    gap = float(np.min(held.signed_distance(grip._surface(fm, Xf).T * L))) / L if len(free) else math.inf
+    finger = ExactFinger(
+        s * L,
+        X[:2].T * L,
+        X[2].copy(),
+        X[3] * EI / L,
+        surface.T * L,
+        tuple(contacts),
+        rec["base_force"] * F_scale,
+        rec["drive_force"] * F_scale,
+        rec["strain_energy"] * EI / L,
+        float(sum(c.normal_force for c in contacts)),
     )
+    return finger, gap, min_p
 
 
-def centred_circle_grip(
-    config: GripperConfig, radius: float, preload: float, tol: float = DEFAULT_TOL, contact: str = "auto"
-) -> CentredCircleGrip:
-    """The exact grip of the circle of ``radius`` centred at ((L - d)/2, 0) by ``config`` driven to
-    the stroke d + ``preload`` (a return stroke is negative); ``contact``: "points", "arc" or
-    "auto" (the admissible one): see the module's docstring."""
-    radius, rc = _check(config, radius)
+def _theta_near(parts, s0: float) -> float:
+    best = min(parts, key=lambda p: float(np.min(np.abs(p[0] - s0))))
+    return float(best[1][2][int(np.argmin(np.abs(best[0] - s0)))])
+
+
+def solve_exact_grip(
+    config: GripperConfig,
+    shape: Ellipse | Polygon,
+    preload: float,
+    mu: float = 0.5,
+    hold_pose: bool = False,
+    hold_angle: bool = False,
+) -> ExactGrip:
+    """The exact grip of ``shape`` (an ``Ellipse``, a circle being one with equal semi-axes, or a
+    convex ``Polygon``) at its placed pose by ``config`` driven to ``config.stroke + preload``
+    (length units of the config; preload signed). mu: Coulomb friction for F_z = mu N_total (the
+    in-plane grip is frictionless). hold_pose: the object held at its placed pose (the holder's
+    force reported); hold_angle: its rotation prevented. See the module's docstring; raises
+    ParameterError for bad input and ConvergenceError (naming the last contact set and the violated
+    condition) when no admissible contact set is found."""
+    if not isinstance(config, GripperConfig):
+        raise ParameterError("config", config, "a GripperConfig")
+    if isinstance(shape, Polygon):
+        if not shape.is_convex():
+            raise ParameterError("shape", "a non-convex polygon", "a convex Polygon")
+    elif not isinstance(shape, Ellipse):
+        raise ParameterError("shape", type(shape).__name__, "an Ellipse (circle: equal semi-axes) or a convex Polygon")
     preload = require_finite("preload", preload)
-    if contact not in CONTACT_KINDS:
-        raise ParameterError("contact", contact, f"one of {CONTACT_KINDS}")
-    f = config.finger
-    L = f.length
-    stroke = config.stroke + preload
-    if not 0.0 < stroke < L:
-        raise ParameterError("preload", preload, f"a stroke d + preload in (0, {L:g})")
-    span = L - stroke
-    if rc >= 0.5 * L or rc >= 0.5 * span:
-        raise ParameterError("radius", radius, f"< {0.5 * min(L, span) - 0.5 * f.thickness:g} (the span's half)")
-    pb = _Problem(config, radius, preload, tol)
-    kinds = ("points", "arc") if contact == "auto" else (contact,)
-    failures = []
-    for kind in kinds:
-        try:
-            return _points_grip(pb) if kind == "points" else _arc_grip(pb)
-        except ConvergenceError as err:
-            failures.append(err.message)
-    raise ConvergenceError(
-        f"no admissible grip of the circle (R = {radius:g}, preload {preload:g}): " + "; ".join(failures), float("nan")
+    mu = require_finite("mu", mu)
+    if mu < 0:
+        raise ParameterError("mu", mu, ">= 0")
+    try:
+        config.with_stroke(config.stroke + preload)
+    except ParameterError as err:
+        raise ParameterError(
+            "preload", preload, f"a grip stroke d + preload that the gripper can reach ({err})"
+        ) from None
+    grip = _Grip(config, shape, preload, bool(hold_pose), bool(hold_angle))
+    solved = grip.solve()
+    L, EI = grip.L, grip.EI
+    pose = solved.pose
+    fingers, gaps, pressures = [], [], []
+    for k in range(2):
+        f, gap, p = _finger_result(grip, k, solved.records[k], pose)
+        fingers.append(f)
+        gaps.append(gap)
+        pressures.append(p)
+    center = grip.outline.center(pose[:, None])[:, 0] * L
+    # the fingers' forces on the object: the jumps of Q and of M + (r - c) x Q across the contacts
+    _, fsum, msum = _object_load(grip, solved)
+    force, moment = fsum * EI / L**2, msum * EI / L
+    held = grip.outline.held(pose)
+    surfaces = [
+        Surface(f.surface, f.s, np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(f.surface, axis=0).T))]), name)
+        for f, name in zip(fingers, ("upper", "lower"))
+    ]
+    cm = measure_contact(held, surfaces[0], surfaces[1], length_scale=L)
+    n_total = float(fingers[0].normal_force + fingers[1].normal_force)
+    carriage = 0.0
+    span = L - grip.stroke
+    for fm, f in zip(grip.system.fingers, fingers):
+        at_carriage = abs(fm.drive[0] * L - span) < 1e-9 * L
+        carriage += float(f.drive_force[0]) if at_carriage else float(-f.base_force[0])
+    point_forces = [c.force for f in fingers for c in f.contacts if c.kind != "arc"] + [
+        min(c.force_start, c.force_end) for f in fingers for c in f.contacts if c.kind == "arc"
+    ]
+    return ExactGrip(
+        config=config,
+        shape=shape,
+        preload=preload,
+        stroke=grip.stroke,
+        fingers=(fingers[0], fingers[1]),
+        object_pose=(float(center[0]), float(center[1]), float(pose[2])),
+        normal_force_total=n_total,
+        holding_force_z=mu * n_total,
+        drive_force=carriage,
+        contact=cm,
+        loaded=n_total > 0.0,
+        holder_force=(-force, -moment),
+        admissibility=Admissibility(
+            min_gap=min(gaps) * L,
+            min_pressure=min(pressures) * EI / L**3 if math.isfinite(min(pressures)) else 0.0,
+            min_point_force=min(point_forces) if point_forces else 0.0,
+            newton_residual=solved.residual,
+            contact_sets=grip.tried,
+        ),
+        held_shape=held,
     )
 
 
-def _surfaces(pb: _Problem, pieces, start: float, arc: float) -> tuple[Surface, Surface]:
-    """Both fingers' contact surfaces sampled from the exact centreline: the pieces of [0, L/2] (and
-    the arc), mirrored about the span's middle, offset by t/2 towards the axis; the lower finger
-    the upper one's mirror image about the axis."""
-    L, rc, center = pb.L, pb.rc, pb.center
-    s = np.linspace(0.0, L, SURFACE_SAMPLES)
-    half = np.minimum(s, L - s)  # the mirror image's arc length on the first half
-    x, y, theta = np.empty_like(s), np.empty_like(s), np.empty_like(s)
-    offset = 0.0
-    covered = np.zeros(len(s), dtype=bool)
-    for bend in pieces:
-        length = bend.finger.length
-        on = (half >= offset) & (half <= offset + length) & ~covered
-        st = bend.at(half[on] - offset)
-        x[on], y[on], theta[on] = st.x, st.y, st.theta
-        covered |= on
-        offset += length
-    on_arc = ~covered
-    alpha = (0.5 * L - half[on_arc]) / rc
-    x[on_arc], y[on_arc], theta[on_arc] = center[0] - rc * np.sin(alpha), rc * np.cos(alpha), alpha
-    right = s > 0.5 * L
-    x[right], theta[right] = 2.0 * center[0] - x[right], -theta[right]
-    points = np.column_stack([x + 0.5 * pb.t * np.sin(theta), y - 0.5 * pb.t * np.cos(theta)])
-    length = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points, axis=0).T))])
-    upper = Surface(points, s, length, "upper")
-    lower = Surface(points * np.array([1.0, -1.0]), s, length, "lower")
-    return upper, lower
+def _object_load(grip: _Grip, solved: _Solved):
+    """The fingers' resultant force (2,) and moment on the object (nondimensional)."""
+    items = grip.items
+    force, moment = np.zeros(2), 0.0
+    for k, u_k in enumerate(grip._split(items, solved.u)):
+        _, f, m, _ = grip.system.chain(k, items[k], u_k[:, None], solved.pose[:, None])
+        force += f[:, 0]
+        moment += float(m[0])
+    return None, force, moment

@@ -27,6 +27,9 @@ from .frozen import freeze_arrays
 from .gripper import GripperConfig, bend_lines
 from .rod import BendLine
 
+GRIP_METHODS = ("discrete", "exact")
+"""``solve_grip(method=...)``."""
+
 
 @dataclass(frozen=True)
 class GripSettings:
@@ -349,7 +352,8 @@ def solve_grip(
     start_rotation: float = 0.0,
     hold_pose: bool = False,
     surface_loads: tuple[np.ndarray, np.ndarray] | None = None,
-) -> GripPrediction:
+    method: str = "discrete",
+):
     """The grip of the ellipse (or circle) or convex polygon ``shape``, placed at its pose, by ``config``
     driven to ``config.stroke + preload`` (length units of the config; preload signed). ``mu``:
     Coulomb friction for F_z = mu N_total (the in-plane grip itself is frictionless). hold_angle:
@@ -363,7 +367,28 @@ def solve_grip(
     (``object_resultant``). surface_loads: dead forces (N+1, 2) per finger that the object applies to
     the finger's surface nodes besides the contact pressure (friction; force), with the opposite
     forces on the object (its moment taken about the centre at the start pose). A polygon's corners
-    are kept on the zone side of the finger surfaces too, so that they cannot slip between nodes."""
+    are kept on the zone side of the finger surfaces too, so that they cannot slip between nodes.
+
+    method: "discrete" (this energy minimisation over straight elements, a ``GripPrediction``) or
+    "exact" (``exact_grip.solve_exact_grip``: contact arcs and points as unknowns of the rod's
+    boundary-value problem, an ``ExactGrip`` with the same result names; it takes mu, hold_angle
+    and hold_pose, and none of the pull-out path's options)."""
+    if method not in GRIP_METHODS:
+        raise ParameterError("method", method, f"one of {GRIP_METHODS}")
+    if method == "exact":
+        from .exact_grip import solve_exact_grip
+
+        discrete_only = {
+            "settings": settings != GripSettings(),
+            "object_shift_x": object_shift_x is not None,
+            "guess": guess is not None,
+            "start_rotation": start_rotation != 0.0,
+            "surface_loads": surface_loads is not None,
+        }
+        for name, given in discrete_only.items():
+            if given:
+                raise ParameterError(name, "given", 'left out with method="exact" (the discrete solver\'s option)')
+        return solve_exact_grip(config, shape, preload, mu, hold_pose=hold_pose, hold_angle=hold_angle)
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
     if isinstance(shape, Polygon):

@@ -32,6 +32,15 @@ def main() -> int:
         print(
             f"  {name:32s} {f['cases']} cases: median {f['median_s'] * 1e3:7.1f} ms, slowest {f['max_s'] * 1e3:7.1f} ms"
         )
+    e = r["exact_grip"]
+    print(f"\nexact grip, {e['problem']} (median of 3; the discrete baseline one run)")
+    for row in e["rows"]:
+        print(
+            f"  {row['method']:34s} {row['seconds'] * 1e3:9.1f} ms   N_total {row['N_total']:.8f}  "
+            f"({row['N_error_rel']:+.1e} against the construction)"
+        )
+    for name, x in e["speedup_vs_discrete_160"].items():
+        print(f"  speed-up of the {name} over the discrete 160-element grip: {x:.1f} x")
     if "--json" in sys.argv[1:]:
         print(json.dumps(r, indent=2))
     return 0

@@ -8,7 +8,7 @@ import pytest
 import tolerances as tol
 
 from leafgrip.analytic import ConvergenceError, Ellipse, Finger, GripperConfig, ParameterError
-from leafgrip.analytic.exact_grip import centred_circle_grip, largest_centred_radius
+from leafgrip.analytic.centred_circle import centred_circle_grip, largest_centred_radius
 from leafgrip.analytic.grip import GripSettings, solve_grip
 
 CFG = GripperConfig("clamped-clamped", 0.0, 0.15, Finger(1.0, 1.0, thickness=0.003))

@@ -136,3 +136,12 @@ points into an arc than over the next step (a jump of N there would be a missed 
 EXACT_GRIP_DISCRETE_REL = 0.01
 """The discrete grip's Richardson estimate from 40 and 80 elements against the exact grip
 (measured: N 240.45 against 241.58, -0.47%; the energy 11.8933 against 11.8957)."""
+
+# The general exact grip (analytic.exact_grip) against the centred construction.
+EXACT_CONTACT_REL = 1e-8
+"""Its forces, energy and contact ends against the centred circle's closed construction (issue
+12's 1e-8; measured 2.5e-11 on N at the return stroke 0.01 L)."""
+EXACT_CONTACT_TOL_REL = 1e-7
+"""Relative change of N_total when its integration tolerances are halved (issue 12's 1e-7)."""
+EXACT_CONTACT_ENERGY_REL = 1e-7
+"""dU/dd against its drive force, the object held (issue 12's 1e-7)."""

@@ -1,0 +1,115 @@
+"""The general exact grip (``analytic.exact_grip``: contact arcs and points as unknowns of the
+fingers' boundary-value problem) against the closed construction of the centred circle
+(``analytic.centred_circle``), and its own identities: the zero-preload limit, dU/dd = -F_drive,
+independence of the integration tolerance, admissibility."""
+
+import numpy as np
+import pytest
+import tolerances as tol
+
+import leafgrip.analytic.exact_grip as exact
+from leafgrip.analytic import ConvergenceError, Ellipse, Finger, GripperConfig, ParameterError, Polygon
+from leafgrip.analytic.centred_circle import centred_circle_grip, largest_centred_radius
+from leafgrip.analytic.exact_grip import solve_exact_grip
+
+CFG = GripperConfig("clamped-clamped", 0.0, 0.15, Finger(1.0, 1.0, thickness=0.003))
+RETURN = -0.01  # issue 12's return stroke (in L): the centred circle is held on an arc
+SMALL_RETURN = -0.002  # two point contacts per finger
+
+
+@pytest.fixture(scope="module")
+def radius():
+    return largest_centred_radius(CFG)
+
+
+def centred(radius, preload):
+    """The circle centred in the span at the grip stroke (the construction's object)."""
+    return Ellipse((0.5 * (CFG.span - preload), 0.0), (radius, radius))
+
+
+@pytest.mark.parametrize("preload", [RETURN, SMALL_RETURN], ids=["arc", "points"])
+@pytest.mark.parametrize("hold_pose", [True, False], ids=["held", "free"])
+def test_the_centred_circle_agrees_with_its_closed_construction(radius, preload, hold_pose):
+    """N_total, drive force, strain energy, contact start and (free) pose within EXACT_CONTACT_REL
+    of the construction that shoots the free elastica to the arc's start (or the two points)."""
+    ref = centred_circle_grip(CFG, radius, preload)
+    got = solve_exact_grip(CFG, centred(radius, preload), preload, hold_pose=hold_pose)
+    rel = tol.EXACT_CONTACT_REL
+    assert got.normal_force_total == pytest.approx(ref.normal_force_total, rel=rel)
+    assert got.drive_force == pytest.approx(ref.drive_force, rel=rel)
+    assert got.strain_energy == pytest.approx(ref.strain_energy, rel=rel)
+    kinds = {c.kind for f in got.fingers for c in f.contacts}
+    assert kinds == {"arc" if ref.kind == "arc" else "point"}
+    for f in got.fingers:
+        assert f.contacts[0].s_start == pytest.approx(ref.contact_start, abs=rel)
+        assert f.contacts[-1].s_end == pytest.approx(1.0 - ref.contact_start, abs=rel)
+    if ref.kind == "arc":
+        arc = got.fingers[0].contacts[0]
+        assert arc.force_start == pytest.approx(ref.point_force, rel=rel)
+        assert np.allclose(arc.pressure, ref.pressure, rtol=1e-6)  # p = T / R_c, sampled by differences
+    assert np.allclose(got.object_pose[:2], ref.center, atol=rel)
+    if hold_pose:
+        force, moment = got.holder_force
+        assert np.max(np.abs(force)) < tol.EXACT_CONTACT_REL * ref.normal_force_total
+    assert got.admissibility.min_gap >= -exact.GAP_TOL
+    assert got.admissibility.min_point_force >= 0.0
+    assert got.contact.min_clearance >= -tol.EXACT_GRIP_GAP_L
+
+
+def test_halving_the_integration_tolerance_changes_nothing(radius, monkeypatch):
+    """N_total within EXACT_CONTACT_TOL_REL when the free pieces' tolerances are halved."""
+    a = solve_exact_grip(CFG, centred(radius, RETURN), RETURN, hold_pose=True)
+    monkeypatch.setattr(exact, "ODE_RTOL", 0.5 * exact.ODE_RTOL)
+    monkeypatch.setattr(exact, "ODE_ATOL", 0.5 * exact.ODE_ATOL)
+    b = solve_exact_grip(CFG, centred(radius, RETURN), RETURN, hold_pose=True)
+    assert b.normal_force_total == pytest.approx(a.normal_force_total, rel=tol.EXACT_CONTACT_TOL_REL)
+
+
+def test_the_drive_force_is_the_stroke_derivative_of_the_energy(radius):
+    """With the object held, dU/dd = -F_drive (central difference, Richardson over h and h/2)."""
+    shape = centred(radius, SMALL_RETURN)
+    g = solve_exact_grip(CFG, shape, SMALL_RETURN, hold_pose=True)
+
+    def dU(h):
+        up = solve_exact_grip(CFG, shape, SMALL_RETURN + h, hold_pose=True).strain_energy
+        down = solve_exact_grip(CFG, shape, SMALL_RETURN - h, hold_pose=True).strain_energy
+        return (up - down) / (2 * h)
+
+    h = 2e-4
+    slope = (4 * dU(h / 2) - dU(h)) / 3
+    assert slope == pytest.approx(-g.drive_force, rel=tol.EXACT_CONTACT_ENERGY_REL)
+
+
+def test_at_zero_preload_the_ideal_circle_carries_nothing(radius):
+    """The largest centred circle at preload 0: no force, the fingers the load condition's."""
+    from leafgrip.analytic import bend_lines
+
+    g = solve_exact_grip(CFG, centred(radius, 0.0), 0.0, hold_pose=True)
+    assert g.normal_force_total < tol.EXACT_GRIP_ZERO_FORCE
+    upper, _ = bend_lines(CFG)
+    st = upper.at(g.fingers[0].s)
+    assert np.max(np.hypot(st.x - g.fingers[0].points[:, 0], st.y - g.fingers[0].points[:, 1])) < 1e-9
+
+
+def test_an_object_that_is_not_reached_loads_nothing(radius):
+    g = solve_exact_grip(CFG, Ellipse((0.425, 0.0), (0.5 * radius, 0.5 * radius)), RETURN, hold_pose=True)
+    assert not g.loaded and g.normal_force_total == 0.0
+    assert all(not f.contacts for f in g.fingers)
+
+
+def test_bad_input_names_the_parameter(radius):
+    with pytest.raises(ParameterError, match="shape"):
+        solve_exact_grip(CFG, Polygon([[0, 0], [1, 0], [0.1, 0.1], [0, 1]]), RETURN)
+    with pytest.raises(ParameterError, match="preload"):
+        solve_exact_grip(CFG, centred(radius, 0.0), 0.9)
+    with pytest.raises(ParameterError, match="mu"):
+        solve_exact_grip(CFG, centred(radius, 0.0), RETURN, mu=-1.0)
+
+
+def test_no_admissible_contact_set_raises_naming_it(radius, monkeypatch):
+    """With the active set capped at one set, the arc case cannot be reached: the error names the
+    last contact set and what it violated."""
+    monkeypatch.setattr(exact, "ACTIVE_SET_MAX", 1)
+    monkeypatch.setattr(exact, "CONTINUATION_HALVINGS", 0)
+    with pytest.raises(ConvergenceError, match="contact set"):
+        solve_exact_grip(CFG, centred(radius, RETURN), RETURN, hold_pose=True)
