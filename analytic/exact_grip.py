@@ -758,15 +758,15 @@ class _Grip:
 
         if self.least_gap(self.preload) >= -GAP_TOL:
             self.free_pose = self.system.free_pose = []
-            bases = [list(fm.base_guess) for fm in self.system.fingers]
-            solved, self.items, _, _ = self._active_set([[], []], bases, np.zeros(0))
+            free_bases = [list(fm.base_guess) for fm in self.system.fingers]
+            solved, self.items, _, _ = self._active_set([[], []], free_bases, np.zeros(0))
             return solved
         start = 0.0
         if self.least_gap(0.0) > 0.0:
             start = float(brentq(self.least_gap, 0.0, self.preload, xtol=1e-12 * self.L))
         lams = list(np.linspace(0.0, 1.0, CONTINUATION_STEPS + 1)[1:])
         items: list[list[_Item]] = [[], []]
-        bases = None
+        bases: list | None = None
         offsets = np.zeros(len(self.free_pose))
         done, depth = 0.0, 0
         while lams:

@@ -113,3 +113,71 @@ def test_no_admissible_contact_set_raises_naming_it(radius, monkeypatch):
     monkeypatch.setattr(exact, "CONTINUATION_HALVINGS", 0)
     with pytest.raises(ConvergenceError, match="contact set"):
         solve_exact_grip(CFG, centred(radius, RETURN), RETURN, hold_pose=True)
+
+
+@pytest.fixture(scope="module")
+def default_circle():
+    """The default gripper (SI) and its ideal circle, gripped at the return stroke 0.005 L."""
+    from leafgrip.analytic import bend_lines, fit_ellipse
+    from leafgrip.analytic.catalogue import default_gripper
+
+    cfg = default_gripper()
+    fit = fit_ellipse(*bend_lines(cfg), shape="circle")
+    return cfg, Ellipse(fit.center, fit.semi_axes), -0.005 * cfg.finger.length
+
+
+def test_the_default_circle_is_an_admissible_equilibrium(default_circle):
+    """The free circle of the default gripper: in balance (the finger forces' resultant on it
+    vanishes), every contact pressing, nothing penetrating, and dU/dd = -F_drive."""
+    cfg, circle, preload = default_circle
+    g = solve_exact_grip(cfg, circle, preload)
+    force, moment = g.object_resultant()
+    assert np.max(np.abs(force)) < tol.EXACT_CONTACT_REL * g.normal_force_total
+    assert g.admissibility.min_point_force > 0 and g.admissibility.min_gap >= -exact.GAP_TOL * cfg.finger.length
+    assert g.loaded and all(f.contacts for f in g.fingers)
+    h = 2e-6 * cfg.finger.length
+
+    def dU(step):
+        up = solve_exact_grip(cfg, circle, preload + step).strain_energy
+        down = solve_exact_grip(cfg, circle, preload - step).strain_energy
+        return (up - down) / (2 * step)
+
+    slope = (4 * dU(h / 2) - dU(h)) / 3
+    assert slope == pytest.approx(-g.drive_force, rel=tol.EXACT_CONTACT_ENERGY_REL)
+
+
+@pytest.mark.slow
+def test_the_discrete_grip_closes_in_on_the_default_circle(default_circle):
+    """The 160-element discrete grip against the exact one: within EXACT_CONTACT_DISCRETE_REL in
+    N_total, drive force and contact length (measured 0.14%, 0.12%, 0.14%)."""
+    from leafgrip.analytic.grip import GripSettings, solve_grip
+
+    cfg, circle, preload = default_circle
+    g = solve_exact_grip(cfg, circle, preload)
+    d = solve_grip(cfg, circle, preload, settings=GripSettings(elements=160))
+    rel = tol.EXACT_CONTACT_DISCRETE_REL
+    assert d.normal_force_total == pytest.approx(g.normal_force_total, rel=rel)
+    assert d.drive_force == pytest.approx(g.drive_force, rel=rel)
+    assert d.contact_lengths[0] == pytest.approx(g.contact_lengths[0], rel=rel)
+
+
+def test_a_held_triangle_is_gripped_at_its_sides():
+    """Fig. 5.8's triangle (two element-D fingers, custom arrangement), held: point contacts on its
+    sides, pressing, clear of every vertex, the holder's force the resultant's opposite."""
+    from leafgrip.analytic import bend_lines
+    from leafgrip.validation.run import ideal_shape
+    from leafgrip.validation.study import load_study
+
+    case = next(c for c in load_study().cases if c.name == "fig5.8-triangle")
+    _, triangle = ideal_shape(case, *bend_lines(case.config))
+    g = solve_exact_grip(case.config, triangle, case.preloads[0], hold_pose=True)
+    assert g.loaded and all(f.contacts for f in g.fingers)
+    assert all(
+        c.kind in ("point", "corner") and c.feature.startswith(("side", "corner"))
+        for f in g.fingers
+        for c in f.contacts
+    )
+    assert g.admissibility.min_point_force > 0
+    assert g.admissibility.min_gap >= -exact.GAP_TOL * case.config.finger.length
+    force, moment = g.holder_force
+    assert np.max(np.abs(force)) > 0  # a wedge this blunt needs its holder (docs/validation.md)

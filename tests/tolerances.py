@@ -145,3 +145,6 @@ EXACT_CONTACT_TOL_REL = 1e-7
 """Relative change of N_total when its integration tolerances are halved (issue 12's 1e-7)."""
 EXACT_CONTACT_ENERGY_REL = 1e-7
 """dU/dd against its drive force, the object held (issue 12's 1e-7)."""
+EXACT_CONTACT_DISCRETE_REL = 0.005
+"""The 160-element discrete grip against the exact one on the default circle (second order in the
+elements; measured 0.14% in N_total at 160)."""
