@@ -79,8 +79,15 @@ GAP_SAMPLES_PER_L = 4000
 """Samples per finger length of the free pieces' surfaces for the gap check and the contact measure."""
 CONTINUATION_STEPS = 4
 """Strokes from where the object is first touched to the grip stroke; each solve starts from the last."""
+RELEASE_SPRINGS = (100.0, 10.0, 1.0, 0.1, 0.0)
+"""A free object is led along the stroke on a spring of 10 x the first of these to its placed pose
+(EI / L^3 per L, EI / L^2 per rad), then released through these at the grip stroke: the path stays
+well posed where a frictionless object touched at one point per finger would slide."""
 CONTINUATION_HALVINGS = 4
 """Times a continuation step is halved when its contact sets fail before the solver gives up."""
+SIDE_SEED_ANGLE = math.radians(20.0)
+"""A penetration seeds a point contact on a polygon side only where the rod runs within this angle
+of the side; otherwise a corner contact at the side's nearer end."""
 MERGE_GAP = 1e-4
 """Two neighbouring point contacts that both curve into the object merge into one arc when the free
 rod between them stays this close to the object (in L); otherwise each becomes its own arc."""
@@ -324,6 +331,9 @@ class _System:
         self.outline = outline
         self.free_pose = free_pose
         self.pose0 = pose0
+        self.spring = 0.0
+        """Stiffness of a spring that pulls the object back to its placed pose (nondimensional, per
+        L and per rad): the homotopy that leads a free object from held (large) to free (0)."""
 
     def layout(self, items):
         sizes = [3 + sum(it.size for it in its) for its in items]
@@ -461,6 +471,8 @@ class _System:
             force += f
             moment += m
         balance = np.stack([force[0], force[1], moment])[self.free_pose]
+        if len(self.free_pose):
+            balance = balance - self.spring * u_all[sum(sizes) :]
         return np.vstack(out + [balance]) if len(self.free_pose) else np.vstack(out)
 
     def jacobian(self, items, u):
@@ -493,7 +505,8 @@ class _System:
             fcols.append((cols, (bal[:, 1:] - bal[:, :1]) / steps))
         if npose:
             rows = list(range(pose_at, pose_at + npose))
-            R[rows] = (fb[0] + fb[1])[self.free_pose]
+            R[rows] = (fb[0] + fb[1])[self.free_pose] - self.spring * u[pose_at:]
+            J[rows, rows] -= self.spring
             for cols, d in fcols:
                 J[np.ix_(rows, cols)] += d[self.free_pose]
         return R, J
@@ -584,13 +597,20 @@ class Admissibility:
     """The residuals the active set was accepted on (caller's units): min_gap (least distance of a
     free piece's surface, or a polygon's vertex, from the other body; >= -GAP_TOL L), min_pressure
     (least arc pressure), min_point_force (least point or arc-end force), newton_residual
-    (nondimensional), contact_sets (how many sets were tried)."""
+    (nondimensional), contact_sets (how many sets were tried), stable (a free object: every
+    eigenvalue of the symmetric part of d(resultant)/d(pose) with the fingers in equilibrium,
+    pose_stiffness (force / length, force / rad), is negative, so a displaced object is pushed back;
+    a held one: True). An unstable equilibrium, such as the default gripper's upright ellipse that
+    the discrete grip lets turn by about 0.43 rad, is returned with stable False: its forces hold
+    only while nothing disturbs it."""
 
     min_gap: float
     min_pressure: float
     min_point_force: float
     newton_residual: float
     contact_sets: int
+    stable: bool = True
+    pose_stiffness: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -650,15 +670,23 @@ def _feature_text(feature) -> str:
     return "ellipse" if feature[0] == "ellipse" else f"{feature[0]} {feature[1]}"
 
 
-def _seed(outline: _Outline, s: float, point: np.ndarray, pose: np.ndarray) -> _Item:
-    """A zero-force contact at arc length s whose surface point is ``point`` (2,), on the nearest
-    feature of the outline."""
+def _seed(outline: _Outline, s: float, point: np.ndarray, theta: float, pose: np.ndarray) -> _Item:
+    """A zero-force contact at arc length s whose surface point is ``point`` (2,) and tangent angle
+    ``theta``, on the nearest feature of the outline; a polygon side the rod crosses at more than
+    SIDE_SEED_ANGLE gives its nearer corner instead (a rod can lie tangent only to a side it runs
+    along)."""
     near = outline.nearest(point[:, None], pose)[0]
     if near[0] == "ellipse":
         return _Item("point", ("ellipse",), [s, near[1], 0.0])
     if near[0] == "corner":
         return _Item("corner", ("corner", near[1]), [s, 0.0])
-    return _Item("point", ("side", near[1]), [s, near[2], 0.0])
+    j, sigma = near[1], near[2]
+    v = outline.vertices(pose[:, None])[..., 0]
+    edge = v[(j + 1) % len(v)] - v[j]
+    if abs(math.sin(theta - math.atan2(edge[1], edge[0]))) > math.sin(SIDE_SEED_ANGLE):
+        corner = j if sigma < 0.5 * outline.side_lengths[j] else (j + 1) % len(v)
+        return _Item("corner", ("corner", corner), [s, 0.0])
+    return _Item("point", ("side", j), [s, sigma, 0.0])
 
 
 class _Grip:
@@ -676,6 +704,8 @@ class _Grip:
             free.remove(2)
         self.free_pose = free
         self.tried = 0
+        self.spring = 0.0
+        self.pose_stiffness = np.zeros(0)
         self.at(preload)
 
     def at(self, preload: float) -> None:
@@ -691,6 +721,7 @@ class _Grip:
             side = 1.0 if _cross(t, center - np.array([bend.x[i], bend.y[i]]) / L) < 0 else -1.0
             fingers.append(_FingerModel(bend, L, EI, side))
         self.system = _System(fingers, self.outline, list(self.free_pose), np.zeros(3))
+        self.system.spring = self.spring
 
     def least_gap(self, preload: float) -> float:
         """Least gap (in L) between the object at its placed pose and the free fingers at d + preload."""
@@ -749,7 +780,7 @@ class _Grip:
         edges = np.flatnonzero(np.diff(np.concatenate([[0], inside.astype(int), [0]])))
         for a, b in zip(edges[::2], edges[1::2]):
             i = a + int(np.argmin(gap[a:b]))
-            out.append(_seed(self.outline, float(s[i]), surf[:, i], pose))
+            out.append(_seed(self.outline, float(s[i]), surf[:, i], float(X[2, i]), pose))
         return out
 
     def solve(self) -> _Solved:
@@ -765,6 +796,7 @@ class _Grip:
         if self.least_gap(0.0) > 0.0:
             start = float(brentq(self.least_gap, 0.0, self.preload, xtol=1e-12 * self.L))
         lams = list(np.linspace(0.0, 1.0, CONTINUATION_STEPS + 1)[1:])
+        self.spring = RELEASE_SPRINGS[0] * 10.0 if self.free_pose else 0.0
         items: list[list[_Item]] = [[], []]
         bases: list | None = None
         offsets = np.zeros(len(self.free_pose))
@@ -784,8 +816,30 @@ class _Grip:
                 continue
             items, bases, offsets, done = items_new, bases_new, offsets_new, lam
             lams.pop(0)
+        if self.free_pose:  # release the object from its spring, in steps
+            for spring in RELEASE_SPRINGS:
+                self.spring = self.system.spring = spring
+                try:
+                    solved, items, bases, offsets = self._active_set(items, bases, offsets)
+                except ConvergenceError as err:
+                    raise ConvergenceError(
+                        f"releasing the object (spring {spring:g} EI/L^3): {err.message}", err.residual
+                    ) from None
         self.items = items
+        self.pose_stiffness = self._pose_stiffness(items, solved.u)
         return solved
+
+    def _pose_stiffness(self, items, u) -> np.ndarray:
+        """Eigenvalues of the symmetric part of d(resultant on the object)/d(pose) with the fingers
+        kept in equilibrium (the Schur complement of the Newton Jacobian; nondimensional): all
+        negative where the free object's equilibrium is stable (a displaced object is pushed back)."""
+        npose = len(self.system.free_pose)
+        if not npose or self.system.spring != 0.0:
+            return np.zeros(0)
+        _, J = self.system.jacobian(items, u)
+        A, B, C, D = J[:-npose, :-npose], J[:-npose, -npose:], J[-npose:, :-npose], J[-npose:, -npose:]
+        K = D - C @ np.linalg.solve(A, B)
+        return np.linalg.eigvalsh(0.5 * (K + K.T))
 
     def _active_set(self, items, bases, offsets):
         items = [[_Item(it.kind, it.feature, list(it.values), it.merged) for it in its] for its in items]
@@ -1164,6 +1218,8 @@ def solve_exact_grip(
             min_point_force=min(point_forces) if point_forces else 0.0,
             newton_residual=solved.residual,
             contact_sets=grip.tried,
+            stable=bool(np.all(grip.pose_stiffness < 0.0)),
+            pose_stiffness=tuple(float(v) * EI / L**3 for v in grip.pose_stiffness),
         ),
         held_shape=held,
     )

@@ -135,6 +135,7 @@ def test_the_default_circle_is_an_admissible_equilibrium(default_circle):
     assert np.max(np.abs(force)) < tol.EXACT_CONTACT_REL * g.normal_force_total
     assert g.admissibility.min_point_force > 0 and g.admissibility.min_gap >= -exact.GAP_TOL * cfg.finger.length
     assert g.loaded and all(f.contacts for f in g.fingers)
+    assert g.admissibility.stable and all(k < 0 for k in g.admissibility.pose_stiffness)
     h = 2e-6 * cfg.finger.length
 
     def dU(step):
@@ -181,3 +182,20 @@ def test_a_held_triangle_is_gripped_at_its_sides():
     assert g.admissibility.min_gap >= -exact.GAP_TOL * case.config.finger.length
     force, moment = g.holder_force
     assert np.max(np.abs(force)) > 0  # a wedge this blunt needs its holder (docs/validation.md)
+
+
+def test_the_upright_ellipse_is_reported_as_an_unstable_equilibrium():
+    """The default gripper's max-contact ellipse, started turned by 0.02 rad: the exact grip returns
+    the symmetric equilibrium at angle 0 (in balance, pressing) and says that it is unstable (a
+    positive turning stiffness), where the discrete grip lets it turn away (docs/validation.md)."""
+    from leafgrip.analytic import bend_lines, fit_ellipse
+    from leafgrip.analytic.catalogue import default_gripper
+
+    cfg = default_gripper()
+    fit = fit_ellipse(*bend_lines(cfg), shape="ellipse")
+    g = solve_exact_grip(cfg, Ellipse(fit.center, fit.semi_axes, fit.angle + 0.02), -0.005 * cfg.finger.length)
+    force, moment = g.object_resultant()
+    assert np.max(np.abs(force)) < tol.EXACT_CONTACT_REL * g.normal_force_total
+    assert abs(moment) < tol.EXACT_CONTACT_REL * g.normal_force_total * cfg.finger.length
+    assert fit.angle + 0.02 + g.object_pose[2] == pytest.approx(0.0, abs=1e-9)
+    assert not g.admissibility.stable and max(g.admissibility.pose_stiffness) > 0
