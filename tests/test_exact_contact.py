@@ -199,3 +199,17 @@ def test_the_upright_ellipse_is_reported_as_an_unstable_equilibrium():
     assert abs(moment) < tol.EXACT_CONTACT_REL * g.normal_force_total * cfg.finger.length
     assert fit.angle + 0.02 + g.object_pose[2] == pytest.approx(0.0, abs=1e-9)
     assert not g.admissibility.stable and max(g.admissibility.pose_stiffness) > 0
+
+
+def test_the_transposed_arrangement_grips_the_centred_circle_alike(radius):
+    """At y0 = 0, phi0 = 0 the transposed lower finger (base on the right at the carriage, drive at
+    the origin) has the mirrored one's shape: the same grip as the construction, the carriage force
+    read from that finger's base."""
+    from dataclasses import replace
+
+    ref = centred_circle_grip(CFG, radius, RETURN)
+    got = solve_exact_grip(replace(CFG, arrangement="transposed"), centred(radius, RETURN), RETURN)
+    assert got.normal_force_total == pytest.approx(ref.normal_force_total, rel=tol.EXACT_CONTACT_REL)
+    assert got.drive_force == pytest.approx(ref.drive_force, rel=tol.EXACT_CONTACT_REL)
+    lower = got.fingers[1]
+    assert lower.contacts[0].s_start == pytest.approx(ref.contact_start, abs=tol.EXACT_CONTACT_REL)
