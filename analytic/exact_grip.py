@@ -47,7 +47,7 @@ import numpy as np
 from scipy.integrate import ODEintWarning, odeint
 
 from .contact import ContactMeasure, Ellipse, HasContact, Polygon, Surface, measure_contact, signed_area
-from .errors import ConvergenceError, ParameterError, require_finite
+from .errors import ConvergenceError
 from .frozen import freeze_arrays
 from .gripper import GripperConfig, bend_lines
 from .rod import BendLine
@@ -1159,23 +1159,9 @@ def solve_exact_grip(
     force reported); hold_angle: its rotation prevented. See the module's docstring; raises
     ParameterError for bad input and ConvergenceError (naming the last contact set and the violated
     condition) when no admissible contact set is found."""
-    if not isinstance(config, GripperConfig):
-        raise ParameterError("config", config, "a GripperConfig")
-    if isinstance(shape, Polygon):
-        if not shape.is_convex():
-            raise ParameterError("shape", "a non-convex polygon", "a convex Polygon")
-    elif not isinstance(shape, Ellipse):
-        raise ParameterError("shape", type(shape).__name__, "an Ellipse (circle: equal semi-axes) or a convex Polygon")
-    preload = require_finite("preload", preload)
-    mu = require_finite("mu", mu)
-    if mu < 0:
-        raise ParameterError("mu", mu, ">= 0")
-    try:
-        config.with_stroke(config.stroke + preload)
-    except ParameterError as err:
-        raise ParameterError(
-            "preload", preload, f"a grip stroke d + preload that the gripper can reach ({err})"
-        ) from None
+    from .grip import check_grip_input
+
+    preload, mu, _ = check_grip_input(config, shape, preload, mu)
     grip = _Grip(config, shape, preload, bool(hold_pose), bool(hold_angle))
     solved = grip.solve()
     L, EI = grip.L, grip.EI

@@ -340,6 +340,31 @@ class _PolygonObject:
         return self.center0 + pose[:2]
 
 
+def check_grip_input(config, shape, preload, mu) -> tuple[float, float, GripperConfig]:
+    """The grip's input checked (ParameterError naming what is out of bounds): the preload, mu and
+    the gripper at the grip stroke d + preload."""
+    if not isinstance(config, GripperConfig):
+        raise ParameterError("config", config, "a GripperConfig")
+    if isinstance(shape, Polygon):
+        if not shape.is_convex():
+            raise ParameterError("shape", "a non-convex polygon", "a convex Polygon")
+    elif not isinstance(shape, Ellipse):
+        raise ParameterError(
+            "shape", type(shape).__name__, "an analytic Ellipse (circle: equal semi-axes) or a convex Polygon"
+        )
+    preload = require_finite("preload", preload)
+    mu = require_finite("mu", mu)
+    if mu < 0:
+        raise ParameterError("mu", mu, ">= 0")
+    try:
+        grip_config = config.with_stroke(config.stroke + preload)
+    except ParameterError as err:
+        raise ParameterError(
+            "preload", preload, f"a grip stroke d + preload that the gripper can reach ({err})"
+        ) from None
+    return preload, mu, grip_config
+
+
 def solve_grip(
     config: GripperConfig,
     shape: Ellipse | Polygon,
@@ -389,26 +414,8 @@ def solve_grip(
             if given:
                 raise ParameterError(name, "given", 'left out with method="exact" (the discrete solver\'s option)')
         return solve_exact_grip(config, shape, preload, mu, hold_pose=hold_pose, hold_angle=hold_angle)
-    if not isinstance(config, GripperConfig):
-        raise ParameterError("config", config, "a GripperConfig")
-    if isinstance(shape, Polygon):
-        if not shape.is_convex():
-            raise ParameterError("shape", "a non-convex polygon", "a convex Polygon")
-    elif not isinstance(shape, Ellipse):
-        raise ParameterError(
-            "shape", type(shape).__name__, "an analytic Ellipse (circle: equal semi-axes) or a convex Polygon"
-        )
-    preload = require_finite("preload", preload)
-    mu = require_finite("mu", mu)
-    if mu < 0:
-        raise ParameterError("mu", mu, ">= 0")
-    stroke = config.stroke + preload
-    try:
-        grip_config = config.with_stroke(stroke)
-    except ParameterError as err:
-        raise ParameterError(
-            "preload", preload, f"a grip stroke d + preload that the gripper can reach ({err})"
-        ) from None
+    preload, mu, grip_config = check_grip_input(config, shape, preload, mu)
+    stroke = grip_config.stroke
     upper, lower = bend_lines(grip_config)
     L = config.finger.length
     N = settings.elements
