@@ -175,7 +175,7 @@ class _Outline:
     def center(self, pose):
         return self.c0[:, None] + pose[:2]
 
-    def held(self, pose, h=0.0) -> Ellipse | Polygon:
+    def held(self, pose) -> Ellipse | Polygon:
         """The shape at ``pose`` (3,) in the caller's units."""
         return self.shape.moved(float(pose[0]) * self.scale, float(pose[1]) * self.scale, float(pose[2]))
 
@@ -360,7 +360,6 @@ class _System:
         force, moment = np.zeros((2, B)), np.zeros(B)
         center = self.outline.center(pose)
         pieces, contacts = [], []
-        arc_energy = np.zeros(B)
         for it in items:
             v = u[idx : idx + it.size]
             idx += it.size
@@ -413,7 +412,6 @@ class _System:
                     F_b = v[3]
                     Q = T_b * t_b + V_b * nl_b - F_b * n_b
                     energy = 0.5 * EI * np.abs(k2)
-                    arc_energy = arc_energy + energy
                     X = np.stack([cb[0], cb[1], th_b, -EI * side * kb, X[4] + energy])
                     if record:
                         contacts.append(
@@ -459,7 +457,7 @@ class _System:
             EI=EI,
         )
 
-    def residual(self, items, u_all, columns=None):
+    def residual(self, items, u_all):
         """All residuals for the unknown vectors u_all (n, B)."""
         sizes, n = self.layout(items)
         B = u_all.shape[1]
@@ -1174,7 +1172,7 @@ def solve_exact_grip(
         pressures.append(p)
     center = grip.outline.center(pose[:, None])[:, 0] * L
     # the fingers' forces on the object: the jumps of Q and of M + (r - c) x Q across the contacts
-    _, fsum, msum = _object_load(grip, solved)
+    fsum, msum = _object_load(grip, solved)
     force, moment = fsum * EI / L**2, msum * EI / L
     held = grip.outline.held(pose)
     surfaces = [
@@ -1225,4 +1223,4 @@ def _object_load(grip: _Grip, solved: _Solved):
         _, f, m, _ = grip.system.chain(k, items[k], u_k[:, None], solved.pose[:, None])
         force += f[:, 0]
         moment += float(m[0])
-    return None, force, moment
+    return force, moment
