@@ -24,40 +24,49 @@ then per item (s, sigma, F) for a point, (s_a, sigma_a, sigma_b, F_b) for an arc
 entry moment M = EI kappa), and the drive's position and angle. With the object free, its pose
 (x, y and, unless it is a circle, its angle) joins them with the object's balance. One Newton
 system (finite-difference Jacobian, backtracking) over both fingers and the pose; the free pieces
-are integrated with the 8th-order Dormand-Prince scheme at fixed steps fine enough that halving
-them changes nothing at 1e-12.
+are solved spectrally (Chebyshev collocation on parts over which the rod turns by a few radians,
+3e-14 from a refined reference; their first integral M^2 / 2 EI + Q . t kept to the same).
 
 An active-set loop starts from the load condition's bend lines at the grip stroke (one point where
 each finger would penetrate the object) and, after every solve, mends the first condition that
 fails: a pulling point force drops the point; an arc with a pulling end force or negative pressure
 becomes a point; a point contact where the rod would curve into the object (side * M / EI + k < 0)
-becomes an arc; a point on a polygon side beyond its end becomes a corner contact; a free piece or a
-vertex penetrating adds a contact at the deepest place. It returns only an admissible answer
-(gaps >= 0 densely, pressures and point forces >= 0, object balance or the holder's force) and
-raises ConvergenceError naming the last contact set and what it violated otherwise.
+becomes an arc; a point on a polygon side beyond its end becomes a corner contact; a free piece
+penetrating adds a contact at the deepest place, or at the polygon's vertices that lie past the
+finger's surface there (a stiff segment lying over a side's ends touches its corners). It returns
+only an admissible answer (gaps >= 0 densely, pressures and point forces >= 0, object balance or
+the holder's force) and raises ConvergenceError naming the last contact set and what it violated
+otherwise.
 """
 
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
-from scipy.integrate import ODEintWarning, odeint
 
+from .chebyshev import antiderivative_matrix, lobatto
 from .contact import ContactMeasure, Ellipse, HasContact, Polygon, Surface, measure_contact, signed_area
 from .errors import ConvergenceError
 from .frozen import freeze_arrays
 from .gripper import GripperConfig, bend_lines
 from .rod import BendLine
 
-ODE_RTOL = 1e-13
-"""Relative tolerance of the free pieces' integration (LSODA)."""
-ODE_ATOL = 1e-14
-"""Absolute tolerance of the free pieces' integration (nondimensional)."""
-ODE_MXSTEP = 5000
-"""Most internal steps of one free piece's integration."""
+SPECTRAL_NODES = 20
+"""Chebyshev-Lobatto nodes per part of a free piece."""
+SPECTRAL_REACH = 8.0
+"""Most turning of the rod (rad, estimated from a part's end moment and force) per part of a free
+piece: at 20 nodes the parts agree with a 40-node, 0.25-rad reference to 3e-14 (tests)."""
+SPECTRAL_TOL = 1e-15
+"""A part's Newton iteration ends when its step in theta is below this (relative)."""
+SPECTRAL_NEWTON_MAX = 30
+"""Newton iterations of one part before its column is reported NaN."""
+SPECTRAL_PARTS_MAX = 64
+"""A free piece that would turn by more than SPECTRAL_REACH times this (a wild iterate of the grip,
+no finger) comes back NaN."""
+"""Newton iterations of one part before its column is reported NaN."""
 NEWTON_TOL = 1e-12
 """Newton stops when the largest residual (positions in L, angles, moments in EI / L, forces in
 EI / L^2) is below this."""
@@ -112,35 +121,71 @@ def _wrap(a):
 
 def _integrate(X, Q, EI, length, record=0):
     """The free rod from states X (5, B) (x, y, theta, M, strain energy) over arc lengths ``length``
-    (B,) with the force Q (2, B) and stiffness EI (LSODA, tolerances ODE_RTOL / ODE_ATOL, in the
-    variable tau = (s - s0) / length in [0, 1]); record: also the states at that many + 1 equal
-    steps (record + 1, 5, B)."""
-    shape = X.shape
-    B = shape[1]
-    qx, qy = length * Q[0], length * Q[1]
-    lEI, hEI = length / EI, 0.5 * length / EI
-    out = np.empty(5 * B)
-
-    def rhs(_, y):
-        th, M = y[2 * B : 3 * B], y[3 * B : 4 * B]
+    (B,) with the force Q (2, B) and stiffness EI, spectrally: the piece is cut into m equal parts
+    over each of which the rod turns by at most about SPECTRAL_REACH (from its end moment and force)
+    and on each, theta at SPECTRAL_NODES Chebyshev-Lobatto nodes solves
+    theta = theta_0 + (l / EI) (M_0 tau + l int int (Qx sin theta - Qy cos theta)) by Newton; x, y, M
+    and the energy follow by spectral integration. record: also the states at that many + 1 equal
+    steps (record + 1, 5, B). A column whose iteration does not converge (a wild Newton iterate of
+    the grip) comes back NaN, so that the grip's line search backs off."""
+    B = X.shape[1]
+    length = np.broadcast_to(np.asarray(length, dtype=float), (B,))
+    n = SPECTRAL_NODES
+    tau, S, P, V_inv = _spectral_tools(n)
+    q = np.hypot(Q[0], Q[1])
+    ell = np.abs(length)
+    turn = ell * (np.sqrt(q / EI) + (np.abs(X[3]) + q * ell) / EI)
+    if not (np.all(np.isfinite(X)) and np.all(turn <= SPECTRAL_REACH * SPECTRAL_PARTS_MAX)):
+        nan = np.full_like(X, np.nan)
+        return nan, (np.full((record + 1, 5, B), np.nan) if record else None)
+    m = max(1, math.ceil(float(np.max(turn)) / SPECTRAL_REACH))
+    part = length / m
+    eye = np.eye(n)
+    qx, qy = Q[0][:, None], Q[1][:, None]
+    lin, quad = (part / EI)[:, None], (part * part / EI)[:, None]
+    state, nodes, ok = X.copy(), [], np.ones(B, dtype=bool)
+    for _ in range(m):
+        th0, M0 = state[2][:, None], state[3][:, None]
+        a = lin * M0 * tau
+        th = th0 + a + quad * (qx * np.sin(th0) - qy * np.cos(th0)) * (0.5 * tau * tau)
+        converged = np.zeros(B, dtype=bool)
+        for _ in range(SPECTRAL_NEWTON_MAX):
+            sn, cs = np.sin(th), np.cos(th)
+            G = th - th0 - a - quad * ((qx * sn - qy * cs) @ P.T)
+            J = eye - quad[:, :, None] * P[None] * (qx * cs + qy * sn)[:, None, :]
+            step = np.linalg.solve(J, G[..., None])[..., 0]
+            th = th - step
+            converged = np.max(np.abs(step), axis=1) <= SPECTRAL_TOL * (1.0 + np.max(np.abs(th), axis=1))
+            if np.all(converged):
+                break
+        ok &= converged
         sn, cs = np.sin(th), np.cos(th)
-        np.multiply(length, cs, out=out[:B])
-        np.multiply(length, sn, out=out[B : 2 * B])
-        np.multiply(lEI, M, out=out[2 * B : 3 * B])
-        out[3 * B : 4 * B] = qx * sn - qy * cs
-        out[4 * B :] = hEI * M * M
-        return out
+        M = M0 + part[:, None] * ((qx * sn - qy * cs) @ S.T)
+        x = state[0][:, None] + part[:, None] * (cs @ S.T)
+        y = state[1][:, None] + part[:, None] * (sn @ S.T)
+        E = state[4][:, None] + (0.5 * part / EI)[:, None] * ((M * M) @ S.T)
+        values = np.stack([x, y, th, M, E])  # (5, B, n)
+        nodes.append(values)
+        state = values[..., -1].copy()
+    state[:, ~ok] = np.nan
+    if not record:
+        return state, None
+    r = np.linspace(0.0, 1.0, record + 1) * m
+    which = np.minimum(r.astype(int), m - 1)
+    xi = 2.0 * (r - which) - 1.0
+    T = np.polynomial.chebyshev.chebvander(xi, n - 1)  # (R, n)
+    coeffs = np.stack(nodes) @ V_inv.T  # (m, 5, B, n)
+    states = np.einsum("rn,r...n->r...", T, coeffs[which])
+    states[:, :, ~ok] = np.nan
+    return state, states
 
-    ts = np.linspace(0.0, 1.0, record + 1) if record else np.array([0.0, 1.0])
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", ODEintWarning)
-        sol, info = odeint(
-            rhs, X.ravel(), ts, rtol=ODE_RTOL, atol=ODE_ATOL, mxstep=ODE_MXSTEP, tfirst=True, full_output=True
-        )
-    if info["message"] != "Integration successful.":  # a wild Newton iterate: let the line search back off
-        sol = np.full_like(sol, np.nan)
-    states = sol.reshape((len(ts),) + shape)
-    return states[-1], (states if record else None)
+
+@lru_cache(maxsize=4)
+def _spectral_tools(n: int):
+    """Nodes tau in [0, 1], the antiderivative matrix S (from tau = 0), P = S S and V_inv."""
+    x, _, _, V_inv = lobatto(n)
+    S = 0.5 * np.asarray(antiderivative_matrix(n))
+    return 0.5 * (x + 1.0), S, S @ S, np.asarray(V_inv)
 
 
 # ----------------------------------------------------------------------------- the object
@@ -772,7 +817,11 @@ class _Grip:
         nl = np.stack([-np.sin(X[2]), np.cos(X[2])])
         return X[:2] - fm.side * fm.h * nl
 
-    def _penetrations(self, fm, samples, pose, skip=()):
+    def _penetrations(self, fm, samples, pose, used=()):
+        """Seeds for the stretches of the finger's surface samples that lie inside the object: a
+        polygon's vertices past the surface within a stretch give corner contacts there (a rod
+        lying over a side's end touches the corner, not the side), otherwise one contact at the
+        stretch's deepest point. ``used``: vertices already in contact."""
         s, X = samples
         surf = self._surface(fm, X)
         held = self.outline.held(pose)
@@ -781,8 +830,13 @@ class _Grip:
         inside = gap < -GAP_TOL
         if not np.any(inside):
             return out
+        corners = self._vertices_past(fm, s, X, pose, used) if self.outline.kind == "polygon" else []
         edges = np.flatnonzero(np.diff(np.concatenate([[0], inside.astype(int), [0]])))
         for a, b in zip(edges[::2], edges[1::2]):
+            here = [it for j, it in corners if a <= j < b]
+            if here:
+                out += here
+                continue
             i = a + int(np.argmin(gap[a:b]))
             out.append(_seed(self.outline, float(s[i]), surf[:, i], float(X[2, i]), pose))
         return out
@@ -1004,9 +1058,10 @@ class _Grip:
             fm = self.system.fingers[k]
             s = np.concatenate([p[0] for p in rec["pieces"]])
             X = np.concatenate([p[1] for p in rec["pieces"]], axis=1)
-            found = self._penetrations(fm, (s, X), pose)
+            used = {c["feature"][1] for c in rec["contacts"] if c["kind"] == "corner"}
+            found = self._penetrations(fm, (s, X), pose, used)
             if self.outline.kind == "polygon":
-                found += self._vertex_penetrations(fm, s, X, pose, rec)
+                found += [it for _, it in self._vertices_past(fm, s, X, pose, used)]
             if found:
                 add = found[0]
                 new[k] = sorted(new[k] + [add], key=lambda it: it.values[0])
@@ -1025,9 +1080,10 @@ class _Grip:
         surf = self._surface(fm, X[:, on])
         return float(np.max(self.outline.held(pose).signed_distance(surf.T * self.L))) / self.L
 
-    def _vertex_penetrations(self, fm, s, X, pose, rec):
+    def _vertices_past(self, fm, s, X, pose, used=()):
+        """(sample index, corner seed) for each polygon vertex not in ``used`` that lies past the
+        finger's surface (inside the finger), at its nearest surface sample."""
         out = []
-        used = {c["feature"][1] for c in rec["contacts"] if c["kind"] == "corner"}
         verts = self.outline.vertices(pose[:, None])[..., 0]
         surf = self._surface(fm, X)
         nl = np.stack([-np.sin(X[2]), np.cos(X[2])])
@@ -1039,7 +1095,7 @@ class _Grip:
                 continue
             depth = float((v - surf[:, j]) @ (fm.side * nl[:, j]))
             if depth > GAP_TOL:  # the vertex is past the surface, inside the finger
-                out.append(_Item("corner", ("corner", i), [float(s[j]), 0.0]))
+                out.append((j, _Item("corner", ("corner", i), [float(s[j]), 0.0])))
         return out
 
 

@@ -57,10 +57,11 @@ def test_the_centred_circle_agrees_with_its_closed_construction(radius, preload,
 
 
 def test_halving_the_integration_tolerance_changes_nothing(radius, monkeypatch):
-    """N_total within EXACT_CONTACT_TOL_REL when the free pieces' tolerances are halved."""
+    """N_total within EXACT_CONTACT_TOL_REL when the free pieces' parts are halved and get half as
+    many nodes again."""
     a = solve_exact_grip(CFG, centred(radius, RETURN), RETURN, hold_pose=True)
-    monkeypatch.setattr(exact, "ODE_RTOL", 0.5 * exact.ODE_RTOL)
-    monkeypatch.setattr(exact, "ODE_ATOL", 0.5 * exact.ODE_ATOL)
+    monkeypatch.setattr(exact, "SPECTRAL_REACH", 0.5 * exact.SPECTRAL_REACH)
+    monkeypatch.setattr(exact, "SPECTRAL_NODES", 30)
     b = solve_exact_grip(CFG, centred(radius, RETURN), RETURN, hold_pose=True)
     assert b.normal_force_total == pytest.approx(a.normal_force_total, rel=tol.EXACT_CONTACT_TOL_REL)
 
@@ -113,6 +114,65 @@ def test_no_admissible_contact_set_raises_naming_it(radius, monkeypatch):
     monkeypatch.setattr(exact, "CONTINUATION_HALVINGS", 0)
     with pytest.raises(ConvergenceError, match="contact set"):
         solve_exact_grip(CFG, centred(radius, RETURN), RETURN, hold_pose=True)
+
+
+def _pieces(seed=1, columns=12):
+    """Random free-piece starts (5, B), forces (2, B) and lengths (B,), nondimensional."""
+    rng = np.random.default_rng(seed)
+    X = np.zeros((5, columns))
+    X[2], X[3] = rng.uniform(-3.0, 3.0, columns), rng.uniform(-20.0, 20.0, columns)
+    return X, rng.uniform(-60.0, 60.0, (2, columns)), rng.uniform(-1.0, 1.0, columns)
+
+
+def test_a_free_piece_without_force_is_a_circular_arc():
+    """Q = 0: theta = theta_0 + M_0 s / EI, x = x_0 + (sin theta - sin theta_0) EI / M_0, and the
+    energy M_0^2 s / (2 EI)."""
+    X, _, ell = _pieces()
+    EI = 2.5
+    end, _ = exact._integrate(X, np.zeros((2, X.shape[1])), EI, ell)
+    th = X[2] + X[3] * ell / EI
+    want = [
+        (np.sin(th) - np.sin(X[2])) * EI / X[3],
+        -(np.cos(th) - np.cos(X[2])) * EI / X[3],
+        th,
+        X[3],
+        0.5 * X[3] ** 2 * ell / EI,
+    ]
+    np.testing.assert_allclose(end, np.array(want), rtol=0.0, atol=tol.EXACT_PIECE_ABS)
+
+
+def test_a_free_piece_keeps_its_first_integral_and_its_refinement():
+    """M^2 / (2 EI) + Qx cos(theta) + Qy sin(theta) is constant along a free piece, and the end state
+    matches one computed with 40 nodes and parts turning 1/32 as far."""
+    X, Q, ell = _pieces()
+    end, rec = exact._integrate(X, Q, 1.0, ell, record=50)
+
+    def first_integral(S):
+        return 0.5 * S[3] ** 2 + Q[0] * np.cos(S[2]) + Q[1] * np.sin(S[2])
+
+    scale = 1.0 + np.abs(first_integral(X))
+    for S in rec:
+        np.testing.assert_allclose(first_integral(S) / scale, first_integral(X) / scale, atol=tol.EXACT_PIECE_ABS)
+    np.testing.assert_allclose(rec[-1], end, rtol=0.0, atol=tol.EXACT_PIECE_ABS)
+    ref = _refined(X, Q, ell)
+    np.testing.assert_allclose(end, ref, rtol=tol.EXACT_PIECE_ABS, atol=tol.EXACT_PIECE_ABS)
+
+
+def _refined(X, Q, ell):
+    saved = exact.SPECTRAL_NODES, exact.SPECTRAL_REACH, exact.SPECTRAL_PARTS_MAX
+    try:
+        exact.SPECTRAL_NODES, exact.SPECTRAL_REACH, exact.SPECTRAL_PARTS_MAX = 40, saved[1] / 32, 64 * 32
+        return exact._integrate(X, Q, 1.0, ell)[0]
+    finally:
+        exact.SPECTRAL_NODES, exact.SPECTRAL_REACH, exact.SPECTRAL_PARTS_MAX = saved
+
+
+def test_a_wild_free_piece_comes_back_nan_not_wrong():
+    """A piece that would turn by more than the parts allow (a wild Newton iterate) is NaN."""
+    X, Q, ell = _pieces(columns=3)
+    Q[:, 1] = 1e9
+    end, _ = exact._integrate(X, Q, 1.0, ell)
+    assert np.all(np.isnan(end))
 
 
 @pytest.fixture(scope="module")
@@ -213,3 +273,47 @@ def test_the_transposed_arrangement_grips_the_centred_circle_alike(radius):
     assert got.drive_force == pytest.approx(ref.drive_force, rel=tol.EXACT_CONTACT_REL)
     lower = got.fingers[1]
     assert lower.contacts[0].s_start == pytest.approx(ref.contact_start, abs=tol.EXACT_CONTACT_REL)
+
+
+@pytest.fixture(scope="module")
+def rectangle():
+    """The default study's element-D rectangle (fitted flush on the stiff middle segments), held."""
+    from leafgrip.analytic import bend_lines
+    from leafgrip.validation.run import ideal_shape
+    from leafgrip.validation.study import load_study
+
+    case = next(c for c in load_study().cases if c.shape == "rectangle")
+    _, shape = ideal_shape(case, *bend_lines(case.config))
+    return case.config, shape, case.preloads[0]
+
+
+def test_a_stiff_segment_over_a_flat_side_touches_its_corners(rectangle):
+    """The stiff middle segment bends less than the side is long: each finger presses on the
+    side's two corners only (the segment arches clear between them), mirrored between the fingers
+    (y0 = 0, symmetric arrangement), nothing penetrating."""
+    cfg, shape, preload = rectangle
+    g = solve_exact_grip(cfg, shape, preload, hold_pose=True)
+    assert [[c.kind for c in f.contacts] for f in g.fingers] == [["corner", "corner"]] * 2
+    upper, lower = ([c.force for c in f.contacts] for f in g.fingers)
+    np.testing.assert_allclose(upper, lower, rtol=tol.EXACT_CONTACT_REL)
+    assert g.admissibility.min_point_force > 0
+    assert g.admissibility.min_gap >= -exact.GAP_TOL * cfg.finger.length
+    force, _ = g.object_resultant()
+    assert abs(force[1]) < tol.EXACT_CONTACT_REL * g.normal_force_total
+
+
+@pytest.mark.slow
+def test_the_rectangle_grip_is_the_stroke_derivative_of_its_energy(rectangle):
+    """dU/dd = -F_drive on the corner contacts too (central differences, Richardson over h, h/2)."""
+    cfg, shape, preload = rectangle
+    L = cfg.finger.length
+    g = solve_exact_grip(cfg, shape, preload, hold_pose=True)
+
+    def dU(h):
+        up = solve_exact_grip(cfg, shape, preload + h, hold_pose=True).strain_energy
+        down = solve_exact_grip(cfg, shape, preload - h, hold_pose=True).strain_energy
+        return (up - down) / (2 * h)
+
+    h = 2e-4 * L
+    slope = (4 * dU(h / 2) - dU(h)) / 3
+    assert slope == pytest.approx(-g.drive_force, rel=tol.EXACT_CONTACT_ENERGY_REL)

@@ -142,7 +142,11 @@ EXACT_CONTACT_REL = 1e-8
 """Its forces, energy and contact ends against the centred circle's closed construction (issue
 12's 1e-8; measured 2.5e-11 on N at the return stroke 0.01 L)."""
 EXACT_CONTACT_TOL_REL = 1e-7
-"""Relative change of N_total when its integration tolerances are halved (issue 12's 1e-7)."""
+"""Relative change of N_total when its free pieces' parts are halved (issue 12's 1e-7)."""
+EXACT_PIECE_ABS = 1e-12
+"""A spectral free piece's end state (x, y in L, theta, M in EI / L, energy in EI / L) against the
+circle of Q = 0, its first integral and a reference at twice the nodes and 1/32 the parts
+(measured: 3e-14)."""
 EXACT_CONTACT_ENERGY_REL = 1e-7
 """dU/dd against its drive force, the object held (issue 12's 1e-7)."""
 EXACT_CONTACT_DISCRETE_REL = 0.005
