@@ -82,7 +82,16 @@ def test_report_is_complete(report, capsys):
         "pullout_force_x",
     }
     assert data["versions"]["mujoco"] and data["study"]["cases"][0]["name"] == "tiny"
-    assert r["analytic"]["elements"] == [20, 40] and r["simulation"]["elements"] == [12, 16]
+    assert r["analytic"]["discrete"]["elements"] == [20, 40] and r["simulation"]["elements"] == [12, 16]
+    # the analytic side is the exact grip, the discrete one beside it; the metrics say which they used
+    an = r["analytic"]
+    assert an["method"] == "exact" and an["admissibility"]["newton_residual"] < 1e-9 and an["contacts"]
+    n = r["metrics"]["normal_force_total"]
+    assert n["reference"] == an["reference"]
+    assert n["analytic"] == (
+        an["normal_force_total"] if an["reference"] == "exact" else an["discrete"]["normal_force_extrapolated"]
+    )
+    assert "N_total: exact grip" in (out / "summary.md").read_text()
     folder = out / r["folder"]
     for name in ("grip.png", "contact_force.png", "pullout.png", "convergence.png", "clip.mp4", "final.png"):
         assert (folder / name).stat().st_size > 0, name

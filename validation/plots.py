@@ -5,6 +5,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
+from ..analytic.exact_grip import ExactGrip
 from ..analytic.grip import GripPrediction
 from ..analytic.plot import figure, save_figure
 from ..analytic.pullout import PulloutCurve
@@ -15,22 +18,30 @@ from .study import Case, Study
 def case_plots(
     case: Case,
     preload: float,
+    exact: ExactGrip,
     grips: list[GripPrediction],
     conv: list[GripResult],
     pull_an: PulloutCurve,
     study: Study,
     out_dir: Path,
 ) -> list[str]:
-    """The plots of one case into ``out_dir``: the grip (both solvers' finest centrelines and the
-    object), the contact force along the fingers, the pull-out curves and the convergence of N
-    over elements. ``grips``: the analytic grips by resolution; ``conv``: the simulated runs, the
-    reported one (both pulls) first. Returns the file names written."""
+    """The plots of one case into ``out_dir``: the grip (the exact grip's and the finest
+    simulation's centrelines and the object), the contact force along the fingers (the exact grip's
+    point forces and arc pressures, the finest discrete grip's node forces, MuJoCo's contacts), the
+    pull-out curves and the convergence of N over elements against the exact grip's. ``grips``: the
+    discrete grips by resolution; ``conv``: the simulated runs, the reported one (both pulls) first.
+    Returns the file names written."""
     fine, finest, sim = grips[-1], conv[-1], conv[0]
     files = []
     fig, ax = figure(figsize=(7, 4.5))
-    for k, (f, pts) in enumerate(zip(fine.fingers, finest.centerlines)):
+    for k, (f, pts) in enumerate(zip(exact.fingers, finest.centerlines)):
         ax.plot(
-            1e3 * f.points[:, 0], 1e3 * f.points[:, 1], "-", color="C0", lw=1.5, label="analytic" if k == 0 else None
+            1e3 * f.points[:, 0],
+            1e3 * f.points[:, 1],
+            "-",
+            color="C0",
+            lw=1.5,
+            label="exact grip" if k == 0 else None,
         )
         ax.plot(
             1e3 * pts[:, 0],
@@ -42,8 +53,8 @@ def case_plots(
             if k == 0
             else None,
         )
-    b = fine.held_shape.boundary(360)
-    ax.fill(1e3 * b[:, 0], 1e3 * b[:, 1], color="C1", alpha=0.3, label="object (analytic pose)")
+    b = exact.held_shape.boundary(360)
+    ax.fill(1e3 * b[:, 0], 1e3 * b[:, 1], color="C1", alpha=0.3, label="object (exact grip's pose)")
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
@@ -56,7 +67,8 @@ def case_plots(
         f = fine.fingers[k]
         n = f.normal_force
         on = n > 0
-        ax.plot(1e3 * f.s[on], n[on], "o", ms=4, color="C0", label=f"analytic (per node, {len(f.s) - 1} el.)")
+        ax.plot(1e3 * f.s[on], n[on], "o", ms=3, color="C2", label=f"discrete (per node, {len(f.s) - 1} el.)")
+        _exact_contact_forces(ax, exact.fingers[k])
         c = finest.contacts
         sel = c.finger == k
         ax.plot(1e3 * c.s[sel], c.normal_force[sel], "x", ms=7, color="C3", label="MuJoCo (per contact)")
@@ -78,7 +90,8 @@ def case_plots(
     files.append(save_figure(fig, out_dir / "pullout.png").name)
 
     fig, ax = figure(figsize=(6, 4))
-    ax.plot(study.analytic_elements, [g.normal_force_total for g in grips], "o-", label="analytic")
+    ax.plot(study.analytic_elements, [g.normal_force_total for g in grips], "o-", color="C2", label="discrete grip")
+    ax.axhline(exact.normal_force_total, color="C0", lw=1.2, label="exact grip")
     ax.plot([study.elements, *study.convergence_elements], [r.normal_force_total for r in conv], "s-", label="MuJoCo")
     ax.set_xscale("log")
     ax.set_xlabel("elements per finger")
@@ -87,3 +100,27 @@ def case_plots(
     ax.legend(fontsize=8)
     files.append(save_figure(fig, out_dir / "convergence.png").name)
     return files
+
+
+def _exact_contact_forces(ax, finger) -> None:
+    """The exact grip's point, corner and arc-end forces (N) as stems; arc pressures (N/m) on a
+    second axis."""
+    s, force = [], []
+    for c in finger.contacts:
+        if c.kind == "arc":
+            s += [c.s_start, c.s_end]
+            force += [c.force_start, c.force_end]
+        else:
+            s.append(c.s_start)
+            force.append(c.force)
+    if s:
+        ax.plot(1e3 * np.array(s), force, "D", ms=6, mfc="none", color="C0", label="exact grip (point forces)")
+    arcs = [c for c in finger.contacts if c.kind == "arc"]
+    if arcs:
+        twin = ax.twinx()
+        for i, c in enumerate(arcs):
+            twin.plot(
+                1e3 * c.s, c.pressure, "-", color="C0", alpha=0.6, label="exact grip (arc pressure)" if i == 0 else None
+            )
+        twin.set_ylabel("arc pressure (N/m)")
+        twin.legend(loc="upper right", fontsize=8)

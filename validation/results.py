@@ -16,7 +16,7 @@ from ..analytic.rollover import RolloverCheck
 from ..analytic.strength import StrengthCheck
 from ..sim.results import PullTest
 
-REPORT_SCHEMA = "leafgrip-report/2"
+REPORT_SCHEMA = "leafgrip-report/3"
 """The version of report.json's layout: raised whenever a key changes meaning, moves or goes."""
 
 METRICS = (
@@ -90,15 +90,59 @@ class SolverSide:
 
 
 @dataclass(frozen=True)
-class AnalyticSide(SolverSide):
-    """The analytic side: F_z = mu N extrapolated; the pull-out curve at the coarsest resolution;
-    each grip's KKT residual."""
+class DiscreteSide(SolverSide):
+    """The discrete grip (``solve_grip(method="discrete")``) over the study's ``analytic_elements``:
+    the independent cross-check of the exact grip, and the start of the pull-out; each grip's KKT
+    residual. F_z = mu N extrapolated."""
 
-    pullout: PulloutCurve
     kkt_residual: tuple[float, ...]
 
     def to_json(self) -> dict:
-        return {**super().to_json(), "pullout": self.pullout.to_dict(), "kkt_residual": list(self.kkt_residual)}
+        return {**super().to_json(), "kkt_residual": list(self.kkt_residual)}
+
+
+@dataclass(frozen=True)
+class AnalyticSide:
+    """The analytic side: the exact grip (``solve_grip(method="exact")``): its total normal force
+    (N), (upper, lower) contact lengths (m), drive force (N), the object's pose (x, y, angle),
+    F_z = mu N (N), its ``contacts`` (per contact: finger, kind, feature, s_start, s_end in m,
+    normal_force in N) and ``admissibility`` (the residuals it was accepted on); ``discrete``, the
+    discrete grip beside it; ``reference``, what the metrics compare the simulation with: "exact",
+    or "discrete" where the exact grip's equilibrium is unstable (a free object it finds balanced
+    but that turns away when disturbed, ``admissibility['stable']`` False: the discrete grip and
+    MuJoCo follow it to another state); ``pullout``: the pull-out curve (on the discrete grip at its
+    coarsest resolution)."""
+
+    normal_force_total: float
+    contact_lengths: tuple[float, float]
+    drive_force: float
+    object_pose: tuple[float, float, float]
+    holding_force_z: float
+    contacts: tuple[Mapping[str, Any], ...]
+    admissibility: Mapping[str, Any]
+    discrete: DiscreteSide
+    reference: str
+    pullout: PulloutCurve
+    method: str = "exact"
+
+    def __post_init__(self):
+        object.__setattr__(self, "admissibility", _frozen_map(self.admissibility))
+        object.__setattr__(self, "contacts", tuple(_frozen_map(c) for c in self.contacts))
+
+    def to_json(self) -> dict:
+        return {
+            "method": self.method,
+            "reference": self.reference,
+            "normal_force_total": self.normal_force_total,
+            "contact_lengths": list(self.contact_lengths),
+            "drive_force": self.drive_force,
+            "object_pose": list(self.object_pose),
+            "holding_force_z": self.holding_force_z,
+            "contacts": [dict(c) for c in self.contacts],
+            "admissibility": dict(self.admissibility),
+            "discrete": self.discrete.to_json(),
+            "pullout": self.pullout.to_dict(),
+        }
 
 
 @dataclass(frozen=True)

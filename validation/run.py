@@ -30,7 +30,7 @@ from ..sim.protocol import simulate_grip
 from .metrics import centerline_distance, compare, extrapolate, holding_force_metric, pullout_metric, rel
 from .plots import case_plots
 from .reportdir import ReportFolder
-from .results import AnalyticSide, CaseResult, HolderForce, SimulationSide, StudyReport
+from .results import AnalyticSide, CaseResult, DiscreteSide, HolderForce, SimulationSide, StudyReport
 from .study import Case, Study, run_folder
 from .views import markdown, report_json
 
@@ -82,14 +82,25 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     say("bend lines and ideal object")
     upper, lower = bend_lines(cfg)
     fit, shape = ideal_shape(case, upper, lower)
-    say("analytic grip")
+    say("exact grip")
+    exact = solve_grip(cfg, shape, preload, case.friction, hold_pose=held, method="exact")
+    say("discrete grip (cross-check)")
     grips = [
         solve_grip(cfg, shape, preload, case.friction, GripSettings(elements=n), hold_pose=held)
         for n in study.analytic_elements
     ]
-    fine = grips[-1]
-    n_an, order_an = extrapolate([g.normal_force_total for g in grips], study.analytic_elements)
-    cl_an = tuple(extrapolate([g.contact_lengths[k] for g in grips], study.analytic_elements)[0] for k in (0, 1))
+    n_d, order_d = extrapolate([g.normal_force_total for g in grips], study.analytic_elements)
+    cl_d = tuple(extrapolate([g.contact_lengths[k] for g in grips], study.analytic_elements)[0] for k in (0, 1))
+    if exact.admissibility.stable:
+        fine, reference = exact, "exact"
+        n_an, cl_an = exact.normal_force_total, tuple(exact.contact_lengths)
+        against = "the exact grip"
+        shape_at = "the exact grip"
+    else:
+        fine, reference = grips[-1], "discrete"
+        n_an, cl_an = n_d, cl_d
+        against = f"analytic {list(study.analytic_elements)} extrapolated (the exact grip's equilibrium is unstable)"
+        shape_at = f"analytic {study.analytic_elements[-1]} (the exact grip's equilibrium is unstable)"
     say("analytic pull-out")
     pull_an = pullout(
         cfg,
@@ -147,21 +158,22 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         "load_lower": bend_line_strength(lower, case.strip.yield_strength, f"{case.name} lower"),
     }
     for k, f in enumerate(fine.fingers):
-        kappa = np.gradient(f.theta, f.s)
+        finger = cfg.finger if k == 0 or cfg.lower is None else cfg.lower.finger
+        kappa = f.M / finger.stiffness_at(f.s) if fine is exact else np.gradient(f.theta, f.s)
         strength[f"grip_{'upper' if k == 0 else 'lower'}"] = strength_check(
-            cfg.finger if k == 0 or cfg.lower is None else cfg.lower.finger,
+            finger,
             f.s,
             kappa,
             case.strip.yield_strength,
             f"{case.name} grip",
         )
     t = study.targets
-    converged = f"sim {list(elements_sim)} vs analytic {list(study.analytic_elements)}, both extrapolated"
+    converged = f"sim {list(elements_sim)} extrapolated vs {against}"
     metrics = {
         "shape_L": compare(
             centerline_distance(finest, fine) / L,
             t.shape_L,
-            f"sim {elements_sim[-1]} vs analytic {study.analytic_elements[-1]}",
+            f"sim {elements_sim[-1]} vs {shape_at}",
         ),
         "contact_length_upper": compare(rel(cl_sim[0], cl_an[0]), t.contact_length_rel, converged),
         "contact_length_lower": compare(rel(cl_sim[1], cl_an[1]), t.contact_length_rel, converged),
@@ -172,18 +184,30 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
             sim=n_sim,
             analytic=n_an,
             order_sim=order_sim,
-            order_analytic=order_an,
+            reference=reference,
+            discrete=n_d,
+            order_discrete=order_d,
         ),
         "holding_force_z": holding_force_metric(
             finest, case.friction, n_sim, n_an, elements_sim[-1], t.holding_force_rel
         ),
-        "pullout_force_x": pullout_metric(sim, pull_an, case.friction * fine.normal_force_total, t, study),
+        "pullout_force_x": pullout_metric(sim, pull_an, case.friction * n_an, t, study),
     }
     analytic = AnalyticSide(
-        **_side(grips, study.analytic_elements, (n_an, order_an), cl_an),
-        holding_force_z=case.friction * n_an,
+        normal_force_total=exact.normal_force_total,
+        contact_lengths=tuple(exact.contact_lengths),
+        drive_force=exact.drive_force,
+        object_pose=tuple(exact.object_pose),
+        holding_force_z=exact.holding_force_z,
+        contacts=_exact_contacts(exact),
+        admissibility=_admissibility(exact),
+        discrete=DiscreteSide(
+            **_side(grips, study.analytic_elements, (n_d, order_d), cl_d),
+            holding_force_z=case.friction * n_d,
+            kkt_residual=tuple(g.kkt_residual for g in grips),
+        ),
+        reference=reference,
         pullout=pull_an,
-        kkt_residual=tuple(g.kkt_residual for g in grips),
     )
     simulation = SimulationSide(
         **_side(conv, elements_sim, (n_sim, order_sim), cl_sim),
@@ -207,8 +231,8 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         )
     rollover = None
     if case.shape == "triangle":
-        base = (
-            fine
+        base = (  # eq. 33 on the discrete grip's node forces
+            grips[-1]
             if held
             else solve_grip(
                 cfg, shape, preload, case.friction, GripSettings(elements=study.analytic_elements[-1]), hold_pose=True
@@ -224,7 +248,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     files = list(clip)
     if out_dir is not None:
         say("plots")
-        files += case_plots(case, preload, grips, conv, pull_an, study, out_dir)
+        files += case_plots(case, preload, exact, grips, conv, pull_an, study, out_dir)
     return CaseResult(
         case=case.name,
         preload=preload,
@@ -262,6 +286,34 @@ def _side(grips, elements, normal_force, contact_lengths) -> dict:
         "contact_lengths_extrapolated": contact_lengths,
         "drive_force": tuple(g.drive_force for g in grips),
         "object_pose": tuple(tuple(g.object_pose) for g in grips),
+    }
+
+
+def _exact_contacts(exact) -> tuple[dict, ...]:
+    return tuple(
+        {
+            "finger": "upper" if k == 0 else "lower",
+            "kind": c.kind,
+            "feature": c.feature,
+            "s_start": c.s_start,
+            "s_end": c.s_end,
+            "normal_force": c.normal_force,
+        }
+        for k, f in enumerate(exact.fingers)
+        for c in f.contacts
+    )
+
+
+def _admissibility(exact) -> dict:
+    a = exact.admissibility
+    return {
+        "min_gap": a.min_gap,
+        "min_pressure": a.min_pressure if math.isfinite(a.min_pressure) else None,
+        "min_point_force": a.min_point_force if math.isfinite(a.min_point_force) else None,
+        "newton_residual": a.newton_residual,
+        "contact_sets": a.contact_sets,
+        "stable": a.stable,
+        "pose_stiffness": list(a.pose_stiffness),
     }
 
 

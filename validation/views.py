@@ -68,6 +68,33 @@ def held_lines(r: CaseResult) -> list[str]:
     return out
 
 
+def exact_contacts_text(a) -> str:
+    """The exact grip's contacts per finger, in words."""
+    parts = []
+    for finger in ("upper", "lower"):
+        cs = [c for c in a.contacts if c["finger"] == finger]
+        words = ", ".join(
+            f"{c['kind']} on the {c['feature']} at {1e3 * c['s_start']:.2f}"
+            + (f"-{1e3 * c['s_end']:.2f}" if c["kind"] == "arc" else "")
+            + f" mm, {c['normal_force']:.4g} N"
+            for c in cs
+        )
+        parts.append(f"{finger}: {words or 'no contact'}")
+    return "; ".join(parts)
+
+
+def reference_lines(r: CaseResult) -> list[str]:
+    """Why the metrics compare with the discrete grip, where they do."""
+    a = r.analytic
+    if a is None or a.reference == "exact":
+        return []
+    k = max(a.admissibility.get("pose_stiffness") or [float("nan")])
+    return [
+        f"The exact grip's equilibrium is unstable (largest pose stiffness {k:+.4g}, positive: a "
+        "disturbed object moves away), so the metrics compare with the discrete grip extrapolated."
+    ]
+
+
 def fz_line(m: Metric, elements: int) -> str:
     """How the simulated F_z came about: the z pull's criterion, the force against mu N of the grip,
     and against mu N where it was read (the pull drags the fingers along z, which changes N)."""
@@ -85,12 +112,16 @@ def fz_line(m: Metric, elements: int) -> str:
 
 READING_GUIDE = (
     "How to read it: each row compares the MuJoCo grip with the analytic prediction of the same grip "
-    "(same stroke, the object's pose found by both). Shape compares the finest runs of both; contact "
-    "lengths and N_total compare both sides extrapolated to infinitely many elements (Richardson, the "
-    "order observed over the resolutions). F_z is the finest simulation run's sliding force along z, "
-    "carried to the extrapolated N by Coulomb's law, against mu N of the extrapolated analytic grip; F_x "
-    "compares the pull-outs of the reported (coarsest) runs, and only where both let the object out. "
-    "Plots and the clip of each run are in its folder."
+    "(same stroke, the object's pose found by both). The analytic side is the exact grip (contact arcs "
+    "and points as unknowns of the rods' boundary-value problem, no elements); the discrete grip is run "
+    "beside it as a cross-check, and stands in for it only where the exact grip's equilibrium is "
+    "unstable (a free object that turns away when disturbed: the case says so). Shape compares the "
+    "finest simulation with it; contact lengths and N_total compare the simulation extrapolated to "
+    "infinitely many elements (Richardson, the order observed over the resolutions) with it. F_z is the "
+    "finest simulation run's sliding force along z, carried to the extrapolated N by Coulomb's law, "
+    "against mu N of the analytic grip; F_x compares the pull-outs of the reported (coarsest) runs "
+    "(the analytic one on the discrete grip), and only where both let the object out. Plots and the "
+    "clip of each run are in its folder."
 )
 
 
@@ -120,11 +151,14 @@ def markdown(report: StudyReport) -> str:
             v = "n/a" if m.value is None else (f"{100 * m.value:.3f}% of L" if k == "shape_L" else _pct(m.value))
             lines.append(f"| {k} | {v} | {100 * m.target:g}% | {'yes' if m.passed else 'no'} |")
         a, s = r.analytic, r.simulation
+        d = a.discrete
         lines += [
             "",
-            f"N_total analytic {', '.join(f'{v:.4g}' for v in a.normal_force_total)} N at "
-            f"{list(a.elements)} elements (extrapolated {a.normal_force_extrapolated:.4g} N); MuJoCo "
+            f"N_total: exact grip {a.normal_force_total:.6g} N ({exact_contacts_text(a)}); discrete grip "
+            f"{', '.join(f'{v:.4g}' for v in d.normal_force_total)} N at {list(d.elements)} elements "
+            f"(extrapolated {d.normal_force_extrapolated:.4g} N); MuJoCo "
             f"{', '.join(f'{v:.4g}' for v in s.normal_force_total)} N at {list(s.elements)} elements.",
+            *reference_lines(r),
             fz_line(r.metrics["holding_force_z"], s.elements[-1]),
             f"Pull-out: {r.metrics['pullout_force_x'].note}.",
             *[f"{line}." for line in held_lines(r)],
