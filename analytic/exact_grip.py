@@ -97,6 +97,16 @@ RELEASE_SPRINGS = (100.0, 10.0, 1.0, 0.1, 0.0)
 well posed where a frictionless object touched at one point per finger would slide."""
 CONTINUATION_HALVINGS = 4
 """Times a continuation step is halved when its contact sets fail before the solver gives up."""
+DESCENT_SPRING = 4.0
+"""The spring that lets an unstable free object settle into a stable state is this many times as
+stiff as its unstable mode."""
+DESCENT_STEP = 0.05
+"""Step of the held poses along the unstable mode (L, or rad for a turn)."""
+DESCENTS = 4
+"""Unstable equilibria passed on the way before the search for a stable state gives up."""
+DESCENT_STEPS = 30
+"""Anchor steps before the search for a stable state gives up (the unstable equilibrium is then
+returned, with ``admissibility.stable`` False)."""
 SIDE_SEED_ANGLE = math.radians(20.0)
 """A penetration seeds a point contact on a polygon side only where the rod runs within this angle
 of the side; otherwise a corner contact at the side's nearer end."""
@@ -379,6 +389,8 @@ class _System:
         self.outline = outline
         self.free_pose = free_pose
         self.pose0 = pose0
+        self.anchor = np.zeros(len(free_pose))
+        """Where the spring pulls the free pose coordinates (offsets from the placed pose)."""
         self.spring = 0.0
         """Stiffness of a spring that pulls the object back to its placed pose (nondimensional, per
         L and per rad): the homotopy that leads a free object from held (large) to free (0)."""
@@ -518,7 +530,7 @@ class _System:
             moment += m
         balance = np.stack([force[0], force[1], moment])[self.free_pose]
         if len(self.free_pose):
-            balance = balance - self.spring * u_all[sum(sizes) :]
+            balance = balance - self.spring * (u_all[sum(sizes) :] - self.anchor[:, None])
         return np.vstack(out + [balance]) if len(self.free_pose) else np.vstack(out)
 
     def jacobian(self, items, u):
@@ -551,7 +563,7 @@ class _System:
             fcols.append((cols, (bal[:, 1:] - bal[:, :1]) / steps))
         if npose:
             rows = list(range(pose_at, pose_at + npose))
-            R[rows] = (fb[0] + fb[1])[self.free_pose] - self.spring * u[pose_at:]
+            R[rows] = (fb[0] + fb[1])[self.free_pose] - self.spring * (u[pose_at:] - self.anchor)
             J[rows, rows] -= self.spring
             for cols, d in fcols:
                 J[np.ix_(rows, cols)] += d[self.free_pose]
@@ -649,9 +661,10 @@ class Admissibility:
     (nondimensional), contact_sets (how many sets were tried), stable (a free object: every
     eigenvalue of the symmetric part of d(resultant)/d(pose) with the fingers in equilibrium,
     pose_stiffness (force / length, force / rad), is negative, so a displaced object is pushed back;
-    a held one: True). An unstable equilibrium, such as the default gripper's upright ellipse that
-    the discrete grip lets turn by about 0.43 rad, is returned with stable False: its forces hold
-    only while nothing disturbs it."""
+    a held one: True). A free object found at an unstable equilibrium (the default gripper's
+    upright ellipse) is led along its unstable mode to a stable state (that ellipse: turned to
+    0.437 rad); only where none is found is the unstable equilibrium returned, with stable False:
+    its forces hold only while nothing disturbs it."""
 
     min_gap: float
     min_pressure: float
@@ -771,6 +784,7 @@ class _Grip:
             fingers.append(_FingerModel(bend, L, EI, side))
         self.system = _System(fingers, self.outline, list(self.free_pose), np.zeros(3))
         self.system.spring = self.spring
+        self.system.anchor = np.zeros(len(self.free_pose))
 
     def least_gap(self, preload: float) -> float:
         """Least gap (in L) between the object at its placed pose and the free fingers at d + preload."""
@@ -883,21 +897,91 @@ class _Grip:
                     raise ConvergenceError(
                         f"releasing the object (spring {spring:g} EI/L^3): {err.message}", err.residual
                     ) from None
+        self.pose_stiffness, modes = self._pose_modes(items, solved.u)
+        first = (solved, items, self.pose_stiffness)
+        for _ in range(DESCENTS):
+            if not (self.free_pose and np.max(self.pose_stiffness) > 0.0):
+                break
+            found = self._descend(items, bases, offsets, modes)
+            if found is None:
+                break
+            solved, items, bases, offsets = found
+            self.pose_stiffness, modes = self._pose_modes(items, solved.u)
+        if self.free_pose and np.max(self.pose_stiffness) > 0.0:  # no stable state: the first equilibrium
+            solved, items, self.pose_stiffness = first
         self.items = items
-        self.pose_stiffness = self._pose_stiffness(items, solved.u)
         return solved
 
-    def _pose_stiffness(self, items, u) -> np.ndarray:
-        """Eigenvalues of the symmetric part of d(resultant on the object)/d(pose) with the fingers
-        kept in equilibrium (the Schur complement of the Newton Jacobian; nondimensional): all
-        negative where the free object's equilibrium is stable (a displaced object is pushed back)."""
+    def _pose_modes(self, items, u) -> tuple[np.ndarray, np.ndarray]:
+        """Eigenvalues and eigenvectors of the symmetric part of d(resultant on the object)/d(pose)
+        with the fingers kept in equilibrium (the Schur complement of the Newton Jacobian;
+        nondimensional): all negative where the free object's equilibrium is stable (a displaced
+        object is pushed back)."""
         npose = len(self.system.free_pose)
         if not npose or self.system.spring != 0.0:
-            return np.zeros(0)
+            return np.zeros(0), np.zeros((0, 0))
         _, J = self.system.jacobian(items, u)
         A, B, C, D = J[:-npose, :-npose], J[:-npose, -npose:], J[-npose:, :-npose], J[-npose:, -npose:]
         K = D - C @ np.linalg.solve(A, B)
-        return np.linalg.eigvalsh(0.5 * (K + K.T))
+        return np.linalg.eigh(0.5 * (K + K.T))
+
+    def _descend(self, items, bases, offsets, modes):
+        """From an unstable equilibrium of the free object, the stable one it falls into along its
+        unstable mode (towards the placed pose): the object held at poses DESCENT_STEP apart along
+        the mode (each solved afresh, so that no contact change on the way has to be passed through)
+        until the fingers' resultant on it turns restoring; from that held state a spring
+        (DESCENT_SPRING x the mode's stiffness) at that pose lets the object settle, and is then
+        released through RELEASE_SPRINGS. None when no stable state is found within DESCENT_STEPS."""
+        lam, vecs = self.pose_stiffness, modes
+        v = vecs[:, int(np.argmax(lam))]
+        if float(v @ (-offsets)) < 0.0:
+            v = -v
+        spring = DESCENT_SPRING * float(np.max(lam))
+        eq = np.asarray(offsets, dtype=float).copy()
+        try:
+            for j in range(1, DESCENT_STEPS + 1):
+                at = eq + j * DESCENT_STEP * v
+                held = self._held_at(at)
+                if held is None:
+                    continue
+                h_items, h_bases = held
+                self.spring = self.system.spring = 0.0
+                u = self.pack(h_items, h_bases, at)
+                push = float(v @ self.system.residual(h_items, u[:, None])[-len(at) :, 0])
+                if push < 0.0:  # the fingers push the object back: a stable state lies behind
+                    break
+            else:
+                return None
+            self.spring = self.system.spring = spring
+            self.system.anchor = at
+            solved, items, bases, offsets = self._active_set(h_items, h_bases, at)
+            self.system.anchor = np.asarray(offsets, dtype=float).copy()
+            for k in RELEASE_SPRINGS:
+                self.spring = self.system.spring = min(k, spring)
+                solved, items, bases, offsets = self._active_set(items, bases, offsets)
+        except ConvergenceError:
+            solved = None
+        if solved is not None and self.system.spring == 0.0:
+            return solved, items, bases, offsets
+        self.spring = self.system.spring = 0.0
+        self.system.anchor = np.zeros(len(self.free_pose))
+        return None
+
+    def _held_at(self, offsets):
+        """The grip with the object held at ``offsets`` from its placed pose (its own continuation
+        from first touch): its contact items and base unknowns, or None when it has no contact or
+        does not converge."""
+        pose = self.pose_of(offsets)
+        moved = self.outline.held(pose)
+        try:
+            other = _Grip(self.config, moved, self.preload, True, True)
+            solved = other.solve()
+        except ConvergenceError:
+            return None
+        if not any(other.items):
+            return None
+        bases, _ = other.unpack(other.items, solved.u)
+        return [[_Item(it.kind, it.feature, list(it.values), it.merged) for it in its] for its in other.items], bases
 
     def _active_set(self, items, bases, offsets):
         items = [[_Item(it.kind, it.feature, list(it.values), it.merged) for it in its] for its in items]
@@ -964,7 +1048,11 @@ class _Grip:
                 continue
             f, i, c = worst
             it = new[k][i]
-            if c["kind"] == "arc" and it.merged and c["length"] > 4.0 * ARC_SEED:
+            lifted = _lifted_middle(c) if c["kind"] == "arc" and c["length"] > 4.0 * ARC_SEED else None
+            if lifted is not None:
+                new[k][i : i + 1] = [_Item(kind, it.feature, part) for kind, part in lifted]
+                said.append(f"the middle of the {it.label()} lifts off ({f:.3g} EI/L^2): an arc on each side of it")
+            elif c["kind"] == "arc" and it.merged and c["length"] > 4.0 * ARC_SEED:
                 fm = self.system.fingers[k]
                 (sa, sb), ell = c["sigma"], c["length"]
                 dsig = 2.0 * ARC_SEED * (sb - sa) / ell  # the curve's parameter per length along the arc
@@ -1097,6 +1185,29 @@ class _Grip:
             if depth > GAP_TOL:  # the vertex is past the surface, inside the finger
                 out.append((j, _Item("corner", ("corner", i), [float(s[j]), 0.0])))
         return out
+
+
+def _lifted_middle(c) -> list | None:
+    """An arc whose end forces press but whose pressure is negative on a stretch of it: the items
+    (kind, unknowns) on either side of that stretch, each an arc, or a point contact at the arc's
+    end (carrying its end force) where the stretch reaches that end; None otherwise."""
+    if min(c["force_start"], c["force_end"]) < -FORCE_TOL:
+        return None
+    s, _, _, _, _, _, sig = c["samples"]
+    neg = np.flatnonzero(_arc_pressure(c) < -FORCE_TOL)
+    last = len(s) - 1
+    if not len(neg) or (neg[0] < 2 and neg[-1] > last - 2):
+        return None
+    a, b = neg[0] - 1, neg[-1] + 1
+    if a >= 2:
+        first = ("arc", [c["s"], sig[0], sig[a], 0.0])
+    else:
+        first = ("point", [c["s"], sig[0], c["force_start"]])
+    if b <= last - 2:
+        second = ("arc", [float(s[b]), sig[b], sig[-1], c["force_end"]])
+    else:
+        second = ("point", [float(s[-1]), sig[-1], c["force_end"]])
+    return [first, second]
 
 
 def _arc_pressure(c) -> np.ndarray:

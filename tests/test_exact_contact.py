@@ -244,10 +244,12 @@ def test_a_held_triangle_is_gripped_at_its_sides():
     assert np.max(np.abs(force)) > 0  # a wedge this blunt needs its holder (docs/validation.md)
 
 
-def test_the_upright_ellipse_is_reported_as_an_unstable_equilibrium():
-    """The default gripper's max-contact ellipse, started turned by 0.02 rad: the exact grip returns
-    the symmetric equilibrium at angle 0 (in balance, pressing) and says that it is unstable (a
-    positive turning stiffness), where the discrete grip lets it turn away (docs/validation.md)."""
+@pytest.mark.slow
+def test_the_upright_ellipse_turns_into_a_stable_state():
+    """The default gripper's max-contact ellipse, started turned by 0.02 rad: the symmetric
+    equilibrium at angle 0 is unstable (a positive turning stiffness), so the exact grip follows
+    the unstable mode to a stable state (every pose stiffness negative): turned to about 0.44 rad,
+    in balance, held at two pressing points per finger (docs/validation.md)."""
     from leafgrip.analytic import bend_lines, fit_ellipse
     from leafgrip.analytic.catalogue import default_gripper
 
@@ -257,8 +259,10 @@ def test_the_upright_ellipse_is_reported_as_an_unstable_equilibrium():
     force, moment = g.object_resultant()
     assert np.max(np.abs(force)) < tol.EXACT_CONTACT_REL * g.normal_force_total
     assert abs(moment) < tol.EXACT_CONTACT_REL * g.normal_force_total * cfg.finger.length
-    assert fit.angle + 0.02 + g.object_pose[2] == pytest.approx(0.0, abs=1e-9)
-    assert not g.admissibility.stable and max(g.admissibility.pose_stiffness) > 0
+    assert g.admissibility.stable and max(g.admissibility.pose_stiffness) < 0
+    assert 0.3 < fit.angle + 0.02 + g.object_pose[2] < 0.6
+    assert g.admissibility.min_point_force > 0
+    assert g.admissibility.min_gap >= -exact.GAP_TOL * cfg.finger.length
 
 
 def test_the_transposed_arrangement_grips_the_centred_circle_alike(radius):
