@@ -189,7 +189,9 @@ def exact_grip_benchmark(repeats: int = 3) -> dict:
     for name, held in (("exact, object held", True), ("exact, object free", False)):
         t, g = _median_time(lambda: solve_exact_grip(config, circle, preload, hold_pose=held), repeats)
         rows.append((name, t, g))
-    t, g = _median_time(lambda: solve_grip(config, circle, preload, settings=GripSettings(elements=160)), 1)
+    t, g = _median_time(
+        lambda: solve_grip(config, circle, preload, settings=GripSettings(elements=160), method="discrete"), 1
+    )
     rows.append(("discrete, 160 elements (baseline)", t, g))
     out["rows"] = [
         {

@@ -61,7 +61,7 @@ class FingerGrip:
     ``theta`` tangent angle at the nodes, ``surface`` (N+1, 2) contact surface points,
     ``contact_force`` (N+1, 2) force of the object on the finger at each node (force),
     ``drive_force`` the force vector the drive support exerts on the finger; ``surface_load`` (N+1, 2)
-    the further (friction) forces of the object on the nodes (``solve_grip(surface_loads=...)``).
+    the further (friction) forces of the object on the nodes (``solve_grip(surface_loads=..., method="discrete")``).
     Arrays are read-only."""
 
     s: np.ndarray
@@ -91,7 +91,8 @@ class GripPrediction(HasContact):
     contact_intervals; normal_force_total (sum over both fingers); holding_force_z =
     mu * normal_force_total; object_pose (x, y, angle) of the object's centre; drive_force: x force of
     the drive carriage on the fingers (as the simulation reports it); fingers: the per-node data;
-    loaded: whether the object carries any force; kkt_residual: relative stationarity residual."""
+    loaded: whether the object carries any force; kkt_residual: relative stationarity residual;
+    method: "discrete" (``ExactGrip`` says "exact")."""
 
     config: GripperConfig
     shape: Ellipse | Polygon
@@ -107,6 +108,7 @@ class GripPrediction(HasContact):
     kkt_residual: float
     iterations: int
     held_shape: Ellipse | Polygon | None = field(default=None, repr=False)
+    method: str = "discrete"
 
     @property
     def centerlines(self) -> tuple[np.ndarray, np.ndarray]:
@@ -377,7 +379,7 @@ def solve_grip(
     start_rotation: float = 0.0,
     hold_pose: bool = False,
     surface_loads: tuple[np.ndarray, np.ndarray] | None = None,
-    method: str = "discrete",
+    method: str = "exact",
 ):
     """The grip of the ellipse (or circle) or convex polygon ``shape``, placed at its pose, by ``config``
     driven to ``config.stroke + preload`` (length units of the config; preload signed). ``mu``:
@@ -394,10 +396,12 @@ def solve_grip(
     forces on the object (its moment taken about the centre at the start pose). A polygon's corners
     are kept on the zone side of the finger surfaces too, so that they cannot slip between nodes.
 
-    method: "discrete" (this energy minimisation over straight elements, a ``GripPrediction``) or
-    "exact" (``exact_grip.solve_exact_grip``: contact arcs and points as unknowns of the rod's
-    boundary-value problem, an ``ExactGrip`` with the same result names; it takes mu, hold_angle
-    and hold_pose, and none of the pull-out path's options)."""
+    method: "exact" (the default: ``exact_grip.solve_exact_grip``, contact arcs and points as
+    unknowns of the rod's boundary-value problem, an ``ExactGrip`` with the same result names; it
+    takes mu, hold_angle and hold_pose, and none of the discrete solver's options) or "discrete"
+    (this energy minimisation over straight elements, a ``GripPrediction``: the cross-check, and
+    the pull-out path's solver; settings, object_shift_x, guess, start_rotation and surface_loads
+    are its options)."""
     if method not in GRIP_METHODS:
         raise ParameterError("method", method, f"one of {GRIP_METHODS}")
     if method == "exact":
@@ -412,7 +416,9 @@ def solve_grip(
         }
         for name, given in discrete_only.items():
             if given:
-                raise ParameterError(name, "given", 'left out with method="exact" (the discrete solver\'s option)')
+                raise ParameterError(
+                    name, "given", 'left out with method="exact", the default (an option of method="discrete")'
+                )
         return solve_exact_grip(config, shape, preload, mu, hold_pose=hold_pose, hold_angle=hold_angle)
     preload, mu, grip_config = check_grip_input(config, shape, preload, mu)
     stroke = grip_config.stroke

@@ -176,6 +176,7 @@ def _sliding_grip(config, shape, preload, mu, settings, shift, guess, hold_pose,
             guess=guess,
             hold_pose=hold_pose,
             surface_loads=loads,
+            method="discrete",
         )
 
     for _ in range(FRICTION_ITERATIONS):
@@ -220,7 +221,7 @@ def pullout(
     if mu < 0:
         raise ParameterError("mu", mu, ">= 0")
     if grip is None:
-        grip = solve_grip(config, shape, preload, mu, settings, hold_pose=hold_pose)
+        grip = solve_grip(config, shape, preload, mu, settings, hold_pose=hold_pose, method="discrete")
     if isinstance(shape, Ellipse):
         a, b = shape.semi_axes
         width = 2.0 * math.hypot(a * math.cos(shape.angle), b * math.sin(shape.angle))

@@ -241,7 +241,7 @@ def grip_convergence(config: GripperConfig, shape, preload: float, elements=(40,
     rows = {"analytic": [], "sim": []}
     for n in elements:
         t = time.perf_counter()
-        g = solve_grip(config, shape, preload, settings=GripSettings(elements=n))
+        g = solve_grip(config, shape, preload, settings=GripSettings(elements=n), method="discrete")
         rows["analytic"].append(
             {
                 "elements": n,

@@ -215,7 +215,7 @@ def test_the_discrete_grip_closes_in_on_the_default_circle(default_circle):
 
     cfg, circle, preload = default_circle
     g = solve_exact_grip(cfg, circle, preload)
-    d = solve_grip(cfg, circle, preload, settings=GripSettings(elements=160))
+    d = solve_grip(cfg, circle, preload, settings=GripSettings(elements=160), method="discrete")
     rel = tol.EXACT_CONTACT_DISCRETE_REL
     assert d.normal_force_total == pytest.approx(g.normal_force_total, rel=rel)
     assert d.drive_force == pytest.approx(g.drive_force, rel=rel)
@@ -321,3 +321,18 @@ def test_the_rectangle_grip_is_the_stroke_derivative_of_its_energy(rectangle):
     h = 2e-4 * L
     slope = (4 * dU(h / 2) - dU(h)) / 3
     assert slope == pytest.approx(-g.drive_force, rel=tol.EXACT_CONTACT_ENERGY_REL)
+
+
+def test_solve_grip_is_the_exact_grip_unless_told_otherwise(radius):
+    """solve_grip's default method is the exact grip; the discrete solver's options without
+    method="discrete" are refused by name rather than silently dropped."""
+    from leafgrip.analytic import GripSettings, solve_grip
+
+    shape = centred(radius, RETURN)
+    g = solve_grip(CFG, shape, RETURN, hold_pose=True)
+    assert g.method == "exact"
+    assert g.normal_force_total == solve_exact_grip(CFG, shape, RETURN, hold_pose=True).normal_force_total
+    with pytest.raises(ParameterError, match="settings"):
+        solve_grip(CFG, shape, RETURN, settings=GripSettings(elements=40))
+    d = solve_grip(CFG, shape, RETURN, settings=GripSettings(elements=40), hold_pose=True, method="discrete")
+    assert d.normal_force_total > 0

@@ -122,7 +122,7 @@ def test_the_discrete_grip_converges_to_it(grip, radius):
     estimate from both lies within EXACT_GRIP_DISCRETE_REL of it (measured: 240.45 N against
     241.58 N; the discrete values 204.10, 231.36 N)."""
     circle = Ellipse((0.5 * CFG.span, 0.0), (radius, radius))
-    n = [solve_grip(CFG, circle, RETURN, settings=GripSettings(elements=k)) for k in (40, 80)]
+    n = [solve_grip(CFG, circle, RETURN, settings=GripSettings(elements=k), method="discrete") for k in (40, 80)]
     for name in ("normal_force_total", "strain_energy"):
         coarse, fine = (getattr(g, name) for g in n)
         exact = getattr(grip, name)

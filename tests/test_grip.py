@@ -23,7 +23,7 @@ def circle():
 
 @pytest.fixture(scope="module")
 def grip(circle):
-    return solve_grip(CFG, circle, PRELOAD, settings=GripSettings(elements=80))
+    return solve_grip(CFG, circle, PRELOAD, settings=GripSettings(elements=80), method="discrete")
 
 
 def test_the_return_stroke_loads_the_circle(grip):
@@ -46,7 +46,7 @@ def test_ideal_object_at_zero_preload_touches_without_force(grip, circle):
     upper, lower = bend_lines(CFG)
     errors = []
     for n in (40, 80):
-        g = solve_grip(CFG, circle, 0.0, settings=GripSettings(elements=n))
+        g = solve_grip(CFG, circle, 0.0, settings=GripSettings(elements=n), method="discrete")
         errors.append(
             max(
                 np.max(np.hypot(*(pts - np.column_stack([b.at(s).x, b.at(s).y])).T))
@@ -64,26 +64,29 @@ def test_ideal_object_at_zero_preload_touches_without_force(grip, circle):
 def test_drive_force_is_the_stroke_derivative_of_the_energy(grip, circle):
     eps = 1e-5 * L
     s = GripSettings(elements=80)
-    up = solve_grip(CFG, circle, PRELOAD + eps, settings=s)
-    down = solve_grip(CFG, circle, PRELOAD - eps, settings=s)
+    up = solve_grip(CFG, circle, PRELOAD + eps, settings=s, method="discrete")
+    down = solve_grip(CFG, circle, PRELOAD - eps, settings=s, method="discrete")
     dU = (up.strain_energy - down.strain_energy) / (2 * eps)
     assert dU == pytest.approx(-grip.drive_force, rel=tol.GRIP_ENERGY_REL)
 
 
 @pytest.mark.slow
 def test_normal_force_converges_at_second_order(circle):
-    n = [solve_grip(CFG, circle, PRELOAD, settings=GripSettings(elements=k)).normal_force_total for k in (40, 80, 160)]
+    n = [
+        solve_grip(CFG, circle, PRELOAD, settings=GripSettings(elements=k), method="discrete").normal_force_total
+        for k in (40, 80, 160)
+    ]
     ratio = (n[1] - n[0]) / (n[2] - n[1])
     assert ratio >= tol.GRIP_CONVERGENCE_RATIO, n
 
 
 def test_bad_input_is_named(circle):
     with pytest.raises(ParameterError, match="shape"):
-        solve_grip(CFG, "circle", PRELOAD)
+        solve_grip(CFG, "circle", PRELOAD, method="discrete")
     with pytest.raises(ParameterError, match="preload"):
-        solve_grip(CFG, circle, -0.2)
+        solve_grip(CFG, circle, -0.2, method="discrete")
     with pytest.raises(ParameterError, match="mu"):
-        solve_grip(CFG, circle, PRELOAD, mu=-1)
+        solve_grip(CFG, circle, PRELOAD, mu=-1, method="discrete")
     with pytest.raises(ParameterError, match="elements"):
         GripSettings(elements=2)
 
@@ -95,8 +98,8 @@ def test_the_ideal_ellipse_turns_out_of_a_preloaded_grip():
     upper, lower = bend_lines(CFG)
     ellipse = fit_ellipse(upper, lower, shape="ellipse").ellipse
     s = GripSettings(elements=40)
-    held = solve_grip(CFG, ellipse, PRELOAD, settings=s, hold_angle=True)
-    free = solve_grip(CFG, ellipse, PRELOAD, settings=s)
+    held = solve_grip(CFG, ellipse, PRELOAD, settings=s, hold_angle=True, method="discrete")
+    free = solve_grip(CFG, ellipse, PRELOAD, settings=s, method="discrete")
     assert held.object_pose[2] == 0.0 and abs(free.object_pose[2]) > 0.1
     assert free.strain_energy < held.strain_energy
     assert free.normal_force_total < 0.5 * held.normal_force_total
@@ -124,7 +127,7 @@ def test_pullout_friction_is_coulomb_sliding_and_fed_back(circle):
     s = GripSettings(elements=40)
     shift = -0.005 * L
     g = _sliding_grip(CFG, circle, PRELOAD, 0.5, s, shift, None, False, -1.0)
-    dry = solve_grip(CFG, circle, PRELOAD, 0.5, s, object_shift_x=shift)
+    dry = solve_grip(CFG, circle, PRELOAD, 0.5, s, object_shift_x=shift, method="discrete")
     assert g.loaded and g.kkt_residual <= s.kkt_tol
     for f in g.fingers:
         pressure = np.hypot(*f.contact_force.T)
@@ -166,13 +169,13 @@ def box():
 @pytest.mark.slow
 def test_polygon_grip_balances_and_its_energy_gives_the_drive_force(box):
     s = GripSettings(elements=40)
-    g = solve_grip(CFG, box, PRELOAD, settings=s)
+    g = solve_grip(CFG, box, PRELOAD, settings=s, method="discrete")
     assert g.loaded and g.kkt_residual <= s.kkt_tol
     force, moment = g.object_resultant()
     assert np.hypot(*force) <= tol.GRIP_BALANCE * g.normal_force_total
     assert abs(moment) <= tol.GRIP_BALANCE * g.normal_force_total * L
     eps = 1e-5 * L
-    up, down = (solve_grip(CFG, box, PRELOAD + e, settings=s) for e in (eps, -eps))
+    up, down = (solve_grip(CFG, box, PRELOAD + e, settings=s, method="discrete") for e in (eps, -eps))
     assert (up.strain_energy - down.strain_energy) / (2 * eps) == pytest.approx(-g.drive_force, rel=tol.GRIP_ENERGY_REL)
     # the corners may not slip between the nodes: no corner lies beyond a finger surface polyline
     from leafgrip.analytic.contact import Surface
@@ -185,7 +188,7 @@ def test_non_convex_polygons_are_refused():
     from leafgrip.analytic import Polygon
 
     with pytest.raises(ParameterError, match="convex"):
-        solve_grip(CFG, Polygon(np.array([[0, 0], [0.02, 0.02], [0.02, 0], [0, 0.02]])), PRELOAD)
+        solve_grip(CFG, Polygon(np.array([[0, 0], [0.02, 0.02], [0.02, 0], [0, 0.02]])), PRELOAD, method="discrete")
 
 
 @pytest.fixture(scope="module")
@@ -204,11 +207,11 @@ def test_held_triangle_keeps_its_pose_and_the_holder_takes_the_rest(fig58):
 
     cfg, tri, preload = fig58
     s = GripSettings(elements=40)
-    g = solve_grip(cfg, tri, preload, settings=s, hold_pose=True)
+    g = solve_grip(cfg, tri, preload, settings=s, hold_pose=True, method="discrete")
     assert g.loaded and g.kkt_residual <= s.kkt_tol
     assert g.object_pose == pytest.approx((*tri.centroid, 0.0), abs=1e-15)
     eps = 1e-5 * cfg.finger.length
-    up, down = (solve_grip(cfg, tri, preload + e, settings=s, hold_pose=True) for e in (eps, -eps))
+    up, down = (solve_grip(cfg, tri, preload + e, settings=s, hold_pose=True, method="discrete") for e in (eps, -eps))
     assert (up.strain_energy - down.strain_energy) / (2 * eps) == pytest.approx(-g.drive_force, rel=tol.GRIP_ENERGY_REL)
     # the fingers push the blunt wedge out of the lens (towards -x): the holder supplies the rest
     force, moment = g.object_resultant()
@@ -220,5 +223,5 @@ def test_held_triangle_keeps_its_pose_and_the_holder_takes_the_rest(fig58):
     # pulled along -x it comes free at once without the fingers snapping: released, not a jump
     curve = pullout(cfg, tri, preload, 0.5, s, steps=4, grip=g, hold_pose=True)
     assert curve.outcome == "released"
-    free = solve_grip(cfg, tri, preload, settings=s)  # frictionless and free, nothing holds it
+    free = solve_grip(cfg, tri, preload, settings=s, method="discrete")  # frictionless and free, nothing holds it
     assert not free.loaded

@@ -223,7 +223,7 @@ def test_analytic_results_hold_their_contact_measure_and_are_frozen():
     upper, lower = bend_lines(cfg)
     fit = fit_ellipse(upper, lower, shape="circle")
     assert fit.contact_length == fit.contact.contact_length and fit.delta_c == fit.contact.delta_c
-    grip = solve_grip(cfg, fit.ellipse, -5e-4, settings=GripSettings(elements=20))
+    grip = solve_grip(cfg, fit.ellipse, -5e-4, settings=GripSettings(elements=20), method="discrete")
     assert grip.contact_lengths == grip.contact.contact_lengths
     with pytest.raises(ValueError, match="read-only"):
         grip.fingers[0].points[0, 0] = 1.0

@@ -34,7 +34,7 @@ def golden_numbers() -> dict:
         upper, lower = bend_lines(cfg)
         load = simulate_grip(cfg, settings=SimSettings(elements=20))
         circle = fit_ellipse(upper, lower, shape="circle").ellipse
-        grip = solve_grip(cfg, circle, -0.005 * L, settings=GripSettings(elements=40))
+        grip = solve_grip(cfg, circle, -0.005 * L, settings=GripSettings(elements=40), method="discrete")
         sim = simulate_grip(cfg, GraspObject(circle), SimSettings(elements=20), preload=-0.005 * L, pulls=False)
         out[name] = {
             "analytic_drive_force_x": float(upper.drive_force[0] + lower.drive_force[0]),

@@ -86,7 +86,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     exact = solve_grip(cfg, shape, preload, case.friction, hold_pose=held, method="exact")
     say("discrete grip (cross-check)")
     grips = [
-        solve_grip(cfg, shape, preload, case.friction, GripSettings(elements=n), hold_pose=held)
+        solve_grip(cfg, shape, preload, case.friction, GripSettings(elements=n), hold_pose=held, method="discrete")
         for n in study.analytic_elements
     ]
     n_d, order_d = extrapolate([g.normal_force_total for g in grips], study.analytic_elements)
@@ -235,7 +235,13 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
             grips[-1]
             if held
             else solve_grip(
-                cfg, shape, preload, case.friction, GripSettings(elements=study.analytic_elements[-1]), hold_pose=True
+                cfg,
+                shape,
+                preload,
+                case.friction,
+                GripSettings(elements=study.analytic_elements[-1]),
+                hold_pose=True,
+                method="discrete",
             )
         )
         roll_an = grip_rollover(base, case.friction) if base.loaded else None
