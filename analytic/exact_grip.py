@@ -25,7 +25,7 @@ entry moment M = EI kappa), and the drive's position and angle. With the object 
 (x, y and, unless it is a circle, its angle) joins them with the object's balance. One Newton
 system (finite-difference Jacobian, backtracking) over both fingers and the pose; the free pieces
 are solved spectrally (Chebyshev collocation on parts over which the rod turns by a few radians,
-3e-14 from a refined reference; their first integral M^2 / 2 EI + Q . t kept to the same).
+1.4e-14 from a refined reference; their first integral M^2 / 2 EI + Q . t kept to the same).
 
 An active-set loop starts from the load condition's bend lines at the grip stroke (one point where
 each finger would penetrate the object) and, after every solve, mends the first condition that
@@ -56,11 +56,12 @@ from .rod import BendLine
 
 SPECTRAL_NODES = 20
 """Chebyshev-Lobatto nodes per part of a free piece."""
-SPECTRAL_REACH = 8.0
+SPECTRAL_REACH = 12.0
 """Most turning of the rod (rad, estimated from a part's end moment and force) per part of a free
-piece: at 20 nodes the parts agree with a 40-node, 0.25-rad reference to 3e-14 (tests)."""
-SPECTRAL_TOL = 1e-15
-"""A part's Newton iteration ends when its step in theta is below this (relative)."""
+piece: at 20 nodes the parts agree with a 40-node, 0.375-rad reference to 1.4e-14 (tests)."""
+SPECTRAL_TOL = 1e-9
+"""A part's Newton iteration ends after a step in theta below this (relative): it converges
+quadratically, so what is left is of the order of its square."""
 SPECTRAL_NEWTON_MAX = 30
 """Newton iterations of one part before its column is reported NaN."""
 SPECTRAL_PARTS_MAX = 64
@@ -157,7 +158,10 @@ def _integrate(X, Q, EI, length, record=0):
     for _ in range(m):
         th0, M0 = state[2][:, None], state[3][:, None]
         a = lin * M0 * tau
-        th = th0 + a + quad * (qx * np.sin(th0) - qy * np.cos(th0)) * (0.5 * tau * tau)
+        sn0, cs0 = np.sin(th0), np.cos(th0)  # the Taylor series to tau^3 as the first iterate
+        th = (
+            th0 + a + quad * ((qx * sn0 - qy * cs0) * (0.5 * tau * tau) + (qx * cs0 + qy * sn0) * a * (tau * tau / 6.0))
+        )
         converged = np.zeros(B, dtype=bool)
         for _ in range(SPECTRAL_NEWTON_MAX):
             sn, cs = np.sin(th), np.cos(th)

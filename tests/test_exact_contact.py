@@ -143,7 +143,7 @@ def test_a_free_piece_without_force_is_a_circular_arc():
 
 def test_a_free_piece_keeps_its_first_integral_and_its_refinement():
     """M^2 / (2 EI) + Qx cos(theta) + Qy sin(theta) is constant along a free piece, and the end state
-    matches one computed with 40 nodes and parts turning 1/32 as far."""
+    matches one computed with 40 nodes, parts turning 1/32 as far and the iteration run to 1e-15."""
     X, Q, ell = _pieces()
     end, rec = exact._integrate(X, Q, 1.0, ell, record=50)
 
@@ -159,12 +159,15 @@ def test_a_free_piece_keeps_its_first_integral_and_its_refinement():
 
 
 def _refined(X, Q, ell):
-    saved = exact.SPECTRAL_NODES, exact.SPECTRAL_REACH, exact.SPECTRAL_PARTS_MAX
+    names = ("SPECTRAL_NODES", "SPECTRAL_REACH", "SPECTRAL_PARTS_MAX", "SPECTRAL_TOL")
+    saved = [getattr(exact, n) for n in names]
     try:
-        exact.SPECTRAL_NODES, exact.SPECTRAL_REACH, exact.SPECTRAL_PARTS_MAX = 40, saved[1] / 32, 64 * 32
+        for n, v in zip(names, (40, saved[1] / 32, saved[2] * 32, 1e-15)):
+            setattr(exact, n, v)
         return exact._integrate(X, Q, 1.0, ell)[0]
     finally:
-        exact.SPECTRAL_NODES, exact.SPECTRAL_REACH, exact.SPECTRAL_PARTS_MAX = saved
+        for n, v in zip(names, saved):
+            setattr(exact, n, v)
 
 
 def test_a_wild_free_piece_comes_back_nan_not_wrong():

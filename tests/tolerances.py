@@ -145,8 +145,8 @@ EXACT_CONTACT_TOL_REL = 1e-7
 """Relative change of N_total when its free pieces' parts are halved (issue 12's 1e-7)."""
 EXACT_PIECE_ABS = 1e-12
 """A spectral free piece's end state (x, y in L, theta, M in EI / L, energy in EI / L) against the
-circle of Q = 0, its first integral and a reference at twice the nodes and 1/32 the parts
-(measured: 3e-14)."""
+circle of Q = 0, its first integral and a reference at twice the nodes and 32 times the parts
+(measured: 1.4e-14 over ten random sets)."""
 EXACT_CONTACT_ENERGY_REL = 1e-7
 """dU/dd against its drive force, the object held (issue 12's 1e-7)."""
 EXACT_CONTACT_DISCRETE_REL = 0.005
