@@ -108,6 +108,8 @@ DESCENTS = 4
 DESCENT_STEPS = 30
 """Anchor steps before the search for a stable state gives up (the unstable equilibrium is then
 returned, with ``admissibility.stable`` False)."""
+SLIDE_HALVINGS = 6
+"""Times a pull-out step of the exact grip is cut in half where its contact sets fail."""
 SIDE_SEED_ANGLE = math.radians(20.0)
 """A penetration seeds a point contact on a polygon side only where the rod runs within this angle
 of the side; otherwise a corner contact at the side's nearer end."""
@@ -393,6 +395,12 @@ class _System:
         self.outline = outline
         self.free_pose = free_pose
         self.pose0 = pose0
+        self.mu = 0.0
+        """Coulomb friction coefficient of the sliding contacts (0: the frictionless grip)."""
+        self.slip = 0.0
+        """The object's motion along x while it slides (-1: pulled out along -x; 0: no friction):
+        the friction on a finger is mu times the normal force along the contact tangent, in the
+        sense of the object's slip."""
         self.anchor = np.zeros(len(free_pose))
         """Where the spring pulls the free pose coordinates (offsets from the placed pose)."""
         self.spring = 0.0
@@ -436,8 +444,15 @@ class _System:
                 res += list(r - side * h * nl - vert)
                 F = v[1]
                 Q = Q - F * side * nl
+                rub = np.zeros((2, B))
+                if self.mu and self.slip:
+                    t_rod = np.stack([np.cos(th), np.sin(th)])
+                    rub = self.mu * F * np.sign(self.slip * t_rod[0]) * t_rod
+                    Q = Q - rub
                 if record:
-                    contacts.append(dict(kind="corner", s=float(s[0]), force=float(F[0]), feature=it.feature))
+                    contacts.append(
+                        dict(kind="corner", s=float(s[0]), force=float(F[0]), feature=it.feature, friction=rub[:, 0])
+                    )
             else:
                 c, tau, kc, dkc, speed, n = self.outline.curve(it.feature, v[1], pose, h)
                 tau_rod = tau + (math.pi if side > 0 else 0.0)
@@ -446,6 +461,11 @@ class _System:
                 if it.kind == "point":
                     F = v[2]
                     Q = Q - F * n
+                    rub = np.zeros((2, B))
+                    if self.mu and self.slip:
+                        t_c = np.stack([np.cos(tau), np.sin(tau)])
+                        rub = self.mu * F * np.sign(self.slip * t_c[0]) * t_c
+                        Q = Q - rub
                     if record:
                         contacts.append(
                             dict(
@@ -455,6 +475,7 @@ class _System:
                                 force=float(F[0]),
                                 curvature_margin=float(side * M[0] / EI + kc[0]),
                                 feature=it.feature,
+                                friction=rub[:, 0],
                             )
                         )
                 else:
@@ -466,7 +487,12 @@ class _System:
                     ell = -side * ccw
                     cb, tau_b, kb, dkb, speed_b, n_b = self.outline.curve(it.feature, v[2], pose, h)
                     th_b = th + _wrap(tau_b - tau)
-                    T_b = T_a - 0.5 * EI * (kb * kb - kc * kc)
+                    if self.mu and self.slip:
+                        T_b = _arc_tension(
+                            self.outline, it.feature, v[1], v[2], pose, h, EI, side, T_a, self.mu * self.slip
+                        )[0][-1]
+                    else:
+                        T_b = T_a - 0.5 * EI * (kb * kb - kc * kc)
                     V_b = -EI * dkb / speed_b
                     t_b = np.stack([np.cos(th_b), np.sin(th_b)])
                     nl_b = np.stack([-np.sin(th_b), np.cos(th_b)])
@@ -476,7 +502,7 @@ class _System:
                     X = np.stack([cb[0], cb[1], th_b, -EI * side * kb, X[4] + energy])
                     if record:
                         contacts.append(
-                            self._arc_record(it, fm, EI, float(s[0]), float(ell[0]), v[:, 0], pose[:, 0])
+                            self._arc_record(it, fm, EI, float(s[0]), float(ell[0]), v[:, 0], pose[:, 0], float(T_a[0]))
                             | dict(force_start=float(F_a[0]), force_end=float(F_b[0]), tension_start=float(T_a[0]))
                         )
                     s = s + ell
@@ -498,8 +524,9 @@ class _System:
             )
         return np.array(res), force, moment, extra
 
-    def _arc_record(self, it, fm, EI, s_a, ell, v, pose):
-        """The arc's samples: s, centreline, angle, moment, tension and pressure (column 0)."""
+    def _arc_record(self, it, fm, EI, s_a, ell, v, pose, T_a):
+        """The arc's samples (s, centreline, angle, curvature, shear, speed, sigma), its tension T
+        there, its friction force on the finger and (with friction) its normal load (column 0)."""
         side, h = fm.side, fm.h
         m = max(9, int(ell * GAP_SAMPLES_PER_L) + 1)
         sig = np.linspace(v[1], v[2], m)
@@ -508,6 +535,26 @@ class _System:
         ccw, _ = self.outline.length(it.feature, np.full(m, v[1]), sig, h)
         s = s_a - side * ccw
         V = -EI * dkc / speed
+        friction, load = np.zeros(2), None
+        if self.mu and self.slip:
+            Tn, _, fr, ld = _arc_tension(
+                self.outline,
+                it.feature,
+                v[1:2],
+                v[2:3],
+                pose[:, None],
+                h,
+                EI,
+                side,
+                np.array([T_a]),
+                self.mu * self.slip,
+            )
+            mid, half = 0.5 * (v[1] + v[2]), 0.5 * (v[2] - v[1])
+            xi = np.clip((sig - mid) / half, -1.0, 1.0) if half != 0 else np.zeros_like(sig)
+            T = np.polynomial.chebyshev.chebval(xi, lobatto(QUADRATURE_NODES)[3] @ Tn[:, 0])
+            friction, load = fr[:, 0], float(ld[0])
+        else:
+            T = T_a - 0.5 * EI * (kc * kc - kc[0] * kc[0])
         return dict(
             kind="arc",
             s=s_a,
@@ -516,6 +563,9 @@ class _System:
             feature=it.feature,
             samples=(s, c, tau, kc, V, speed, sig),
             EI=EI,
+            T=T,
+            friction=friction,
+            load=load,
         )
 
     def residual(self, items, u_all):
@@ -629,6 +679,8 @@ class ExactContact:
     pressure: np.ndarray
     normal_force: float
     feature: str
+    friction_force: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    """The contact's Coulomb friction force on the finger (2,; zero unless the object slides)."""
 
     def __post_init__(self):
         freeze_arrays(self)
@@ -759,7 +811,7 @@ class _Grip:
     """The active-set loop around ``_System``, continued in the stroke from where the object is
     first touched to the grip stroke."""
 
-    def __init__(self, config, shape, preload, hold_pose, hold_angle):
+    def __init__(self, config, shape, preload, hold_pose, hold_angle, hold_x=False):
         self.config, self.shape, self.preload = config, shape, preload
         L, EI = config.finger.length, config.finger.EI
         self.L, self.EI = L, EI
@@ -768,6 +820,8 @@ class _Grip:
         free = [] if hold_pose else [0, 1, 2]
         if 2 in free and (self.outline.circle or hold_angle):
             free.remove(2)
+        if hold_x and 0 in free:
+            free.remove(0)
         self.free_pose = free
         self.tried = 0
         self.spring = 0.0
@@ -821,10 +875,32 @@ class _Grip:
         return bases, u[idx:]
 
     def pose_of(self, offsets):
-        pose = np.zeros(3)
+        """The object's pose (offsets from its placed pose) for the free coordinates' ``offsets``."""
+        pose = np.asarray(self.system.pose0, dtype=float).copy()
         for j, d in enumerate(self.system.free_pose):
-            pose[d] = offsets[j]
+            pose[d] += offsets[j]
         return pose
+
+    def start_slide(self, solved: _Solved) -> list:
+        """After ``solve``: the object's x becomes prescribed at its present value (its y and angle
+        stay free unless held) for ``slide_to``; returns the state to slide from."""
+        bases, off = self.unpack(self.items, solved.u)
+        pose = self.pose_of(off)
+        free = [d for d in self.free_pose if d != 0]
+        self.free_pose = self.system.free_pose = free
+        self.system.pose0 = pose
+        self.system.anchor = np.zeros(len(free))
+        self.pose_stiffness = np.zeros(0)
+        return [self.items, bases, np.zeros(len(free))]
+
+    def slide_to(self, state: list, x: float, mu: float, motion: float) -> tuple[_Solved, list]:
+        """The grip with the object's x at ``x`` (an offset from its placed pose, in L) while it
+        slides along ``motion`` (-1: -x) against Coulomb friction ``mu``, from ``state``."""
+        self.system.pose0[0] = x
+        self.system.mu, self.system.slip = mu, motion
+        solved, items, bases, offsets = self._active_set(*state)
+        self.items = items
+        return solved, [items, bases, offsets]
 
     def _free_samples(self, bend: BendLine):
         s = np.linspace(0.0, bend.finger.length, int(GAP_SAMPLES_PER_L * bend.finger.length / self.L) + 1)
@@ -1214,12 +1290,47 @@ def _lifted_middle(c) -> list | None:
     return [first, second]
 
 
+def _arc_tension(outline, feature, sig_a, sig_b, pose, h, EI, side, T_a, mu_slip):
+    """The tension along an arc with Coulomb friction (nondimensional): T' = kappa V - f_t with the
+    friction load f_t = mu sign(slip t_x) p along the rod, p = T k + (dV/dsigma) / |c'|: a linear
+    equation in T solved by its integrating factor on QUADRATURE_NODES Chebyshev-Lobatto nodes in
+    sigma (a circle: T = T_a exp(-/+ mu s / R_c), the capstan law). Returns T at the nodes
+    (n, B, ascending from sigma_a), the pressure there, the friction force on the finger (2, B)
+    and the arc's normal load (the integral of p, B,)."""
+    n = QUADRATURE_NODES
+    x, D, w, _ = lobatto(n)
+    B = np.size(sig_a)
+    mid, half = 0.5 * (sig_a + sig_b), 0.5 * (sig_b - sig_a)
+    sig = mid[None, :] + half[None, :] * x[:, None]
+    _, tau, k, dk, speed, _ = outline.curve(feature, sig.ravel(), np.tile(pose, (1, n)), h)
+    tau, k, dk, speed = (a.reshape(n, B) for a in (tau, k, dk, speed))
+    V = -EI * dk / speed
+    dV = (D @ V) / half[None, :]
+    q = dV / speed
+    theta = tau + (math.pi if side > 0 else 0.0)
+    sense = np.sign(mu_slip * np.cos(theta))
+    mu = abs(mu_slip)
+    ds = -side * speed  # ds / dsigma
+    A = -mu * sense * k * ds
+    f = (-side * k * V - mu * sense * q) * ds
+    S = np.asarray(antiderivative_matrix(n))  # from sigma_a, per unit of x
+    G = (S @ A) * half[None, :]
+    with np.errstate(over="ignore", invalid="ignore"):  # a wild Newton iterate: NaN, the line search backs off
+        integral = (S @ (np.exp(-G) * f)) * half[None, :]
+        T = np.exp(G) * (T_a[None, :] + integral)
+    p = T * k + q
+    length = np.abs(half) * speed  # |ds| per unit of x
+    t_rod = np.stack([np.cos(theta), np.sin(theta)])
+    friction = mu * np.einsum("j,cjb->cb", w, (sense * p * length)[None] * t_rod)
+    load = np.einsum("j,jb->b", w, p * length)
+    return T, p, friction, load
+
+
 def _arc_pressure(c) -> np.ndarray:
     """p(s) on an arc's samples (nondimensional): T k + (dV/dsigma) / speed."""
     s, _, _, kc, V, speed, sig = c["samples"]
-    T = c["tension_start"] - 0.5 * c["EI"] * (kc * kc - kc[0] * kc[0])
     dV = np.gradient(V, sig) if len(sig) > 2 and sig[-1] != sig[0] else np.zeros_like(V)
-    return T * kc + dV / speed
+    return c["T"] * kc + dV / speed
 
 
 def _arc_load(c, outline: _Outline, side: float, h: float) -> float:
@@ -1251,7 +1362,8 @@ def _finger_result(grip: _Grip, k: int, rec, pose) -> tuple[ExactFinger, float, 
             parts.append((s, np.stack([cpt[0], cpt[1], theta, -c["EI"] * fm.side * kc])))
             p = _arc_pressure(c)
             min_p = min(min_p, float(p.min()))
-            load = _arc_load(c, outline, fm.side, fm.h) + c["force_start"] + c["force_end"]
+            spread = c["load"] if c["load"] is not None else _arc_load(c, outline, fm.side, fm.h)
+            load = spread + c["force_start"] + c["force_end"]
             contacts.append(
                 ExactContact(
                     "arc",
@@ -1265,6 +1377,7 @@ def _finger_result(grip: _Grip, k: int, rec, pose) -> tuple[ExactFinger, float, 
                     p * F_scale / L,
                     load * F_scale,
                     _feature_text(c["feature"]),
+                    np.asarray(c["friction"]) * F_scale,
                 )
             )
         else:
@@ -1281,6 +1394,7 @@ def _finger_result(grip: _Grip, k: int, rec, pose) -> tuple[ExactFinger, float, 
                     np.zeros(0),
                     c["force"] * F_scale,
                     _feature_text(c["feature"]),
+                    np.asarray(c["friction"]) * F_scale,
                 )
             )
     order = np.argsort([p[0][0] for p in parts], kind="stable")
@@ -1332,7 +1446,65 @@ def solve_exact_grip(
 
     preload, mu, _ = check_grip_input(config, shape, preload, mu)
     grip = _Grip(config, shape, preload, bool(hold_pose), bool(hold_angle))
-    solved = grip.solve()
+    return _result(grip, grip.solve(), mu)
+
+
+def exact_slides(config, shape, preload, mu, shifts, motions, hold_pose=False):
+    """The exact grip of ``shape`` (as ``solve_exact_grip``), then the object moved to each x shift
+    of ``shifts`` (length, from its gripped x) while it slides along ``motions`` (-1: -x, +1: +x)
+    against Coulomb friction ``mu`` (mu F along the tangent at points and corners, mu p on arcs,
+    the friction's lever t/2 about the centreline neglected), its y and angle free unless
+    ``hold_pose``: yields (``ExactGrip``, restarted) per shift, each solved from the last; where a
+    step cannot be followed from the last (a fold of the path: the fingers snap, or contact sets it
+    cannot follow) it is solved afresh at that shift from first touch and ``restarted`` is True;
+    when that fails too, ConvergenceError."""
+    from .grip import check_grip_input
+
+    preload, mu, _ = check_grip_input(config, shape, preload, mu)
+    grip = _Grip(config, shape, preload, bool(hold_pose), False)
+    state = grip.start_slide(grip.solve())
+    x = x0 = float(grip.system.pose0[0])
+    origin, L = 0.0, grip.L  # origin: where the present grip's placed x lies in the first one's offsets
+    for shift, motion in zip(shifts, motions):
+        target = x0 + float(shift) / L - origin
+        restarted = False
+        try:
+            solved, state, x = _slide(grip, state, x, target, mu, float(motion))
+        except ConvergenceError as err:  # a fold of the path, or contact sets it cannot follow: afresh
+            pose = grip.pose_of(state[2])
+            pose[0] = target
+            try:
+                grip = _Grip(config, grip.outline.held(pose), preload, bool(hold_pose), False, hold_x=True)
+                state = grip.start_slide(grip.solve())
+                solved, state = grip.slide_to(state, 0.0, mu, float(motion))
+            except ConvergenceError as again:
+                raise ConvergenceError(
+                    f"{err.message}; solved afresh at the object's x there: {again.message}", again.residual
+                ) from None
+            origin, x, restarted = origin + target, 0.0, True
+        yield _result(grip, solved, mu), restarted
+
+
+def _slide(grip: _Grip, state: list, x: float, target: float, mu: float, motion: float):
+    """``grip.slide_to`` from x to ``target``, in as many equal substeps as it takes (halved up to
+    SLIDE_HALVINGS times where a substep's contact sets fail)."""
+    parts, done = 1, 0
+    while True:
+        try:
+            for j in range(done + 1, parts + 1):
+                solved, state = grip.slide_to(state, x + (target - x) * j / parts, mu, motion)
+                done = j
+            return solved, state, target
+        except ConvergenceError:
+            if parts >= 2**SLIDE_HALVINGS:
+                raise
+            x = x + (target - x) * done / parts
+            parts, done = 2 * (parts - done), 0
+
+
+def _result(grip: _Grip, solved: _Solved, mu: float) -> ExactGrip:
+    """The ExactGrip of a solved ``_Grip`` (caller's units)."""
+    config, shape, preload = grip.config, grip.shape, grip.preload
     L, EI = grip.L, grip.EI
     pose = solved.pose
     fingers, gaps, pressures = [], [], []

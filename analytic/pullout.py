@@ -93,13 +93,22 @@ class PulloutCurve:
         }
 
 
-def _shape_change(a: GripPrediction, b: GripPrediction) -> float:
-    """Largest node displacement between two grips of the same fingers (length)."""
-    return max(float(np.max(np.hypot(*(fa.points - fb.points).T))) for fa, fb in zip(a.fingers, b.fingers))
+def _shape_change(a, b) -> float:
+    """Largest centreline displacement between two grips of the same fingers at equal arc length
+    (length; the exact grip samples its fingers anew each time)."""
+    out = 0.0
+    for fa, fb in zip(a.fingers, b.fingers):
+        x = np.interp(fa.s, fb.s, fb.points[:, 0])
+        y = np.interp(fa.s, fb.s, fb.points[:, 1])
+        out = max(out, float(np.max(np.hypot(fa.points[:, 0] - x, fa.points[:, 1] - y))))
+    return out
 
 
-def _pull_forces(grip: GripPrediction) -> tuple[float, float]:
-    """x force of the fingers on the object: (contact pressure, friction surface loads)."""
+def _pull_forces(grip) -> tuple[float, float]:
+    """x force of the fingers on the object: (contact pressure, friction)."""
+    if getattr(grip, "method", "discrete") == "exact":
+        friction = -sum(float(c.friction_force[0]) for f in grip.fingers for c in f.contacts)
+        return float(grip.object_resultant()[0][0]) - friction, friction
     form = friction = 0.0
     for f in grip.fingers:
         form -= float(f.contact_force[:, 0].sum())
@@ -210,17 +219,32 @@ def pullout(
     grip: GripPrediction | None = None,
     back: bool = False,
     hold_pose: bool = False,
+    method: str = "discrete",
 ) -> PulloutCurve:
     """Pull the gripped ``shape`` along -x over ``path`` (default its width along x) in ``steps``
-    quasi-static steps, solving the grip at each (``solve_grip`` with the object's x prescribed).
-    ``back``: then return along the same steps (for the reversibility check; the curve holds both).
-    ``hold_pose``: the object's y and angle stay at the placed pose (an object held by a fixture)."""
+    quasi-static steps, solving the grip at each with the object's x prescribed and Coulomb
+    sliding friction acting. ``back``: then return along the same steps (for the reversibility
+    check; the curve holds both). ``hold_pose``: the object's y and angle stay at the placed pose
+    (an object held by a fixture). method: "discrete" (``solve_grip(method="discrete")`` at
+    ``settings``, the friction fed back as surface loads until it settles; ``grip`` a discrete grip
+    to start from) or "exact" (``exact_grip.exact_slides``: the friction inside the exact grip's
+    Newton system, each step solved from the last; ``settings`` and ``grip`` unused)."""
+    from .grip import GRIP_METHODS
+
     if not isinstance(steps, int) or steps < 1:
         raise ParameterError("steps", steps, "an integer >= 1")
+    if method not in GRIP_METHODS:
+        raise ParameterError("method", method, f"one of {GRIP_METHODS}")
     mu = require_finite("mu", mu)
     if mu < 0:
         raise ParameterError("mu", mu, ">= 0")
-    if grip is None:
+    if method == "exact":
+        if grip is not None or settings != GripSettings():
+            raise ParameterError("grip" if grip is not None else "settings", "given", 'left out with method="exact"')
+        from .exact_grip import solve_exact_grip
+
+        grip = solve_exact_grip(config, shape, preload, mu, hold_pose=hold_pose)
+    elif grip is None:
         grip = solve_grip(config, shape, preload, mu, settings, hold_pose=hold_pose, method="discrete")
     if isinstance(shape, Ellipse):
         a, b = shape.semi_axes
@@ -242,11 +266,27 @@ def pullout(
     outcome, reason, prev = PulloutOutcome.PATH_END, "", grip
     last = grip
     bases = [np.array([f.points[0, 0], f.points[0, 1]]) for f in grip.fingers]
+    motions = [-1.0 if i == 0 or u >= us[i - 1] else 1.0 for i, u in enumerate(us)]
+    slides = None
+    if method == "exact":
+        from .exact_grip import exact_slides
+
+        slides = exact_slides(config, shape, preload, mu, -us, motions, hold_pose=hold_pose)
     for i, u in enumerate(us):
-        motion = -1.0 if i == 0 or u >= us[i - 1] else 1.0
-        if u > 0 or disp or mu > 0:
+        motion = motions[i]
+        if slides is not None or u > 0 or disp or mu > 0:
             try:
-                prev = _sliding_grip(config, shape, preload, mu, settings, shift0 - u, prev, hold_pose, motion)
+                if slides is not None:
+                    prev, restarted = next(slides)
+                    if restarted and prev.loaded and _shape_change(last, prev) > 2.0 * (us[1] - us[0]):
+                        outcome = PulloutOutcome.JUMP
+                        reason = (
+                            f"the grip could not be followed past N_total = {normals[-1]:.4g}: solved afresh, the "
+                            "fingers hold the object in another equilibrium, which a quasi-static pull cannot reach"
+                        )
+                        break
+                else:
+                    prev = _sliding_grip(config, shape, preload, mu, settings, shift0 - u, prev, hold_pose, motion)
             except ConvergenceError as err:
                 outcome, reason = PulloutOutcome.SOLVER, str(err)
                 break

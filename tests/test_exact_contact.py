@@ -339,3 +339,54 @@ def test_solve_grip_is_the_exact_grip_unless_told_otherwise(radius):
         solve_grip(CFG, shape, RETURN, settings=GripSettings(elements=40))
     d = solve_grip(CFG, shape, RETURN, settings=GripSettings(elements=40), hold_pose=True, method="discrete")
     assert d.normal_force_total > 0
+
+
+def test_friction_on_a_circular_arc_is_the_capstan_law():
+    """On a circle's offset curve (radius R_c) the tension with sliding friction mu obeys
+    T = T_a exp(-/+ mu s / R_c), p = T / R_c; the normal load and the friction force follow in
+    closed form (the friction's sense along the rod from the object's slip along x)."""
+    outline = exact._Outline(Ellipse((0.5, -0.1), (0.2, 0.2)), 1.0)
+    h, EI, side, mu, T_a = 0.0015, 1.0, 1.0, 0.4, 3.0
+    R = 0.2 + h
+    sa, sb = np.array([1.9]), np.array([1.2])  # on the upper half, s runs along +x (sigma falls)
+    T, p, friction, load = exact._arc_tension(
+        outline, ("ellipse",), sa, sb, np.zeros((3, 1)), h, EI, side, np.array([T_a]), -mu
+    )
+    ell = R * float(sa[0] - sb[0])
+    c = outline.curve(("ellipse",), np.array([1.55]), np.zeros((3, 1)), h)[1][0] + np.pi
+    sense = np.sign(-np.cos(c))  # friction on the finger along the object's slip (-x)
+    want = T_a * np.exp(-mu * sense * ell / R)
+    assert T[-1, 0] == pytest.approx(want, rel=tol.EXACT_CONTACT_REL)
+    np.testing.assert_allclose(p[:, 0], T[:, 0] / R, rtol=tol.EXACT_CONTACT_REL)
+    total = T_a * (1.0 - np.exp(-mu * sense * ell / R)) / (mu * sense)
+    assert load[0] == pytest.approx(total, rel=tol.EXACT_CONTACT_REL)
+    assert np.hypot(*friction[:, 0]) <= mu * load[0] * (1 + tol.EXACT_CONTACT_REL)
+
+
+def test_sliding_friction_keeps_the_object_in_balance(default_circle):
+    """The exact grip with the object's x prescribed and sliding along -x against mu: frictionless
+    it is the grip itself; with friction every point contact's friction is mu times its force, the
+    free coordinates (y) in balance, and the friction lowers N (fed back into the fingers)."""
+    from leafgrip.analytic.exact_grip import exact_slides
+
+    cfg, circle, preload = default_circle
+    free = solve_exact_grip(cfg, circle, preload)
+    ((g0, _),) = exact_slides(cfg, circle, preload, 0.0, [0.0], [-1.0])
+    assert g0.normal_force_total == pytest.approx(free.normal_force_total, rel=tol.EXACT_CONTACT_REL)
+    ((g, restarted),) = exact_slides(cfg, circle, preload, 0.5, [0.0], [-1.0])
+    assert not restarted and g.normal_force_total < free.normal_force_total
+    for f in g.fingers:
+        for c in f.contacts:
+            assert np.hypot(*c.friction_force) == pytest.approx(0.5 * c.force, rel=tol.EXACT_CONTACT_REL)
+    force, moment = g.object_resultant()
+    assert abs(force[1]) < tol.EXACT_CONTACT_REL * g.normal_force_total
+
+
+def test_the_frictionless_exact_pullout_is_reversible(default_circle):
+    """mu = 0: out along -x and back along the same steps, the same forces at the same places."""
+    from leafgrip.analytic.pullout import pullout
+
+    cfg, circle, preload = default_circle
+    c = pullout(cfg, circle, preload, 0.0, steps=4, path=0.004, back=True, method="exact")
+    assert c.outcome.value == "path end" and len(c.displacement) == 9
+    np.testing.assert_allclose(c.force[:5], c.force[::-1][:5], rtol=tol.EXACT_CONTACT_TOL_REL, atol=1e-9)
