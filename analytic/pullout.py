@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -238,14 +239,15 @@ def pullout(
     mu = require_finite("mu", mu)
     if mu < 0:
         raise ParameterError("mu", mu, ">= 0")
+    start: Any = grip  # the grip pulled from: a GripPrediction, or an ExactGrip
     if method == "exact":
         if grip is not None or settings != GripSettings():
             raise ParameterError("grip" if grip is not None else "settings", "given", 'left out with method="exact"')
         from .exact_grip import solve_exact_grip
 
-        grip = solve_exact_grip(config, shape, preload, mu, hold_pose=hold_pose)
+        start = solve_exact_grip(config, shape, preload, mu, hold_pose=hold_pose)
     elif grip is None:
-        grip = solve_grip(config, shape, preload, mu, settings, hold_pose=hold_pose, method="discrete")
+        start = solve_grip(config, shape, preload, mu, settings, hold_pose=hold_pose, method="discrete")
     if isinstance(shape, Ellipse):
         a, b = shape.semi_axes
         width = 2.0 * math.hypot(a * math.cos(shape.angle), b * math.sin(shape.angle))
@@ -255,7 +257,7 @@ def pullout(
     if path <= 0:
         raise ParameterError("path", path, "> 0")
     centre0 = shape.centroid
-    shift0 = grip.object_pose[0] - centre0[0]
+    shift0 = start.object_pose[0] - centre0[0]
     us = np.linspace(0.0, path, steps + 1)
     if back:
         us = np.concatenate([us, us[-2::-1]])
@@ -263,9 +265,9 @@ def pullout(
     forms: list[float] = []
     frictions: list[float] = []
     normals: list[float] = []
-    outcome, reason, prev = PulloutOutcome.PATH_END, "", grip
-    last = grip
-    bases = [np.array([f.points[0, 0], f.points[0, 1]]) for f in grip.fingers]
+    outcome, reason, prev = PulloutOutcome.PATH_END, "", start
+    last = start
+    bases = [np.array([f.points[0, 0], f.points[0, 1]]) for f in start.fingers]
     motions = [-1.0 if i == 0 or u >= us[i - 1] else 1.0 for i, u in enumerate(us)]
     slides = None
     if method == "exact":
