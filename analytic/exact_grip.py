@@ -72,8 +72,9 @@ NEWTON_TOL = 1e-12
 """Newton stops when the largest residual (positions in L, angles, moments in EI / L, forces in
 EI / L^2) is below this."""
 NEWTON_FLOOR = 1e-9
-"""Below this largest residual, a Newton step that no longer halves the residual has reached the
-integration's round-off floor and ends the iteration (the answer then carries that residual)."""
+"""Below this largest residual (times the largest unknown where that exceeds 1: round-off grows
+with the forces), a Newton step that no longer halves the residual has reached the integration's
+round-off floor and ends the iteration (the answer then carries that residual)."""
 NEWTON_MAX = 30
 """Newton iterations per contact set."""
 NEWTON_GROWTH = 4.0
@@ -646,7 +647,9 @@ class _System:
                 alpha *= 0.5
                 if alpha < 1.0 / 64:
                     raise ConvergenceError(f"Newton's steps stopped lowering the residual {norm:.3g}", norm)
-            stalled = nt > 0.5 * norm and float(np.max(np.abs(Rt))) < NEWTON_FLOOR
+            stalled = nt > 0.5 * norm and float(np.max(np.abs(Rt))) < NEWTON_FLOOR * max(
+                1.0, float(np.max(np.abs(trial)))
+            )
             u, R, J, norm = trial, Rt, Jt, nt
             if stalled:  # the integration's round-off floor, above NEWTON_TOL
                 return u, float(np.max(np.abs(R)))
