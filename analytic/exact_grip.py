@@ -971,15 +971,19 @@ class _Grip:
                 continue
             items, bases, offsets, done = items_new, bases_new, offsets_new, lam
             lams.pop(0)
-        if self.free_pose:  # release the object from its spring, in steps
-            for spring in RELEASE_SPRINGS:
-                self.spring = self.system.spring = spring
-                try:
-                    solved, items, bases, offsets = self._active_set(items, bases, offsets)
-                except ConvergenceError as err:
-                    raise ConvergenceError(
-                        f"releasing the object (spring {spring:g} EI/L^3): {err.message}", err.residual
-                    ) from None
+        if self.free_pose:  # release the object from its spring: at once, or else in steps
+            self.spring = self.system.spring = 0.0
+            try:
+                solved, items, bases, offsets = self._active_set(items, bases, offsets)
+            except ConvergenceError:
+                for spring in RELEASE_SPRINGS:
+                    self.spring = self.system.spring = spring
+                    try:
+                        solved, items, bases, offsets = self._active_set(items, bases, offsets)
+                    except ConvergenceError as err:
+                        raise ConvergenceError(
+                            f"releasing the object (spring {spring:g} EI/L^3): {err.message}", err.residual
+                        ) from None
         self.pose_stiffness, modes = self._pose_modes(items, solved.u)
         first = (solved, items, self.pose_stiffness)
         for _ in range(DESCENTS):
