@@ -914,11 +914,12 @@ class _Grip:
         nl = np.stack([-np.sin(X[2]), np.cos(X[2])])
         return X[:2] - fm.side * fm.h * nl
 
-    def _penetrations(self, fm, samples, pose, used=()):
+    def _penetrations(self, fm, samples, pose, corners=None):
         """Seeds for the stretches of the finger's surface samples that lie inside the object: a
         polygon's vertices past the surface within a stretch give corner contacts there (a rod
         lying over a side's end touches the corner, not the side), otherwise one contact at the
-        stretch's deepest point. ``used``: vertices already in contact."""
+        stretch's deepest point. ``corners``: those vertices as ``_vertices_past`` gives them (None:
+        found here, none in contact yet)."""
         s, X = samples
         surf = self._surface(fm, X)
         held = self.outline.held(pose)
@@ -927,7 +928,8 @@ class _Grip:
         inside = gap < -GAP_TOL
         if not np.any(inside):
             return out
-        corners = self._vertices_past(fm, s, X, pose, used) if self.outline.kind == "polygon" else []
+        if corners is None:
+            corners = self._vertices_past(fm, s, X, pose) if self.outline.kind == "polygon" else []
         edges = np.flatnonzero(np.diff(np.concatenate([[0], inside.astype(int), [0]])))
         for a, b in zip(edges[::2], edges[1::2]):
             here = [it for j, it in corners if a <= j < b]
@@ -989,7 +991,7 @@ class _Grip:
         for _ in range(DESCENTS):
             if not (self.free_pose and np.max(self.pose_stiffness) > 0.0):
                 break
-            found = self._descend(items, bases, offsets, modes)
+            found = self._descend(offsets, modes)
             if found is None:
                 break
             solved, items, bases, offsets = found
@@ -1012,7 +1014,7 @@ class _Grip:
         K = D - C @ np.linalg.solve(A, B)
         return np.linalg.eigh(0.5 * (K + K.T))
 
-    def _descend(self, items, bases, offsets, modes):
+    def _descend(self, offsets, modes):
         """From an unstable equilibrium of the free object, the stable one it falls into along its
         unstable mode (towards the placed pose): the object held at poses DESCENT_STEP apart along
         the mode (each solved afresh, so that no contact change on the way has to be passed through)
@@ -1234,9 +1236,8 @@ class _Grip:
             s = np.concatenate([p[0] for p in rec["pieces"]])
             X = np.concatenate([p[1] for p in rec["pieces"]], axis=1)
             used = {c["feature"][1] for c in rec["contacts"] if c["kind"] == "corner"}
-            found = self._penetrations(fm, (s, X), pose, used)
-            if self.outline.kind == "polygon":
-                found += [it for _, it in self._vertices_past(fm, s, X, pose, used)]
+            corners = self._vertices_past(fm, s, X, pose, used) if self.outline.kind == "polygon" else []
+            found = self._penetrations(fm, (s, X), pose, corners) + [it for _, it in corners]
             if found:
                 add = found[0]
                 new[k] = sorted(new[k] + [add], key=lambda it: it.values[0])

@@ -239,14 +239,10 @@ def pullout(
     mu = require_finite("mu", mu)
     if mu < 0:
         raise ParameterError("mu", mu, ">= 0")
-    start: Any = grip  # the grip pulled from: a GripPrediction, or an ExactGrip
-    if method == "exact":
-        if grip is not None or settings != GripSettings():
-            raise ParameterError("grip" if grip is not None else "settings", "given", 'left out with method="exact"')
-        from .exact_grip import solve_exact_grip
-
-        start = solve_exact_grip(config, shape, preload, mu, hold_pose=hold_pose)
-    elif grip is None:
+    start: Any = grip  # the grip pulled from: a GripPrediction, or the exact path's first step
+    if method == "exact" and (grip is not None or settings != GripSettings()):
+        raise ParameterError("grip" if grip is not None else "settings", "given", 'left out with method="exact"')
+    if method == "discrete" and grip is None:
         start = solve_grip(config, shape, preload, mu, settings, hold_pose=hold_pose, method="discrete")
     if isinstance(shape, Ellipse):
         a, b = shape.semi_axes
@@ -256,11 +252,22 @@ def pullout(
     path = width if path is None else require_finite("path", path)
     if path <= 0:
         raise ParameterError("path", path, "> 0")
-    centre0 = shape.centroid
-    shift0 = start.object_pose[0] - centre0[0]
     us = np.linspace(0.0, path, steps + 1)
     if back:
         us = np.concatenate([us, us[-2::-1]])
+    motions = [-1.0 if i == 0 or u >= us[i - 1] else 1.0 for i, u in enumerate(us)]
+    slides = pending = None
+    if method == "exact":
+        from .exact_grip import exact_slides
+
+        slides = exact_slides(config, shape, preload, mu, -us, motions, hold_pose=hold_pose)
+        try:
+            pending = next(slides)  # the first step (u = 0) is the grip pulled from
+        except ConvergenceError as err:
+            empty = np.zeros(0)
+            return PulloutCurve(empty, empty, empty, empty, mu, PulloutOutcome.SOLVER, str(err))
+        start = pending[0]
+    shift0 = start.object_pose[0] - shape.centroid[0]
     disp: list[float] = []
     forms: list[float] = []
     frictions: list[float] = []
@@ -268,18 +275,13 @@ def pullout(
     outcome, reason, prev = PulloutOutcome.PATH_END, "", start
     last = start
     bases = [np.array([f.points[0, 0], f.points[0, 1]]) for f in start.fingers]
-    motions = [-1.0 if i == 0 or u >= us[i - 1] else 1.0 for i, u in enumerate(us)]
-    slides = None
-    if method == "exact":
-        from .exact_grip import exact_slides
-
-        slides = exact_slides(config, shape, preload, mu, -us, motions, hold_pose=hold_pose)
     for i, u in enumerate(us):
         motion = motions[i]
         if slides is not None or u > 0 or disp or mu > 0:
             try:
                 if slides is not None:
-                    prev, restarted = next(slides)
+                    prev, restarted = pending if pending is not None else next(slides)
+                    pending = None
                     if restarted and prev.loaded and _shape_change(last, prev) > 2.0 * (us[1] - us[0]):
                         outcome = PulloutOutcome.JUMP
                         reason = (
