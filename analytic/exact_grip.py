@@ -67,7 +67,6 @@ SPECTRAL_NEWTON_MAX = 30
 SPECTRAL_PARTS_MAX = 64
 """A free piece that would turn by more than SPECTRAL_REACH times this (a wild iterate of the grip,
 no finger) comes back NaN."""
-"""Newton iterations of one part before its column is reported NaN."""
 NEWTON_TOL = 1e-12
 """Newton stops when the largest residual (positions in L, angles, moments in EI / L, forces in
 EI / L^2) is below this."""
@@ -991,7 +990,7 @@ class _Grip:
         for _ in range(DESCENTS):
             if not (self.free_pose and np.max(self.pose_stiffness) > 0.0):
                 break
-            found = self._descend(offsets, modes)
+            found = self._descend(offsets, modes, items, bases)
             if found is None:
                 break
             solved, items, bases, offsets = found
@@ -1014,11 +1013,11 @@ class _Grip:
         K = D - C @ np.linalg.solve(A, B)
         return np.linalg.eigh(0.5 * (K + K.T))
 
-    def _descend(self, offsets, modes):
-        """From an unstable equilibrium of the free object, the stable one it falls into along its
-        unstable mode (towards the placed pose): the object held at poses DESCENT_STEP apart along
-        the mode (each solved afresh, so that no contact change on the way has to be passed through)
-        until the fingers' resultant on it turns restoring; from that held state a spring
+    def _descend(self, offsets, modes, items, bases):
+        """From an unstable equilibrium of the free object (``offsets``, ``items``, ``bases``), the
+        stable one it falls into along its unstable mode (towards the placed pose): the object held
+        at poses DESCENT_STEP apart along the mode (each continued from the last, or solved afresh
+        where that fails) until the fingers' resultant on it turns restoring; from that held state a spring
         (DESCENT_SPRING x the mode's stiffness) at that pose lets the object settle, and is then
         released through RELEASE_SPRINGS. None when no stable state is found within DESCENT_STEPS."""
         lam, vecs = self.pose_stiffness, modes
@@ -1028,12 +1027,13 @@ class _Grip:
         spring = DESCENT_SPRING * float(np.max(lam))
         eq = np.asarray(offsets, dtype=float).copy()
         try:
+            last = (items, bases)
             for j in range(1, DESCENT_STEPS + 1):
                 at = eq + j * DESCENT_STEP * v
-                held = self._held_at(at)
+                held = self._held_at(at, last)
                 if held is None:
                     continue
-                h_items, h_bases = held
+                h_items, h_bases = last = held
                 self.spring = self.system.spring = 0.0
                 u = self.pack(h_items, h_bases, at)
                 push = float(v @ self.system.residual(h_items, u[:, None])[-len(at) :, 0])
@@ -1056,17 +1056,25 @@ class _Grip:
         self.system.anchor = np.zeros(len(self.free_pose))
         return None
 
-    def _held_at(self, offsets):
-        """The grip with the object held at ``offsets`` from its placed pose (its own continuation
-        from first touch): its contact items and base unknowns, or None when it has no contact or
-        does not converge."""
+    def _held_at(self, offsets, start):
+        """The grip with the object held at ``offsets`` from its placed pose: continued from
+        ``start`` (contact items and base unknowns of a nearby pose; the outline's parameters are
+        the object's own, so they carry over) or, where that fails, solved afresh from first
+        touch. Its contact items and base unknowns, or None when it has no contact or does not
+        converge."""
         pose = self.pose_of(offsets)
         moved = self.outline.held(pose)
+        other = _Grip(self.config, moved, self.preload, True, True)
         try:
-            other = _Grip(self.config, moved, self.preload, True, True)
-            solved = other.solve()
+            solved, other.items, _, _ = other._active_set(*start, np.zeros(0))
         except ConvergenceError:
-            return None
+            other.items = [[], []]
+        if not any(other.items):
+            try:
+                other = _Grip(self.config, moved, self.preload, True, True)
+                solved = other.solve()
+            except ConvergenceError:
+                return None
         if not any(other.items):
             return None
         bases, _ = other.unpack(other.items, solved.u)

@@ -1,6 +1,6 @@
 """Speed of the whole default validation study with its report (issue 5: <= 10 minutes), the
-default circle grip with both pulls timed in the same run as its baseline; figures printed by
-scripts/benchmark_validate.py."""
+default circle grip with both pulls timed in the same run as its baseline (figures printed by
+scripts/benchmark_validate.py); and the exact grip of every shipped case (scripts/exact_grip_table.py)."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ import numpy as np
 
 from ..analytic.catalogue import default_gripper
 from ..analytic.errors import ParameterError
+from ..analytic.gripper import bend_lines
 from ..sim.protocol import simulate_grip
 from ..sim.report import ideal_object
 from ..sim.settings import SimSettings
@@ -51,3 +52,45 @@ def validate_study(repeats: int = 3) -> dict:
         "cases_s": {k: float(np.median(v)) for k, v in cases.items()},
         "target_s": STUDY_TARGET_S,
     }
+
+
+def exact_grip_cases(repeats: int = 3, studies=("default", "model2-y0-circle")) -> list[dict]:
+    """The exact grip of every case and preload of the shipped ``studies``, each solved ``repeats``
+    times afresh (median wall time): what it touches with, N_total (N), contact lengths (m), drive
+    force (N), the object's pose (m, rad), whether it is stable, and the seconds. The table of
+    docs/validation.md, printed by scripts/exact_grip_table.py."""
+    from ..analytic.grip import solve_grip
+    from .run import ideal_shape
+    from .study import load_study
+
+    if not isinstance(repeats, int) or repeats < 1:
+        raise ParameterError("repeats", repeats, "an integer >= 1")
+    rows = []
+    for name in studies:
+        for case in load_study(name).cases:
+            upper, lower = bend_lines(case.config)
+            _, shape = ideal_shape(case, upper, lower)
+            for preload in case.preloads:
+                walls = []
+                for _ in range(repeats):
+                    t = time.perf_counter()
+                    g = solve_grip(
+                        case.config, shape, preload, case.friction, hold_pose=case.pose == "held", method="exact"
+                    )
+                    walls.append(time.perf_counter() - t)
+                rows.append(
+                    {
+                        "case": case.name,
+                        "pose": case.pose,
+                        "preload_m": preload,
+                        "contacts": [[c.kind for c in f.contacts] for f in g.fingers],
+                        "N_total": g.normal_force_total,
+                        "contact_lengths_m": tuple(g.contact_lengths),
+                        "drive_force": g.drive_force,
+                        "object_pose": tuple(g.object_pose),
+                        "stable": g.admissibility.stable,
+                        "seconds": float(np.median(walls)),
+                        "all_seconds": walls,
+                    }
+                )
+    return rows
