@@ -19,6 +19,7 @@ from .gripper import (
     stroke_sweep,
     upper_supports,
 )
+from .out_of_plane import CurvedStrip, HoldingForceZ, SlipEvent, StripSection, holding_force_z
 from .polygon_fit import RectangleFit, TriangleFit, fit_rectangle, fit_triangle
 from .pullout import PulloutCurve, PulloutOutcome, pullout
 from .rod import BendLine, RodState, solve_finger
@@ -26,6 +27,11 @@ from .rollover import ContactLoad, RolloverCheck, non_rollover
 from .thesis_fit import ThesisSettings
 
 __all__ = [
+    "CurvedStrip",
+    "HoldingForceZ",
+    "SlipEvent",
+    "StripSection",
+    "holding_force_z",
     "GripPrediction",
     "GripSettings",
     "solve_grip",

@@ -152,3 +152,13 @@ EXACT_CONTACT_ENERGY_REL = 1e-7
 EXACT_CONTACT_DISCRETE_REL = 0.005
 """The 160-element discrete grip against the exact one on the default circle (second order in the
 elements; measured 0.14% in N_total at 160)."""
+
+# The fingers' out-of-plane response (analytic.out_of_plane, issue 13).
+OUT_OF_PLANE_CLOSED_REL = 1e-9
+"""A curved strip's z deflection and twist against Castigliano's closed forms (issue 13 asks 1e-4;
+the matrix exponentials are exact for constant curvature: measured 1e-13)."""
+OUT_OF_PLANE_SYMMETRY = 1e-9
+"""Maxwell: the surface compliance matrix's asymmetry relative to its largest entry."""
+OUT_OF_PLANE_ARC_NODES_REL = 0.005
+"""The object's z displacement at full slip with 2 against 3 friction nodes per arc (measured on the
+default study's Model 1 circle: 0.07%)."""

@@ -1,0 +1,141 @@
+"""The fingers' out-of-plane response (``analytic.out_of_plane``, issue 13): the curved strip against
+Castigliano's closed forms, Maxwell's reciprocity and the balance of z forces; the holding force's
+stick-slip sequence on exact grips of the default gripper."""
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+import tolerances as tol
+
+from leafgrip.analytic import Ellipse, Finger, GripperConfig, ParameterError, solve_grip
+from leafgrip.analytic.catalogue import default_gripper
+from leafgrip.analytic.out_of_plane import CurvedStrip, StripSection, holding_force_z
+
+R, EI_N, GJ = 0.03, 2.0, 0.7  # a quarter circle of radius 30 mm, any consistent stiffnesses
+QUARTER = 0.5 * math.pi * R
+
+
+@pytest.fixture(scope="module")
+def quarter():
+    """Clamped at s = 0, free at its tip, turning counter-clockwise (kappa = +1/R)."""
+    return CurvedStrip(np.linspace(0.0, QUARTER, 3), 1.0 / R, EI_N, GJ, ends=("clamped", "free"))
+
+
+def test_a_quarter_circle_deflects_as_castigliano_says(quarter):
+    """Tip force P along z: w = P R^3 (pi / 4 EI_n + (3 pi / 4 - 2) / GJ); the tip twists by the
+    cross compliance R^2 ((1 - pi / 4) / GJ - pi / (4 EI_n)) per unit force (from the strain energy
+    of T = P R (1 - cos a) and B = P R sin a, a measured from the tip)."""
+    r = quarter.response([QUARTER], [1.0], [0.0], samples=[QUARTER])
+    w = R**3 * (math.pi / (4 * EI_N) + (0.75 * math.pi - 2.0) / GJ)
+    cross = R**2 * ((1.0 - 0.25 * math.pi) / GJ - 0.25 * math.pi / EI_N)
+    assert r.w[0] == pytest.approx(w, rel=tol.OUT_OF_PLANE_CLOSED_REL)
+    assert r.surface_z[0] == pytest.approx(w, rel=tol.OUT_OF_PLANE_CLOSED_REL)
+    assert r.phi[0] == pytest.approx(cross, rel=tol.OUT_OF_PLANE_CLOSED_REL)
+
+
+def test_a_force_on_the_surface_also_twists_the_strip(quarter):
+    """A force on the surface a off the centreline adds the torque a P about the tangent: the surface
+    point moves by w + 2 a cross + a^2 R pi / 4 (1 / GJ + 1 / EI_n) per unit force."""
+    a = 1e-3
+    r = quarter.response([QUARTER], [1.0], [a], samples=[QUARTER])
+    w = R**3 * (math.pi / (4 * EI_N) + (0.75 * math.pi - 2.0) / GJ)
+    cross = R**2 * ((1.0 - 0.25 * math.pi) / GJ - 0.25 * math.pi / EI_N)
+    twist = R * 0.25 * math.pi * (1.0 / GJ + 1.0 / EI_N)
+    assert r.surface_z[0] == pytest.approx(w + 2 * a * cross + a * a * twist, rel=tol.OUT_OF_PLANE_CLOSED_REL)
+
+
+def test_a_straight_clamped_strip_bends_and_twists_apart():
+    """Straight, clamped at both ends: a central force gives P L^3 / 192 EI_n, a torque T at x gives
+    the twist T x (L - x) / (GJ L), and nothing couples them."""
+    strip = CurvedStrip(np.linspace(0.0, 1.0, 5), 0.0, EI_N, GJ)
+    r = strip.response([0.5], [1.0], [0.0], samples=[0.5])
+    assert r.w[0] == pytest.approx(1.0 / (192 * EI_N), rel=tol.OUT_OF_PLANE_CLOSED_REL)
+    assert abs(r.phi[0]) < 1e-15
+    a = 0.01
+    r = strip.response([0.3], [1.0], [a], samples=[0.3])
+    assert r.phi[0] == pytest.approx(a * 0.3 * 0.7 / GJ, rel=tol.OUT_OF_PLANE_CLOSED_REL)
+
+
+def test_the_bent_strip_is_reciprocal_and_in_balance():
+    """A finger-like strip of varying curvature and a stiff segment: its surface compliance matrix is
+    symmetric (Maxwell) and positive definite, and the clamps' shear forces carry the loads."""
+    s = np.concatenate([np.linspace(0.0, 0.4, 200), np.linspace(0.4, 1.0, 300)])
+    kappa = 3.0 * np.sin(4.0 * s) + 1.0
+    EI = np.where(np.arange(s.size) >= 200, 5.0, 1.0)
+    strip = CurvedStrip(s, kappa, 100.0 * EI, 0.8 * EI)
+    at, lever = np.array([0.2, 0.45, 0.7, 0.9]), np.array([0.002, -0.002, 0.002, 0.002])
+    C = strip.surface_compliance(at, lever)
+    assert np.max(np.abs(C - C.T)) <= tol.OUT_OF_PLANE_SYMMETRY * np.max(np.abs(C))
+    assert np.all(np.linalg.eigvalsh(0.5 * (C + C.T)) > 0)
+    f = np.array([1.0, 2.0, -0.5, 0.7])
+    r = strip.response(at, f, lever, samples=[0.0, 1.0])
+    assert r.V[0] - r.V[1] == pytest.approx(f.sum(), rel=1e-12)
+    assert np.all(np.abs(np.concatenate([r.w, r.phi, r.psi])) < 1e-15)
+
+
+@pytest.fixture(scope="module")
+def default_circle():
+    cfg = default_gripper()
+    return cfg, solve_grip(cfg, _ideal_circle(cfg), -0.005 * cfg.finger.length)
+
+
+def _ideal_circle(cfg):
+    from leafgrip.analytic.fit import fit_ellipse
+    from leafgrip.analytic.gripper import bend_lines
+
+    fit = fit_ellipse(*bend_lines(cfg), shape="circle")
+    return Ellipse(fit.center, fit.semi_axes)
+
+
+def test_the_grip_slides_when_every_contact_slides(default_circle):
+    """Pulled along z, the contacts slip one after another; the pull then is mu N_total (the planar
+    holding force, first order), each slip raises it, and the symmetric grip's fingers twist alike."""
+    cfg, g = default_circle
+    h = holding_force_z(g, 0.5)
+    assert h.force_z == pytest.approx(0.5 * g.normal_force_total, rel=1e-12)
+    assert h.planar_force_z == pytest.approx(h.force_z, rel=1e-12)
+    pulls = [e.force_z for e in h.slips]
+    assert np.all(np.diff(pulls) >= -1e-12 * h.force_z) and pulls[-1] == pytest.approx(h.force_z, rel=1e-12)
+    assert h.z_slip > 0 and h.stiffness_z > 0
+    assert h.max_twist[0] == pytest.approx(h.max_twist[1], rel=1e-6)
+    with pytest.raises(ValueError, match="read-only"):
+        h.fingers[0].phi[0] = 1.0
+    surface = np.concatenate([f.surface_z for f in h.fingers])  # every contact slides forward
+    assert np.all(surface <= h.z_slip * (1 + 1e-9)) and np.max(surface) == pytest.approx(h.z_slip, rel=1e-9)
+
+
+def test_arc_friction_nodes_converge():
+    """The Model 1 circle is held on arcs: its z displacement at full slip with 2 and 3 friction
+    nodes per arc agrees (a stuck arc acts as a clamp on the strip, so finer nodes only stiffen the
+    start of the pull)."""
+    base = default_gripper()
+    cfg = GripperConfig("clamped-pinned", base.y0, base.stroke, base.finger)
+    g = solve_grip(cfg, _ideal_circle(cfg), -0.005 * cfg.finger.length)
+    assert any(c.kind == "arc" for c in g.fingers[0].contacts)
+    z = [holding_force_z(g, 0.5, arc_nodes=n).z_slip for n in (2, 3)]
+    assert z[0] == pytest.approx(z[1], rel=tol.OUT_OF_PLANE_ARC_NODES_REL)
+
+
+def test_bad_input_is_named(default_circle):
+    cfg, g = default_circle
+    for kw, name in (
+        (dict(mu=0.0), "mu"),
+        (dict(mu=0.5, arc_nodes=0), "arc_nodes"),
+        (dict(mu=0.5, torsion="x"), "torsion"),
+    ):
+        with pytest.raises(ParameterError) as err:
+            holding_force_z(g, **kw)
+        assert err.value.parameter == name
+    with pytest.raises(ParameterError, match="exact grip"):
+        holding_force_z(SimpleNamespace(method="discrete"), 0.5)
+    with pytest.raises(ParameterError) as err:
+        StripSection.of(Finger(1.0, 1.0, thickness=0.01), 0.3)
+    assert err.value.parameter == "finger.width"
+    with pytest.raises(ParameterError) as err:
+        StripSection(0.01, 0.02)
+    assert err.value.parameter == "thickness"
+    with pytest.raises(ParameterError) as err:
+        CurvedStrip([0.0, 1.0], 0.0, 1.0, 1.0, ends=("free", "free"))
+    assert err.value.parameter == "ends"
