@@ -41,12 +41,12 @@ from .errors import ConvergenceError, ParameterError
 from .finger import Finger
 from .frozen import freeze_arrays
 
-ARC_NODES = 3
+ARC_NODES = 4
 """Friction nodes per contact arc: the arc's pressure lumped onto this many equal stretches (each
 stretch sticks or slides as a whole; the arc's end forces join its first and last)."""
 EVENTS_PER_CONTACT = 8
 """Stick-slip events allowed per contact node before ``ConvergenceError``."""
-SLIP_RATE_TOL = 1e-6
+SLIP_RATE_TOL = 1e-9
 """A sliding contact whose slip rate d(slip)/dz turns against its friction by more than this sticks."""
 SAINT_VENANT_WALL = 0.63
 """J = w t^3 / 3 (1 - 0.63 t / w): the thin rectangle's torsion constant."""

@@ -107,14 +107,13 @@ def test_the_grip_slides_when_every_contact_slides(default_circle):
 
 
 def test_arc_friction_nodes_converge():
-    """The Model 1 circle is held on arcs: its z displacement at full slip with 2 and 3 friction
-    nodes per arc agrees (a stuck arc acts as a clamp on the strip, so finer nodes only stiffen the
-    start of the pull)."""
+    """The Model 1 circle is held on arcs: its z displacement at full slip with 4 and 8 friction
+    nodes per arc agrees."""
     base = default_gripper()
     cfg = GripperConfig("clamped-pinned", base.y0, base.stroke, base.finger)
     g = solve_grip(cfg, _ideal_circle(cfg), -0.005 * cfg.finger.length)
     assert any(c.kind == "arc" for c in g.fingers[0].contacts)
-    z = [holding_force_z(g, 0.5, arc_nodes=n).z_slip for n in (2, 3)]
+    z = [holding_force_z(g, 0.5, arc_nodes=n).z_slip for n in (4, 8)]
     assert z[0] == pytest.approx(z[1], rel=tol.OUT_OF_PLANE_ARC_NODES_REL)
 
 

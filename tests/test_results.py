@@ -91,6 +91,16 @@ def _case_result() -> CaseResult:
         strip="steel",
         object={"fit_contact_length": 0.02, "vertices": [[0, 0], [1, 0], [0, 1]]},
         analytic=AnalyticSide(
+            out_of_plane={
+                "force_z": 2.06,
+                "planar_force_z": 2.06,
+                "z_slip": 5e-5,
+                "stiffness_z": 2e5,
+                "max_twist": [0.007, 0.007],
+                "slips": [{"finger": "upper", "s": 0.03, "normal_force": 2.1, "z": 1e-5, "force_z": 1.0}],
+                "torsion": "saint-venant",
+                "poisson": 0.3,
+            },
             normal_force_total=4.12,
             contact_lengths=(0.0112, 0.0112),
             drive_force=-30.05,

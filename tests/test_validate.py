@@ -92,6 +92,9 @@ def test_report_is_complete(report, capsys):
         an["normal_force_total"] if an["reference"] == "exact" else an["discrete"]["normal_force_extrapolated"]
     )
     assert "N_total: exact grip" in (out / "summary.md").read_text()
+    oop = an["out_of_plane"]  # the z pull with the fingers' out-of-plane response, first order
+    assert oop["force_z"] == pytest.approx(an["holding_force_z"], rel=1e-12) and oop["slips"]
+    assert "Out of plane (first order" in (out / "summary.md").read_text()
     folder = out / r["folder"]
     for name in ("grip.png", "contact_force.png", "pullout.png", "convergence.png", "clip.mp4", "final.png"):
         assert (folder / name).stat().st_size > 0, name

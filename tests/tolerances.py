@@ -159,6 +159,6 @@ OUT_OF_PLANE_CLOSED_REL = 1e-9
 the matrix exponentials are exact for constant curvature: measured 1e-13)."""
 OUT_OF_PLANE_SYMMETRY = 1e-9
 """Maxwell: the surface compliance matrix's asymmetry relative to its largest entry."""
-OUT_OF_PLANE_ARC_NODES_REL = 0.005
-"""The object's z displacement at full slip with 2 against 3 friction nodes per arc (measured on the
-default study's Model 1 circle: 0.07%)."""
+OUT_OF_PLANE_ARC_NODES_REL = 0.001
+"""The object's z displacement at full slip with 4 against 8 friction nodes per arc (measured on the
+default study's Model 1 circle: 0.02%)."""

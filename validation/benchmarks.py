@@ -94,3 +94,36 @@ def exact_grip_cases(repeats: int = 3, studies=("default", "model2-y0-circle")) 
                     }
                 )
     return rows
+
+
+def out_of_plane_cases(studies=("default", "model2-y0-circle")) -> list[dict]:
+    """The exact grip of every case of the shipped ``studies`` (its first preload) pulled along z
+    (``analytic.holding_force_z``, first order): F_z, the object's z displacement at full slip, the
+    fingers' largest twists, the pull at the first slip and the number of slip events. The table of
+    docs/validation.md, printed by scripts/out_of_plane_table.py."""
+    from ..analytic.grip import solve_grip
+    from ..analytic.out_of_plane import holding_force_z
+    from .run import ideal_shape
+    from .study import load_study
+
+    rows = []
+    for name in studies:
+        for case in load_study(name).cases:
+            upper, lower = bend_lines(case.config)
+            _, shape = ideal_shape(case, upper, lower)
+            preload = case.preloads[0]
+            g = solve_grip(case.config, shape, preload, case.friction, hold_pose=case.pose == "held", method="exact")
+            h = holding_force_z(g, case.friction)
+            rows.append(
+                {
+                    "case": case.name,
+                    "preload_m": preload,
+                    "force_z": h.force_z,
+                    "planar_force_z": h.planar_force_z,
+                    "z_slip_m": h.z_slip,
+                    "max_twist": h.max_twist,
+                    "first_slip_force_z": h.slips[0].force_z,
+                    "events": len(h.slips),
+                }
+            )
+    return rows

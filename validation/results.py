@@ -111,7 +111,10 @@ class AnalyticSide:
     or "discrete" where the exact grip's equilibrium is unstable (a free object it finds balanced
     but that turns away when disturbed, ``admissibility['stable']`` False: the discrete grip and
     MuJoCo follow it to another state); ``pullout``: the pull-out curve (on the discrete grip at its
-    coarsest resolution)."""
+    coarsest resolution); ``out_of_plane``: the exact grip pulled along z with the fingers'
+    out-of-plane response (``analytic.holding_force_z``, first order: force_z, planar_force_z,
+    z_slip (m), stiffness_z (N/m), max_twist (rad, per finger), slips in order (finger, s (m),
+    normal_force (N), z (m), force_z (N)), torsion, poisson; or error: why it could not be solved)."""
 
     normal_force_total: float
     contact_lengths: tuple[float, float]
@@ -124,9 +127,11 @@ class AnalyticSide:
     reference: str
     pullout: PulloutCurve
     method: str = "exact"
+    out_of_plane: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self):
         object.__setattr__(self, "admissibility", _frozen_map(self.admissibility))
+        object.__setattr__(self, "out_of_plane", _frozen_map(self.out_of_plane))
         object.__setattr__(self, "contacts", tuple(_frozen_map(c) for c in self.contacts))
 
     def to_json(self) -> dict:
@@ -142,6 +147,7 @@ class AnalyticSide:
             "admissibility": dict(self.admissibility),
             "discrete": self.discrete.to_json(),
             "pullout": self.pullout.to_dict(),
+            "out_of_plane": dict(self.out_of_plane),
         }
 
 

@@ -20,6 +20,7 @@ from ..analytic.errors import ConvergenceError, ParameterError
 from ..analytic.fit import fit_ellipse
 from ..analytic.grip import GripSettings, solve_grip
 from ..analytic.gripper import bend_lines
+from ..analytic.out_of_plane import holding_force_z
 from ..analytic.polygon_fit import fit_rectangle, fit_triangle
 from ..analytic.pullout import pullout
 from ..analytic.rollover import ContactLoad, grip_rollover, triangle_rollover
@@ -208,6 +209,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         ),
         reference=reference,
         pullout=pull_an,
+        out_of_plane=_out_of_plane(exact, case.friction),
     )
     simulation = SimulationSide(
         **_side(conv, elements_sim, (n_sim, order_sim), cl_sim),
@@ -292,6 +294,35 @@ def _side(grips, elements, normal_force, contact_lengths) -> dict:
         "contact_lengths_extrapolated": contact_lengths,
         "drive_force": tuple(g.drive_force for g in grips),
         "object_pose": tuple(tuple(g.object_pose) for g in grips),
+    }
+
+
+def _out_of_plane(exact, mu: float) -> dict:
+    """The exact grip pulled along z with the fingers' out-of-plane response, for the report."""
+    if not exact.loaded:
+        return {"error": "the object is not touched"}
+    try:
+        h = holding_force_z(exact, mu)
+    except (ConvergenceError, ParameterError) as err:
+        return {"error": f"{type(err).__name__}: {err}"}
+    return {
+        "force_z": h.force_z,
+        "planar_force_z": h.planar_force_z,
+        "z_slip": h.z_slip,
+        "stiffness_z": h.stiffness_z,
+        "max_twist": list(h.max_twist),
+        "slips": [
+            {
+                "finger": ("upper", "lower")[e.finger],
+                "s": e.s,
+                "normal_force": e.normal_force,
+                "z": e.z,
+                "force_z": e.force_z,
+            }
+            for e in h.slips
+        ],
+        "torsion": h.section.torsion,
+        "poisson": h.section.poisson,
     }
 
 

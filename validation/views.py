@@ -83,6 +83,24 @@ def exact_contacts_text(a) -> str:
     return "; ".join(parts)
 
 
+def out_of_plane_line(a) -> str:
+    """The exact grip pulled along z: where and in which order its contacts slide, how far the
+    object moves and how much the fingers twist (first order)."""
+    o = a.out_of_plane
+    if not o:
+        return "Out of plane: not computed."
+    if "error" in o:
+        return f"Out of plane: not solved ({o['error']})."
+    first = o["slips"][0]
+    return (
+        f"Out of plane (first order, {o['torsion']} torsion): the contacts slide one after another, the first "
+        f"({first['finger']}, {1e3 * first['s']:.2f} mm) at {first['force_z']:.4g} N, the last at "
+        f"F_z = {o['force_z']:.4g} N (= mu N) with the object {1e6 * o['z_slip']:.1f} um along z; the "
+        f"fingers twist up to {1e3 * o['max_twist'][0]:.1f} / {1e3 * o['max_twist'][1]:.1f} mrad; initial "
+        f"stiffness {o['stiffness_z']:.3g} N/m."
+    )
+
+
 def reference_lines(r: CaseResult) -> list[str]:
     """Why the metrics compare with the discrete grip, where they do."""
     a = r.analytic
@@ -160,6 +178,7 @@ def markdown(report: StudyReport) -> str:
             f"{', '.join(f'{v:.4g}' for v in s.normal_force_total)} N at {list(s.elements)} elements.",
             *reference_lines(r),
             fz_line(r.metrics["holding_force_z"], s.elements[-1]),
+            out_of_plane_line(a),
             f"Pull-out: {r.metrics['pullout_force_x'].note}.",
             *[f"{line}." for line in held_lines(r)],
             "Strength: "
