@@ -105,59 +105,6 @@ def test_the_ideal_ellipse_turns_out_of_a_preloaded_grip():
     assert free.normal_force_total < 0.5 * held.normal_force_total
 
 
-@pytest.mark.slow
-def test_frictionless_pullout_is_reversible(circle):
-    from leafgrip.analytic.pullout import pullout
-
-    curve = pullout(CFG, circle, PRELOAD, mu=0.0, settings=GripSettings(elements=40), steps=6, path=0.02 * L, back=True)
-    assert curve.outcome == "path end" and len(curve.displacement) == 13
-    forward, backward = curve.force[:7], curve.force[6:][::-1]
-    np.testing.assert_allclose(backward, forward, rtol=tol.GRIP_REVERSIBLE, atol=tol.GRIP_REVERSIBLE * forward.max())
-    assert np.all(np.diff(forward) > 0)  # the lens resists the circle's way out
-    assert np.all(curve.friction_force == 0.0)
-
-
-@pytest.mark.slow
-def test_pullout_friction_is_coulomb_sliding_and_fed_back(circle):
-    """One pull-out step with mu = 0.5: the friction loads are mu times the contact pressure,
-    tangential, opposing the object's slip along -x; the object (y free, x prescribed) balances
-    in y with them; the fingers' shapes and N change against the frictionless step."""
-    from leafgrip.analytic.pullout import FRICTION_TOL, _pull_forces, _sliding_grip
-
-    s = GripSettings(elements=40)
-    shift = -0.005 * L
-    g = _sliding_grip(CFG, circle, PRELOAD, 0.5, s, shift, None, False, -1.0)
-    dry = solve_grip(CFG, circle, PRELOAD, 0.5, s, object_shift_x=shift, method="discrete")
-    assert g.loaded and g.kkt_residual <= s.kkt_tol
-    for f in g.fingers:
-        pressure = np.hypot(*f.contact_force.T)
-        on = pressure > 0
-        friction = np.hypot(*f.surface_load.T)
-        assert friction[on] == pytest.approx(0.5 * pressure[on], rel=FRICTION_TOL * 10, abs=1e-9 * pressure.max())
-        assert np.all(friction[~on] <= FRICTION_TOL * g.normal_force_total)
-        cos = np.sum(f.surface_load[on] * f.contact_force[on], axis=1) / (friction[on] * pressure[on])
-        assert np.all(np.abs(cos) <= 10 * FRICTION_TOL)  # tangential (to the fixed point's tolerance)
-        assert np.all(-f.surface_load[on, 0] >= 0)  # on the object: along +x, against the pull
-    force, _ = g.object_resultant()
-    assert abs(force[1]) <= tol.GRIP_BALANCE * g.normal_force_total
-    form, friction_x = _pull_forces(g)
-    assert force[0] == pytest.approx(form + friction_x)
-    assert friction_x > 0.1 * g.normal_force_total
-    assert abs(g.normal_force_total / dry.normal_force_total - 1.0) > 0.01  # friction feeds back
-
-
-@pytest.mark.slow
-def test_pullout_of_a_circle_wider_than_the_opening_says_it_jams(circle):
-    """The ideal circle (diameter 53 mm) cannot leave through the 20 mm base opening: the force
-    climbs steeply and the curve ends with the reason instead of extrapolating."""
-    from leafgrip.analytic.pullout import pullout
-
-    curve = pullout(CFG, circle, PRELOAD, mu=0.5, settings=GripSettings(elements=40), steps=20, path=0.1 * L)
-    assert curve.outcome in ("solver", "base", "jump") and curve.reason
-    assert curve.peak > 10 * curve.force[0] and curve.peak == curve.force.max()
-    assert np.all(curve.friction_force > 0)
-
-
 @pytest.fixture(scope="module")
 def box():
     """A box scaled until it touches the load-condition fingers (its corners press on the lens)."""

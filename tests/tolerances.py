@@ -162,3 +162,9 @@ OUT_OF_PLANE_SYMMETRY = 1e-9
 OUT_OF_PLANE_ARC_NODES_REL = 0.001
 """The object's z displacement at full slip with 4 against 8 friction nodes per arc (measured on the
 default study's Model 1 circle: 0.02%)."""
+SIM_OUT_OF_PLANE_HALVING = 3.0
+"""MuJoCo's curved strip (R = 30 mm quarter circle, tip z force): its compliance error must shrink
+by at least this per halving of the spacing from 40 to 160 elements (measured 3.3 and 3.8: towards
+second order)."""
+SIM_OUT_OF_PLANE_FINE = 0.025
+"""Its error at 160 elements (0.29 mm spacing) against the analytic strip (measured 1.7%)."""
