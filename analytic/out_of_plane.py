@@ -285,10 +285,10 @@ def _finger_strip(finger: Finger, fg, section: StripSection) -> CurvedStrip:
     edges = [e * finger.length for r in finger.reinforcements for e in (r.start, r.end) if 0.0 < e < 1.0]
     s_all = np.sort(np.concatenate([s, edges, edges]))
     EI = finger.stiffness_at(s_all)
-    for e in edges:  # the edge's two samples: the left piece's stiffness, then the right's
-        i = int(np.searchsorted(s_all, e))
-        EI[i] = finger.stiffness_at(e - 1e-12 * finger.length)
-        EI[i + 1] = finger.stiffness_at(e + 1e-12 * finger.length)
+    for e in edges:  # the samples at the edge: the first has the left piece's stiffness, the rest the right's
+        at = np.flatnonzero(s_all == e)
+        EI[at] = finger.stiffness_at(e + 1e-12 * finger.length)
+        EI[at[0]] = finger.stiffness_at(e - 1e-12 * finger.length)
     kappa = np.interp(s_all, s, M) / EI
     return CurvedStrip(s_all, kappa, EI * section.lateral_ratio, EI * section.torsion_ratio)
 

@@ -138,3 +138,22 @@ def test_bad_input_is_named(default_circle):
     with pytest.raises(ParameterError) as err:
         CurvedStrip([0.0, 1.0], 0.0, 1.0, 1.0, ends=("free", "free"))
     assert err.value.parameter == "ends"
+
+
+def test_a_reinforced_finger_keeps_its_stiffness_jump_at_the_edges():
+    """A finger's segment edge is two samples: the plain stiffness up to it, the reinforced one after
+    (the curvature M / EI jumps there, M does not)."""
+    from leafgrip.analytic import Reinforcement
+    from leafgrip.analytic.out_of_plane import _finger_strip
+
+    finger = Finger(1.0, 1.0, (Reinforcement(0.25, 0.5, 10.0),), thickness=0.003, width=0.03)
+    s = np.linspace(0.0, 1.0, 101)
+    strip = _finger_strip(finger, SimpleNamespace(s=s, M=np.ones_like(s)), StripSection.of(finger))
+    for edge, (left, right) in ((0.25, (1.0, 10.0)), (0.5, (10.0, 1.0))):  # edges on samples too
+        at = np.flatnonzero(np.isclose(strip.s, edge, rtol=0, atol=1e-12))
+        assert len(at) >= 2
+        assert strip.kappa[at[0]] == pytest.approx(1.0 / left) and strip.kappa[at[-1]] == pytest.approx(1.0 / right)
+        assert strip.EI_n[at[0]] == pytest.approx(left * 100.0) and strip.EI_n[at[-1]] == pytest.approx(right * 100.0)
+        assert strip.kappa[at[0] - 1] == pytest.approx(1.0 / left) and strip.kappa[at[-1] + 1] == pytest.approx(
+            1.0 / right
+        )
