@@ -78,8 +78,10 @@ def test_thesis_range_always_solves(cfg):
     check_solution(cfg, upper, lower)
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@pytest.mark.slow  # hypothesis draws hundreds of hard grippers: 4.5 min here
+# 60 hard grippers per run (150 took 4.4-8 min here, the slow tier's longest test, and kept .ci/run
+# over its 30 minutes); CI keeps no hypothesis database, so every run draws others.
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@pytest.mark.slow
 @given(
     grippers(
         y0_max=0.3, phi0_range=(-0.5, 1.0), stroke_range=(1e-3, 0.6), slack=1e-4, segments=fingers(factors=(0.1, 1e6))
