@@ -196,8 +196,8 @@ class CurvedStrip:
         samples = self.s if samples is None else np.asarray(samples, dtype=float)
         Ys = self.fundamental(samples)
         w, phi, psi, V, T, B = self._state(Ys, samples, at, G, force)
-        surf = self.surface_compliance(at, lever) @ force
-        return StripResponse(samples.copy(), w, phi, psi, V, T, B, surf)
+        w_at, phi_at, *_ = self._state(self.fundamental(at), at, at, G, force)
+        return StripResponse(samples.copy(), w, phi, psi, V, T, B, w_at + lever * phi_at)
 
     def _greens(self, at, lever):
         """Per load: the jump it causes, carried back to s = 0 (6, K): Y(at)^-1 J."""
