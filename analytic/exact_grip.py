@@ -49,7 +49,7 @@ import numpy as np
 
 from .chebyshev import antiderivative_matrix, lobatto
 from .contact import ContactMeasure, Ellipse, HasContact, Polygon, Surface, measure_contact, signed_area
-from .errors import ConvergenceError
+from .errors import ConvergenceError, ParameterError
 from .frozen import freeze_arrays
 from .gripper import GripperConfig, bend_lines
 from .rod import BendLine
@@ -108,6 +108,10 @@ DESCENTS = 4
 DESCENT_STEPS = 30
 """Anchor steps before the search for a stable state gives up (the unstable equilibrium is then
 returned, with ``admissibility.stable`` False)."""
+NATURAL_DEGREE = 96
+"""Degree of the Chebyshev series that carries a natural moment along a finger."""
+NATURAL_STEPS = 2
+"""Continuation steps from one natural moment of the fingers to the next (``NaturalMomentGrips``)."""
 SLIDE_HALVINGS = 6
 """Times a pull-out step of the exact grip is cut in half where its contact sets fail."""
 SIDE_SEED_ANGLE = math.radians(20.0)
@@ -132,7 +136,7 @@ def _wrap(a):
     return np.arctan2(np.sin(a), np.cos(a))
 
 
-def _integrate(X, Q, EI, length, record=0):
+def _integrate(X, Q, EI, length, record=0, start=None, natural=None):
     """The free rod from states X (5, B) (x, y, theta, M, strain energy) over arc lengths ``length``
     (B,) with the force Q (2, B) and stiffness EI, spectrally: the piece is cut into m equal parts
     over each of which the rod turns by at most about SPECTRAL_REACH (from its end moment and force)
@@ -140,7 +144,9 @@ def _integrate(X, Q, EI, length, record=0):
     theta = theta_0 + (l / EI) (M_0 tau + l int int (Qx sin theta - Qy cos theta)) by Newton; x, y, M
     and the energy follow by spectral integration. record: also the states at that many + 1 equal
     steps (record + 1, 5, B). A column whose iteration does not converge (a wild Newton iterate of
-    the grip) comes back NaN, so that the grip's line search backs off."""
+    the grip) comes back NaN, so that the grip's line search backs off. natural: a natural moment
+    m0(s) (a callable; ``start`` (B,): the pieces' first arc lengths): theta' = (M + m0(s)) / EI,
+    M' as before (its integral, exact, joins theta as a known term)."""
     B = X.shape[1]
     length = np.broadcast_to(np.asarray(length, dtype=float), (B,))
     n = SPECTRAL_NODES
@@ -157,9 +163,12 @@ def _integrate(X, Q, EI, length, record=0):
     qx, qy = Q[0][:, None], Q[1][:, None]
     lin, quad = (part / EI)[:, None], (part * part / EI)[:, None]
     state, nodes, ok = X.copy(), [], np.ones(B, dtype=bool)
-    for _ in range(m):
+    for j in range(m):
         th0, M0 = state[2][:, None], state[3][:, None]
         a = lin * M0 * tau
+        if natural is not None:  # its integral exactly (a spline's antiderivative), not by the nodes
+            s0 = start + part * j
+            a = a + (natural.integral(s0[:, None] + part[:, None] * tau[None, :]) - natural.integral(s0)[:, None]) / EI
         sn0, cs0 = np.sin(th0), np.cos(th0)  # the Taylor series to tau^3 as the first iterate
         th = (
             th0 + a + quad * ((qx * sn0 - qy * cs0) * (0.5 * tau * tau) + (qx * cs0 + qy * sn0) * a * (tau * tau / 6.0))
@@ -202,6 +211,79 @@ def _spectral_tools(n: int):
     x, _, _, V_inv = lobatto(n)
     S = 0.5 * np.asarray(antiderivative_matrix(n))
     return 0.5 * (x + 1.0), S, S @ S, np.asarray(V_inv)
+
+
+@dataclass(frozen=True)
+class NaturalMoment:
+    """A moment m0(s) that a finger's section carries on top of its bending: M = EI theta' - m0, so
+    a free stretch curves by the natural curvature m0 / EI more than its moment alone would bend
+    it (the out-of-plane moment rotated into the weak axis by the strip's twist, m0 = -B phi
+    (1 - EI / EI_n): ``holding_force_z``). Samples ``s`` (length, increasing, covering 0 to the
+    finger's length) and ``moment`` (force * length, sign of M), interpolated by a cubic spline
+    through at least 4 samples (C2, so that the grip's spectral integration keeps its accuracy)."""
+
+    s: np.ndarray
+    moment: np.ndarray
+
+    def __post_init__(self):
+        s, m = np.asarray(self.s, dtype=float), np.asarray(self.moment, dtype=float)
+        if s.ndim != 1 or s.size < 4 or not np.all(np.isfinite(s)) or np.any(np.diff(s) <= 0):
+            raise ParameterError("natural_moment.s", "samples", "a finite, increasing array of >= 4 arc lengths")
+        if m.shape != s.shape or not np.all(np.isfinite(m)):
+            raise ParameterError("natural_moment.moment", "samples", f"{s.size} finite moments (one per s)")
+        object.__setattr__(self, "s", s)
+        object.__setattr__(self, "moment", m)
+        freeze_arrays(self)
+
+    def at(self, s) -> np.ndarray:
+        """m0 at arc lengths s (the same cubic spline the grip uses)."""
+        from scipy.interpolate import make_interp_spline
+
+        return make_interp_spline(self.s, self.moment, k=3)(np.asarray(s, dtype=float))
+
+
+class _NaturalMoment:
+    """A ``NaturalMoment`` in the grip's units (s / L, m0 L / EI) as a Chebyshev series of degree
+    NATURAL_DEGREE over the finger (interpolating its spline): smooth, so that the fingers'
+    spectral integration and the Newton iteration keep their round-off floor (a spline's knots
+    left a residual floor of 5e-8); its value, slope d/ds and antiderivative."""
+
+    def __init__(self, field: NaturalMoment, L: float, EI: float, length: float):
+        tol = 1e-9 * length
+        if field.s[0] > tol or field.s[-1] < length - tol:
+            raise ParameterError(
+                "natural_moment.s", f"[{field.s[0]:g}, {field.s[-1]:g}]", f"samples covering [0, {length:g}]"
+            )
+        self.spline = np.polynomial.Chebyshev.interpolate(
+            lambda x: field.at(x * L) * L / EI, NATURAL_DEGREE, domain=[0.0, length / L]
+        )
+        self.derivative = self.spline.deriv()
+        self.antiderivative = self.spline.integ()
+
+    def __call__(self, s):
+        return self.spline(s)
+
+    def slope(self, s):
+        return self.derivative(s)
+
+    def integral(self, s):
+        return self.antiderivative(s)
+
+
+class _Blend:
+    """(1 - lam) old + lam new of two natural curvatures (either None: zero)."""
+
+    def __init__(self, old, new, lam: float):
+        self.parts = [(w, f) for w, f in ((1.0 - lam, old), (lam, new)) if f is not None and w != 0.0]
+
+    def __call__(self, s):
+        return sum((w * f(s) for w, f in self.parts), np.zeros_like(np.asarray(s, dtype=float)))
+
+    def slope(self, s):
+        return sum((w * f.slope(s) for w, f in self.parts), np.zeros_like(np.asarray(s, dtype=float)))
+
+    def integral(self, s):
+        return sum((w * f.integral(s) for w, f in self.parts), np.zeros_like(np.asarray(s, dtype=float)))
 
 
 # ----------------------------------------------------------------------------- the object
@@ -360,6 +442,24 @@ class _FingerModel:
         q = bend.Q / (EI / L**2)
         first = float(st.theta[0]) if self.base_angle is None else float(st.M[0]) / (EI / L)
         self.base_guess = [first, float(q[0]), float(q[1])]
+        self.natural = None
+        """The natural moment (``_NaturalMoment``, nondimensional) or None: M = EI theta' - m0."""
+
+    def m0(self, s):
+        """m0 at arc lengths s (zero without a natural moment)."""
+        return np.zeros_like(np.asarray(s, dtype=float)) if self.natural is None else self.natural(s)
+
+    def dm0(self, s):
+        """d m0 / ds at arc lengths s."""
+        return np.zeros_like(np.asarray(s, dtype=float)) if self.natural is None else self.natural.slope(s)
+
+    def stiffness_at(self, s):
+        """EI at arc lengths s (array; an edge takes the right piece's)."""
+        s = np.asarray(s, dtype=float)
+        out = np.full(s.shape, self.pieces[-1][2])
+        for a, b, z in reversed(self.pieces):
+            out = np.where((s >= a) & (s < b), z, out)
+        return out
 
     def stiffness(self, s: float) -> float:
         for a, b, z in self.pieces:
@@ -381,7 +481,7 @@ class _FingerModel:
             if longest <= 0.0:
                 continue
             n = max(2, math.ceil(longest * GAP_SAMPLES_PER_L)) if record else 0
-            X, rec = _integrate(X, Q, z, seg, n)
+            X, rec = _integrate(X, Q, z, seg, n, lo, self.natural)
             if record:
                 recs.append((lo[0] + np.arange(n + 1) * seg[0] / n, rec[:, :, 0].T))
         return X, recs
@@ -473,15 +573,16 @@ class _System:
                                 s=float(s[0]),
                                 sigma=float(v[1][0]),
                                 force=float(F[0]),
-                                curvature_margin=float(side * M[0] / EI + kc[0]),
+                                curvature_margin=float(side * (M[0] + fm.m0(s[:1])[0]) / EI + kc[0]),
                                 feature=it.feature,
                                 friction=rub[:, 0],
                             )
                         )
                 else:
-                    res.append(M + EI * side * kc)
+                    m0a = fm.m0(s)
+                    res.append(M + EI * side * kc + m0a)
                     T_a = Q[0] * np.cos(th) + Q[1] * np.sin(th)
-                    V_a = -EI * dkc / speed
+                    V_a = -EI * dkc / speed + fm.dm0(s)
                     F_a = side * (Q[0] * nl[0] + Q[1] * nl[1] - V_a)
                     ccw, k2 = self.outline.length(it.feature, v[1], v[2], h)
                     ell = -side * ccw
@@ -494,12 +595,19 @@ class _System:
                     else:
                         T_b = T_a - 0.5 * EI * (kb * kb - kc * kc)
                     V_b = -EI * dkb / speed_b
+                    energy = 0.5 * EI * np.abs(k2)
+                    M_b = -EI * side * kb
+                    if fm.natural is not None:  # M = EI theta' - m0 along the arc: V, T and the energy
+                        m0b = fm.m0(s + ell)
+                        turn, energy = _arc_natural(self.outline, it.feature, v[1], v[2], h, fm, s)
+                        T_b = T_b - side * (kb * m0b - kc * m0a - turn)
+                        V_b = V_b + fm.dm0(s + ell)
+                        M_b = M_b - m0b
                     t_b = np.stack([np.cos(th_b), np.sin(th_b)])
                     nl_b = np.stack([-np.sin(th_b), np.cos(th_b)])
                     F_b = v[3]
                     Q = T_b * t_b + V_b * nl_b - F_b * n_b
-                    energy = 0.5 * EI * np.abs(k2)
-                    X = np.stack([cb[0], cb[1], th_b, -EI * side * kb, X[4] + energy])
+                    X = np.stack([cb[0], cb[1], th_b, M_b, X[4] + energy])
                     if record:
                         contacts.append(
                             self._arc_record(it, fm, EI, float(s[0]), float(ell[0]), v[:, 0], pose[:, 0], float(T_a[0]))
@@ -534,7 +642,8 @@ class _System:
         c, tau, kc, dkc, speed, n = self.outline.curve(it.feature, sig, poses, h)
         ccw, _ = self.outline.length(it.feature, np.full(m, v[1]), sig, h)
         s = s_a - side * ccw
-        V = -EI * dkc / speed
+        m0 = fm.m0(s)
+        V = -EI * dkc / speed + fm.dm0(s)
         friction, load = np.zeros(2), None
         if self.mu and self.slip:
             Tn, _, fr, ld = _arc_tension(
@@ -555,6 +664,11 @@ class _System:
             friction, load = fr[:, 0], float(ld[0])
         else:
             T = T_a - 0.5 * EI * (kc * kc - kc[0] * kc[0])
+        if fm.natural is not None:
+            turn = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(sig) * (m0[1:] * dkc[1:] + m0[:-1] * dkc[:-1]))])
+            T = T - side * (kc * m0 - kc[0] * m0[0] - turn)
+            f = T * kc * speed
+            load = float(-side * (np.sum(0.5 * np.diff(sig) * (f[1:] + f[:-1])) + V[-1] - V[0]))
         return dict(
             kind="arc",
             s=s_a,
@@ -564,6 +678,7 @@ class _System:
             samples=(s, c, tau, kc, V, speed, sig),
             EI=EI,
             T=T,
+            M=-(EI * side * kc + m0),
             friction=friction,
             load=load,
         )
@@ -758,6 +873,10 @@ class ExactGrip(HasContact):
     admissibility: Admissibility
     held_shape: Ellipse | Polygon | None = field(default=None, repr=False)
     method: str = "exact"
+    hold: tuple[bool, bool] = (False, False)
+    """(hold_pose, hold_angle) as solved."""
+    natural_moment: tuple | None = field(default=None, repr=False)
+    """The fingers' ``NaturalMoment`` pair (None each, or None: the planar rod) as solved."""
 
     @property
     def strain_energy(self) -> float:
@@ -815,6 +934,9 @@ class _Grip:
 
     def __init__(self, config, shape, preload, hold_pose, hold_angle, hold_x=False):
         self.config, self.shape, self.preload = config, shape, preload
+        self.hold = (bool(hold_pose), bool(hold_angle))
+        self.natural_moment = None
+        """The caller's ``NaturalMoment`` pair behind ``natural`` (None: none)."""
         L, EI = config.finger.length, config.finger.EI
         self.L, self.EI = L, EI
         self.stroke = config.stroke + preload
@@ -825,6 +947,8 @@ class _Grip:
         if hold_x and 0 in free:
             free.remove(0)
         self.free_pose = free
+        self.natural = (None, None)
+        """The fingers' natural moments (``_NaturalMoment`` or None each)."""
         self.tried = 0
         self.spring = 0.0
         self.pose_stiffness = np.zeros(0)
@@ -842,6 +966,8 @@ class _Grip:
             t = np.array([math.cos(bend.theta[i]), math.sin(bend.theta[i])])
             side = 1.0 if _cross(t, center - np.array([bend.x[i], bend.y[i]]) / L) < 0 else -1.0
             fingers.append(_FingerModel(bend, L, EI, side))
+        for fm, m0 in zip(fingers, self.natural):
+            fm.natural = m0
         self.system = _System(fingers, self.outline, list(self.free_pose), np.zeros(3))
         self.system.spring = self.spring
         self.system.anchor = np.zeros(len(self.free_pose))
@@ -898,6 +1024,10 @@ class _Grip:
     def slide_to(self, state: list, x: float, mu: float, motion: float) -> tuple[_Solved, list]:
         """The grip with the object's x at ``x`` (an offset from its placed pose, in L) while it
         slides along ``motion`` (-1: -x) against Coulomb friction ``mu``, from ``state``."""
+        if any(m0 is not None for m0 in self.natural):
+            raise ParameterError(
+                "natural_moment", "set", "none while the object slides (friction with it is not modelled)"
+            )
         self.system.pose0[0] = x
         self.system.mu, self.system.slip = mu, motion
         solved, items, bases, offsets = self._active_set(*state)
@@ -998,6 +1128,37 @@ class _Grip:
         if self.free_pose and np.max(self.pose_stiffness) > 0.0:  # no stable state: the first equilibrium
             solved, items, self.pose_stiffness = first
         self.items = items
+        return solved
+
+    def bend_naturally(self, solved: _Solved, fields) -> _Solved:
+        """After ``solve``: the same grip with the fingers' natural curvatures ``fields`` (two
+        ``_NaturalMoment`` or None), continued from the present ones in NATURAL_STEPS equal steps
+        (halved where a step's contact sets fail), on the present branch (no new stable-state search)."""
+        bases, offsets = self.unpack(self.items, solved.u)
+        state = (self.items, bases, np.asarray(offsets))
+        old = self.natural
+        lams, done, depth = list(np.linspace(0.0, 1.0, NATURAL_STEPS + 1)[1:]), 0.0, 0
+        while lams:
+            lam = lams[0]
+            for fm, a, b in zip(self.system.fingers, old, fields):
+                fm.natural = None if a is None and b is None else _Blend(a, b, lam)
+            try:
+                solved, *rest = self._active_set(*state)
+            except ConvergenceError as err:
+                if depth >= CONTINUATION_HALVINGS:
+                    raise ConvergenceError(
+                        f"bending by the natural curvature ({lam:.3g} of it): {err.message}", err.residual
+                    ) from None
+                depth += 1
+                lams.insert(0, 0.5 * (done + lam))
+                continue
+            state, done = tuple(rest), lam
+            lams.pop(0)
+        self.natural = tuple(fields)
+        for fm, m0 in zip(self.system.fingers, self.natural):
+            fm.natural = m0
+        self.items = state[0]
+        self.pose_stiffness, _ = self._pose_modes(self.items, solved.u)
         return solved
 
     def _pose_modes(self, items, u) -> tuple[np.ndarray, np.ndarray]:
@@ -1342,6 +1503,25 @@ def _arc_tension(outline, feature, sig_a, sig_b, pose, h, EI, side, T_a, mu_slip
     return T, p, friction, load
 
 
+def _arc_natural(outline, feature, sig_a, sig_b, h, fm, s_a):
+    """An arc's terms from finger fm's natural moment m0(s) (nondimensional, B columns): the
+    integral of m0 dk/dsigma over sigma (the tension T' = theta' V picks up theta' m0'; by parts,
+    the end terms are the caller's) and the strain energy, the integral over s of M^2 / (2 EI) with
+    M = -(EI side k + m0), both by Gauss-Legendre in sigma, s(sigma) = s_a - side * (length from sigma_a)."""
+    side = fm.side
+    mid, half = 0.5 * (sig_a + sig_b), 0.5 * (sig_b - sig_a)
+    sig = mid[None, :] + half[None, :] * _GL_X[:, None]  # (n, B)
+    zero = np.zeros((3, sig.size))
+    _, _, k, dk, speed, _ = outline.curve(feature, sig.ravel(), zero, h)
+    ccw, _ = outline.length(feature, np.repeat(sig_a[None, :], QUADRATURE_NODES, axis=0).ravel(), sig.ravel(), h)
+    s = np.repeat(s_a[None, :], QUADRATURE_NODES, axis=0).ravel() - side * ccw
+    m0, EI = fm.m0(s), fm.stiffness_at(s)
+    k, dk, speed, m0, EI = (a.reshape(sig.shape) for a in (k, dk, speed, m0, EI))
+    turn = half * (_GL_W @ (m0 * dk))
+    energy = -0.5 * side * half * (_GL_W @ ((EI * k + side * m0) ** 2 / EI * speed))
+    return turn, energy
+
+
 def _arc_pressure(c) -> np.ndarray:
     """p(s) on an arc's samples (nondimensional): T k + (dV/dsigma) / speed."""
     s, _, _, kc, V, speed, sig = c["samples"]
@@ -1375,7 +1555,7 @@ def _finger_result(grip: _Grip, k: int, rec, pose) -> tuple[ExactFinger, float, 
             s, cpt, tau, kc, V, speed, sig = c["samples"]
             theta = tau + (math.pi if fm.side > 0 else 0.0)
             theta = theta - 2 * math.pi * np.round((theta[0] - _theta_near(parts, c["s"])) / (2 * math.pi))
-            parts.append((s, np.stack([cpt[0], cpt[1], theta, -c["EI"] * fm.side * kc])))
+            parts.append((s, np.stack([cpt[0], cpt[1], theta, c["M"]])))
             p = _arc_pressure(c)
             min_p = min(min_p, float(p.min()))
             spread = c["load"] if c["load"] is not None else _arc_load(c, outline, fm.side, fm.h)
@@ -1450,6 +1630,7 @@ def solve_exact_grip(
     mu: float = 0.5,
     hold_pose: bool = False,
     hold_angle: bool = False,
+    natural_moment=None,
 ) -> ExactGrip:
     """The exact grip of ``shape`` (an ``Ellipse``, a circle being one with equal semi-axes, or a
     convex ``Polygon``) at its placed pose by ``config`` driven to ``config.stroke + preload``
@@ -1457,12 +1638,56 @@ def solve_exact_grip(
     in-plane grip is frictionless). hold_pose: the object held at its placed pose (the holder's
     force reported); hold_angle: its rotation prevented. See the module's docstring; raises
     ParameterError for bad input and ConvergenceError (naming the last contact set and the violated
-    condition) when no admissible contact set is found."""
+    condition) when no admissible contact set is found. natural_moment: a pair of ``NaturalMoment``
+    (or None each) for the fingers, reached by continuation from the planar grip (the in-plane grip
+    stays frictionless)."""
     from .grip import check_grip_input
 
     preload, mu, _ = check_grip_input(config, shape, preload, mu)
-    grip = _Grip(config, shape, preload, bool(hold_pose), bool(hold_angle))
-    return _result(grip, grip.solve(), mu)
+    if natural_moment is not None:
+        _natural_fields(config, natural_moment)
+    grips = NaturalMomentGrips(config, shape, preload, mu, hold_pose, hold_angle)
+    return grips.planar if natural_moment is None else grips.solve(natural_moment)
+
+
+def _natural_fields(config: GripperConfig, fields):
+    """The checked pair of ``NaturalMoment`` (or None) and their nondimensional forms."""
+    fields = tuple(fields) if isinstance(fields, (tuple, list)) else fields
+    if (
+        not isinstance(fields, tuple)
+        or len(fields) != 2
+        or any(f is not None and not isinstance(f, NaturalMoment) for f in fields)
+    ):
+        raise ParameterError("natural_moment", type(fields).__name__, "a pair of NaturalMoment or None")
+    L, EI = config.finger.length, config.finger.EI
+    lower = config.lower.finger if config.lower is not None else config.finger
+    scaled = tuple(
+        None if f is None else _NaturalMoment(f, L, EI, finger.length)
+        for f, finger in zip(fields, (config.finger, lower))
+    )
+    return fields, scaled
+
+
+class NaturalMomentGrips:
+    """The exact grip of one object (arguments as ``solve_exact_grip``) under a sequence of natural
+    moments of its fingers, each solved by continuation from the last on the same branch (the fixed
+    point of ``holding_force_z``'s feedback): ``planar`` the grip without, ``solve(fields)`` the
+    grip with ``fields`` (a pair of ``NaturalMoment`` or None, upper and lower finger)."""
+
+    def __init__(self, config, shape, preload, mu=0.5, hold_pose=False, hold_angle=False):
+        from .grip import check_grip_input
+
+        preload, self.mu, _ = check_grip_input(config, shape, preload, mu)
+        self._grip = _Grip(config, shape, preload, bool(hold_pose), bool(hold_angle))
+        self._solved = self._grip.solve()
+        self.planar = _result(self._grip, self._solved, self.mu)
+
+    def solve(self, fields) -> ExactGrip:
+        grip = self._grip
+        fields, scaled = _natural_fields(grip.config, fields)
+        self._solved = grip.bend_naturally(self._solved, scaled)
+        grip.natural_moment = None if all(f is None for f in fields) else fields
+        return _result(grip, self._solved, self.mu)
 
 
 def exact_slides(config, shape, preload, mu, shifts, motions, hold_pose=False):
@@ -1571,6 +1796,8 @@ def _result(grip: _Grip, solved: _Solved, mu: float) -> ExactGrip:
             pose_stiffness=tuple(float(v) * EI / L**3 for v in grip.pose_stiffness),
         ),
         held_shape=held,
+        hold=grip.hold,
+        natural_moment=grip.natural_moment,
     )
 
 

@@ -25,14 +25,28 @@ or free (V = T = B = 0).
 On top of it ``holding_force_z`` loads a grip's contacts by the object's z displacement Z: a stuck
 contact's surface follows the object, a sliding one carries mu times its normal force; contacts
 slip one after another as Z grows until all slide, where F_z = mu N_total (the planar holding force,
-the first-order term). The second-order feedback into the in-plane grip (the out-of-plane moment
-rotated by the twist into the weak axis, the twisted strip's edge contact) is not included here.
+the first-order term).
+
+The feedback into the in-plane grip (second order in the pull): a section twisted by phi carries
+the out-of-plane moment B partly about its weak axis. Resolving the moment m = M z + B n + T t on
+the twisted section's axes (d_z = z - phi n, d_n = n + phi z) and its curvature back onto z:
+
+    EI theta' = M - B phi (1 - EI / EI_n) + O(phi^2),
+
+so the bent finger behaves as a planar rod with the natural moment m0 = -B phi (1 - EI / EI_n)
+(``exact_grip.NaturalMoment``: M = EI theta' - m0). At full slip every contact carries mu N_i, the
+out-of-plane state follows from those loads alone, m0 from it, the in-plane grip from m0 and N_i
+from the grip: ``holding_force_z`` iterates this to a fixed point (each grip continued from the
+last). F_z = mu N at that fixed point. Left out, as smaller (measured in docs/limits.md): the
+shortening of the in-plane projection by w'^2 / 2, the twist rate times the tangent's tilt, and
+the edge contact of a twisted strip on an object that meets its whole width (the object here
+meets the strip on its mid-width line, as the simulated cylinder does).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import expm
@@ -54,6 +68,12 @@ TORSION_MODELS = ("saint-venant", "wide-strip")
 """saint-venant: GJ of the straight strip (what MuJoCo's rod uses); wide-strip: GJ / (1 - nu), a
 bent wide strip whose anticlastic curvature is suppressed (w^2 kappa / t >> 1)."""
 ENDS = ("clamped", "free")
+FEEDBACK_TOL = 1e-7
+"""The fixed point of the second-order feedback: relative change of N_total between iterations."""
+FEEDBACK_MAX = 30
+"""Fixed-point iterations before ``ConvergenceError``."""
+NATURAL_SAMPLES = 401
+"""Samples of each finger's natural moment m0 (uniform in s, a cubic spline through them)."""
 
 
 @dataclass(frozen=True)
@@ -258,11 +278,15 @@ class SlipEvent:
 @dataclass(frozen=True)
 class HoldingForceZ:
     """The out-of-plane holding force of a grip (caller's units). ``force_z``: the pull at which the
-    last contact slides (first order: mu N_total, reported as ``planar_force_z`` beside it);
-    ``slips``: the contacts in the order they start to slide, with the pull then; ``z_slip``: the
-    object's z displacement when all slide; ``stiffness_z``: the grip's initial dF_z/dz, every
-    contact stuck; ``fingers``: each finger's out-of-plane state just before the last slip
-    (``StripResponse``: z displacement, twist, moments along s); ``section``: the stiffnesses used."""
+    last contact slides, mu N at slip (with the feedback: N of the grip at the fixed point; without:
+    the planar grip's, equal to ``planar_force_z`` = mu N_total, reported beside it);
+    ``normal_force_slip``: N_total then; ``slips``: the contacts in the order they start to slide,
+    with the pull then; ``z_slip``: the object's z displacement when all slide; ``stiffness_z``: the
+    grip's initial dF_z/dz, every contact stuck; ``fingers``: each finger's out-of-plane state
+    just before the last slip (``StripResponse``: z displacement, twist, moments along s);
+    ``section``: the stiffnesses used; ``feedback_iterations``: fixed-point iterations (0: first
+    order); ``grip_slip``: the in-plane grip at the fixed point (with its natural moments; None at
+    first order). The slip sequence is that of the grip at the fixed point."""
 
     force_z: float
     planar_force_z: float
@@ -271,6 +295,14 @@ class HoldingForceZ:
     stiffness_z: float
     fingers: tuple[StripResponse, StripResponse]
     section: StripSection
+    normal_force_slip: float = float("nan")
+    feedback_iterations: int = 0
+    grip_slip: object = field(default=None, repr=False)
+
+    @property
+    def rise(self) -> float:
+        """force_z / planar_force_z - 1: the second-order rise of the holding force."""
+        return self.force_z / self.planar_force_z - 1.0
 
     @property
     def max_twist(self) -> tuple[float, float]:
@@ -278,9 +310,10 @@ class HoldingForceZ:
         return tuple(float(np.max(np.abs(f.phi))) for f in self.fingers)  # type: ignore[return-value]
 
 
-def _finger_strip(finger: Finger, fg, section: StripSection) -> CurvedStrip:
+def _finger_strip(finger: Finger, fg, section: StripSection, natural=None) -> CurvedStrip:
     """The bent finger of an exact grip as a curved strip, both ends clamped out of the plane; at a
-    reinforced segment's edge the curvature M / EI jumps (two samples at the edge)."""
+    reinforced segment's edge the curvature (M + m0) / EI jumps (two samples at the edge). natural:
+    the finger's ``NaturalMoment`` m0 in that grip (None: none)."""
     s, M = np.asarray(fg.s, dtype=float), np.asarray(fg.M, dtype=float)
     edges = [e * finger.length for r in finger.reinforcements for e in (r.start, r.end) if 0.0 < e < 1.0]
     s_all = np.sort(np.concatenate([s, edges, edges]))
@@ -289,7 +322,8 @@ def _finger_strip(finger: Finger, fg, section: StripSection) -> CurvedStrip:
         at = np.flatnonzero(s_all == e)
         EI[at] = finger.stiffness_at(e + 1e-12 * finger.length)
         EI[at[0]] = finger.stiffness_at(e - 1e-12 * finger.length)
-    kappa = np.interp(s_all, s, M) / EI
+    moment = np.interp(s_all, s, M) + (natural.at(s_all) if natural is not None else 0.0)
+    kappa = moment / EI
     return CurvedStrip(s_all, kappa, EI * section.lateral_ratio, EI * section.torsion_ratio)
 
 
@@ -362,26 +396,17 @@ def _stick_slip(C, cap):
     raise ConvergenceError(f"stick and slip did not settle within {EVENTS_PER_CONTACT * K} events", float("nan"))
 
 
-def holding_force_z(
-    grip, mu: float, poisson: float = 0.3, torsion: str = "saint-venant", arc_nodes: int = ARC_NODES
-) -> HoldingForceZ:
-    """The out-of-plane holding force of an exact grip (``solve_grip(method="exact")``) pulled along
-    +z with Coulomb friction ``mu``: each finger's linear out-of-plane response about its bent shape
-    (both ends clamped), the contacts sticking and then sliding one after another as the object's z
-    displacement grows (module docstring). Needs the fingers' width and thickness."""
-    if getattr(grip, "method", None) != "exact":
-        raise ParameterError("grip", type(grip).__name__, 'an exact grip (solve_grip(..., method="exact"))')
-    if not (isinstance(mu, (int, float)) and math.isfinite(mu) and mu > 0):
-        raise ParameterError("mu", mu, "a finite friction coefficient > 0")
-    if not (isinstance(arc_nodes, int) and arc_nodes >= 1):
-        raise ParameterError("arc_nodes", arc_nodes, "an integer >= 1")
+def _first_order(grip, mu: float, poisson: float, torsion: str, arc_nodes: int, samples=None):
+    """Stick and slip on ``grip`` (module docstring): the result's fields but the feedback's, and (with
+    ``samples``, a pair of arc-length arrays) each finger's state at full slip there."""
     cfg = grip.config
     fingers = (cfg.finger, cfg.lower.finger if cfg.lower is not None else cfg.finger)
+    naturals = grip.natural_moment if grip.natural_moment is not None else (None, None)
     section = StripSection.of(fingers[0], poisson, torsion)
     strips, blocks, nodes = [], [], []
     for k, (finger, fg) in enumerate(zip(fingers, grip.fingers)):
         sec = StripSection.of(finger, poisson, torsion)
-        strip = _finger_strip(finger, fg, sec)
+        strip = _finger_strip(finger, fg, sec, naturals[k])
         at, normal, lever = _contact_nodes(fg, arc_nodes)
         keep = normal > 0.0
         at, normal, lever = at[keep], normal[keep], lever[keep]
@@ -397,11 +422,14 @@ def holding_force_z(
     cap = mu * np.array([n for _, _, n in nodes])
     f, z, slips, stiffness = _stick_slip(C, cap)
     slips = [SlipEvent(nodes[i][0], nodes[i][1], nodes[i][2], zi, fz) for i, zi, fz in slips]
-    responses = []
+    responses, at_samples = [], []
     for k, (strip, at, lever) in enumerate(strips):
         sel = [i for i, (kk, _, _) in enumerate(nodes) if kk == k]
-        responses.append(strip.response(at, f[sel], lever) if sel else strip.response([0.0], [0.0]))
-    return HoldingForceZ(
+        where, force, levers = (at, f[sel], lever) if sel else (np.zeros(1), np.zeros(1), np.zeros(1))
+        responses.append(strip.response(where, force, levers))
+        if samples is not None:
+            at_samples.append(strip.response(where, force, levers, samples=samples[k]))
+    out = dict(
         force_z=float(f.sum()),
         planar_force_z=mu * grip.normal_force_total,
         slips=tuple(slips),
@@ -409,4 +437,65 @@ def holding_force_z(
         stiffness_z=stiffness,
         fingers=(responses[0], responses[1]),
         section=section,
+        normal_force_slip=grip.normal_force_total,
+    )
+    return out, at_samples
+
+
+def natural_moments(fingers, responses) -> tuple:
+    """The natural moments m0 = -B phi (1 - EI / EI_n) (module docstring) of two fingers in the
+    out-of-plane states ``responses`` (``StripResponse`` on uniform samples from 0 to each length)."""
+    from .exact_grip import NaturalMoment
+
+    out = []
+    for finger, r in zip(fingers, responses):
+        lateral = StripSection.of(finger).lateral_ratio
+        out.append(NaturalMoment(r.s, -r.B * r.phi * (1.0 - 1.0 / lateral)))
+    return tuple(out)
+
+
+def holding_force_z(
+    grip,
+    mu: float,
+    poisson: float = 0.3,
+    torsion: str = "saint-venant",
+    arc_nodes: int = ARC_NODES,
+    feedback: bool = True,
+) -> HoldingForceZ:
+    """The out-of-plane holding force of an exact grip (``solve_grip(method="exact")``, planar)
+    pulled along +z with Coulomb friction ``mu``: each finger's linear out-of-plane response about
+    its bent shape (both ends clamped), the contacts sticking and then sliding one after another as
+    the object's z displacement grows; with ``feedback`` the rotated out-of-plane moment fed back
+    into the in-plane grip and iterated to a fixed point at full slip (module docstring; raises
+    ConvergenceError if it does not settle). Needs the fingers' width and thickness."""
+    if getattr(grip, "method", None) != "exact":
+        raise ParameterError("grip", type(grip).__name__, 'an exact grip (solve_grip(..., method="exact"))')
+    if grip.natural_moment is not None:
+        raise ParameterError("grip", "with natural moments", "the planar exact grip (no natural_moment)")
+    if not (isinstance(mu, (int, float)) and math.isfinite(mu) and mu > 0):
+        raise ParameterError("mu", mu, "a finite friction coefficient > 0")
+    if not (isinstance(arc_nodes, int) and arc_nodes >= 1):
+        raise ParameterError("arc_nodes", arc_nodes, "an integer >= 1")
+    cfg = grip.config
+    fingers = (cfg.finger, cfg.lower.finger if cfg.lower is not None else cfg.finger)
+    samples = tuple(np.linspace(0.0, f.length, NATURAL_SAMPLES) for f in fingers)
+    first, at_slip = _first_order(grip, mu, poisson, torsion, arc_nodes, samples if feedback else None)
+    if not feedback:
+        return HoldingForceZ(**first)
+    from .exact_grip import NaturalMomentGrips
+
+    grips = NaturalMomentGrips(cfg, grip.shape, grip.preload, mu, *grip.hold)
+    planar_N, N = grip.normal_force_total, grip.normal_force_total
+    for iteration in range(1, FEEDBACK_MAX + 1):
+        fed = grips.solve(natural_moments(fingers, at_slip))
+        result, at_slip = _first_order(fed, mu, poisson, torsion, arc_nodes, samples)
+        change = abs(fed.normal_force_total - N)
+        N = fed.normal_force_total
+        if change <= FEEDBACK_TOL * max(N, planar_N):
+            result["planar_force_z"] = mu * planar_N
+            return HoldingForceZ(**result, feedback_iterations=iteration, grip_slip=fed)
+    raise ConvergenceError(
+        f"the out-of-plane feedback did not settle in {FEEDBACK_MAX} iterations "
+        f"(N_total {N:.6g}, last change {change:.3g})",
+        change,
     )

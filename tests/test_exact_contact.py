@@ -10,7 +10,7 @@ import tolerances as tol
 import leafgrip.analytic.exact_grip as exact
 from leafgrip.analytic import ConvergenceError, Ellipse, Finger, GripperConfig, ParameterError, Polygon
 from leafgrip.analytic.centred_circle import centred_circle_grip, largest_centred_radius
-from leafgrip.analytic.exact_grip import solve_exact_grip
+from leafgrip.analytic.exact_grip import NaturalMoment, solve_exact_grip
 
 CFG = GripperConfig("clamped-clamped", 0.0, 0.15, Finger(1.0, 1.0, thickness=0.003))
 RETURN = -0.01  # issue 12's return stroke (in L): the centred circle is held on an arc
@@ -79,6 +79,63 @@ def test_the_drive_force_is_the_stroke_derivative_of_the_energy(radius):
     h = 2e-4
     slope = (4 * dU(h / 2) - dU(h)) / 3
     assert slope == pytest.approx(-g.drive_force, rel=tol.EXACT_CONTACT_ENERGY_REL)
+
+
+def _natural(m0):
+    """The same NaturalMoment m0(s) (s in L) on both fingers of CFG."""
+    s = np.linspace(0.0, CFG.finger.length, 101)
+    return (NaturalMoment(s, m0(s)),) * 2
+
+
+def test_a_uniform_natural_moment_only_shifts_the_moment(radius):
+    """theta' = (M + m0) / EI: on a uniform clamped-clamped finger a constant m0 leaves the shape,
+    the forces and the contact as they are and lowers M by m0 everywhere (the held arc grip)."""
+    shape = centred(radius, RETURN)
+    a = solve_exact_grip(CFG, shape, RETURN, hold_pose=True)
+    b = solve_exact_grip(CFG, shape, RETURN, hold_pose=True, natural_moment=_natural(lambda s: 0.3 + 0 * s))
+    assert b.normal_force_total == pytest.approx(a.normal_force_total, rel=tol.EXACT_CONTACT_REL)
+    assert b.drive_force == pytest.approx(a.drive_force, rel=tol.EXACT_CONTACT_REL)
+    fa, fb = a.fingers[0], b.fingers[0]
+    assert fb.contacts[0].s_start == pytest.approx(fa.contacts[0].s_start, abs=tol.EXACT_CONTACT_REL)
+    M = np.interp(fa.s, fb.s, fb.M)
+    assert np.max(np.abs(M - (fa.M - 0.3))) < tol.EXACT_CONTACT_REL * np.max(np.abs(fa.M))
+    assert b.natural_moment is not None and a.natural_moment is None
+
+
+@pytest.mark.parametrize("preload", [RETURN, SMALL_RETURN], ids=["arc", "points"])
+def test_a_natural_moment_keeps_the_drive_force_the_stroke_derivative_of_the_energy(radius, preload):
+    """With a non-uniform natural moment (M = EI theta' - m0, energy int M^2 / 2 EI) the held grip's
+    dU/dd is still -F_drive: the natural moment enters the free pieces, the arcs' moment, shear,
+    tension and energy consistently."""
+    shape = centred(radius, preload)
+    natural = _natural(lambda s: 0.5 * np.sin(np.pi * s) ** 2 + 0.2 * s)
+    g = solve_exact_grip(CFG, shape, preload, hold_pose=True, natural_moment=natural)
+    plain = solve_exact_grip(CFG, shape, preload, hold_pose=True)
+    assert abs(g.normal_force_total / plain.normal_force_total - 1) > 1e-7  # it does change the grip
+
+    def dU(h):
+        up = solve_exact_grip(CFG, shape, preload + h, hold_pose=True, natural_moment=natural).strain_energy
+        down = solve_exact_grip(CFG, shape, preload - h, hold_pose=True, natural_moment=natural).strain_energy
+        return (up - down) / (2 * h)
+
+    h = 1e-4
+    slope = (4 * dU(h / 2) - dU(h)) / 3
+    assert slope == pytest.approx(-g.drive_force, rel=tol.EXACT_CONTACT_ENERGY_REL)
+
+
+def test_a_bad_natural_moment_is_named(radius):
+    s = np.linspace(0.0, 1.0, 11)
+    for args, name in (((s[::-1], s), "natural_moment.s"), ((s, s[:5]), "natural_moment.moment")):
+        with pytest.raises(ParameterError) as err:
+            NaturalMoment(*args)
+        assert err.value.parameter == name
+    short = NaturalMoment(s * 0.5, s)  # covers half the finger only
+    with pytest.raises(ParameterError) as err:
+        solve_exact_grip(CFG, centred(radius, RETURN), RETURN, hold_pose=True, natural_moment=(short, None))
+    assert err.value.parameter == "natural_moment.s"
+    with pytest.raises(ParameterError) as err:
+        solve_exact_grip(CFG, centred(radius, RETURN), RETURN, hold_pose=True, natural_moment=(s, s))
+    assert err.value.parameter == "natural_moment"
 
 
 def test_at_zero_preload_the_ideal_circle_carries_nothing(radius):

@@ -93,8 +93,9 @@ def test_the_grip_slides_when_every_contact_slides(default_circle):
     """Pulled along z, the contacts slip one after another; the pull then is mu N_total (the planar
     holding force, first order), each slip raises it, and the symmetric grip's fingers twist alike."""
     cfg, g = default_circle
-    h = holding_force_z(g, 0.5)
+    h = holding_force_z(g, 0.5, feedback=False)
     assert h.force_z == pytest.approx(0.5 * g.normal_force_total, rel=1e-12)
+    assert h.feedback_iterations == 0 and h.grip_slip is None and h.rise == pytest.approx(0.0, abs=1e-12)
     assert h.planar_force_z == pytest.approx(h.force_z, rel=1e-12)
     pulls = [e.force_z for e in h.slips]
     assert np.all(np.diff(pulls) >= -1e-12 * h.force_z) and pulls[-1] == pytest.approx(h.force_z, rel=1e-12)
@@ -106,6 +107,42 @@ def test_the_grip_slides_when_every_contact_slides(default_circle):
     assert np.all(surface <= h.z_slip * (1 + 1e-9)) and np.max(surface) == pytest.approx(h.z_slip, rel=1e-9)
 
 
+def _held_unit_circle(preload):
+    """A unit clamped-clamped strip (w / t = 10) holding its largest centred circle, held in place."""
+    from leafgrip.analytic.centred_circle import largest_centred_radius
+
+    cfg = GripperConfig("clamped-clamped", 0.0, 0.15, Finger(1.0, 1.0, thickness=0.003, width=0.03))
+    r = largest_centred_radius(cfg)
+    return cfg, solve_grip(cfg, Ellipse((0.5 * (cfg.span - preload), 0.0), (r, r)), preload, hold_pose=True)
+
+
+def test_the_feedback_settles_on_its_own_natural_moment():
+    """At the fixed point the grip at slip carries m0 = -B phi (1 - EI / EI_n) of its own
+    out-of-plane state at full slip, F_z = mu N there, and that grip is admissible (the arc case:
+    the twist raises N by 2.5% at mu = 0.1)."""
+    from leafgrip.analytic.out_of_plane import FEEDBACK_TOL
+
+    cfg, g = _held_unit_circle(-0.01)
+    h = holding_force_z(g, 0.1)
+    assert h.feedback_iterations >= 2 and h.rise > 0.01
+    assert h.force_z == pytest.approx(0.1 * h.normal_force_slip, rel=1e-12)
+    assert h.planar_force_z == pytest.approx(0.1 * g.normal_force_total, rel=1e-12)
+    assert h.grip_slip.normal_force_total == pytest.approx(h.normal_force_slip, rel=FEEDBACK_TOL)
+    lateral = StripSection.of(cfg.finger).lateral_ratio
+    for r, m0 in zip(h.fingers, h.grip_slip.natural_moment):
+        own = np.interp(m0.s, r.s, -r.B * r.phi * (1.0 - 1.0 / lateral))
+        assert np.max(np.abs(own - m0.moment)) < tol.OUT_OF_PLANE_FIXED_POINT * np.max(np.abs(own))
+    a = h.grip_slip.admissibility
+    assert a.min_gap >= -1e-12 and a.min_pressure > 0 and a.min_point_force > 0
+
+
+def test_the_rise_is_second_order_in_the_pull():
+    """m0 grows with B phi, the square of the friction: halving mu quarters the rise."""
+    _, g = _held_unit_circle(-0.002)
+    rise = [holding_force_z(g, mu).rise for mu in (0.1, 0.05)]
+    assert rise[0] > 0 and rise[0] / rise[1] == pytest.approx(4.0, rel=tol.OUT_OF_PLANE_ORDER)
+
+
 def test_arc_friction_nodes_converge():
     """The Model 1 circle is held on arcs: its z displacement at full slip with 4 and 8 friction
     nodes per arc agrees."""
@@ -113,7 +150,7 @@ def test_arc_friction_nodes_converge():
     cfg = GripperConfig("clamped-pinned", base.y0, base.stroke, base.finger)
     g = solve_grip(cfg, _ideal_circle(cfg), -0.005 * cfg.finger.length)
     assert any(c.kind == "arc" for c in g.fingers[0].contacts)
-    z = [holding_force_z(g, 0.5, arc_nodes=n).z_slip for n in (4, 8)]
+    z = [holding_force_z(g, 0.5, arc_nodes=n, feedback=False).z_slip for n in (4, 8)]
     assert z[0] == pytest.approx(z[1], rel=tol.OUT_OF_PLANE_ARC_NODES_REL)
 
 
@@ -129,6 +166,8 @@ def test_bad_input_is_named(default_circle):
         assert err.value.parameter == name
     with pytest.raises(ParameterError, match="exact grip"):
         holding_force_z(SimpleNamespace(method="discrete"), 0.5)
+    with pytest.raises(ParameterError, match="planar"):
+        holding_force_z(SimpleNamespace(method="exact", natural_moment=(None, None)), 0.5)
     with pytest.raises(ParameterError) as err:
         StripSection.of(Finger(1.0, 1.0, thickness=0.01), 0.3)
     assert err.value.parameter == "finger.width"

@@ -65,10 +65,12 @@ def test_pullout_friction_is_coulomb_sliding_and_fed_back(circle):
 @pytest.mark.slow
 def test_pullout_of_a_circle_wider_than_the_opening_says_it_jams(circle):
     """The ideal circle (diameter 53 mm) cannot leave through the 20 mm base opening: the force
-    climbs steeply and the curve ends with the reason instead of extrapolating."""
+    climbs steeply and the curve ends with the reason instead of extrapolating. Ten steps over the
+    path (twenty took 154-404 s, the slow tier's longest test, and end the same way: measured 10
+    steps, a jump after the force rose 1000-fold)."""
     from leafgrip.analytic.pullout import pullout
 
-    curve = pullout(CFG, circle, PRELOAD, mu=0.5, settings=GripSettings(elements=40), steps=20, path=0.1 * L)
+    curve = pullout(CFG, circle, PRELOAD, mu=0.5, settings=GripSettings(elements=40), steps=10, path=0.1 * L)
     assert curve.outcome in ("solver", "base", "jump") and curve.reason
     assert curve.peak > 10 * curve.force[0] and curve.peak == curve.force.max()
     assert np.all(curve.friction_force > 0)

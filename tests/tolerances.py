@@ -162,6 +162,12 @@ OUT_OF_PLANE_SYMMETRY = 1e-9
 OUT_OF_PLANE_ARC_NODES_REL = 0.001
 """The object's z displacement at full slip with 4 against 8 friction nodes per arc (measured on the
 default study's Model 1 circle: 0.02%)."""
+OUT_OF_PLANE_FIXED_POINT = 1e-5
+"""The feedback's fixed point: the grip's natural moment against -B phi (1 - EI / EI_n) of its own
+state at full slip, relative to its largest value (measured 6.5e-7 with FEEDBACK_TOL 1e-7)."""
+OUT_OF_PLANE_ORDER = 0.01
+"""The rise of the holding force at mu = 0.1 over mu = 0.05 against 4 (second order in the pull;
+measured 4.0015: the next term is of fourth order)."""
 SIM_OUT_OF_PLANE_HALVING = 3.0
 """MuJoCo's curved strip (R = 30 mm quarter circle, tip z force): its compliance error must shrink
 by at least this per halving of the spacing from 40 to 160 elements (measured 3.3 and 3.8: towards
