@@ -92,9 +92,14 @@ def test_report_is_complete(report, capsys):
         an["normal_force_total"] if an["reference"] == "exact" else an["discrete"]["normal_force_extrapolated"]
     )
     assert "N_total: exact grip" in (out / "summary.md").read_text()
-    oop = an["out_of_plane"]  # the z pull with the fingers' out-of-plane response, first order
-    assert oop["force_z"] == pytest.approx(an["holding_force_z"], rel=1e-12) and oop["slips"]
-    assert "Out of plane (first order" in (out / "summary.md").read_text()
+    oop = an["out_of_plane"]  # the z pull with the fingers' out-of-plane response and its feedback
+    assert oop["planar_force_z"] == pytest.approx(an["holding_force_z"], rel=1e-12) and oop["slips"]
+    assert oop["force_z"] == pytest.approx((1 + oop["rise"]) * oop["planar_force_z"], rel=1e-12)
+    assert oop["feedback_iterations"] >= 1
+    fz = r["metrics"]["holding_force_z"]  # the simulation is compared with the out-of-plane prediction
+    assert fz["analytic"] == oop["force_z"] and fz["analytic_planar"] == oop["planar_force_z"]
+    assert "out-of-plane mu N at slip" in fz["at"]
+    assert "Out of plane (saint-venant torsion, the twist's moment fed back" in (out / "summary.md").read_text()
     folder = out / r["folder"]
     for name in ("grip.png", "contact_force.png", "pullout.png", "convergence.png", "clip.mp4", "final.png"):
         assert (folder / name).stat().st_size > 0, name

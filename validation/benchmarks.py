@@ -98,9 +98,10 @@ def exact_grip_cases(repeats: int = 3, studies=("default", "model2-y0-circle")) 
 
 def out_of_plane_cases(studies=("default", "model2-y0-circle")) -> list[dict]:
     """The exact grip of every case of the shipped ``studies`` (its first preload) pulled along z
-    (``analytic.holding_force_z``, first order): F_z, the object's z displacement at full slip, the
-    fingers' largest twists, the pull at the first slip and the number of slip events. The table of
-    docs/validation.md, printed by scripts/out_of_plane_table.py."""
+    (``analytic.holding_force_z`` with its feedback): F_z (mu N at slip), the planar mu N, the rise,
+    the fixed point's iterations and time (one run), the object's z displacement at full slip, the
+    fingers' largest twists, the pull at the first slip and the number of slip events. The table
+    of docs/validation.md, printed by scripts/out_of_plane_table.py."""
     from ..analytic.grip import solve_grip
     from ..analytic.out_of_plane import holding_force_z
     from .run import ideal_shape
@@ -113,13 +114,19 @@ def out_of_plane_cases(studies=("default", "model2-y0-circle")) -> list[dict]:
             _, shape = ideal_shape(case, upper, lower)
             preload = case.preloads[0]
             g = solve_grip(case.config, shape, preload, case.friction, hold_pose=case.pose == "held", method="exact")
+            start = time.perf_counter()
             h = holding_force_z(g, case.friction)
+            seconds = time.perf_counter() - start
             rows.append(
                 {
                     "case": case.name,
                     "preload_m": preload,
                     "force_z": h.force_z,
                     "planar_force_z": h.planar_force_z,
+                    "rise": h.rise,
+                    "normal_force_slip": h.normal_force_slip,
+                    "feedback_iterations": h.feedback_iterations,
+                    "seconds": seconds,
                     "z_slip_m": h.z_slip,
                     "max_twist": h.max_twist,
                     "first_slip_force_z": h.slips[0].force_z,

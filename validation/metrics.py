@@ -62,13 +62,26 @@ def compare(value: float | None, target: float, at: str, note: str = "", **detai
 
 
 def holding_force_metric(
-    finest: GripResult, mu: float, n_sim: float, n_an: float, elements: int, target: float
+    finest: GripResult,
+    mu: float,
+    n_sim: float,
+    n_an: float,
+    elements: int,
+    target: float,
+    out_of_plane: dict | None = None,
 ) -> Metric:
     """F_z: the finest simulation's z-pull force carried by Coulomb's law to the extrapolated N
-    (F_z * N_extrapolated / N_finest) against mu N of the extrapolated analytic grip. Details: the
-    sliding force against mu N of the grip (sliding_ratio) and against mu N where it was read
-    (coulomb_ratio; normal_force_change, how far N had moved from the grip's)."""
-    fz_an = mu * n_an
+    (F_z * N_extrapolated / N_finest) against the analytic prediction: the out-of-plane one
+    (``out_of_plane["force_z"]``: mu N at slip with the twist's feedback) where it was solved, else
+    the planar mu N (the basis says which and why). Details: the planar mu N, the sliding force
+    against mu N of the grip (sliding_ratio) and against mu N where it was read (coulomb_ratio;
+    normal_force_change, how far N had moved from the grip's)."""
+    planar = mu * n_an
+    fz_an, basis = planar, "mu N planar"
+    if out_of_plane is not None and "force_z" in out_of_plane:
+        fz_an, basis = out_of_plane["force_z"], "out-of-plane mu N at slip"
+    elif out_of_plane is not None:
+        basis = f"mu N planar (the out-of-plane prediction failed: {out_of_plane.get('error')})"
     sliding_ratio = fz_sim = coulomb_ratio = normal_change = None
     pz = finest.pull_z
     if pz is not None and pz.left_grip and finest.normal_force_total > 0:
@@ -81,10 +94,10 @@ def holding_force_metric(
     return compare(
         rel(fz_sim, fz_an),
         target,
-        f"sim {elements} (z pull, sliding force / (mu N) = {ratio}) times extrapolated N, "
-        "vs mu N analytic extrapolated",
+        f"sim {elements} (z pull, sliding force / (mu N) = {ratio}) times extrapolated N, vs {basis}",
         sim=fz_sim,
         analytic=fz_an,
+        analytic_planar=planar,
         sliding_ratio=sliding_ratio,
         coulomb_ratio=coulomb_ratio,
         normal_force_change=normal_change,

@@ -169,6 +169,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
             f"{case.name} grip",
         )
     t = study.targets
+    out_of_plane = _out_of_plane(exact, case.friction)
     converged = f"sim {list(elements_sim)} extrapolated vs {against}"
     metrics = {
         "shape_L": compare(
@@ -190,7 +191,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
             order_discrete=order_d,
         ),
         "holding_force_z": holding_force_metric(
-            finest, case.friction, n_sim, n_an, elements_sim[-1], t.holding_force_rel
+            finest, case.friction, n_sim, n_an, elements_sim[-1], t.holding_force_rel, out_of_plane
         ),
         "pullout_force_x": pullout_metric(sim, pull_an, case.friction * n_an, t, study),
     }
@@ -209,7 +210,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         ),
         reference=reference,
         pullout=pull_an,
-        out_of_plane=_out_of_plane(exact, case.friction),
+        out_of_plane=out_of_plane,
     )
     simulation = SimulationSide(
         **_side(conv, elements_sim, (n_sim, order_sim), cl_sim),
@@ -308,6 +309,9 @@ def _out_of_plane(exact, mu: float) -> dict:
     return {
         "force_z": h.force_z,
         "planar_force_z": h.planar_force_z,
+        "rise": h.rise,
+        "normal_force_slip": h.normal_force_slip,
+        "feedback_iterations": h.feedback_iterations,
         "z_slip": h.z_slip,
         "stiffness_z": h.stiffness_z,
         "max_twist": list(h.max_twist),

@@ -93,11 +93,13 @@ def out_of_plane_line(a) -> str:
         return f"Out of plane: not solved ({o['error']})."
     first = o["slips"][0]
     return (
-        f"Out of plane (first order, {o['torsion']} torsion): the contacts slide one after another, the first "
-        f"({first['finger']}, {1e3 * first['s']:.2f} mm) at {first['force_z']:.4g} N, the last at "
-        f"F_z = {o['force_z']:.4g} N (= mu N) with the object {1e6 * o['z_slip']:.1f} um along z; the "
-        f"fingers twist up to {1e3 * o['max_twist'][0]:.1f} / {1e3 * o['max_twist'][1]:.1f} mrad; initial "
-        f"stiffness {o['stiffness_z']:.3g} N/m."
+        f"Out of plane ({o['torsion']} torsion, the twist's moment fed back in {o['feedback_iterations']} "
+        f"iterations): the contacts slide one after another, the first ({first['finger']}, "
+        f"{1e3 * first['s']:.2f} mm) at {first['force_z']:.4g} N, the last at F_z = {o['force_z']:.4g} N "
+        f"(mu N at slip, N {o['normal_force_slip']:.4g} N: {100 * o['rise']:+.2f}% on the planar "
+        f"{o['planar_force_z']:.4g} N) with the object {1e6 * o['z_slip']:.1f} um along z; the fingers twist "
+        f"up to {1e3 * o['max_twist'][0]:.1f} / {1e3 * o['max_twist'][1]:.1f} mrad; initial stiffness "
+        f"{o['stiffness_z']:.3g} N/m."
     )
 
 
