@@ -146,7 +146,9 @@ def _integrate(X, Q, EI, length, record=0, start=None, natural=None):
     steps (record + 1, 5, B). A column whose iteration does not converge (a wild Newton iterate of
     the grip) comes back NaN, so that the grip's line search backs off. natural: a natural moment
     m0(s) (a callable; ``start`` (B,): the pieces' first arc lengths): theta' = (M + m0(s)) / EI,
-    M' as before (its integral, exact, joins theta as a known term)."""
+    M' as before (its integral, exact, joins theta as a known term); with a natural strain eps0(s)
+    (the in-plane projection of a finger bent out of the plane is shorter), r' = (1 + eps0) t and
+    M' = (1 + eps0) (Qx sin theta - Qy cos theta)."""
     B = X.shape[1]
     length = np.broadcast_to(np.asarray(length, dtype=float), (B,))
     n = SPECTRAL_NODES
@@ -166,9 +168,13 @@ def _integrate(X, Q, EI, length, record=0, start=None, natural=None):
     for j in range(m):
         th0, M0 = state[2][:, None], state[3][:, None]
         a = lin * M0 * tau
-        if natural is not None:  # its integral exactly (a spline's antiderivative), not by the nodes
+        e = 1.0  # the in-plane projection's stretch 1 + eps0 at the nodes
+        if natural is not None:  # its integral exactly (a series' antiderivative), not by the nodes
             s0 = start + part * j
-            a = a + (natural.integral(s0[:, None] + part[:, None] * tau[None, :]) - natural.integral(s0)[:, None]) / EI
+            at = s0[:, None] + part[:, None] * tau[None, :]
+            a = a + (natural.integral(at) - natural.integral(s0)[:, None]) / EI
+            if natural.strained:
+                e = natural.stretch(at)
         sn0, cs0 = np.sin(th0), np.cos(th0)  # the Taylor series to tau^3 as the first iterate
         th = (
             th0 + a + quad * ((qx * sn0 - qy * cs0) * (0.5 * tau * tau) + (qx * cs0 + qy * sn0) * a * (tau * tau / 6.0))
@@ -176,8 +182,8 @@ def _integrate(X, Q, EI, length, record=0, start=None, natural=None):
         converged = np.zeros(B, dtype=bool)
         for _ in range(SPECTRAL_NEWTON_MAX):
             sn, cs = np.sin(th), np.cos(th)
-            G = th - th0 - a - quad * ((qx * sn - qy * cs) @ P.T)
-            J = eye - quad[:, :, None] * P[None] * (qx * cs + qy * sn)[:, None, :]
+            G = th - th0 - a - quad * ((e * (qx * sn - qy * cs)) @ P.T)
+            J = eye - quad[:, :, None] * P[None] * (e * (qx * cs + qy * sn))[:, None, :]
             step = np.linalg.solve(J, G[..., None])[..., 0]
             th = th - step
             converged = np.max(np.abs(step), axis=1) <= SPECTRAL_TOL * (1.0 + np.max(np.abs(th), axis=1))
@@ -185,9 +191,9 @@ def _integrate(X, Q, EI, length, record=0, start=None, natural=None):
                 break
         ok &= converged
         sn, cs = np.sin(th), np.cos(th)
-        M = M0 + part[:, None] * ((qx * sn - qy * cs) @ S.T)
-        x = state[0][:, None] + part[:, None] * (cs @ S.T)
-        y = state[1][:, None] + part[:, None] * (sn @ S.T)
+        M = M0 + part[:, None] * ((e * (qx * sn - qy * cs)) @ S.T)
+        x = state[0][:, None] + part[:, None] * ((e * cs) @ S.T)
+        y = state[1][:, None] + part[:, None] * ((e * sn) @ S.T)
         E = state[4][:, None] + (0.5 * part / EI)[:, None] * ((M * M) @ S.T)
         values = np.stack([x, y, th, M, E])  # (5, B, n)
         nodes.append(values)
@@ -220,13 +226,23 @@ class NaturalMoment:
     it (the out-of-plane moment rotated into the weak axis by the strip's twist, m0 = -B phi
     (1 - EI / EI_n): ``holding_force_z``). Samples ``s`` (length, increasing, covering 0 to the
     finger's length) and ``moment`` (force * length, sign of M), interpolated by a cubic spline
-    through at least 4 samples (C2, so that the grip's spectral integration keeps its accuracy)."""
+    through at least 4 samples (C2, so that the grip's spectral integration keeps its accuracy).
+    ``strain`` (optional, same samples, dimensionless, > -1): the natural strain eps0 of the finger's
+    in-plane projection, r' = (1 + eps0) t (a finger bent out of the plane by w(s) projects shorter,
+    eps0 = -w'^2 / 2); on contact arcs it sets the arc's material length and the curvature at its
+    ends (the arc's shear and tension leave it out: relative O(eps0))."""
 
     s: np.ndarray
     moment: np.ndarray
+    strain: np.ndarray | None = None
 
     def __post_init__(self):
         s, m = np.asarray(self.s, dtype=float), np.asarray(self.moment, dtype=float)
+        if self.strain is not None:
+            e = np.asarray(self.strain, dtype=float)
+            if e.shape != s.shape or not np.all(np.isfinite(e)) or np.any(e <= -0.5):
+                raise ParameterError("natural_moment.strain", "samples", f"{s.size} finite strains > -0.5 (one per s)")
+            object.__setattr__(self, "strain", e)
         if s.ndim != 1 or s.size < 4 or not np.all(np.isfinite(s)) or np.any(np.diff(s) <= 0):
             raise ParameterError("natural_moment.s", "samples", "a finite, increasing array of >= 4 arc lengths")
         if m.shape != s.shape or not np.all(np.isfinite(m)):
@@ -240,6 +256,13 @@ class NaturalMoment:
         from scipy.interpolate import make_interp_spline
 
         return make_interp_spline(self.s, self.moment, k=3)(np.asarray(s, dtype=float))
+
+    def strain_at(self, s) -> np.ndarray:
+        """eps0 at arc lengths s (zero without a strain)."""
+        from scipy.interpolate import make_interp_spline
+
+        s = np.asarray(s, dtype=float)
+        return np.zeros_like(s) if self.strain is None else make_interp_spline(self.s, self.strain, k=3)(s)
 
 
 class _NaturalMoment:
@@ -259,6 +282,14 @@ class _NaturalMoment:
         )
         self.derivative = self.spline.deriv()
         self.antiderivative = self.spline.integ()
+        self.strained = field.strain is not None
+        self.stretch_series = (
+            np.polynomial.Chebyshev.interpolate(
+                lambda x: 1.0 + field.strain_at(x * L), NATURAL_DEGREE, domain=[0.0, length / L]
+            )
+            if self.strained
+            else None
+        )
 
     def __call__(self, s):
         return self.spline(s)
@@ -269,12 +300,17 @@ class _NaturalMoment:
     def integral(self, s):
         return self.antiderivative(s)
 
+    def stretch(self, s):
+        """1 + eps0 at s."""
+        return np.ones_like(np.asarray(s, dtype=float)) if self.stretch_series is None else self.stretch_series(s)
+
 
 class _Blend:
     """(1 - lam) old + lam new of two natural curvatures (either None: zero)."""
 
     def __init__(self, old, new, lam: float):
         self.parts = [(w, f) for w, f in ((1.0 - lam, old), (lam, new)) if f is not None and w != 0.0]
+        self.strained = any(f.strained for _, f in self.parts)
 
     def __call__(self, s):
         return sum((w * f(s) for w, f in self.parts), np.zeros_like(np.asarray(s, dtype=float)))
@@ -284,6 +320,10 @@ class _Blend:
 
     def integral(self, s):
         return sum((w * f.integral(s) for w, f in self.parts), np.zeros_like(np.asarray(s, dtype=float)))
+
+    def stretch(self, s):
+        one = np.ones_like(np.asarray(s, dtype=float))
+        return one + sum((w * (f.stretch(s) - 1.0) for w, f in self.parts), np.zeros_like(one))
 
 
 # ----------------------------------------------------------------------------- the object
@@ -453,6 +493,12 @@ class _FingerModel:
         """d m0 / ds at arc lengths s."""
         return np.zeros_like(np.asarray(s, dtype=float)) if self.natural is None else self.natural.slope(s)
 
+    def stretch(self, s):
+        """1 + eps0 at arc lengths s (one without a natural strain)."""
+        if self.natural is None or not self.natural.strained:
+            return np.ones_like(np.asarray(s, dtype=float))
+        return self.natural.stretch(s)
+
     def stiffness_at(self, s):
         """EI at arc lengths s (array; an edge takes the right piece's)."""
         s = np.asarray(s, dtype=float)
@@ -573,14 +619,16 @@ class _System:
                                 s=float(s[0]),
                                 sigma=float(v[1][0]),
                                 force=float(F[0]),
-                                curvature_margin=float(side * (M[0] + fm.m0(s[:1])[0]) / EI + kc[0]),
+                                curvature_margin=float(
+                                    side * (M[0] + fm.m0(s[:1])[0]) / (EI * fm.stretch(s[:1])[0]) + kc[0]
+                                ),
                                 feature=it.feature,
                                 friction=rub[:, 0],
                             )
                         )
                 else:
                     m0a = fm.m0(s)
-                    res.append(M + EI * side * kc + m0a)
+                    res.append(M + EI * side * kc * fm.stretch(s) + m0a)
                     T_a = Q[0] * np.cos(th) + Q[1] * np.sin(th)
                     V_a = -EI * dkc / speed + fm.dm0(s)
                     F_a = side * (Q[0] * nl[0] + Q[1] * nl[1] - V_a)
@@ -597,12 +645,12 @@ class _System:
                     V_b = -EI * dkb / speed_b
                     energy = 0.5 * EI * np.abs(k2)
                     M_b = -EI * side * kb
-                    if fm.natural is not None:  # M = EI theta' - m0 along the arc: V, T and the energy
+                    if fm.natural is not None:  # M = EI theta' - m0 along the arc: V, T, energy, length
+                        turn, energy, ell = _arc_natural(self.outline, it.feature, v[1], v[2], h, fm, s)
                         m0b = fm.m0(s + ell)
-                        turn, energy = _arc_natural(self.outline, it.feature, v[1], v[2], h, fm, s)
                         T_b = T_b - side * (kb * m0b - kc * m0a - turn)
                         V_b = V_b + fm.dm0(s + ell)
-                        M_b = M_b - m0b
+                        M_b = M_b * fm.stretch(s + ell) - m0b
                     t_b = np.stack([np.cos(th_b), np.sin(th_b)])
                     nl_b = np.stack([-np.sin(th_b), np.cos(th_b)])
                     F_b = v[3]
@@ -642,6 +690,8 @@ class _System:
         c, tau, kc, dkc, speed, n = self.outline.curve(it.feature, sig, poses, h)
         ccw, _ = self.outline.length(it.feature, np.full(m, v[1]), sig, h)
         s = s_a - side * ccw
+        if fm.natural is not None and fm.natural.strained and ccw[-1] != 0.0:  # material length: ell
+            s = s_a + (s - s_a) * ell / (-side * ccw[-1])
         m0 = fm.m0(s)
         V = -EI * dkc / speed + fm.dm0(s)
         friction, load = np.zeros(2), None
@@ -678,7 +728,7 @@ class _System:
             samples=(s, c, tau, kc, V, speed, sig),
             EI=EI,
             T=T,
-            M=-(EI * side * kc + m0),
+            M=-(EI * side * kc * fm.stretch(s) + m0),
             friction=friction,
             load=load,
         )
@@ -1506,8 +1556,10 @@ def _arc_tension(outline, feature, sig_a, sig_b, pose, h, EI, side, T_a, mu_slip
 def _arc_natural(outline, feature, sig_a, sig_b, h, fm, s_a):
     """An arc's terms from finger fm's natural moment m0(s) (nondimensional, B columns): the
     integral of m0 dk/dsigma over sigma (the tension T' = theta' V picks up theta' m0'; by parts,
-    the end terms are the caller's) and the strain energy, the integral over s of M^2 / (2 EI) with
-    M = -(EI side k + m0), both by Gauss-Legendre in sigma, s(sigma) = s_a - side * (length from sigma_a)."""
+    the end terms are the caller's), the strain energy, the integral over s of M^2 / (2 EI) with
+    M = -(EI side k (1 + eps0) + m0), and the arc's material length, the integral of the curve's
+    length over 1 + eps0, all by Gauss-Legendre in sigma, s(sigma) = s_a - side * (curve length from
+    sigma_a) (the strain's own shift of s is of second order in it)."""
     side = fm.side
     mid, half = 0.5 * (sig_a + sig_b), 0.5 * (sig_b - sig_a)
     sig = mid[None, :] + half[None, :] * _GL_X[:, None]  # (n, B)
@@ -1515,11 +1567,12 @@ def _arc_natural(outline, feature, sig_a, sig_b, h, fm, s_a):
     _, _, k, dk, speed, _ = outline.curve(feature, sig.ravel(), zero, h)
     ccw, _ = outline.length(feature, np.repeat(sig_a[None, :], QUADRATURE_NODES, axis=0).ravel(), sig.ravel(), h)
     s = np.repeat(s_a[None, :], QUADRATURE_NODES, axis=0).ravel() - side * ccw
-    m0, EI = fm.m0(s), fm.stiffness_at(s)
-    k, dk, speed, m0, EI = (a.reshape(sig.shape) for a in (k, dk, speed, m0, EI))
+    m0, EI, e = fm.m0(s), fm.stiffness_at(s), fm.stretch(s)
+    k, dk, speed, m0, EI, e = (a.reshape(sig.shape) for a in (k, dk, speed, m0, EI, e))
     turn = half * (_GL_W @ (m0 * dk))
-    energy = -0.5 * side * half * (_GL_W @ ((EI * k + side * m0) ** 2 / EI * speed))
-    return turn, energy
+    energy = -0.5 * side * half * (_GL_W @ ((EI * k * e + side * m0) ** 2 / EI * speed / e))
+    length = -side * half * (_GL_W @ (speed / e))
+    return turn, energy, length
 
 
 def _arc_pressure(c) -> np.ndarray:

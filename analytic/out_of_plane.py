@@ -344,6 +344,9 @@ def _contact_nodes(fg, arc_nodes: int):
         normal += [c.force_start, c.force_end]
         cuts = np.linspace(c.s_start, c.s_end, arc_nodes + 1)
         cum = np.concatenate([[0.0], np.cumsum(0.5 * (c.pressure[1:] + c.pressure[:-1]) * np.diff(c.s))])
+        spread = c.normal_force - c.force_start - c.force_end  # the arc's own (exact) integral of p
+        if cum[-1] > 0.0:
+            cum = cum * (spread / cum[-1])
         load = np.diff(np.interp(cuts, c.s, cum))
         at += list(0.5 * (cuts[1:] + cuts[:-1]))
         normal += list(load)
@@ -442,16 +445,22 @@ def _first_order(grip, mu: float, poisson: float, torsion: str, arc_nodes: int, 
     return out, at_samples
 
 
-def natural_moments(fingers, responses) -> tuple:
-    """The natural moments m0 = -B phi (1 - EI / EI_n) (module docstring) of two fingers in the
-    out-of-plane states ``responses`` (``StripResponse`` on uniform samples from 0 to each length)."""
+def natural_moments(fingers, responses, shortening: bool = True) -> tuple:
+    """What two fingers in the out-of-plane states ``responses`` (``StripResponse`` on uniform samples
+    from 0 to each length) leave in the in-plane rod (module docstring): the natural moment
+    m0 = -B phi (1 - EI / EI_n) and (``shortening``) the projection's strain eps0 = -psi^2 / 2."""
     from .exact_grip import NaturalMoment
 
     out = []
     for finger, r in zip(fingers, responses):
         lateral = StripSection.of(finger).lateral_ratio
-        out.append(NaturalMoment(r.s, -r.B * r.phi * (1.0 - 1.0 / lateral)))
+        strain = -0.5 * r.psi**2 if shortening else None
+        out.append(NaturalMoment(r.s, -r.B * r.phi * (1.0 - 1.0 / lateral), strain))
     return tuple(out)
+
+
+def _history(values) -> str:
+    return " -> ".join(f"{v:.4g}" for v in values)
 
 
 def holding_force_z(
@@ -461,12 +470,14 @@ def holding_force_z(
     torsion: str = "saint-venant",
     arc_nodes: int = ARC_NODES,
     feedback: bool = True,
+    shortening: bool = True,
 ) -> HoldingForceZ:
     """The out-of-plane holding force of an exact grip (``solve_grip(method="exact")``, planar)
     pulled along +z with Coulomb friction ``mu``: each finger's linear out-of-plane response about
     its bent shape (both ends clamped), the contacts sticking and then sliding one after another as
     the object's z displacement grows; with ``feedback`` the rotated out-of-plane moment fed back
-    into the in-plane grip and iterated to a fixed point at full slip (module docstring; raises
+    into the in-plane grip and iterated to a fixed point at full slip, with (``shortening``) the
+    shorter in-plane projection of the fingers bent out of the plane (module docstring; raises
     ConvergenceError if it does not settle). Needs the fingers' width and thickness."""
     if getattr(grip, "method", None) != "exact":
         raise ParameterError("grip", type(grip).__name__, 'an exact grip (solve_grip(..., method="exact"))')
@@ -486,11 +497,27 @@ def holding_force_z(
 
     grips = NaturalMomentGrips(cfg, grip.shape, grip.preload, mu, *grip.hold)
     planar_N, N = grip.normal_force_total, grip.normal_force_total
+    history = [N]
+    last = math.inf
     for iteration in range(1, FEEDBACK_MAX + 1):
-        fed = grips.solve(natural_moments(fingers, at_slip))
+        try:
+            fed = grips.solve(natural_moments(fingers, at_slip, shortening))
+        except ConvergenceError as err:
+            raise ConvergenceError(
+                f"the out-of-plane feedback, iteration {iteration} (N_total {_history(history)}): {err.message}",
+                err.residual,
+            ) from None
         result, at_slip = _first_order(fed, mu, poisson, torsion, arc_nodes, samples)
         change = abs(fed.normal_force_total - N)
         N = fed.normal_force_total
+        history.append(N)
+        if iteration >= 2 and change >= last:
+            raise ConvergenceError(
+                f"the out-of-plane feedback runs away (N_total {_history(history)}; z at slip "
+                f"{result['z_slip']:.3g}): no fixed point within the linear out-of-plane response",
+                change,
+            )
+        last = change
         if change <= FEEDBACK_TOL * max(N, planar_N):
             result["planar_force_z"] = mu * planar_N
             return HoldingForceZ(**result, feedback_iterations=iteration, grip_slip=fed)

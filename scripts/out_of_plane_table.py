@@ -10,17 +10,25 @@ from leafgrip.validation.benchmarks import out_of_plane_cases
 
 def main() -> int:
     print(
-        "| case | mu N planar (N) | F_z (N) | rise | iterations | z at slip (um) | twist up/low (mrad) "
-        "| first slip (N) | events | time (s) |"
+        "| case | mu N planar (N) | F_z, twist's moment (N) | F_z, and shortening (N) | iterations "
+        "| z at slip (um) | twist up/low (mrad) | first slip (N) | events | time (s) |"
     )
     print("|---|---|---|---|---|---|---|---|---|---|")
     for r in out_of_plane_cases():
-        up, low = (1e3 * t for t in r["max_twist"])
+        cells = []
+        for key in ("moment", "full"):
+            o = r[key]
+            cells.append("no fixed point" if "error" in o else f"{o['force_z']:.4f} ({100 * o['rise']:+.2f}%)")
+        o = r["full"] if "error" not in r["full"] else r["moment"]
+        up, low = (1e3 * t for t in o["max_twist"])
         print(
-            f"| {r['case']} | {r['planar_force_z']:.4f} | {r['force_z']:.4f} | {100 * r['rise']:+.2f}% | "
-            f"{r['feedback_iterations']} | {1e6 * r['z_slip_m']:.1f} | {up:.1f} / {low:.1f} | "
-            f"{r['first_slip_force_z']:.3f} | {r['events']} | {r['seconds']:.1f} |"
+            f"| {r['case']} | {r['planar_force_z']:.4f} | {cells[0]} | {cells[1]} | "
+            f"{r['moment']['feedback_iterations']} / {r['full'].get('feedback_iterations', '-')} | "
+            f"{1e6 * o['z_slip_m']:.1f} | {up:.1f} / {low:.1f} | {o['first_slip_force_z']:.3f} | {o['events']} | "
+            f"{r['moment']['seconds']:.1f} / {r['full']['seconds']:.1f} |"
         )
+        if "error" in r["full"]:
+            print(f"<!-- {r['case']}: {r['full']['error']} -->", file=sys.stderr)
     return 0
 
 

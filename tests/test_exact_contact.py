@@ -123,6 +123,29 @@ def test_a_natural_moment_keeps_the_drive_force_the_stroke_derivative_of_the_ene
     assert slope == pytest.approx(-g.drive_force, rel=tol.EXACT_CONTACT_ENERGY_REL)
 
 
+def test_a_uniform_natural_strain_is_a_longer_softer_finger(radius):
+    """r' = (1 + e) t, M' = (1 + e) (Q x t): a free finger of length L with the uniform strain e is one
+    of length L (1 + e) and stiffness EI (1 + e) between the same supports (the object not reached:
+    the free pieces alone)."""
+    e = -0.01
+    far = Ellipse((0.425, 0.0), (0.5 * radius, 0.5 * radius))
+    s = np.linspace(0.0, 1.0, 11)
+    strained = NaturalMoment(s, 0.0 * s, np.full_like(s, e))
+    a = solve_exact_grip(CFG, far, RETURN, hold_pose=True, natural_moment=(strained, strained))
+    f = CFG.finger
+    longer = GripperConfig(
+        CFG.model, CFG.y0, CFG.stroke + e * f.length, Finger(f.length * (1 + e), f.EI * (1 + e), thickness=f.thickness)
+    )
+    b = solve_exact_grip(longer, far, RETURN, hold_pose=True)
+    assert not a.loaded and not b.loaded
+    assert a.drive_force == pytest.approx(b.drive_force, rel=tol.EXACT_CONTACT_REL)
+    scale = tol.EXACT_CONTACT_REL * np.max(np.abs(b.fingers[0].drive_force))
+    np.testing.assert_allclose(a.fingers[0].drive_force, b.fingers[0].drive_force, rtol=0, atol=scale)
+    mid_a = np.interp(0.5, a.fingers[0].s, a.fingers[0].points[:, 1])
+    mid_b = np.interp(0.5 * (1 + e), b.fingers[0].s, b.fingers[0].points[:, 1])
+    assert mid_a == pytest.approx(mid_b, abs=1e-7)
+
+
 def test_a_bad_natural_moment_is_named(radius):
     s = np.linspace(0.0, 1.0, 11)
     for args, name in (((s[::-1], s), "natural_moment.s"), ((s, s[:5]), "natural_moment.moment")):

@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from ..analytic.catalogue import default_gripper
-from ..analytic.errors import ParameterError
+from ..analytic.errors import ConvergenceError, ParameterError
 from ..analytic.gripper import bend_lines
 from ..sim.protocol import simulate_grip
 from ..sim.report import ideal_object
@@ -98,10 +98,12 @@ def exact_grip_cases(repeats: int = 3, studies=("default", "model2-y0-circle")) 
 
 def out_of_plane_cases(studies=("default", "model2-y0-circle")) -> list[dict]:
     """The exact grip of every case of the shipped ``studies`` (its first preload) pulled along z
-    (``analytic.holding_force_z`` with its feedback): F_z (mu N at slip), the planar mu N, the rise,
-    the fixed point's iterations and time (one run), the object's z displacement at full slip, the
-    fingers' largest twists, the pull at the first slip and the number of slip events. The table
-    of docs/validation.md, printed by scripts/out_of_plane_table.py."""
+    (``analytic.holding_force_z`` with its feedback): the planar mu N and, with the twist's moment
+    alone (``"moment"``) and with the projection's shortening too (``"full"``), F_z (mu N at slip),
+    the rise, the fixed point's iterations and time (one run), the object's z displacement at full
+    slip, the fingers' largest twists, the pull at the first slip and the number of slip events, or
+    the error where the feedback has no fixed point. The table of docs/validation.md, printed by
+    scripts/out_of_plane_table.py."""
     from ..analytic.grip import solve_grip
     from ..analytic.out_of_plane import holding_force_z
     from .run import ideal_shape
@@ -114,23 +116,24 @@ def out_of_plane_cases(studies=("default", "model2-y0-circle")) -> list[dict]:
             _, shape = ideal_shape(case, upper, lower)
             preload = case.preloads[0]
             g = solve_grip(case.config, shape, preload, case.friction, hold_pose=case.pose == "held", method="exact")
-            start = time.perf_counter()
-            h = holding_force_z(g, case.friction)
-            seconds = time.perf_counter() - start
-            rows.append(
-                {
-                    "case": case.name,
-                    "preload_m": preload,
+            row = {"case": case.name, "preload_m": preload, "planar_force_z": case.friction * g.normal_force_total}
+            for key, shortening in (("moment", False), ("full", True)):
+                start = time.perf_counter()
+                try:
+                    h = holding_force_z(g, case.friction, shortening=shortening)
+                except ConvergenceError as err:
+                    row[key] = {"error": err.message, "seconds": time.perf_counter() - start}
+                    continue
+                row[key] = {
                     "force_z": h.force_z,
-                    "planar_force_z": h.planar_force_z,
                     "rise": h.rise,
                     "normal_force_slip": h.normal_force_slip,
                     "feedback_iterations": h.feedback_iterations,
-                    "seconds": seconds,
+                    "seconds": time.perf_counter() - start,
                     "z_slip_m": h.z_slip,
                     "max_twist": h.max_twist,
                     "first_slip_force_z": h.slips[0].force_z,
                     "events": len(h.slips),
                 }
-            )
+            rows.append(row)
     return rows
