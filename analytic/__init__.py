@@ -4,6 +4,7 @@
 from .centred_circle import CentredCircleGrip, centred_circle_grip, largest_centred_radius
 from .contact import ContactMeasure, Ellipse, Polygon, measure_contact
 from .errors import BranchError, ConvergenceError, ParameterError
+from .exact_grip import NaturalMoment
 from .finger import Finger, Reinforcement, Support
 from .fit import EllipseFit, fit_ellipse
 from .grip import GripPrediction, GripSettings, solve_grip
@@ -27,6 +28,7 @@ from .rollover import ContactLoad, RolloverCheck, non_rollover
 from .thesis_fit import ThesisSettings
 
 __all__ = [
+    "NaturalMoment",
     "CurvedStrip",
     "HoldingForceZ",
     "SlipEvent",

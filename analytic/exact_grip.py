@@ -306,7 +306,7 @@ class _NaturalMoment:
 
 
 class _Blend:
-    """(1 - lam) old + lam new of two natural curvatures (either None: zero)."""
+    """(1 - lam) old + lam new of two natural moments and strains (either None: zero)."""
 
     def __init__(self, old, new, lam: float):
         self.parts = [(w, f) for w, f in ((1.0 - lam, old), (lam, new)) if f is not None and w != 0.0]
@@ -1181,7 +1181,7 @@ class _Grip:
         return solved
 
     def bend_naturally(self, solved: _Solved, fields) -> _Solved:
-        """After ``solve``: the same grip with the fingers' natural curvatures ``fields`` (two
+        """After ``solve``: the same grip with the fingers' natural moments ``fields`` (two
         ``_NaturalMoment`` or None), continued from the present ones in NATURAL_STEPS equal steps
         (halved where a step's contact sets fail), on the present branch (no new stable-state search)."""
         bases, offsets = self.unpack(self.items, solved.u)
@@ -1197,7 +1197,7 @@ class _Grip:
             except ConvergenceError as err:
                 if depth >= CONTINUATION_HALVINGS:
                     raise ConvergenceError(
-                        f"bending by the natural curvature ({lam:.3g} of it): {err.message}", err.residual
+                        f"bending by the natural moment ({lam:.3g} of it): {err.message}", err.residual
                     ) from None
                 depth += 1
                 lams.insert(0, 0.5 * (done + lam))

@@ -68,6 +68,8 @@ TORSION_MODELS = ("saint-venant", "wide-strip")
 """saint-venant: GJ of the straight strip (what MuJoCo's rod uses); wide-strip: GJ / (1 - nu), a
 bent wide strip whose anticlastic curvature is suppressed (w^2 kappa / t >> 1)."""
 ENDS = ("clamped", "free")
+REINFORCED_MODELS = ("scaled", "in-plane")
+"""How a reinforced segment is stiffer out of the plane (``StripSection.reinforced``)."""
 FEEDBACK_TOL = 1e-7
 """The fixed point of the second-order feedback: relative change of N_total between iterations."""
 FEEDBACK_MAX = 30
@@ -80,13 +82,19 @@ NATURAL_SAMPLES = 401
 class StripSection:
     """The out-of-plane stiffness of a finger of width w and thickness t, in units of its in-plane EI
     (whatever units EI has): EI_n / EI = (w / t)^2, GJ / EI = 2 (1 - 0.63 t / w) / (1 + nu) (times
-    1 / (1 - nu) for the wide-strip model). poisson: nu, in [0, 0.5). A reinforced segment scales all
-    three stiffnesses by its factor (assumed: a uniformly stiffer stretch)."""
+    1 / (1 - nu) for the wide-strip model). poisson: nu, in [0, 0.5). reinforced: how a reinforced
+    segment is stiffer out of the plane: "scaled" (all three stiffnesses times its factor: a
+    uniformly stiffer stretch) or "in-plane" (only EI; EI_n and GJ those of the plain strip: what
+    the simulated rod does, which scales only its in-plane bending records)."""
 
     width: float
     thickness: float
     poisson: float = 0.3
     torsion: str = "saint-venant"
+    reinforced: str = "scaled"
+    prestressed: bool = True
+    """The finger is straight at rest and held bent by its grip (``CurvedStrip``'s prestress terms:
+    its moment and force turned with the section); False: a strip curved at rest."""
 
     def __post_init__(self):
         for name in ("width", "thickness"):
@@ -99,14 +107,22 @@ class StripSection:
             raise ParameterError("poisson", self.poisson, "in [0, 0.5)")
         if self.torsion not in TORSION_MODELS:
             raise ParameterError("torsion", self.torsion, f"one of {TORSION_MODELS}")
+        if self.reinforced not in REINFORCED_MODELS:
+            raise ParameterError("reinforced", self.reinforced, f"one of {REINFORCED_MODELS}")
 
     @classmethod
-    def of(cls, finger: Finger, poisson: float = 0.3, torsion: str = "saint-venant") -> StripSection:
+    def of(
+        cls, finger: Finger, poisson: float = 0.3, torsion: str = "saint-venant", reinforced: str = "scaled"
+    ) -> StripSection:
         if finger.width is None:
             raise ParameterError("finger.width", None, "the strip's width (Finger.from_strip or width=...)")
         if not finger.thickness > 0:
             raise ParameterError("finger.thickness", finger.thickness, "> 0")
-        return cls(finger.width, finger.thickness, poisson, torsion)
+        return cls(finger.width, finger.thickness, poisson, torsion, reinforced)
+
+    def out_of_plane_EI(self, finger: Finger, EI):
+        """The stiffness (array like EI, the in-plane EI(s)) that EI_n and GJ scale with."""
+        return EI if self.reinforced == "scaled" else np.full_like(np.asarray(EI, dtype=float), finger.EI)
 
     @property
     def lateral_ratio(self) -> float:
@@ -145,9 +161,19 @@ class CurvedStrip:
     the strip's length), in-plane curvature ``kappa`` (M,, 1 / length), stiffnesses ``EI_n`` and
     ``GJ`` (M,, or scalars; a jump between two equal s values marks a segment edge), ``ends``: each
     "clamped" or "free" (not both free). Loads are z forces at arc lengths with levers a (the surface
-    offset along n: the force also twists the strip by a f)."""
+    offset along n: the force also twists the strip by a f).
 
-    def __init__(self, s, kappa, EI_n, GJ, ends=("clamped", "clamped")):
+    Prestress (a naturally straight strip held bent, as the fingers are; default none: a strip
+    curved at rest): the in-plane moment ``moment`` M(s) = EI kappa and force components
+    ``force_t`` Q_t (tension > 0) and ``force_n`` Q_n = -M' (M,, or scalars). Linearising
+    Kirchhoff's rod about that state adds, for the rotation psi_n that tilts the tangent out of the
+    plane and the twist phi that turns the weak axis,
+    phi' = T / GJ + (kappa - M / GJ) psi_n,  psi_n' = B / EI_n - (kappa - M / EI_n) phi,
+    T' = kappa B - Q_n psi_n - m_t,  B' = V - kappa T + Q_t psi_n:
+    the bending moment M carried about the turned section's axes and the in-plane force turned
+    with the tilted tangent (the strip curved at rest has neither)."""
+
+    def __init__(self, s, kappa, EI_n, GJ, ends=("clamped", "clamped"), moment=0.0, force_t=0.0, force_n=0.0):
         s = np.asarray(s, dtype=float)
         if s.ndim != 1 or s.size < 2 or not np.all(np.isfinite(s)) or np.any(np.diff(s) < 0) or s[-1] <= s[0]:
             raise ParameterError("s", "samples", "a finite, non-decreasing array of at least 2 arc lengths")
@@ -156,6 +182,9 @@ class CurvedStrip:
         self.kappa = self._field("kappa", kappa, s.size, positive=False)
         self.EI_n = self._field("EI_n", EI_n, s.size, positive=True)
         self.GJ = self._field("GJ", GJ, s.size, positive=True)
+        self.moment = self._field("moment", moment, s.size, positive=False)
+        self.force_t = self._field("force_t", force_t, s.size, positive=False)
+        self.force_n = self._field("force_n", force_n, s.size, positive=False)
         ends = tuple(ends)
         if len(ends) != 2 or any(e not in ENDS for e in ends) or ends == ("free", "free"):
             raise ParameterError("ends", ends, f"two of {ENDS}, not both free")
@@ -169,18 +198,20 @@ class CurvedStrip:
             raise ParameterError(name, "array", "finite" + (" and > 0" if positive else ""))
         return a
 
-    def _matrix(self, k, ein, gj):
+    def _matrix(self, k, ein, gj, M=0.0, qt=0.0, qn=0.0):
         """A(s) (..., 6, 6) of y' = A y, y = (w, phi, psi_n, V, T, B)."""
-        k, ein, gj = np.broadcast_arrays(np.asarray(k, float), np.asarray(ein, float), np.asarray(gj, float))
+        k, ein, gj, M, qt, qn = np.broadcast_arrays(*(np.asarray(a, float) for a in (k, ein, gj, M, qt, qn)))
         A = np.zeros(k.shape + (6, 6))
         A[..., 0, 2] = -1.0
         A[..., 1, 4] = 1.0 / gj
-        A[..., 1, 2] = k
+        A[..., 1, 2] = k - M / gj
         A[..., 2, 5] = 1.0 / ein
-        A[..., 2, 1] = -k
+        A[..., 2, 1] = -k + M / ein
         A[..., 4, 5] = k
+        A[..., 4, 2] = -qn
         A[..., 5, 3] = 1.0
         A[..., 5, 4] = -k
+        A[..., 5, 2] = qt
         return A
 
     def _fundamental(self):
@@ -189,7 +220,9 @@ class CurvedStrip:
         interval's matrix exponential; across a segment edge (two equal samples) Y is continuous."""
         h = np.diff(self.s)
         mid = lambda f: 0.5 * (f[1:] + f[:-1])  # noqa: E731
-        self._A = self._matrix(mid(self.kappa), mid(self.EI_n), mid(self.GJ))
+        self._A = self._matrix(
+            mid(self.kappa), mid(self.EI_n), mid(self.GJ), mid(self.moment), mid(self.force_t), mid(self.force_n)
+        )
         steps = expm(self._A * h[:, None, None])
         Y = np.empty((self.s.size, 6, 6))
         Y[0] = np.eye(6)
@@ -324,7 +357,26 @@ def _finger_strip(finger: Finger, fg, section: StripSection, natural=None) -> Cu
         EI[at[0]] = finger.stiffness_at(e - 1e-12 * finger.length)
     moment = np.interp(s_all, s, M) + (natural.at(s_all) if natural is not None else 0.0)
     kappa = moment / EI
-    return CurvedStrip(s_all, kappa, EI * section.lateral_ratio, EI * section.torsion_ratio)
+    out = section.out_of_plane_EI(finger, EI)
+    if not section.prestressed:
+        return CurvedStrip(s_all, kappa, out * section.lateral_ratio, out * section.torsion_ratio)
+    # the prestress of the naturally straight finger: M, Q_n = -M', Q_t' = kappa Q_n from Q_t(0)
+    theta = np.asarray(fg.theta, dtype=float)
+    q_n = -np.gradient(M, s)
+    t0 = np.array([math.cos(theta[0]), math.sin(theta[0])])
+    kap = np.gradient(theta, s)
+    q_t = float(np.asarray(fg.base_force) @ t0) + np.concatenate(
+        [[0.0], np.cumsum(0.5 * np.diff(s) * (kap[1:] * q_n[1:] + kap[:-1] * q_n[:-1]))]
+    )
+    return CurvedStrip(
+        s_all,
+        kappa,
+        out * section.lateral_ratio,
+        out * section.torsion_ratio,
+        moment=np.interp(s_all, s, M),
+        force_t=np.interp(s_all, s, q_t),
+        force_n=np.interp(s_all, s, q_n),
+    )
 
 
 def _contact_nodes(fg, arc_nodes: int):
@@ -399,16 +451,16 @@ def _stick_slip(C, cap):
     raise ConvergenceError(f"stick and slip did not settle within {EVENTS_PER_CONTACT * K} events", float("nan"))
 
 
-def _first_order(grip, mu: float, poisson: float, torsion: str, arc_nodes: int, samples=None):
+def _first_order(grip, mu: float, poisson: float, torsion: str, reinforced: str, arc_nodes: int, samples=None):
     """Stick and slip on ``grip`` (module docstring): the result's fields but the feedback's, and (with
     ``samples``, a pair of arc-length arrays) each finger's state at full slip there."""
     cfg = grip.config
     fingers = (cfg.finger, cfg.lower.finger if cfg.lower is not None else cfg.finger)
     naturals = grip.natural_moment if grip.natural_moment is not None else (None, None)
-    section = StripSection.of(fingers[0], poisson, torsion)
+    section = StripSection.of(fingers[0], poisson, torsion, reinforced)
     strips, blocks, nodes = [], [], []
     for k, (finger, fg) in enumerate(zip(fingers, grip.fingers)):
-        sec = StripSection.of(finger, poisson, torsion)
+        sec = StripSection.of(finger, poisson, torsion, reinforced)
         strip = _finger_strip(finger, fg, sec, naturals[k])
         at, normal, lever = _contact_nodes(fg, arc_nodes)
         keep = normal > 0.0
@@ -445,7 +497,7 @@ def _first_order(grip, mu: float, poisson: float, torsion: str, arc_nodes: int, 
     return out, at_samples
 
 
-def natural_moments(fingers, responses, shortening: bool = True) -> tuple:
+def natural_moments(fingers, responses, shortening: bool = True, reinforced: str = "scaled") -> tuple:
     """What two fingers in the out-of-plane states ``responses`` (``StripResponse`` on uniform samples
     from 0 to each length) leave in the in-plane rod (module docstring): the natural moment
     m0 = -B phi (1 - EI / EI_n) and (``shortening``) the projection's strain eps0 = -psi^2 / 2."""
@@ -453,9 +505,11 @@ def natural_moments(fingers, responses, shortening: bool = True) -> tuple:
 
     out = []
     for finger, r in zip(fingers, responses):
-        lateral = StripSection.of(finger).lateral_ratio
+        section = StripSection.of(finger, reinforced=reinforced)
+        EI = finger.stiffness_at(r.s)
+        ratio = EI / (section.out_of_plane_EI(finger, EI) * section.lateral_ratio)
         strain = -0.5 * r.psi**2 if shortening else None
-        out.append(NaturalMoment(r.s, -r.B * r.phi * (1.0 - 1.0 / lateral), strain))
+        out.append(NaturalMoment(r.s, -r.B * r.phi * (1.0 - ratio), strain))
     return tuple(out)
 
 
@@ -471,6 +525,7 @@ def holding_force_z(
     arc_nodes: int = ARC_NODES,
     feedback: bool = True,
     shortening: bool = True,
+    reinforced: str = "scaled",
 ) -> HoldingForceZ:
     """The out-of-plane holding force of an exact grip (``solve_grip(method="exact")``, planar)
     pulled along +z with Coulomb friction ``mu``: each finger's linear out-of-plane response about
@@ -478,7 +533,8 @@ def holding_force_z(
     the object's z displacement grows; with ``feedback`` the rotated out-of-plane moment fed back
     into the in-plane grip and iterated to a fixed point at full slip, with (``shortening``) the
     shorter in-plane projection of the fingers bent out of the plane (module docstring; raises
-    ConvergenceError if it does not settle). Needs the fingers' width and thickness."""
+    ConvergenceError if it does not settle); ``reinforced``: ``StripSection.reinforced``. Needs the
+    fingers' width and thickness."""
     if getattr(grip, "method", None) != "exact":
         raise ParameterError("grip", type(grip).__name__, 'an exact grip (solve_grip(..., method="exact"))')
     if grip.natural_moment is not None:
@@ -490,7 +546,7 @@ def holding_force_z(
     cfg = grip.config
     fingers = (cfg.finger, cfg.lower.finger if cfg.lower is not None else cfg.finger)
     samples = tuple(np.linspace(0.0, f.length, NATURAL_SAMPLES) for f in fingers)
-    first, at_slip = _first_order(grip, mu, poisson, torsion, arc_nodes, samples if feedback else None)
+    first, at_slip = _first_order(grip, mu, poisson, torsion, reinforced, arc_nodes, samples if feedback else None)
     if not feedback:
         return HoldingForceZ(**first)
     from .exact_grip import NaturalMomentGrips
@@ -501,13 +557,13 @@ def holding_force_z(
     last = math.inf
     for iteration in range(1, FEEDBACK_MAX + 1):
         try:
-            fed = grips.solve(natural_moments(fingers, at_slip, shortening))
+            fed = grips.solve(natural_moments(fingers, at_slip, shortening, reinforced))
         except ConvergenceError as err:
             raise ConvergenceError(
                 f"the out-of-plane feedback, iteration {iteration} (N_total {_history(history)}): {err.message}",
                 err.residual,
             ) from None
-        result, at_slip = _first_order(fed, mu, poisson, torsion, arc_nodes, samples)
+        result, at_slip = _first_order(fed, mu, poisson, torsion, reinforced, arc_nodes, samples)
         change = abs(fed.normal_force_total - N)
         N = fed.normal_force_total
         history.append(N)

@@ -58,6 +58,41 @@ def test_a_straight_clamped_strip_bends_and_twists_apart():
     assert r.phi[0] == pytest.approx(a * 0.3 * 0.7 / GJ, rel=tol.OUT_OF_PLANE_CLOSED_REL)
 
 
+@pytest.mark.parametrize("P", [3.0, -3.0], ids=["tension", "compression"])
+def test_a_straight_cantilever_under_axial_force_is_a_beam_column(P):
+    """The prestress force turned with the tilted tangent (B' = V - kappa T + Q_t psi_n): a
+    cantilever under the axial dead load P and a tip force F deflects by (F / P) (L - tanh(kL) / k)
+    in tension and (F / |P|) (tan(kL) / k - L) in compression, k = sqrt(|P| / EI_n)."""
+    L = 1.0
+    strip = CurvedStrip(np.linspace(0.0, L, 3), 0.0, EI_N, GJ, ends=("clamped", "free"), force_t=P)
+    w = strip.response([L], [1.0], [0.0], samples=[L]).w[0]
+    k = math.sqrt(abs(P) / EI_N)
+    ref = (L - math.tanh(k * L) / k) / P if P > 0 else (math.tan(k * L) / k - L) / abs(P)
+    assert w == pytest.approx(ref, rel=tol.OUT_OF_PLANE_CLOSED_REL)
+
+
+@pytest.mark.parametrize("model", ["clamped-clamped", "clamped-pinned"])
+def test_a_prestressed_finger_is_reciprocal(model):
+    """The fingers are straight at rest and held bent: their moment and force turned with the
+    section change the compliance (by up to 15% here) and keep it symmetric (a sign slip in one
+    prestress term gives an asymmetry of 3.5e-3)."""
+    import dataclasses
+
+    from leafgrip.analytic.out_of_plane import _finger_strip
+
+    base = default_gripper()
+    cfg = GripperConfig(model, base.y0, base.stroke, base.finger)
+    g = solve_grip(cfg, _ideal_circle(cfg), -0.005 * cfg.finger.length)
+    at = np.linspace(0.1, 0.9, 5) * cfg.finger.length
+    C = {}
+    for prestressed in (False, True):
+        section = dataclasses.replace(StripSection.of(cfg.finger), prestressed=prestressed)
+        C[prestressed] = _finger_strip(cfg.finger, g.fingers[0], section).surface_compliance(at, np.full(5, 1e-4))
+    asym = np.max(np.abs(C[True] - C[True].T)) / np.max(np.abs(C[True]))
+    assert asym < tol.OUT_OF_PLANE_PRESTRESS_SYMMETRY
+    assert np.max(np.abs(C[True] / C[False] - 1.0)) > 0.01  # it matters
+
+
 def test_the_bent_strip_is_reciprocal_and_in_balance():
     """A finger-like strip of varying curvature and a stiff segment: its surface compliance matrix is
     symmetric (Maxwell) and positive definite, and the clamps' shear forces carry the loads."""
@@ -182,12 +217,16 @@ def test_bad_input_is_named(default_circle):
 def test_a_reinforced_finger_keeps_its_stiffness_jump_at_the_edges():
     """A finger's segment edge is two samples: the plain stiffness up to it, the reinforced one after
     (the curvature M / EI jumps there, M does not)."""
+    from dataclasses import replace
+
     from leafgrip.analytic import Reinforcement
     from leafgrip.analytic.out_of_plane import _finger_strip
 
     finger = Finger(1.0, 1.0, (Reinforcement(0.25, 0.5, 10.0),), thickness=0.003, width=0.03)
     s = np.linspace(0.0, 1.0, 101)
-    strip = _finger_strip(finger, SimpleNamespace(s=s, M=np.ones_like(s)), StripSection.of(finger))
+    strip = _finger_strip(
+        finger, SimpleNamespace(s=s, M=np.ones_like(s)), replace(StripSection.of(finger), prestressed=False)
+    )
     for edge, (left, right) in ((0.25, (1.0, 10.0)), (0.5, (10.0, 1.0))):  # edges on samples too
         at = np.flatnonzero(np.isclose(strip.s, edge, rtol=0, atol=1e-12))
         assert len(at) >= 2
@@ -196,3 +235,9 @@ def test_a_reinforced_finger_keeps_its_stiffness_jump_at_the_edges():
         assert strip.kappa[at[0] - 1] == pytest.approx(1.0 / left) and strip.kappa[at[-1] + 1] == pytest.approx(
             1.0 / right
         )
+    plain = _finger_strip(
+        finger,
+        SimpleNamespace(s=s, M=np.ones_like(s)),
+        replace(StripSection.of(finger, reinforced="in-plane"), prestressed=False),
+    )  # the simulated rod's reinforcement: in-plane only
+    assert np.allclose(plain.EI_n, 100.0) and np.allclose(plain.kappa, strip.kappa)

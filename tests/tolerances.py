@@ -162,6 +162,10 @@ OUT_OF_PLANE_SYMMETRY = 1e-9
 OUT_OF_PLANE_ARC_NODES_REL = 0.001
 """The object's z displacement at full slip with 4 against 8 friction nodes per arc (measured on the
 default study's Model 1 circle: 0.02%)."""
+OUT_OF_PLANE_PRESTRESS_SYMMETRY = 1e-7
+"""A prestressed finger's surface compliance: asymmetry relative to its largest entry (measured
+1e-9 and 2.7e-9, the prestress force from the sampled M' = -Q_n; a sign slip in one prestress term
+gives 3.5e-3)."""
 OUT_OF_PLANE_FIXED_POINT = 1e-5
 """The feedback's fixed point: the grip's natural moment against -B phi (1 - EI / EI_n) of its own
 state at full slip, relative to its largest value (measured 6.5e-7 with FEEDBACK_TOL 1e-7)."""
