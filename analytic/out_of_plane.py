@@ -1,4 +1,4 @@
-"""The fingers' out-of-plane response to a pull along z (issue 13, first order).
+"""The fingers' out-of-plane response to a pull along z and its feedback into the grip (issue 13).
 
 A finger bent in the grip is a planar curved strip: in-plane curvature kappa(s) = M / EI about z,
 the weak axis. Pulled along z by the object's friction it bends about its in-plane normal n (the
@@ -13,7 +13,12 @@ psi = phi t + psi_n n about the bent shape (t = (cos theta, sin theta, 0), n = z
     T' = kappa B - m_t
     B' = V - kappa T
 
-with f_z, m_t the distributed z force and torque about t. A friction force f at the finger's
+with f_z, m_t the distributed z force and torque about t: a strip curved at rest. The fingers are
+straight at rest and held bent by the in-plane moment M = EI kappa and force Q (tangential Q_t,
+normal Q_n = -M'); linearised about that prestressed state (Kirchhoff's rod, the constitutive law
+in the turned section's axes and the balance with the tilted tangent) the equations gain
+-M / GJ psi_n in phi', +M / EI_n phi in psi_n', -Q_n psi_n in T' and +Q_t psi_n in B'
+(``CurvedStrip``'s prestress; ``StripSection.prestressed``, on by default). A friction force f at the finger's
 surface (the centreline offset by d = a n towards the object, a = +-t/2) moves with the surface
 point's z displacement w + a phi and loads the centreline with f and the torque a f about t.
 Solved by its fundamental matrix (a matrix exponential per sample interval at the interval's

@@ -92,8 +92,11 @@ def _case_result() -> CaseResult:
         object={"fit_contact_length": 0.02, "vertices": [[0, 0], [1, 0], [0, 1]]},
         analytic=AnalyticSide(
             out_of_plane={
-                "force_z": 2.06,
+                "force_z": 2.1012,
                 "planar_force_z": 2.06,
+                "rise": 0.02,
+                "normal_force_slip": 4.2024,
+                "feedback_iterations": 3,
                 "z_slip": 5e-5,
                 "stiffness_z": 2e5,
                 "max_twist": [0.007, 0.007],

@@ -139,7 +139,9 @@ READING_GUIDE = (
     "finest simulation with it; contact lengths and N_total compare the simulation extrapolated to "
     "infinitely many elements (Richardson, the order observed over the resolutions) with it. F_z is the "
     "finest simulation run's sliding force along z, carried to the extrapolated N by Coulomb's law, "
-    "against mu N of the analytic grip; F_x compares the pull-outs of the reported (coarsest) runs "
+    "against the analytic out-of-plane prediction (mu N at slip, with the fingers' twist and their "
+    "shorter projection fed back into the grip; the planar mu N where that has no fixed point, said "
+    "so); F_x compares the pull-outs of the reported (coarsest) runs "
     "(the analytic one on the discrete grip), and only where both let the object out. Plots and the "
     "clip of each run are in its folder."
 )
