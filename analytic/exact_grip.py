@@ -227,7 +227,7 @@ class NaturalMoment:
     (1 - EI / EI_n): ``holding_force_z``). Samples ``s`` (length, increasing, covering 0 to the
     finger's length) and ``moment`` (force * length, sign of M), interpolated by a cubic spline
     through at least 4 samples (C2, so that the grip's spectral integration keeps its accuracy).
-    ``strain`` (optional, same samples, dimensionless, > -1): the natural strain eps0 of the finger's
+    ``strain`` (optional, same samples, dimensionless, > -0.5): the natural strain eps0 of the finger's
     in-plane projection, r' = (1 + eps0) t (a finger bent out of the plane by w(s) projects shorter,
     eps0 = -w'^2 / 2); on contact arcs it sets the arc's material length and the curvature at its
     ends (the arc's shear and tension leave it out: relative O(eps0))."""
@@ -238,15 +238,15 @@ class NaturalMoment:
 
     def __post_init__(self):
         s, m = np.asarray(self.s, dtype=float), np.asarray(self.moment, dtype=float)
+        if s.ndim != 1 or s.size < 4 or not np.all(np.isfinite(s)) or np.any(np.diff(s) <= 0):
+            raise ParameterError("natural_moment.s", "samples", "a finite, increasing array of >= 4 arc lengths")
+        if m.shape != s.shape or not np.all(np.isfinite(m)):
+            raise ParameterError("natural_moment.moment", "samples", f"{s.size} finite moments (one per s)")
         if self.strain is not None:
             e = np.asarray(self.strain, dtype=float)
             if e.shape != s.shape or not np.all(np.isfinite(e)) or np.any(e <= -0.5):
                 raise ParameterError("natural_moment.strain", "samples", f"{s.size} finite strains > -0.5 (one per s)")
             object.__setattr__(self, "strain", e)
-        if s.ndim != 1 or s.size < 4 or not np.all(np.isfinite(s)) or np.any(np.diff(s) <= 0):
-            raise ParameterError("natural_moment.s", "samples", "a finite, increasing array of >= 4 arc lengths")
-        if m.shape != s.shape or not np.all(np.isfinite(m)):
-            raise ParameterError("natural_moment.moment", "samples", f"{s.size} finite moments (one per s)")
         object.__setattr__(self, "s", s)
         object.__setattr__(self, "moment", m)
         freeze_arrays(self)
@@ -272,11 +272,6 @@ class _NaturalMoment:
     left a residual floor of 5e-8); its value, slope d/ds and antiderivative."""
 
     def __init__(self, field: NaturalMoment, L: float, EI: float, length: float):
-        tol = 1e-9 * length
-        if field.s[0] > tol or field.s[-1] < length - tol:
-            raise ParameterError(
-                "natural_moment.s", f"[{field.s[0]:g}, {field.s[-1]:g}]", f"samples covering [0, {length:g}]"
-            )
         self.spline = np.polynomial.Chebyshev.interpolate(
             lambda x: field.at(x * L) * L / EI, NATURAL_DEGREE, domain=[0.0, length / L]
         )
@@ -1698,13 +1693,13 @@ def solve_exact_grip(
 
     preload, mu, _ = check_grip_input(config, shape, preload, mu)
     if natural_moment is not None:
-        _natural_fields(config, natural_moment)
+        _checked_fields(config, natural_moment)  # before the planar grip is solved
     grips = NaturalMomentGrips(config, shape, preload, mu, hold_pose, hold_angle)
     return grips.planar if natural_moment is None else grips.solve(natural_moment)
 
 
-def _natural_fields(config: GripperConfig, fields):
-    """The checked pair of ``NaturalMoment`` (or None) and their nondimensional forms."""
+def _checked_fields(config: GripperConfig, fields) -> tuple:
+    """``fields`` as a checked pair of ``NaturalMoment`` (or None), each covering its finger."""
     fields = tuple(fields) if isinstance(fields, (tuple, list)) else fields
     if (
         not isinstance(fields, tuple)
@@ -1712,13 +1707,14 @@ def _natural_fields(config: GripperConfig, fields):
         or any(f is not None and not isinstance(f, NaturalMoment) for f in fields)
     ):
         raise ParameterError("natural_moment", type(fields).__name__, "a pair of NaturalMoment or None")
-    L, EI = config.finger.length, config.finger.EI
     lower = config.lower.finger if config.lower is not None else config.finger
-    scaled = tuple(
-        None if f is None else _NaturalMoment(f, L, EI, finger.length)
-        for f, finger in zip(fields, (config.finger, lower))
-    )
-    return fields, scaled
+    for f, finger in zip(fields, (config.finger, lower)):
+        tol = 1e-9 * finger.length
+        if f is not None and (f.s[0] > tol or f.s[-1] < finger.length - tol):
+            raise ParameterError(
+                "natural_moment.s", f"[{f.s[0]:g}, {f.s[-1]:g}]", f"samples covering [0, {finger.length:g}]"
+            )
+    return fields
 
 
 class NaturalMomentGrips:
@@ -1737,7 +1733,12 @@ class NaturalMomentGrips:
 
     def solve(self, fields) -> ExactGrip:
         grip = self._grip
-        fields, scaled = _natural_fields(grip.config, fields)
+        fields = _checked_fields(grip.config, fields)
+        lower = grip.config.lower.finger if grip.config.lower is not None else grip.config.finger
+        scaled = tuple(
+            None if f is None else _NaturalMoment(f, grip.L, grip.EI, finger.length)
+            for f, finger in zip(fields, (grip.config.finger, lower))
+        )
         self._solved = grip.bend_naturally(self._solved, scaled)
         grip.natural_moment = None if all(f is None for f in fields) else fields
         return _result(grip, self._solved, self.mu)

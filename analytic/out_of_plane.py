@@ -42,10 +42,11 @@ so the bent finger behaves as a planar rod with the natural moment m0 = -B phi (
 (``exact_grip.NaturalMoment``: M = EI theta' - m0). At full slip every contact carries mu N_i, the
 out-of-plane state follows from those loads alone, m0 from it, the in-plane grip from m0 and N_i
 from the grip: ``holding_force_z`` iterates this to a fixed point (each grip continued from the
-last). F_z = mu N at that fixed point. Left out, as smaller (measured in docs/limits.md): the
-shortening of the in-plane projection by w'^2 / 2, the twist rate times the tangent's tilt, and
-the edge contact of a twisted strip on an object that meets its whole width (the object here
-meets the strip on its mid-width line, as the simulated cylinder does).
+last). With ``shortening`` the fingers' in-plane projection, shorter by w'^2 / 2 per length as
+they are dragged along z, goes back too (the natural strain eps0 = -psi_n^2 / 2). F_z = mu N at
+that fixed point. Left out (docs/limits.md): the twist rate times the tangent's tilt, and the edge
+contact of a twisted strip on an object that meets its whole width (the object here meets the
+strip on its mid-width line, as the simulated cylinder does).
 """
 
 from __future__ import annotations
@@ -360,8 +361,8 @@ def _finger_strip(finger: Finger, fg, section: StripSection, natural=None) -> Cu
         at = np.flatnonzero(s_all == e)
         EI[at] = finger.stiffness_at(e + 1e-12 * finger.length)
         EI[at[0]] = finger.stiffness_at(e - 1e-12 * finger.length)
-    moment = np.interp(s_all, s, M) + (natural.at(s_all) if natural is not None else 0.0)
-    kappa = moment / EI
+    M_all = np.interp(s_all, s, M)
+    kappa = (M_all + (natural.at(s_all) if natural is not None else 0.0)) / EI
     out = section.out_of_plane_EI(finger, EI)
     if not section.prestressed:
         return CurvedStrip(s_all, kappa, out * section.lateral_ratio, out * section.torsion_ratio)
@@ -378,7 +379,7 @@ def _finger_strip(finger: Finger, fg, section: StripSection, natural=None) -> Cu
         kappa,
         out * section.lateral_ratio,
         out * section.torsion_ratio,
-        moment=np.interp(s_all, s, M),
+        moment=M_all,
         force_t=np.interp(s_all, s, q_t),
         force_n=np.interp(s_all, s, q_n),
     )

@@ -18,17 +18,24 @@ def main() -> int:
         cells = []
         for key in ("moment", "full"):
             o = r[key]
-            cells.append("no fixed point" if "error" in o else f"{o['force_z']:.4f} ({100 * o['rise']:+.2f}%)")
+            if "error" in o:
+                cells.append("no fixed point" if "runs away" in o["error"] else "not solved")
+            else:
+                cells.append(f"{o['force_z']:.4f} ({100 * o['rise']:+.2f}%)")
+        for key in ("moment", "full"):
+            if "error" in r[key]:
+                print(f"<!-- {r['case']} ({key}): {r[key]['error']} -->", file=sys.stderr)
         o = r["full"] if "error" not in r["full"] else r["moment"]
+        if "error" in o:
+            print(f"| {r['case']} | {r['planar_force_z']:.4f} | {cells[0]} | {cells[1]} | - | - | - | - | - | - |")
+            continue
         up, low = (1e3 * t for t in o["max_twist"])
         print(
             f"| {r['case']} | {r['planar_force_z']:.4f} | {cells[0]} | {cells[1]} | "
-            f"{r['moment']['feedback_iterations']} / {r['full'].get('feedback_iterations', '-')} | "
+            f"{r['moment'].get('feedback_iterations', '-')} / {r['full'].get('feedback_iterations', '-')} | "
             f"{1e6 * o['z_slip_m']:.1f} | {up:.1f} / {low:.1f} | {o['first_slip_force_z']:.3f} | {o['events']} | "
             f"{r['moment']['seconds']:.1f} / {r['full']['seconds']:.1f} |"
         )
-        if "error" in r["full"]:
-            print(f"<!-- {r['case']}: {r['full']['error']} -->", file=sys.stderr)
     return 0
 
 
