@@ -31,6 +31,7 @@ def test_embedded_default_loads():
     # the lens, a further stroke for the triangle wedged at the drive end
     assert all(p < 0 for c in study.cases if c is not tri for p in c.preloads)
     assert all(p > 0 for p in tri.preloads)
+    assert all(c.clip is None and study.clips_of(c) for c in study.cases)  # the study's clips = true
 
 
 @pytest.mark.parametrize(
@@ -44,6 +45,7 @@ def test_embedded_default_loads():
         (lambda d: d["cases"][0].update(shape="square"), "cases[0].shape"),
         (lambda d: d["cases"][0].update(pose="glued"), "cases[0].pose"),
         (lambda d: d["cases"][0].update(rectangle_grip="symmetric"), "cases[0].rectangle_grip"),
+        (lambda d: d["cases"][0].update(clip="yes"), "cases[0].clip"),
         (lambda d: d["cases"][0].update(arrangement="custom"), "cases[0].lower"),
         (lambda d: d["cases"][-1]["lower"].update(colour="red"), "cases[-1].lower.colour"),
         (lambda d: d["cases"][-1]["lower"].pop("y0"), "cases[-1].lower.y0"),

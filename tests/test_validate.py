@@ -50,6 +50,7 @@ shape = "triangle"
 pose = "held"
 preloads = [0.002]
 strip = "steel"
+clip = false
 
 [cases.lower]
 model = "clamped-clamped"
@@ -114,6 +115,9 @@ def test_report_is_complete(report, capsys):
     assert tri["pose"] == "held" and len(tri["object"]["vertices"]) == 3
     assert set(tri["holder"]) == {"analytic", "simulation", "mu_needed_analytic", "mu_needed_simulation"}
     assert {"holds", "margin", "friction_needed", "friction_available"} <= set(tri["rollover"]["analytic"])
+    # the triangle's own clip = false overrides the study's clips = true (software rendering: 0.24 s a frame)
+    assert [c["clip"] for c in data["study"]["cases"]] == [True, False]
+    assert not list((out / tri["folder"]).glob("*.mp4")) and not list((out / tri["folder"]).glob("final.png"))
     assert "non-rollover (thesis eq. 33)" in summary
     # 12 elements are far from converged forces: outside the 5% targets, so the exit status says so
     assert code == (0 if data["pass"] else 1)

@@ -115,7 +115,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     )
     obj = GraspObject(shape, density=case.object_density, friction=case.friction)
     recorder = None
-    if study.clips and out_dir is not None:
+    if study.clips_of(case) and out_dir is not None:
         from ..sim.render import ClipRecorder
 
         recorder = ClipRecorder(frame_time=CLIP_FRAME_TIME, fps=20)
@@ -390,7 +390,7 @@ def run_study(study: Study, out: str | Path | None, progress=None, force: bool =
     so a failed, interrupted or killed run leaves the earlier report as it was."""
     folder = None
     if out is not None:
-        if study.clips:
+        if any(study.clips_of(c) for c in study.cases):
             from ..sim.render import check_renderer
 
             check_renderer()
@@ -422,7 +422,7 @@ def run_study(study: Study, out: str | Path | None, progress=None, force: bool =
                 "analytic_elements": list(study.analytic_elements),
                 "pullout_steps": study.pullout_steps,
                 "targets": dict(study.targets.__dict__),
-                "cases": [_case_inputs(c) for c in study.cases],
+                "cases": [_case_inputs(c, study.clips_of(c)) for c in study.cases],
             },
             versions=_versions(),
             settings=dict(study.simulation.__dict__),
@@ -442,7 +442,7 @@ def _failed(case: Case, preload: float, folder: str, err: Exception) -> CaseResu
     return CaseResult(case.name, preload, folder, error=f"{type(err).__name__}: {err}")
 
 
-def _case_inputs(c: Case) -> dict:
+def _case_inputs(c: Case, clip: bool) -> dict:
     cfg = c.config
     return {
         "name": c.name,
@@ -467,6 +467,7 @@ def _case_inputs(c: Case) -> dict:
         "friction": c.friction,
         "object_density": c.object_density,
         "strip": c.strip.__dict__,
+        "clip": clip,
     }
 
 

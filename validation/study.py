@@ -61,6 +61,8 @@ class Case:
     object_density: float = 1200.0
     pose: str = "free"
     rectangle_grip: str = "symmetric"
+    clip: bool | None = None
+    """Whether this case's runs render a clip; None: the study's ``clips``."""
 
 
 def run_folder(case_name: str, preload: float) -> str:
@@ -83,6 +85,10 @@ class Study:
     targets: Targets = field(default_factory=Targets)
     source: str = ""
     simulation: SimSettings = field(default_factory=SimSettings)
+
+    def clips_of(self, case: Case) -> bool:
+        """Whether ``case``'s runs render a clip: its own ``clip``, else the study's ``clips``."""
+        return self.clips if case.clip is None else case.clip
 
     @property
     def runs(self) -> int:
@@ -128,6 +134,7 @@ _CASE_KEYS = {
     "friction",
     "object_density",
     "pose",
+    "clip",
     "rectangle_grip",
     "lower",
 }
@@ -278,6 +285,9 @@ def parse_study(data: dict, source: str = "") -> Study:
         density = _number(c, "object_density", where, 0.0, None, lo_open=True) if "object_density" in c else 1200.0
         pose = _string(c.get("pose", "free"), f"{where}.pose", POSES)
         rect_grip = _string(c.get("rectangle_grip", "symmetric"), f"{where}.rectangle_grip", RECTANGLE_GRIPS)
+        clip = c.get("clip")
+        if clip is not None and not isinstance(clip, bool):
+            raise ParameterError(f"{where}.clip", clip, "true or false (absent: the study's clips)")
         if "rectangle_grip" in c and shape != "rectangle":
             raise ParameterError(f"{where}.rectangle_grip", rect_grip, 'absent unless shape = "rectangle"')
         L = strip.length
@@ -308,7 +318,7 @@ def parse_study(data: dict, source: str = "") -> Study:
                 f"{where}.{_case_key(err.parameter)}", err.value, err.bound, "infeasible geometry"
             ) from None
         cases.append(
-            Case(name, config, shape, tuple(p * L for p in preloads), strip, friction, density, pose, rect_grip)
+            Case(name, config, shape, tuple(p * L for p in preloads), strip, friction, density, pose, rect_grip, clip)
         )
     study = Study(tuple(cases), elements, conv, ana, steps, clips, targets, source, simulation)
     if study.runs > MAX_RUNS:
