@@ -78,9 +78,9 @@ def test_thesis_range_always_solves(cfg):
     check_solution(cfg, upper, lower)
 
 
-# 60 hard grippers per run (150 took 4.4-8 min here, the slow tier's longest test, and kept .ci/run
-# over its 30 minutes); CI keeps no hypothesis database, so every run draws others.
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# 30 hard grippers per run (150 took 4.4-8 min here, 60 took 129-352 s, the slow tier's longest test,
+# and kept .ci/run near or over its 30 minutes); CI keeps no hypothesis database, so every run draws others.
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @pytest.mark.slow
 @given(
     grippers(

@@ -25,7 +25,8 @@ def circle():
 def test_frictionless_pullout_is_reversible(circle):
     from leafgrip.analytic.pullout import pullout
 
-    curve = pullout(CFG, circle, PRELOAD, mu=0.0, settings=GripSettings(elements=40), steps=6, path=0.02 * L, back=True)
+    # 20 elements (40 took 56 s): reversibility is a property of the discrete grip at any resolution
+    curve = pullout(CFG, circle, PRELOAD, mu=0.0, settings=GripSettings(elements=20), steps=6, path=0.02 * L, back=True)
     assert curve.outcome == "path end" and len(curve.displacement) == 13
     forward, backward = curve.force[:7], curve.force[6:][::-1]
     np.testing.assert_allclose(backward, forward, rtol=tol.GRIP_REVERSIBLE, atol=tol.GRIP_REVERSIBLE * forward.max())
@@ -66,11 +67,11 @@ def test_pullout_friction_is_coulomb_sliding_and_fed_back(circle):
 def test_pullout_of_a_circle_wider_than_the_opening_says_it_jams(circle):
     """The ideal circle (diameter 53 mm) cannot leave through the 20 mm base opening: the force
     climbs steeply and the curve ends with the reason instead of extrapolating. Ten steps over the
-    path (twenty took 154-404 s, the slow tier's longest test, and end the same way: measured 10
-    steps, a jump after the force rose 1000-fold)."""
+    path at 20 elements (40 elements took 154-404 s for 20 steps, 200 s for 10, and end the same way:
+    measured a jump after the force rose 478-fold at 20 elements in 62 s, 481-fold at 40 in 6 steps)."""
     from leafgrip.analytic.pullout import pullout
 
-    curve = pullout(CFG, circle, PRELOAD, mu=0.5, settings=GripSettings(elements=40), steps=10, path=0.1 * L)
+    curve = pullout(CFG, circle, PRELOAD, mu=0.5, settings=GripSettings(elements=20), steps=10, path=0.1 * L)
     assert curve.outcome in ("solver", "base", "jump") and curve.reason
     assert curve.peak > 10 * curve.force[0] and curve.peak == curve.force.max()
     assert np.all(curve.friction_force > 0)

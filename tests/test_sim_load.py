@@ -21,9 +21,16 @@ def _errors(cfg, settings=SimSettings()):
     return result, shape, force
 
 
-@pytest.mark.parametrize("element", ["A", "B"])
-@pytest.mark.parametrize("stroke", [0.05, 0.15, 0.25])
-@pytest.mark.parametrize("y0", [0.0, 0.1])
+# Every model at every offset and stroke; the element alternates so that each (stroke, element) and
+# (offset, element) pair occurs (12 runs; the full product of 24 took 220 s of the slow tier).
+LOAD_CASES = [
+    (y0, stroke, element)
+    for y0, elements in ((0.0, "ABA"), (0.1, "BAB"))
+    for stroke, element in zip((0.05, 0.15, 0.25), elements)
+]
+
+
+@pytest.mark.parametrize("y0, stroke, element", LOAD_CASES)
 @pytest.mark.parametrize("model", ["clamped-pinned", "clamped-clamped"])
 def test_load_condition_matches_analytic(model, y0, stroke, element):
     result, shape, force = _errors(config(model, y0, stroke, element=element))
