@@ -286,18 +286,25 @@ class _NaturalMoment:
             else None
         )
 
+    def _inside(self, s):
+        """s clipped to the finger: a Newton trial step may put an arc's ends far outside it, where
+        the series overflows (the trial is refused by its residual either way)."""
+        return np.clip(np.asarray(s, dtype=float), *self.spline.domain)
+
     def __call__(self, s):
-        return self.spline(s)
+        return self.spline(self._inside(s))
 
     def slope(self, s):
-        return self.derivative(s)
+        return self.derivative(self._inside(s))
 
     def integral(self, s):
-        return self.antiderivative(s)
+        return self.antiderivative(self._inside(s))
 
     def stretch(self, s):
         """1 + eps0 at s."""
-        return np.ones_like(np.asarray(s, dtype=float)) if self.stretch_series is None else self.stretch_series(s)
+        if self.stretch_series is None:
+            return np.ones_like(np.asarray(s, dtype=float))
+        return self.stretch_series(self._inside(s))
 
 
 class _Blend:
