@@ -1,8 +1,10 @@
-"""MuJoCo's curved strip out of the plane against the analytic one (issue 13): a strip bent into a
-circular arc at rest (MuJoCo keeps a rod's reference curvature in qpos0), clamped at one end, a small
-z force at the other. The finger's rod, its box section and twist joints, built alone; the answer
-shows the element spacing a z pull needs before the simulated fingers' out-of-plane compliance is
-converged."""
+"""MuJoCo's curved strip out of the plane against the analytic one (issue 13), the finger's rod (its
+box section and twist joints) built alone. ``curved_strip_check``: a strip bent into a circular arc
+at rest (MuJoCo keeps a rod's reference curvature in qpos0), clamped at one end, a small z force at
+the other; it shows the element spacing a z pull needs before the simulated fingers' out-of-plane
+compliance is converged. ``held_strip_check``: a strip straight at rest held bent into an arc
+between two clamps, as the fingers are, a z force at mid-span; it checks the analytic strip's
+prestress terms (the held moment turned by the twist and the tilt)."""
 
 from __future__ import annotations
 
@@ -29,6 +31,8 @@ SETTLED_REL = 1e-9
 """The tip's z displacement has settled when it changes by less than this (relative) over 500 steps."""
 MASS_SCALE = 1e4
 """Vertex masses scaled up (statics only), as the grip's quasi-static runs do."""
+BEND_STEPS = 4000
+"""Steps over which the far clamp of the held strip turns and moves to the arc's end."""
 
 
 @dataclass(frozen=True)
@@ -48,10 +52,34 @@ class StripCheck:
         return self.simulated / self.analytic
 
 
-def _model(strip: Strip, radius: float, arc: float, elements: int) -> tuple[mujoco.MjModel, float]:
-    """The arc of ``radius`` and length ``arc`` (m) as a box-section rod of ``elements``, its first
-    edge held by the fixed body "clamp" (centred on s = 0, as the fingers' clamps are), turning
-    counter-clockwise from +x; returns the model and the element length."""
+@dataclass(frozen=True)
+class HeldStripCheck:
+    """One held-strip check: ``elements``, their ``spacing`` (m), the z displacement under the load in
+    MuJoCo, in the analytic strip held bent (``held``, with the prestress) and in the same arc curved
+    at rest (``at_rest``) (m); ``profile_error``: the largest difference of the z displacement along
+    the strip (every vertex between the clamps) from the held analytic strip's, over ``held``;
+    ``shape_error``: the largest distance of a vertex from the arc after bending (m); the steps both
+    static solves took."""
+
+    elements: int
+    spacing: float
+    simulated: float
+    held: float
+    at_rest: float
+    profile_error: float
+    shape_error: float
+    steps: int
+
+    @property
+    def ratio(self) -> float:
+        """MuJoCo over the analytic strip held bent."""
+        return self.simulated / self.held
+
+
+def _model(strip: Strip, points: np.ndarray, far_clamp: bool) -> mujoco.MjModel:
+    """A box-section rod through ``points`` (elements + 2 vertices; the first edge held by the fixed
+    body "clamp", centred on s = 0 as the fingers' clamps are). ``far_clamp``: the last edge is held
+    by the mocap body "far_clamp" (at the edge's midpoint, its x axis along the edge), else free."""
     spec = mujoco.MjSpec()
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_DISCRETE
     spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
@@ -59,16 +87,25 @@ def _model(strip: Strip, radius: float, arc: float, elements: int) -> tuple[mujo
     spec.option.timestep = 1e-3
     spec.option.gravity = [0.0, 0.0, 0.0]
     t, w = strip.thickness, strip.width
-    h = arc / elements
-    s = (np.arange(elements + 2) - 0.5) * h
-    points = np.stack([radius * np.sin(s / radius), radius * (1.0 - np.cos(s / radius)), 0.0 * s], axis=1)
+    elements = len(points) - 2
+    h = float(np.linalg.norm(points[1] - points[0]))
     mass = strip.density * w * t * h * MASS_SCALE
     spec.worldbody.add_body(name="clamp")
+    far = None
+    if far_clamp:
+        mid, edge = 0.5 * (points[-1] + points[-2]), points[-1] - points[-2]
+        far = spec.worldbody.add_body(name="far_clamp", pos=[float(v) for v in mid], mocap=True)
+        turn = math.atan2(edge[1], edge[0])
+        far.quat = [math.cos(0.5 * turn), 0.0, 0.0, math.sin(0.5 * turn)]
     bodies, verts = [], []
     for i, p in enumerate(points):
         if i <= 1:
             bodies.append("clamp")
             verts += [float(v) for v in p]
+            continue
+        if far is not None and i >= elements:
+            bodies.append("far_clamp")
+            verts += [(-0.5 if i == elements else 0.5) * h, 0.0, 0.0]
             continue
         b = spec.worldbody.add_body(name=f"strip_{i}", pos=[float(v) for v in p])
         b.explicitinertial = True
@@ -78,12 +115,13 @@ def _model(strip: Strip, radius: float, arc: float, elements: int) -> tuple[mujo
             b.add_joint(type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis)
         bodies.append(b.name)
         verts += [0.0, 0.0, 0.0]
-    for e in range(1, elements + 1):  # the unclamped edges' twist joints, the last one "strip_twist"
+    twisting = range(1, elements) if far is not None else range(1, elements + 1)
+    for e in twisting:  # the unclamped edges' twist joints
         tb = spec.worldbody.add_body(name=f"strip_twist_{e}")
         tb.explicitinertial = True
         tb.mass = 1e-9
         tb.inertia = [mass * (t * t + w * w) / 12.0] * 3
-        name = f"strip_twist_{e}" if e < elements else "strip_twist"
+        name = "strip_twist" if e == elements else f"strip_twist_{e}"
         tb.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0])
     flex = spec.add_flex()
     flex.name = "strip"
@@ -101,7 +139,39 @@ def _model(strip: Strip, radius: float, arc: float, elements: int) -> tuple[mujo
     edges = spec.add_equality(type=mujoco.mjtEq.mjEQ_FLEX, name="strip_edges", name1="strip")
     edges.solref = [2e-4, 1.0]
     edges.solimp = [0.9999, 0.9999, 0.001, 0.5, 2.0]
-    return spec.compile(), h
+    return spec.compile()
+
+
+def _arc(radius: float, s: np.ndarray) -> np.ndarray:
+    """Points at arc lengths ``s`` of the circle of ``radius`` through the origin, tangent to +x
+    there, turning counter-clockwise (a straight line where radius is infinite)."""
+    if math.isinf(radius):
+        return np.stack([s, 0.0 * s, 0.0 * s], axis=1)
+    return np.stack([radius * np.sin(s / radius), radius * (1.0 - np.cos(s / radius)), 0.0 * s], axis=1)
+
+
+def _settle(model, data, load, steps: int, watch: int) -> int:
+    """Step with velocity decay, ``load(k)`` before each step, until body ``watch``'s z has settled
+    (SETTLED_REL over 500 steps) after ``steps``; returns the steps taken."""
+    last = None
+    for k in range(SETTLE_STEPS):
+        load(k)
+        data.qvel[:] *= VELOCITY_DECAY
+        mujoco.mj_step(model, data)
+        if k % 500 == 0 and k > steps:
+            z = float(data.xpos[watch, 2])
+            if last is not None and abs(z - last) <= SETTLED_REL * abs(z):
+                break
+            last = z
+    return k + 1
+
+
+def _checked(elements, radius, angle, force):
+    if not (isinstance(elements, int) and 2 <= elements <= 2000):
+        raise ParameterError("elements", elements, "an integer in [2, 2000]")
+    for name, v in (("radius", radius), ("angle", angle), ("force", force)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ParameterError(name, v, "a finite number > 0")
 
 
 def curved_strip_check(
@@ -114,30 +184,76 @@ def curved_strip_check(
     """A circular arc of ``radius`` (m) over ``angle`` (rad) of ``strip`` as a MuJoCo rod of
     ``elements``, clamped at one end, under the tip z ``force`` (N); the tip's z displacement (the
     mean of the last two vertices, which straddle the tip) against the analytic strip's at the tip."""
-    if not (isinstance(elements, int) and 2 <= elements <= 2000):
-        raise ParameterError("elements", elements, "an integer in [2, 2000]")
-    for name, v in (("radius", radius), ("angle", angle), ("force", force)):
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-            raise ParameterError(name, v, "a finite number > 0")
+    _checked(elements, radius, angle, force)
     arc = radius * angle
-    model, h = _model(strip, radius, arc, elements)
+    h = arc / elements
+    model = _model(strip, _arc(radius, (np.arange(elements + 2) - 0.5) * h), far_clamp=False)
     data = mujoco.MjData(model)
     named = Named(model, data)
     tip, before = model.body(f"strip_{elements + 1}").id, f"strip_{elements}"
-    last = None
-    for k in range(SETTLE_STEPS):
+
+    def load(k):
         data.xfrc_applied[tip, 2] = force * min(1.0, k / RAMP_STEPS)
-        data.qvel[:] *= VELOCITY_DECAY
-        mujoco.mj_step(model, data)
-        if k % 500 == 0 and k > RAMP_STEPS:
-            z = float(data.xpos[tip, 2])
-            if last is not None and abs(z - last) <= SETTLED_REL * abs(z):
-                break
-            last = z
+
+    steps = _settle(model, data, load, RAMP_STEPS, tip)
     simulated = 0.5 * (float(named.xpos(before)[2]) + float(data.xpos[tip, 2]))
     EI = strip.youngs_modulus * strip.width * strip.thickness**3 / 12.0
     sec = StripSection(strip.width, strip.thickness, POISSON)
     s = np.linspace(0.0, arc + 0.5 * h, 64)
     analytic = CurvedStrip(s, 1.0 / radius, EI * sec.lateral_ratio, EI * sec.torsion_ratio, ends=("clamped", "free"))
     w_tip = float(analytic.response([arc + 0.5 * h], [force], [0.0], samples=[arc]).w[0])
-    return StripCheck(elements, h, simulated, w_tip, k + 1)
+    return StripCheck(elements, h, simulated, w_tip, steps)
+
+
+def held_strip_check(
+    elements: int,
+    radius: float = 0.030,
+    angle: float = 0.5 * math.pi,
+    force: float = 0.01,
+    strip: Strip = DEFAULT_STRIP,
+) -> HeldStripCheck:
+    """A strip straight at rest, both end edges clamped, bent into a circular arc of ``radius`` (m)
+    over ``angle`` (rad) by turning and moving its far clamp (through arcs of rising curvature: the
+    uniform moment EI / radius, no force, at every stage), then a z ``force`` (N) at the vertex
+    nearest mid-span. Its z displacement there against the analytic strip held bent (the prestress
+    M = EI kappa in ``CurvedStrip``) and against the same arc curved at rest (no prestress)."""
+    _checked(elements, radius, angle, force)
+    arc = radius * angle
+    h = arc / elements
+    s_vertices = (np.arange(elements + 2) - 0.5) * h
+    model = _model(strip, _arc(math.inf, s_vertices), far_clamp=True)
+    data = mujoco.MjData(model)
+    named = Named(model, data)
+    far = int(model.body("far_clamp").mocapid[0])
+    mid = elements // 2
+    loaded = model.body(f"strip_{mid}").id
+
+    def bend(k):
+        c = min(1.0, k / BEND_STEPS) / radius  # the curvature of this stage
+        end_angle = c * arc
+        data.mocap_pos[far] = _arc(1.0 / c if c > 0 else math.inf, np.array([arc]))[0]
+        data.mocap_quat[far] = [math.cos(0.5 * end_angle), 0.0, 0.0, math.sin(0.5 * end_angle)]
+
+    steps = _settle(model, data, bend, BEND_STEPS, loaded)
+    z0 = named.flex_vertices("strip")[:, 2]
+
+    def load(k):
+        data.xfrc_applied[loaded, 2] = force * min(1.0, k / RAMP_STEPS)
+
+    steps += _settle(model, data, load, RAMP_STEPS, loaded)
+    z = named.flex_vertices("strip")[:, 2] - z0
+    simulated = float(z[mid])
+    bent = _arc(radius, s_vertices[1:-1])
+    EI = strip.youngs_modulus * strip.width * strip.thickness**3 / 12.0
+    sec = StripSection(strip.width, strip.thickness, POISSON)
+    s = np.linspace(0.0, arc, 65)
+    args = (s, 1.0 / radius, EI * sec.lateral_ratio, EI * sec.torsion_ratio)
+    at = s_vertices[mid]
+    free = s_vertices[2:-2]  # the vertices between the clamped edges
+    held = CurvedStrip(*args, moment=EI / radius).response([at], [force], [0.0], samples=free)
+    at_rest = CurvedStrip(*args).response([at], [force], [0.0], samples=[at]).w[0]
+    profile_error = float(np.max(np.abs(z[2:-2] - held.w)) / abs(held.surface_z[0]))
+    shape_error = float(np.max(np.linalg.norm(named.flex_vertices("strip")[1:-1] - bent, axis=1)))
+    return HeldStripCheck(
+        elements, h, simulated, float(held.surface_z[0]), float(at_rest), profile_error, shape_error, steps
+    )

@@ -1,11 +1,17 @@
 """MuJoCo's rod out of the plane against the analytic curved strip (issue 13): a quarter circle of
-radius 30 mm of the default steel strip, clamped, under a tip z force."""
+radius 30 mm of the default steel strip, curved at rest, clamped, under a tip z force; and a strip
+straight at rest, held bent into a half circle between two clamps (as the fingers are), under a
+mid-span z force."""
+
+import dataclasses
+import math
 
 import pytest
 import tolerances as tol
 
 from leafgrip.analytic import ParameterError
-from leafgrip.sim.strip_check import curved_strip_check
+from leafgrip.analytic.catalogue import DEFAULT_STRIP
+from leafgrip.sim.strip_check import curved_strip_check, held_strip_check
 
 
 @pytest.mark.slow  # three static solves of 40, 80 and 160 elements: about 90 s here
@@ -20,8 +26,27 @@ def test_the_curved_strip_converges_to_the_analytic_compliance():
     assert errors[2] <= tol.SIM_OUT_OF_PLANE_FINE
 
 
+@pytest.mark.slow  # two static solves of 40 and 80 elements: about 40 s here
+def test_a_strip_held_bent_converges_to_the_prestressed_strip():
+    """The fingers are straight at rest and held bent: the analytic strip carries the prestress
+    M = EI kappa (CurvedStrip's moment), which makes it 9% stiffer here than the same arc curved
+    at rest. MuJoCo's rod, bent by its far clamp, converges at second order to the
+    prestressed answer, not to the other. A 2 mm strip: its torsion-bending boundary layers
+    (about R (GJ / EI_n)^(1/2) = 5 mm long; 1.2 mm for the 10 mm finger) are resolved at 80 elements."""
+    strip = dataclasses.replace(DEFAULT_STRIP, width=0.002)
+    coarse, fine = (held_strip_check(n, angle=math.pi, force=0.002, strip=strip) for n in (40, 80))
+    assert coarse.ratio < fine.ratio < 1.0  # from the stiff side
+    assert (1.0 - coarse.ratio) / (1.0 - fine.ratio) >= tol.SIM_OUT_OF_PLANE_HALVING
+    extrapolated = fine.simulated + (fine.simulated - coarse.simulated) / 3.0
+    assert abs(extrapolated / fine.held - 1.0) <= tol.SIM_HELD_EXTRAPOLATED
+    assert abs(extrapolated / fine.at_rest - 1.0) > 10 * tol.SIM_HELD_EXTRAPOLATED  # the prestress is seen
+    assert fine.profile_error <= tol.SIM_HELD_PROFILE
+    assert fine.shape_error <= tol.SIM_HELD_SHAPE * 0.030
+
+
 def test_bad_input_is_named():
-    for kw, name in ((dict(elements=1), "elements"), (dict(elements=10, radius=-1.0), "radius")):
-        with pytest.raises(ParameterError) as err:
-            curved_strip_check(**kw)
-        assert err.value.parameter == name
+    for check in (curved_strip_check, held_strip_check):
+        for kw, name in ((dict(elements=1), "elements"), (dict(elements=10, radius=-1.0), "radius")):
+            with pytest.raises(ParameterError) as err:
+                check(**kw)
+            assert err.value.parameter == name

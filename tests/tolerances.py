@@ -178,3 +178,12 @@ by at least this per halving of the spacing from 40 to 160 elements (measured 3.
 second order)."""
 SIM_OUT_OF_PLANE_FINE = 0.025
 """Its error at 160 elements (0.29 mm spacing) against the analytic strip (measured 1.7%)."""
+SIM_HELD_EXTRAPOLATED = 2e-3
+"""MuJoCo's strip held bent (2 mm wide, a half circle of R = 30 mm, mid-span z force), its z
+displacement extrapolated (second order) from 40 and 80 elements against the analytic strip with
+the prestress (measured 3.6e-4; the same arc curved at rest is 9.7% more compliant)."""
+SIM_HELD_PROFILE = 0.015
+"""Its z displacement along the strip at 80 elements against the analytic one, over the load
+point's (measured 0.86%)."""
+SIM_HELD_SHAPE = 5e-4
+"""Its vertices' distance from the arc after bending, over the radius, at 80 elements (measured 1.9e-4)."""
