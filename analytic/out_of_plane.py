@@ -367,7 +367,7 @@ def _finger_strip(finger: Finger, fg, section: StripSection, natural=None) -> Cu
     if not section.prestressed:
         return CurvedStrip(s_all, kappa, out * section.lateral_ratio, out * section.torsion_ratio)
     # the prestress of the naturally straight finger: M, Q_n = -M', Q_t' = kappa Q_n from Q_t(0)
-    theta = np.asarray(fg.theta, dtype=float)
+    theta = np.unwrap(np.asarray(fg.theta, dtype=float))  # an arc may jump it by 2 pi (ExactFinger)
     q_n = -np.gradient(M, s)
     t0 = np.array([math.cos(theta[0]), math.sin(theta[0])])
     kap = np.gradient(theta, s)

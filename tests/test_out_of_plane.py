@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import tolerances as tol
 
-from leafgrip.analytic import Ellipse, Finger, GripperConfig, ParameterError, solve_grip
+from leafgrip.analytic import Ellipse, Finger, GripperConfig, ParameterError, bend_lines, solve_grip
 from leafgrip.analytic.catalogue import default_gripper
 from leafgrip.analytic.out_of_plane import CurvedStrip, StripSection, holding_force_z
 
@@ -140,6 +140,30 @@ def test_the_grip_slides_when_every_contact_slides(default_circle):
         h.fingers[0].phi[0] = 1.0
     surface = np.concatenate([f.surface_z for f in h.fingers])  # every contact slides forward
     assert np.all(surface <= h.z_slip * (1 + 1e-9)) and np.max(surface) == pytest.approx(h.z_slip, rel=1e-9)
+
+
+def test_mirror_image_fingers_respond_alike():
+    """The Model 1 circle's grip is symmetric about the x axis: both fingers deflect alike along z
+    and twist opposite ways, and their contacts slip in pairs. (Its upper finger's angle jumps by
+    2 pi at an arc's end; differenced without unwrapping, it gave that finger a tension 40 N too high
+    and 6% less z deflection.)"""
+    from leafgrip.validation.run import ideal_shape
+    from leafgrip.validation.study import load_study
+
+    case = next(c for c in load_study().cases if c.name == "model1-y0.1-circle")
+    _, circle = ideal_shape(case, *bend_lines(case.config))
+    g = solve_grip(case.config, circle, case.preloads[0], case.friction)
+    h = holding_force_z(g, case.friction, feedback=False)
+    upper, lower = h.fingers
+    scale = float(np.max(np.abs(upper.w)))
+    assert np.max(np.abs(upper.w - lower.w)) <= tol.OUT_OF_PLANE_MIRROR * scale
+    assert np.max(np.abs(upper.phi + lower.phi)) <= tol.OUT_OF_PLANE_MIRROR * float(np.max(np.abs(upper.phi)))
+    last = ({}, {})  # each finger's contact nodes and the pull at their last slip (ties may re-slip)
+    for e in h.slips:
+        last[e.finger][round(e.s / case.config.finger.length, 9)] = e.force_z
+    assert last[0].keys() == last[1].keys()
+    for at, pull in last[0].items():
+        assert last[1][at] == pytest.approx(pull, rel=tol.OUT_OF_PLANE_MIRROR)
 
 
 def _held_unit_circle(preload):

@@ -162,6 +162,9 @@ OUT_OF_PLANE_SYMMETRY = 1e-9
 OUT_OF_PLANE_ARC_NODES_REL = 0.001
 """The object's z displacement at full slip with 4 against 8 friction nodes per arc (measured on the
 default study's Model 1 circle: 0.02%)."""
+OUT_OF_PLANE_MIRROR = 1e-6
+"""Mirror-image fingers of a symmetric grip: their z deflections, twists (opposite) and slip pulls,
+relative to the largest (measured 1.3e-13, 1.1e-13; 6% before the fingers' angles were unwrapped)."""
 OUT_OF_PLANE_PRESTRESS_SYMMETRY = 1e-7
 """A prestressed finger's surface compliance: asymmetry relative to its largest entry (measured
 1e-9 and 2.7e-9, the prestress force from the sampled M' = -Q_n; a sign slip in one prestress term
