@@ -860,9 +860,9 @@ class ExactFinger:
     """One finger of the exact grip (caller's units): samples ``s``, ``points`` (M, 2) centreline,
     ``theta`` (rad, modulo 2 pi: a contact arc takes the object's tangent angle, so theta may jump
     by 2 pi there; np.unwrap before differencing it), ``M`` and ``surface`` (M, 2, the centreline
-    offset by t/2 towards the object); ``contacts`` in order of s; ``base_force`` Q(0) (what the base exerts is -Q(0)), ``drive_force``
-    Q(L) (the drive's force on the finger); ``strain_energy``; ``normal_force`` the sum of its
-    contacts' normal forces."""
+    offset by t/2 towards the object); ``contacts`` in order of s; ``base_force`` Q(0) (what the
+    base exerts is -Q(0)), ``drive_force`` Q(L) (the drive's force on the finger);
+    ``strain_energy``; ``normal_force`` the sum of its contacts' normal forces."""
 
     s: np.ndarray
     points: np.ndarray
