@@ -31,6 +31,31 @@ def centerline_error(result: GripResult, upper, lower) -> tuple[float, float]:
     return out[0], out[1]
 
 
+def out_of_plane_profile(pull, holding) -> tuple[dict, dict]:
+    """The fingers' z displacement during a simulated z pull (``PullTest.finger_z``, read where
+    its force was) against the analytic out-of-plane response at full slip (``HoldingForceZ``:
+    each finger's w along s, in the simulation's SI units), per finger (upper, lower): the arc
+    lengths ``s`` of the vertices on the finger (0 < s < L), their ``simulated`` and ``analytic`` z
+    (m), ``peak`` the analytic largest |w| (m) and ``error`` the largest |simulated - analytic| over it."""
+    if pull is None or pull.finger_z is None:
+        raise ParameterError("pull", "no finger z", "a z pull (PullTest with finger_z)")
+    out = []
+    for z, s, strip in zip(pull.finger_z, pull.finger_s, holding.fingers):
+        inside = (s > 0.0) & (s < strip.s[-1])
+        w = np.interp(s[inside], strip.s, strip.w)
+        peak = float(np.max(np.abs(strip.w)))
+        out.append(
+            {
+                "s": s[inside],
+                "simulated": z[inside],
+                "analytic": w,
+                "peak": peak,
+                "error": float(np.max(np.abs(z[inside] - w))) / peak,
+            }
+        )
+    return out[0], out[1]
+
+
 def carriage_force(config: GripperConfig, upper, lower) -> float:
     """The analytic x force that the drive carriage exerts on the fingers (N): each finger's drive
     force where its drive end rides the carriage, its base force where its base does (transposed)."""

@@ -78,7 +78,11 @@ class PullTest:
     of the ramp. z pull only: ``normal_force``, the total contact normal force (N) at each sample,
     and ``normal_force_at_value``, that force where ``value`` was read (its mean over the sliding
     window, or at the largest force before a slip): friction pulls the fingers along z with the
-    object, which changes N, so value / (mu normal_force_at_value) checks Coulomb's law apart from that."""
+    object, which changes N, so value / (mu normal_force_at_value) checks Coulomb's law apart from that.
+    ``finger_z`` (2, vertices): each finger's (upper, lower) vertex z displacement (m) from the
+    grip's where ``value`` was read (the mean over the sliding window, or at the largest force
+    before a slip), at the vertices' reference arc lengths ``finger_s`` (2, vertices; m from the
+    base; the end edges are clamped)."""
 
     direction: str
     time: np.ndarray
@@ -90,6 +94,8 @@ class PullTest:
     rate: float
     normal_force: np.ndarray | None = None
     normal_force_at_value: float | None = None
+    finger_z: np.ndarray | None = None
+    finger_s: np.ndarray | None = None
 
     def __post_init__(self):
         freeze_arrays(self)
@@ -112,6 +118,8 @@ class PullTest:
             "force": self.force.tolist(),
             "displacement": self.displacement.tolist(),
             "normal_force": None if self.normal_force is None else self.normal_force.tolist(),
+            "finger_z": None if self.finger_z is None else self.finger_z.tolist(),
+            "finger_s": None if self.finger_s is None else self.finger_s.tolist(),
         }
 
 

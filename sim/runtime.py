@@ -204,6 +204,14 @@ class GripperSim:
                 self.report(phase, k / steps)
         self.check_warnings(phase)
 
+    def finger_heights(self) -> np.ndarray:
+        """Each finger's (upper, lower) vertex z (2, vertices; m)."""
+        return np.stack([self.named.flex_vertices(rod.name)[:, 2] for rod in self.gm.fingers])
+
+    def finger_arc_lengths(self) -> np.ndarray:
+        """Each finger's vertex reference arc lengths (2, vertices; m from its base)."""
+        return np.stack([rod.s for rod in self.gm.fingers])
+
     def positions(self) -> np.ndarray:
         """World positions of every finger vertex and of the object's centre (m), stacked."""
         p = self.d.flexvert_xpos

@@ -102,6 +102,11 @@ def test_holding_force_scales_with_friction():
         assert p.normal_force[0] == pytest.approx(r.normal_force_total, rel=tol.SIM_PULL_START_REL)
         assert p.normal_force_at_value == pytest.approx(np.mean(p.normal_force[read]))
         assert r.holding_force_z == pytest.approx(mu * r.pull_z.normal_force_at_value, rel=tol.SIM_SLIDING_FORCE_REL)
+        # friction drags both fingers along +z; their clamped end edges stay; the symmetric grip's alike
+        z, s = p.finger_z, p.finger_s
+        assert z.shape == s.shape == (2, r.settings.elements + 2)
+        assert np.max(z) > 0 and np.max(np.abs(z[:, [0, 1, -2, -1]])) <= 1e-9 * np.max(z)
+        assert np.max(np.abs(z[0] - z[1])) <= tol.SIM_PULL_MIRROR * np.max(z)
         forces[mu] = r.holding_force_z / r.normal_force_total
     assert forces[0.5] / forces[0.25] == pytest.approx(2.0, rel=tol.SIM_FRICTION_SCALING)
 
