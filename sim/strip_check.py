@@ -4,18 +4,20 @@ at rest (MuJoCo keeps a rod's reference curvature in qpos0), clamped at one end,
 the other; it shows the element spacing a z pull needs before the simulated fingers' out-of-plane
 compliance is converged. ``held_strip_check``: a strip straight at rest held bent into an arc
 between two clamps, as the fingers are, a z force at mid-span; it checks the analytic strip's
-prestress terms (the held moment turned by the twist and the tilt)."""
+prestress terms (the held moment turned by the twist and the tilt). ``bent_finger_check``: a
+finger at its load condition (the bend line's moment and force), under a z force."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
 
 from ..analytic.catalogue import DEFAULT_STRIP, Strip
 from ..analytic.errors import ParameterError
+from ..analytic.gripper import GripperConfig
 from ..analytic.out_of_plane import CurvedStrip, StripSection
 from .named import Named
 
@@ -256,4 +258,71 @@ def held_strip_check(
     shape_error = float(np.max(np.linalg.norm(named.flex_vertices("strip")[1:-1] - bent, axis=1)))
     return HeldStripCheck(
         elements, h, simulated, float(held.surface_z[0]), float(at_rest), profile_error, shape_error, steps
+    )
+
+
+def bent_finger_check(elements: int, at: float = 0.5, force: float = 0.01, config: GripperConfig | None = None):
+    """The upper finger of ``config`` (default: the default gripper) at its load condition, both ends
+    clamped: the rod built straight along its base angle, its vertices set on the analytic bend line
+    and its far clamp at the drive, settled; then a z ``force`` (N) at the vertex nearest ``at`` L.
+    Its z displacement there and along the finger against the analytic strip with the bend line's
+    prestress (moment and force, as ``holding_force_z`` builds it) and against the same shape
+    curved at rest. Returns a HeldStripCheck (``shape_error``: the settled rod's largest distance
+    from the bend line, m)."""
+    from types import SimpleNamespace
+
+    from ..analytic.catalogue import default_gripper
+    from ..analytic.gripper import bend_lines
+    from ..analytic.out_of_plane import _finger_strip
+
+    _checked(elements, 1.0, 1.0, force)
+    if not (isinstance(at, (int, float)) and 0.0 < at < 1.0):
+        raise ParameterError("at", at, "a fraction of the finger's length in (0, 1)")
+    cfg = default_gripper() if config is None else config
+    if cfg.model != "clamped-clamped" or cfg.finger.reinforcements:
+        raise ParameterError("config", cfg.model, "a clamped-clamped gripper with plain fingers")
+    bend = bend_lines(cfg)[0]
+    finger = cfg.finger
+    L, h = finger.length, finger.length / elements
+    s_vertices = (np.arange(elements + 2) - 0.5) * h
+    base = np.array([bend.base.x, bend.base.y, 0.0])
+    tangent = np.array([math.cos(bend.base.angle), math.sin(bend.base.angle), 0.0])
+    strip = Strip("finger", finger.width, finger.thickness, L, finger.youngs_modulus, finger.density, 1e30)
+    straight = base + s_vertices[:, None] * tangent
+    model = _model(strip, straight, far_clamp=True)
+    data = mujoco.MjData(model)
+    named = Named(model, data)
+    st = bend.at(np.clip(s_vertices, 0.0, L))
+    bent = np.stack([st.x, st.y, 0.0 * st.x], axis=1)
+    for i in range(2, elements):
+        b = model.body(f"strip_{i}")
+        adr = int(model.jnt_qposadr[model.body_jntadr[b.id]])
+        data.qpos[adr : adr + 3] = bent[i] - straight[i]
+    far = int(model.body("far_clamp").mocapid[0])
+    end = bend.at(L)
+    data.mocap_pos[far] = [end.x, end.y, 0.0]
+    data.mocap_quat[far] = [math.cos(0.5 * end.theta), 0.0, 0.0, math.sin(0.5 * end.theta)]
+    mid = int(np.argmin(np.abs(s_vertices[2:elements] - at * L))) + 2
+    loaded = model.body(f"strip_{mid}").id
+    steps = _settle(model, data, lambda k: None, RAMP_STEPS, loaded)
+    settled = named.flex_vertices("strip")
+    z0 = settled[:, 2].copy()
+
+    def load(k):
+        data.xfrc_applied[loaded, 2] = force * min(1.0, k / RAMP_STEPS)
+
+    steps += _settle(model, data, load, RAMP_STEPS, loaded)
+    z = named.flex_vertices("strip")[:, 2] - z0
+    sec = StripSection(finger.width, finger.thickness, POISSON)
+    fg = SimpleNamespace(s=bend.s, M=bend.M, theta=bend.theta, base_force=bend.Q)
+    held = _finger_strip(finger, fg, sec)
+    at_rest = _finger_strip(finger, fg, replace(sec, prestressed=False))
+    s_load = float(s_vertices[mid])
+    on = s_vertices[2:-2]
+    response = held.response([s_load], [force], [0.0], samples=on)
+    rest = at_rest.response([s_load], [force], [0.0]).surface_z[0]
+    profile_error = float(np.max(np.abs(z[2:-2] - response.w)) / abs(response.surface_z[0]))
+    shape_error = float(np.max(np.linalg.norm(settled[2:-2] - bent[2:-2], axis=1)))
+    return HeldStripCheck(
+        elements, h, float(z[mid]), float(response.surface_z[0]), float(rest), profile_error, shape_error, steps
     )

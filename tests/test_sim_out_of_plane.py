@@ -5,13 +5,17 @@ mid-span z force."""
 
 import dataclasses
 import math
+from types import SimpleNamespace
 
+import numpy as np
 import pytest
 import tolerances as tol
 
 from leafgrip.analytic import ParameterError
-from leafgrip.analytic.catalogue import DEFAULT_STRIP
-from leafgrip.sim.strip_check import curved_strip_check, held_strip_check
+from leafgrip.analytic.catalogue import DEFAULT_STRIP, default_gripper
+from leafgrip.sim.report import out_of_plane_profile
+from leafgrip.sim.results import PullOutcome, PullTest
+from leafgrip.sim.strip_check import bent_finger_check, curved_strip_check, held_strip_check
 
 
 @pytest.mark.slow  # three static solves of 40, 80 and 160 elements: about 90 s here
@@ -44,9 +48,61 @@ def test_a_strip_held_bent_converges_to_the_prestressed_strip():
     assert fine.shape_error <= tol.SIM_HELD_SHAPE * 0.030
 
 
+@pytest.mark.slow  # two static solves of 40 and 80 elements: about 15 s here
+def test_a_finger_at_its_load_condition_converges_to_the_prestressed_strip():
+    """The default gripper's upper finger (2 mm wide, so that 80 elements resolve it), bent into its
+    bend line between its clamps, under a mid-span z force: MuJoCo converges at second order to the
+    analytic strip carrying the bend line's moment and force (the prestress holding_force_z uses)."""
+    cfg = default_gripper()
+    f = cfg.finger
+    narrow = dataclasses.replace(f, width=0.002, EI=f.youngs_modulus * 0.002 * f.thickness**3 / 12.0)
+    coarse, fine = (bent_finger_check(n, force=0.002, config=dataclasses.replace(cfg, finger=narrow)) for n in (40, 80))
+    assert coarse.ratio < fine.ratio < 1.0
+    assert (1.0 - coarse.ratio) / (1.0 - fine.ratio) >= tol.SIM_OUT_OF_PLANE_HALVING
+    extrapolated = fine.simulated + (fine.simulated - coarse.simulated) / 3.0
+    assert abs(extrapolated / fine.held - 1.0) <= tol.SIM_HELD_EXTRAPOLATED
+    assert fine.profile_error <= tol.SIM_HELD_PROFILE
+    assert fine.shape_error <= tol.SIM_HELD_SHAPE * f.length
+
+
 def test_bad_input_is_named():
     for check in (curved_strip_check, held_strip_check):
         for kw, name in ((dict(elements=1), "elements"), (dict(elements=10, radius=-1.0), "radius")):
             with pytest.raises(ParameterError) as err:
                 check(**kw)
             assert err.value.parameter == name
+    for kw, name in ((dict(elements=1), "elements"), (dict(elements=10, at=1.0), "at")):
+        with pytest.raises(ParameterError) as err:
+            bent_finger_check(**kw)
+        assert err.value.parameter == name
+
+
+def test_the_profile_compares_the_free_vertices_at_equal_arc_length():
+    """out_of_plane_profile: the simulated z of the vertices on the finger against the analytic w
+    interpolated at their arc lengths, the error over the analytic peak."""
+    L, n = 0.1, 10
+    s = (np.arange(n + 2) - 0.5) * (L / n)
+    strip_s = np.linspace(0.0, L, 201)
+    w = 1e-4 * np.sin(np.pi * strip_s / L) ** 2
+    exact = 1e-4 * np.sin(np.pi * s / L) ** 2
+    off = exact.copy()
+    off[5] += 2e-6  # one vertex 2% of the peak off
+    pull = PullTest(
+        "+z",
+        np.zeros(1),
+        np.zeros(1),
+        np.zeros(1),
+        1.0,
+        PullOutcome.SLID,
+        "",
+        1.0,
+        finger_z=np.stack([exact, off]),
+        finger_s=np.stack([s, s]),
+    )
+    holding = SimpleNamespace(fingers=[SimpleNamespace(s=strip_s, w=w)] * 2)
+    upper, lower = out_of_plane_profile(pull, holding)
+    assert np.array_equal(upper["s"], s[1:-1]) and upper["peak"] == pytest.approx(1e-4)
+    assert upper["error"] <= 1e-3  # linear interpolation of w between its 201 samples
+    assert lower["error"] == pytest.approx(0.02, abs=1e-3)
+    with pytest.raises(ParameterError, match="pull"):
+        out_of_plane_profile(None, holding)

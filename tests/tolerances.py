@@ -181,6 +181,9 @@ by at least this per halving of the spacing from 40 to 160 elements (measured 3.
 second order)."""
 SIM_OUT_OF_PLANE_FINE = 0.025
 """Its error at 160 elements (0.29 mm spacing) against the analytic strip (measured 1.7%)."""
+SIM_PULL_MIRROR = 1e-6
+"""The symmetric grip's two fingers' z displacement during the z pull, against each other over the
+largest (measured 1.3e-11 and 9.3e-12 at mu 0.25 and 0.5)."""
 SIM_HELD_EXTRAPOLATED = 2e-3
 """MuJoCo's strip held bent (2 mm wide, a half circle of R = 30 mm, mid-span z force), its z
 displacement extrapolated (second order) from 40 and 80 elements against the analytic strip with

@@ -137,3 +137,54 @@ def out_of_plane_cases(studies=("default", "model2-y0-circle")) -> list[dict]:
                 }
             rows.append(row)
     return rows
+
+
+def out_of_plane_profiles(case_name: str = "model1-y0.1-circle", elements=(40, 80, 160), study: str = "default"):
+    """The fingers' z displacement along s during MuJoCo's z pull of one shipped case (its first
+    preload) at each resolution in ``elements``, against the analytic out-of-plane response at full
+    slip (``holding_force_z`` of the exact grip, with its feedback): per resolution, per finger,
+    the simulated and analytic z where the analytic |w| peaks, the profile's largest difference over
+    that peak (``sim.report.out_of_plane_profile``), the simulated F_z and the time. Printed by
+    scripts/out_of_plane_profile.py (docs/validation.md)."""
+    from ..analytic.grip import solve_grip
+    from ..analytic.out_of_plane import holding_force_z
+    from ..sim.objects import GraspObject
+    from ..sim.report import out_of_plane_profile
+    from .run import ideal_shape
+    from .study import load_study
+
+    cases = {c.name: c for c in load_study(study).cases}
+    if case_name not in cases:
+        raise ParameterError("case_name", case_name, f"a case of the {study} study: {sorted(cases)}")
+    case = cases[case_name]
+    _, shape = ideal_shape(case, *bend_lines(case.config))
+    preload, held = case.preloads[0], case.pose == "held"
+    grip = solve_grip(case.config, shape, preload, case.friction, hold_pose=held, method="exact")
+    analytic = holding_force_z(grip, case.friction)
+    obj = GraspObject(shape, density=case.object_density, friction=case.friction)
+    rows = []
+    for n in elements:
+        start = time.perf_counter()
+        sim = simulate_grip(case.config, obj, SimSettings(elements=n), preload=preload, pulls={"z"}, hold_pose=held)
+        profiles = out_of_plane_profile(sim.pull_z, analytic)
+        fingers = []
+        for p in profiles:
+            i = int(np.argmax(np.abs(p["analytic"])))
+            fingers.append(
+                {
+                    "s_peak": float(p["s"][i]),
+                    "simulated": float(p["simulated"][i]),
+                    "analytic": float(p["analytic"][i]),
+                    "error": p["error"],
+                }
+            )
+        rows.append(
+            {
+                "elements": n,
+                "fingers": fingers,
+                "force_z": sim.holding_force_z,
+                "outcome": sim.pull_z.outcome.value,
+                "seconds": time.perf_counter() - start,
+            }
+        )
+    return {"case": case_name, "force_z_analytic": analytic.force_z, "z_slip": analytic.z_slip, "rows": rows}

@@ -1,0 +1,31 @@
+"""Print the fingers' z displacement during MuJoCo's z pull of a shipped case at several
+resolutions against the analytic out-of-plane response at full slip (the table of
+docs/validation.md): python scripts/out_of_plane_profile.py [case] [elements ...]."""
+
+import sys
+
+from leafgrip.validation.benchmarks import out_of_plane_profiles
+
+
+def main(argv: list[str]) -> int:
+    case = argv[0] if argv else "model1-y0.1-circle"
+    elements = tuple(int(a) for a in argv[1:]) or (40, 80, 160)
+    r = out_of_plane_profiles(case, elements)
+    print(f"{r['case']}: analytic F_z {r['force_z_analytic']:.4f} N, object z at full slip {1e6 * r['z_slip']:.1f} um")
+    print(
+        "| elements | finger | s of peak (mm) | z sim (um) | z analytic (um) | sim / analytic "
+        "| profile error | F_z sim (N) | time (s) |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|")
+    for row in r["rows"]:
+        for name, f in zip(("upper", "lower"), row["fingers"]):
+            print(
+                f"| {row['elements']} | {name} | {1e3 * f['s_peak']:.1f} | {1e6 * f['simulated']:.1f} | "
+                f"{1e6 * f['analytic']:.1f} | {f['simulated'] / f['analytic']:.3f} | {100 * f['error']:.1f}% | "
+                f"{row['force_z']:.4f} ({row['outcome']}) | {row['seconds']:.0f} |"
+            )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
