@@ -1,17 +1,25 @@
 """Print the fingers' z displacement during MuJoCo's z pull of a shipped case at several
 resolutions against the analytic out-of-plane response at full slip (the table of
-docs/validation.md): python scripts/out_of_plane_profile.py [case] [elements ...]."""
+docs/validation.md): python scripts/out_of_plane_profile.py [--rate N_PER_S] [case] [elements ...]."""
 
+import argparse
 import sys
 
 from leafgrip.validation.benchmarks import out_of_plane_profiles
 
 
 def main(argv: list[str]) -> int:
-    case = argv[0] if argv else "model1-y0.1-circle"
-    elements = tuple(int(a) for a in argv[1:]) or (40, 80, 160)
-    r = out_of_plane_profiles(case, elements)
-    print(f"{r['case']}: analytic F_z {r['force_z_analytic']:.4f} N, object z at full slip {1e6 * r['z_slip']:.1f} um")
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--rate", type=float, default=None, help="the z pull's force ramp, N/s (default: the pull's)")
+    parser.add_argument("case", nargs="?", default="model1-y0.1-circle")
+    parser.add_argument("elements", nargs="*", type=int)
+    args = parser.parse_args(argv)
+    r = out_of_plane_profiles(args.case, tuple(args.elements) or (40, 80, 160), pull_z_rate=args.rate)
+    rate = "the default z rate" if r["pull_z_rate"] is None else f"z rate {r['pull_z_rate']:g} N/s"
+    print(
+        f"{r['case']} ({rate}): analytic F_z {r['force_z_analytic']:.4f} N, "
+        f"object z at full slip {1e6 * r['z_slip']:.1f} um"
+    )
     print(
         "| elements | finger | s of peak (mm) | z sim (um) | z analytic (um) | sim / analytic "
         "| profile error | F_z sim (N) | time (s) |"

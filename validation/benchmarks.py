@@ -16,6 +16,8 @@ from ..sim.report import ideal_object
 from ..sim.settings import SimSettings
 
 STUDY_TARGET_S = 600.0
+SLOW_PULL_TIME_LIMIT = 40.0
+"""s: the z pull's time limit in ``out_of_plane_profiles`` when it is given its own (slower) rate."""
 
 
 def validate_study(repeats: int = 3) -> dict:
@@ -139,13 +141,17 @@ def out_of_plane_cases(studies=("default", "model2-y0-circle")) -> list[dict]:
     return rows
 
 
-def out_of_plane_profiles(case_name: str = "model1-y0.1-circle", elements=(40, 80, 160), study: str = "default"):
+def out_of_plane_profiles(
+    case_name: str = "model1-y0.1-circle", elements=(40, 80, 160), study: str = "default", pull_z_rate=None
+):
     """The fingers' z displacement along s during MuJoCo's z pull of one shipped case (its first
     preload) at each resolution in ``elements``, against the analytic out-of-plane response at full
     slip (``holding_force_z`` of the exact grip, with its feedback): per resolution, per finger,
     the simulated and analytic z where the analytic |w| peaks, the profile's largest difference over
     that peak (``sim.report.out_of_plane_profile``), the simulated F_z and the time. Printed by
-    scripts/out_of_plane_profile.py (docs/validation.md)."""
+    scripts/out_of_plane_profile.py (docs/validation.md). ``pull_z_rate``: N/s of the z pull's force
+    ramp (None: the default, ``SimSettings.pull_z_rate``); the fingers' z lags its static value at
+    the default rate."""
     from ..analytic.grip import solve_grip
     from ..analytic.out_of_plane import holding_force_z
     from ..sim.objects import GraspObject
@@ -165,7 +171,10 @@ def out_of_plane_profiles(case_name: str = "model1-y0.1-circle", elements=(40, 8
     rows = []
     for n in elements:
         start = time.perf_counter()
-        sim = simulate_grip(case.config, obj, SimSettings(elements=n), preload=preload, pulls={"z"}, hold_pose=held)
+        settings = SimSettings(elements=n)
+        if pull_z_rate is not None:  # a slower ramp needs longer to reach the capacity and slide
+            settings = SimSettings(elements=n, pull_z_rate=pull_z_rate, pull_z_time_limit=SLOW_PULL_TIME_LIMIT)
+        sim = simulate_grip(case.config, obj, settings, preload=preload, pulls={"z"}, hold_pose=held)
         profiles = out_of_plane_profile(sim.pull_z, analytic)
         fingers = []
         for p in profiles:
@@ -187,4 +196,10 @@ def out_of_plane_profiles(case_name: str = "model1-y0.1-circle", elements=(40, 8
                 "seconds": time.perf_counter() - start,
             }
         )
-    return {"case": case_name, "force_z_analytic": analytic.force_z, "z_slip": analytic.z_slip, "rows": rows}
+    return {
+        "case": case_name,
+        "force_z_analytic": analytic.force_z,
+        "z_slip": analytic.z_slip,
+        "pull_z_rate": pull_z_rate,
+        "rows": rows,
+    }
