@@ -115,22 +115,33 @@ def simulate_grip(
     result = _measure(sim, config, settings, preload, diag)
     _check_grip(sim, config, result, grip_stroke)
     if wanted and result.normal_force_total > 0.0:
-        # The pulls move the real object: its armature (the statics' aid against chatter, which
-        # also makes its contacts stiffer, closer to the rigid contact of the analytic grip) comes
-        # off, the model's constants follow (mj_setConst), and the grip settles again with friction
-        # on; the pulls start from that equilibrium (pull_z.normal_force[0] is its N).
+        # The pulls settle the grip again with friction on and start from that equilibrium. The x
+        # pull keeps the object's armature: it is quasi-static and in the plane (the object's z is
+        # locked), and the armature keeps the finger-object contact as stiff as in the grip (the
+        # constraint softness goes as the inverse weight of the bodies in contact; without it a
+        # light object sinks into the fingers: a 3 mm circle lost 17% of its N with only its z
+        # armature off, 39% with all of it). The z pull moves the real object along z: its
+        # armature comes off and the model's constants follow (mj_setConst); pull_z.normal_force[0]
+        # is the N it starts from.
         sim.set_friction(True)
-        sim.set_object_armature(0.0)
-        sim.drag = sim.finger_drag + sim.object_drag
-        pull_settle = sim.settle("settle before the pulls")
-        sim.drag = sim.finger_drag.copy()
-        state = sim.snapshot()
+        timing = {}
+        state = None
+        if "x" in wanted:
+            sim.drag = sim.finger_drag + sim.object_drag
+            timing["settle_time_x_pull"] = sim.settle("settle before the x pull")
+            sim.drag = sim.finger_drag.copy()
+            state = sim.snapshot()
         if "z" in wanted:
+            sim.set_object_armature(0.0)
+            sim.drag = sim.finger_drag + sim.object_drag
+            timing["settle_time_z_pull"] = sim.settle("settle before the z pull")
+            sim.drag = sim.finger_drag.copy()
             result = replace(result, pull_z=pull_z(sim, result, settings))
-            sim.restore(state)
+            if state is not None:
+                sim.restore(state)
         if "x" in wanted:
             result = replace(result, pull_x=pull_x(sim, result, settings))
-        result = replace(result, diagnostics={**result.diagnostics, "settle_time_pulls": pull_settle})
+        result = replace(result, diagnostics={**result.diagnostics, **timing})
     return replace(result, diagnostics={**result.diagnostics, **sim.timing()})
 
 

@@ -5,6 +5,7 @@ held object), what it measures and when it stops."""
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
 from .results import GripResult, PullOutcome, PullTest
@@ -69,13 +70,17 @@ class _SpringPull:
 
 
 class _PrescribedPull:
-    """The held object's x lock target moved along -x at ``speed`` (m/s); the force is the lock's
-    along -x. Stops when the object is released, passed the base or jammed."""
+    """The held object's x lock target moved along -x at ``speed`` (m/s); the force is the fingers'
+    x force on the object that the lock balances: the lock's force along -x less the object's
+    inertia (its armature, kept for the quasi-static pull, would otherwise add M v / dt where the
+    lock starts moving). Stops when the object is released, passed the base or jammed."""
 
     def __init__(self, sim: GripperSim, speed: float, right_edge: float, jam_force: float):
         self.sim, self.speed, self.right_edge, self.jam_force = sim, speed, right_edge, jam_force
         self.dt = sim.m.opt.timestep
         self.q0 = sim.named.target("object_x_lock")
+        self.dof = sim.named.dof_adr("object_x")
+        self.inertia = np.zeros(sim.m.nv)
         self.untouched = 0
 
     def moved(self, k: int) -> float:
@@ -85,8 +90,10 @@ class _PrescribedPull:
         self.sim.named.set_target("object_x_lock", self.q0 - self.moved(k))
 
     def sample(self, k: int) -> tuple[float, float, float]:
-        nm = self.sim.named
-        return (k + 1) * self.dt, -float(nm.eq_force("object_x_lock").sum()), self.q0 - nm.qpos("object_x")
+        nm, m, d = self.sim.named, self.sim.m, self.sim.d
+        mujoco.mj_mulM(m, d, self.inertia, d.qacc)  # the generalised inertial forces M qacc
+        inertia = float(self.inertia[self.dof])
+        return (k + 1) * self.dt, inertia - float(nm.eq_force("object_x_lock").sum()), self.q0 - nm.qpos("object_x")
 
     def stop(self, k: int, forces: list) -> PullOutcome | None:
         self.untouched = 0 if self.sim.touching() else self.untouched + 1
@@ -247,7 +254,8 @@ def pull_x(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest
 
         pull = _SpringPull(sim, 0, -1.0, _pull_stiffness(sim, grip), speed, stop)
         how = "peak spring force over the path"
-    t, f, x, outcome = _drive(sim, pull, steps, "x pull")
+    normals: list = []
+    t, f, x, outcome = _drive(sim, pull, steps, "x pull", normals)
     _lock_z(sim, False)
     outcome = outcome or PullOutcome.STILL_HELD
     words = {
@@ -257,4 +265,4 @@ def pull_x(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest
         PullOutcome.STILL_HELD: "object still held at the end: a lower bound",
     }
     value = float(max(f.max(), 0.0)) if len(f) else 0.0
-    return PullTest("-x", t, f, x, value, outcome, f"{how} ({words[outcome]})", speed)
+    return PullTest("-x", t, f, x, value, outcome, f"{how} ({words[outcome]})", speed, np.array(normals))

@@ -75,10 +75,11 @@ class PullTest:
     """A pull test: ``force`` (N) against ``displacement`` of the object (m) at ``time`` (s simulated);
     ``value``: the reported force (N; F_z: the mean sliding force, F_x: the peak); ``outcome``: how
     the pull ended; ``criterion``: how ``value`` was found, in words; ``rate``: N/s (z) or m/s (x)
-    of the ramp. z pull only: ``normal_force``, the total contact normal force (N) at each sample,
-    and ``normal_force_at_value``, that force where ``value`` was read (its mean over the sliding
-    window, or at the largest force before a slip): friction pulls the fingers along z with the
-    object, which changes N, so value / (mu normal_force_at_value) checks Coulomb's law apart from that.
+    of the ramp. ``normal_force``: the total contact normal force (N) at each sample (the mean over
+    the steps since the last one). z pull only: ``normal_force_at_value``, that force where
+    ``value`` was read (its mean over the sliding window, or at the largest force before a slip):
+    friction pulls the fingers along z with the object, which changes N, so value / (mu
+    normal_force_at_value) checks Coulomb's law apart from that.
     ``finger_z`` (2, vertices): each finger's (upper, lower) vertex z displacement (m) from the
     grip's where ``value`` was read (the mean over the sliding window, or at the largest force
     before a slip), at the vertices' reference arc lengths ``finger_s`` (2, vertices; m from the

@@ -229,6 +229,37 @@ def test_held_pose_locks_report_the_holder_force_and_a_released_wedge():
     assert r.pullout_force_x <= 0.01 * r.normal_force_total
 
 
+def _inscribed_circle(cfg, x):
+    """The circle centred on the gripper axis at ``x`` (m) that touches the load condition's finger
+    surfaces: near the drive end of the lens it is small enough to leave through the base opening."""
+    from leafgrip.analytic import Ellipse
+    from leafgrip.analytic.gripper import contact_surface
+
+    upper, lower = bend_lines(cfg)
+    surface = contact_surface(upper, lower)
+    r = float(np.min(np.hypot(surface[:, 0] - x, surface[:, 1])))
+    return Ellipse((x, 0.0), (r, r), 0.0)
+
+
+@pytest.mark.slow
+def test_the_axial_pull_of_a_light_held_object_starts_from_its_grip():
+    """A 3 mm circle near the drive end, held at its pose and loaded by a further stroke: its x pull
+    starts from the grip's N and holder force. The finger-object contact's softness goes as the
+    inverse weight of the bodies in contact, so a light object whose armature came off sank into
+    the fingers before the pull (N 9.41 -> 5.77 N at 80 elements); the quasi-static x pull keeps it."""
+    cfg = default_gripper()
+    obj = GraspObject(_inscribed_circle(cfg, 0.76 * L), friction=0.0)
+    settings = SimSettings(pull_x_speed_L=5e-4, pull_x_path_L=2e-3)
+    r = simulate_grip(cfg, obj, settings, preload=0.005 * L, pulls={"x"}, hold_pose=True)
+    p = r.pull_x
+    assert r.holder_force[0] > 0.2 * r.normal_force_total  # the fingers push it towards -x
+    start = slice(0, 5)  # the first 40 steps: the contacts chatter from step to step
+    assert np.mean(p.normal_force[start]) == pytest.approx(r.normal_force_total, rel=tol.SIM_X_PULL_START_REL)
+    assert np.mean(p.force[start]) == pytest.approx(-r.holder_force[0], rel=tol.SIM_X_PULL_START_REL)
+    # pulled towards the wider lens it is pushed out: N and the push fall along the path
+    assert p.normal_force[-1] < 0.95 * p.normal_force[0] and p.force[0] < p.force[-1] < 0
+
+
 @pytest.mark.slow
 def test_held_rectangle_jams_in_the_axial_pull():
     """The default study's element-D rectangle, held flush on the stiff segments: pushing its x on

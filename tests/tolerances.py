@@ -74,6 +74,12 @@ SIM_PULL_START_REL = 0.01
 """N where the pulls start against N of the grip: the pulls take the object's armature off (mj_setConst
 recomputes the constraint softness for its own inertia, softer) and settle again with friction on
 (default circle at 40 elements: 11.453 against 11.483 N, -0.26%)."""
+SIM_X_PULL_START_REL = 0.03
+"""N and the lock force where a slow x pull of a held object starts, against N and the holder
+force of its grip: the fingers lag the receding object by the pull speed times their relaxation
+time (drag 10/s on vertex masses scaled 1e5: about 0.24 s), 12 um at 5e-4 L/s, about 2% of N on a
+3 mm circle near the drive end (measured -1.8% at 40 elements, -1.6% at 80; -39% with the object's
+armature taken off for the pull)."""
 SIM_SLIDING_FORCE_REL = 0.03
 """The simulated F_z against Coulomb's mu N_total, N of the grip or N measured where F_z was read
 (default circle at 40 elements, with the model's constants recomputed after the object's armature
