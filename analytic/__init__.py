@@ -6,7 +6,7 @@ from .contact import ContactMeasure, Ellipse, Polygon, measure_contact
 from .errors import BranchError, ConvergenceError, ParameterError
 from .exact_grip import NaturalMoment
 from .finger import Finger, Reinforcement, Support
-from .fit import EllipseFit, fit_ellipse
+from .fit import EllipseFit, axis_circle, fit_ellipse
 from .grip import GripPrediction, GripSettings, solve_grip
 from .gripper import (
     ARRANGEMENTS,
@@ -56,6 +56,7 @@ __all__ = [
     "ContactMeasure",
     "Ellipse",
     "EllipseFit",
+    "axis_circle",
     "Polygon",
     "ThesisSettings",
     "fit_ellipse",

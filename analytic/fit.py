@@ -33,7 +33,8 @@ from .contact import (
     tolerances,
     zone_closure,
 )
-from .errors import ParameterError
+from .errors import ParameterError, require_finite
+from .rod import BendLine
 
 METHODS = ("max-contact", "thesis")
 SHAPES = ("ellipse", "circle")
@@ -446,3 +447,32 @@ def _polish(prob: _Problem, best, symmetric: bool, circle: bool):
     if not value[0] > 0:
         return None
     return c, float(a_new[0]), float(b_new[0]), float(ang), float(value[0])
+
+
+def axis_circle(upper: BendLine, lower: BendLine, x: float) -> Ellipse:
+    """The circle centred on the gripper axis at (x, 0) (length) that touches the nearer finger
+    contact surface of the bend lines (not the ideal circle: near the drive end of the lens it is
+    small enough to leave through the base opening). ParameterError when (x, 0) is not inside the
+    gripping zone."""
+    from scipy.optimize import minimize_scalar
+
+    from .contact import inside_polygon
+    from .gripper import contact_surface, gripping_zone
+
+    x = require_finite("x", x)
+    if not inside_polygon(np.array([[x, 0.0]]), gripping_zone(upper, lower))[0]:
+        span = (float(np.min(upper.points[:, 0])), float(np.max(upper.points[:, 0])))
+        raise ParameterError("x", x, f"a point of the gripping zone on the axis (the fingers span x in {span})")
+    radius = np.inf
+    for bend, other in ((upper, lower), (lower, upper)):
+        pts = contact_surface(bend, other)
+        k = int(np.argmin(np.hypot(pts[:, 0] - x, pts[:, 1])))
+        lo, hi = bend.s[max(k - 1, 0)], bend.s[min(k + 1, len(bend.s) - 1)]
+
+        def distance(s, bend=bend, other=other):
+            p = contact_surface(bend, other, np.array([s]))[0]
+            return float(np.hypot(p[0] - x, p[1]))
+
+        best = minimize_scalar(distance, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12 * bend.s[-1]})
+        radius = min(radius, float(best.fun))
+    return Ellipse((x, 0.0), (radius, radius), 0.0)

@@ -58,7 +58,9 @@ class PulloutCurve:
     the grip at each step until it settles; ``force`` the sum (force needed to pull),
     ``normal_force`` N_total along the path.
     ``peak`` = max(force) = F_x. ``outcome``: how it ended (``PulloutOutcome``); ``reason`` says why.
-    Arrays are read-only."""
+    ``method``: the grip it was solved on ("exact" or "discrete"); ``max_curvature``: the largest
+    |kappa| (1/length) of either finger at each step (None: not recorded), whence the bending stress
+    E t |kappa| / 2 along the path. Arrays are read-only."""
 
     displacement: np.ndarray
     form_force: np.ndarray
@@ -67,6 +69,8 @@ class PulloutCurve:
     mu: float
     outcome: PulloutOutcome
     reason: str = ""
+    method: str = "discrete"
+    max_curvature: np.ndarray | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "outcome", PulloutOutcome(self.outcome))
@@ -91,7 +95,17 @@ class PulloutCurve:
             "peak": self.peak,
             "outcome": self.outcome.value,
             "reason": self.reason,
+            "method": self.method,
+            "max_curvature": None if self.max_curvature is None else self.max_curvature.tolist(),
         }
+
+    def yield_index(self, curvature: float) -> int | None:
+        """The first step whose ``max_curvature`` reaches ``curvature`` (1/length: the strip's
+        2 yield / (E t)), or None where the path stays below it (or it was not recorded)."""
+        if self.max_curvature is None:
+            return None
+        over = np.flatnonzero(self.max_curvature >= curvature)
+        return int(over[0]) if len(over) else None
 
 
 def _shape_change(a, b) -> float:
@@ -102,6 +116,20 @@ def _shape_change(a, b) -> float:
         x = np.interp(fa.s, fb.s, fb.points[:, 0])
         y = np.interp(fa.s, fb.s, fb.points[:, 1])
         out = max(out, float(np.max(np.hypot(fa.points[:, 0] - x, fa.points[:, 1] - y))))
+    return out
+
+
+def _max_curvature(config: GripperConfig, grip) -> float:
+    """The largest |kappa| (1/length) of either finger of a grip (exact: M / EI; discrete: the
+    gradient of its unwrapped tangent angle)."""
+    out = 0.0
+    for k, f in enumerate(grip.fingers):
+        if getattr(grip, "method", "discrete") == "exact":
+            finger = config.finger if k == 0 or config.lower is None else config.lower.finger
+            kappa = f.M / finger.stiffness_at(f.s)
+        else:
+            kappa = np.gradient(np.unwrap(f.theta), f.s)
+        out = max(out, float(np.max(np.abs(kappa))))
     return out
 
 
@@ -265,13 +293,14 @@ def pullout(
             pending = next(slides)  # the first step (u = 0) is the grip pulled from
         except ConvergenceError as err:
             empty = np.zeros(0)
-            return PulloutCurve(empty, empty, empty, empty, mu, PulloutOutcome.SOLVER, str(err))
+            return PulloutCurve(empty, empty, empty, empty, mu, PulloutOutcome.SOLVER, str(err), method, empty)
         start = pending[0]
     shift0 = start.object_pose[0] - shape.centroid[0]
     disp: list[float] = []
     forms: list[float] = []
     frictions: list[float] = []
     normals: list[float] = []
+    curvatures: list[float] = []
     outcome, reason, prev = PulloutOutcome.PATH_END, "", start
     last = start
     bases = [np.array([f.points[0, 0], f.points[0, 1]]) for f in start.fingers]
@@ -299,6 +328,7 @@ def pullout(
         forms.append(form)
         frictions.append(friction)
         normals.append(prev.normal_force_total)
+        curvatures.append(_max_curvature(config, prev))
         if len(disp) > 1 and not prev.loaded:
             if normals[-2] > RELEASE_LOAD_FRACTION * max(normals) and _shape_change(last, prev) > 2.0 * (us[1] - us[0]):
                 outcome = PulloutOutcome.JUMP
@@ -306,7 +336,7 @@ def pullout(
                     f"all contact lost at once after N_total = {normals[-2]:.4g}: the fingers jumped to "
                     "another equilibrium, which a quasi-static pull cannot follow"
                 )
-                for values in (disp, forms, frictions, normals):
+                for values in (disp, forms, frictions, normals, curvatures):
                     values.pop()
             else:
                 outcome = PulloutOutcome.RELEASED
@@ -317,4 +347,14 @@ def pullout(
         if min(float(held.signed_distance(p[None, :])[0]) for p in bases) <= 0.0:
             outcome, reason = PulloutOutcome.BASE, "the object reached the base supports"
             break
-    return PulloutCurve(np.array(disp), np.array(forms), np.array(frictions), np.array(normals), mu, outcome, reason)
+    return PulloutCurve(
+        np.array(disp),
+        np.array(forms),
+        np.array(frictions),
+        np.array(normals),
+        mu,
+        outcome,
+        reason,
+        method,
+        np.array(curvatures),
+    )

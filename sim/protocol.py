@@ -24,6 +24,12 @@ from .results import GripResult
 from .runtime import GripperSim
 from .settings import SimSettings
 
+Z_PULL_SINK_REL = 0.01
+"""The z pull takes the object's armature off (its real inertia along z) unless N then moves by more
+than this fraction of the grip's: MuJoCo's contact softness goes as the inverse weight of the
+bodies in contact, and a light object would sink into the fingers (default circle: -0.26%; a 3 mm
+circle near the drive end: -39%)."""
+
 
 def _check_placement(config: GripperConfig, obj: GraspObject, stroke: float, settings: SimSettings) -> None:
     """Refuse, before the run, an object that is not in the gripping zone or overlaps a finger where
@@ -121,8 +127,10 @@ def simulate_grip(
         # constraint softness goes as the inverse weight of the bodies in contact; without it a
         # light object sinks into the fingers: a 3 mm circle lost 17% of its N with only its z
         # armature off, 39% with all of it). The z pull moves the real object along z: its
-        # armature comes off and the model's constants follow (mj_setConst); pull_z.normal_force[0]
-        # is the N it starts from.
+        # armature comes off and the model's constants follow (mj_setConst), unless the object is
+        # so light that N then falls by more than Z_PULL_SINK_REL (the circle above: -39%, and its
+        # friction crept at 0.26 mu N): then it keeps its armature (that circle: 1.011 mu N).
+        # pull_z.normal_force[0] is the N it starts from.
         sim.set_friction(True)
         timing = {}
         state = None
@@ -132,9 +140,21 @@ def simulate_grip(
             sim.drag = sim.finger_drag.copy()
             state = sim.snapshot()
         if "z" in wanted:
+            armature = sim.m.dof_armature[sim.object_dofs].copy()
+            before = sim.snapshot()
             sim.set_object_armature(0.0)
             sim.drag = sim.finger_drag + sim.object_drag
             timing["settle_time_z_pull"] = sim.settle("settle before the z pull")
+            sink = sim.normal_force_total() / result.normal_force_total - 1.0
+            timing["z_pull_armature"] = "off"
+            if abs(sink) > Z_PULL_SINK_REL:
+                sim.restore(before)
+                sim.drag = sim.finger_drag + sim.object_drag
+                timing["settle_time_z_pull"] = sim.settle("settle before the z pull (armature kept)")
+                timing["z_pull_armature"] = (
+                    f"kept: the object's own inertia made its contacts so soft that N moved by {sink:+.1%}"
+                )
+                assert np.array_equal(sim.m.dof_armature[sim.object_dofs], armature)
             sim.drag = sim.finger_drag.copy()
             result = replace(result, pull_z=pull_z(sim, result, settings))
             if state is not None:

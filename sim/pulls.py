@@ -59,6 +59,9 @@ class _SpringPull:
         self.push[self.axis] = self.sign * self.force
         d.xfrc_applied[self.body, :3] = self.push
 
+    def after_step(self) -> None:
+        pass
+
     def sample(self, k: int) -> tuple[float, float, float]:
         return self.sim.d.time - self.t0, self.force, self.moved
 
@@ -73,7 +76,9 @@ class _PrescribedPull:
     """The held object's x lock target moved along -x at ``speed`` (m/s); the force is the fingers'
     x force on the object that the lock balances: the lock's force along -x less the object's
     inertia (its armature, kept for the quasi-static pull, would otherwise add M v / dt where the
-    lock starts moving). Stops when the object is released, passed the base or jammed."""
+    lock starts moving), at each sample its mean over the steps since the last (the contacts chatter
+    from step to step, and the peak of the raw force would read the chatter). Stops when the object
+    is released, passed the base or jammed."""
 
     def __init__(self, sim: GripperSim, speed: float, right_edge: float, jam_force: float):
         self.sim, self.speed, self.right_edge, self.jam_force = sim, speed, right_edge, jam_force
@@ -81,6 +86,7 @@ class _PrescribedPull:
         self.q0 = sim.named.target("object_x_lock")
         self.dof = sim.named.dof_adr("object_x")
         self.inertia = np.zeros(sim.m.nv)
+        self.block: list[float] = []
         self.untouched = 0
 
     def moved(self, k: int) -> float:
@@ -89,11 +95,15 @@ class _PrescribedPull:
     def load(self, k: int) -> None:
         self.sim.named.set_target("object_x_lock", self.q0 - self.moved(k))
 
-    def sample(self, k: int) -> tuple[float, float, float]:
-        nm, m, d = self.sim.named, self.sim.m, self.sim.d
+    def after_step(self) -> None:
+        m, d = self.sim.m, self.sim.d
         mujoco.mj_mulM(m, d, self.inertia, d.qacc)  # the generalised inertial forces M qacc
-        inertia = float(self.inertia[self.dof])
-        return (k + 1) * self.dt, inertia - float(nm.eq_force("object_x_lock").sum()), self.q0 - nm.qpos("object_x")
+        self.block.append(float(self.inertia[self.dof]) - float(self.sim.named.eq_force("object_x_lock").sum()))
+
+    def sample(self, k: int) -> tuple[float, float, float]:
+        force = float(np.mean(self.block))
+        self.block.clear()
+        return (k + 1) * self.dt, force, self.q0 - self.sim.named.qpos("object_x")
 
     def stop(self, k: int, forces: list) -> PullOutcome | None:
         self.untouched = 0 if self.sim.touching() else self.untouched + 1
@@ -124,6 +134,7 @@ def _drive(sim: GripperSim, pull, steps: int, phase: str, normals: list | None =
     for k in range(steps):
         pull.load(k)
         sim.step()
+        pull.after_step()
         if normals is not None:
             block.append(sim.normal_force_total())
         recorded = k % SAMPLE_EVERY == 0
@@ -242,7 +253,10 @@ def pull_x(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest
     _lock_z(sim, True)
     if sim.held:
         pull = _PrescribedPull(sim, speed, right_edge, JAM_FORCE * grip.normal_force_total)
-        how = "peak lock force along -x over the path, x prescribed"
+        how = (
+            "peak force along -x over the path, x prescribed (the lock's less the object's inertia, "
+            f"{SAMPLE_EVERY}-step means)"
+        )
     else:
         untouched = [0]
 

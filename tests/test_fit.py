@@ -6,7 +6,7 @@ import tolerances as tol
 
 from leafgrip.analytic import Finger, GripperConfig, ParameterError, bend_lines
 from leafgrip.analytic.contact import Ellipse, ellipse_signed_distance, ellipse_signed_distance_near, measure_contact
-from leafgrip.analytic.fit import fit_ellipse
+from leafgrip.analytic.fit import axis_circle, fit_ellipse
 
 
 def test_ellipse_distance_is_the_orthogonal_distance():
@@ -108,6 +108,31 @@ def test_thesis_cases_never_penetrate_and_touch_both_fingers(model, phi0, y0, st
     # No circle or ellipse of the family holds more: the ellipse fit beats the best circle.
     if shape == "ellipse":
         assert fit.contact_length >= fit_ellipse(upper, lower, shape="circle").contact_length - 1e-9
+
+
+@pytest.mark.parametrize(
+    "model, phi0, y0", [("clamped-clamped", 0.4, 0.1), ("clamped-pinned", None, 0.1), ("clamped-pinned", None, 0.0)]
+)
+def test_axis_circle_touches_the_nearer_finger_surface(model, phi0, y0):
+    """The circle on the axis at x touches the contact surface: its radius is the least distance from
+    (x, 0) to the surface, densely sampled, and it does not cross it; symmetric fingers touch alike."""
+    from leafgrip.analytic.gripper import contact_surface
+
+    cfg = GripperConfig(model=model, y0=y0, stroke=0.15, finger=Finger(1.0, 1.0, thickness=0.003), phi0=phi0)
+    upper, lower = bend_lines(cfg)
+    for x in (0.3, 0.6, 0.76):
+        circle = axis_circle(upper, lower, x)
+        r = circle.semi_axes[0]
+        assert circle.center == (x, 0.0) and circle.semi_axes[1] == r
+        for bend, other in ((upper, lower), (lower, upper)):
+            s = np.linspace(0.0, 1.0, 2001)
+            k = int(np.argmin(np.hypot(*(contact_surface(bend, other, s) - [x, 0.0]).T)))
+            s = np.linspace(s[max(k - 2, 0)], s[min(k + 2, 2000)], 2001)  # 1e-6 L apart near the closest point
+            d = np.hypot(*(contact_surface(bend, other, s) - [x, 0.0]).T)
+            assert d.min() == pytest.approx(r, abs=tol.AXIS_CIRCLE_L)
+    with pytest.raises(ParameterError) as err:
+        axis_circle(upper, lower, 0.9)  # past the drive at 0.85
+    assert err.value.parameter == "x"
 
 
 def test_fit_input_errors():

@@ -610,8 +610,7 @@ def test_a_failed_analytic_pullout_never_counts_as_agreement():
         ),
         pullout_force_x=9.0,
     )
-    study = SimpleNamespace(elements=40, analytic_elements=(40,))
-    m = pullout_metric(sim, curve, 1.0, Targets(), study)
+    m = pullout_metric(sim, curve, 1.0, Targets(), "sim 40 vs the discrete grip at 40 elements")
     assert m.passed is False and m.value is None and "failed" in m.note
 
 

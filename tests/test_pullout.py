@@ -1,6 +1,7 @@
-"""The analytic pull-out on the discrete grip (slow tier; its own file so that the slow tier's two
-workers, a file each, share the load): reversible without friction, Coulomb sliding friction fed
-back into the grip, a circle wider than the base opening jamming."""
+"""The analytic pull-out (the discrete grip's in the slow tier; its own file so that the slow tier's
+two workers, a file each, share the load): reversible without friction, Coulomb sliding friction fed
+back into the grip, a circle wider than the base opening jamming; and, on the exact grip in the fast
+tier, a small circle released under load."""
 
 import numpy as np
 import pytest
@@ -75,3 +76,26 @@ def test_pullout_of_a_circle_wider_than_the_opening_says_it_jams(circle):
     assert curve.outcome in ("solver", "base", "jump") and curve.reason
     assert curve.peak > 10 * curve.force[0] and curve.peak == curve.force.max()
     assert np.all(curve.friction_force > 0)
+
+
+def test_a_small_circle_near_the_drive_end_is_released_under_load():
+    """The default study's small circle (on the axis at 0.76 L, held, further stroke): pulled along
+    -x it needs force (friction beats the fingers' push) that falls to nothing as the lens widens,
+    and it is released well before its path ends; the curve records the fingers' largest curvature,
+    the grip's at its first step when frictionless."""
+    from leafgrip.analytic import axis_circle
+    from leafgrip.analytic.pullout import PulloutOutcome, pullout
+
+    shape = axis_circle(*bend_lines(CFG), 0.76 * L)
+    pre = 0.005 * L
+    curve = pullout(CFG, shape, pre, 0.5, steps=10, hold_pose=True, method="exact")
+    assert curve.method == "exact" and curve.outcome is PulloutOutcome.RELEASED
+    assert curve.peak == curve.force[0] > 0.05 * 0.5 * curve.normal_force[0]
+    assert np.all(np.diff(curve.force) < 0) and curve.displacement[-1] < 0.5 * 2 * shape.semi_axes[0]
+    free = pullout(CFG, shape, pre, 0.0, steps=10, hold_pose=True, method="exact")
+    grip = solve_grip(CFG, shape, pre, 0.0, hold_pose=True, method="exact")
+    kappa = max(float(np.max(np.abs(f.M / CFG.finger.stiffness_at(f.s)))) for f in grip.fingers)
+    assert free.max_curvature.shape == free.displacement.shape
+    assert free.max_curvature[0] == pytest.approx(kappa, rel=tol.PULLOUT_CURVATURE_REL)
+    assert free.force[0] == pytest.approx(grip.object_resultant()[0][0], rel=tol.PULLOUT_CURVATURE_REL)
+    assert free.yield_index(kappa * (1 - 1e-6)) == 0 and free.yield_index(np.inf) is None

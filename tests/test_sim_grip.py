@@ -100,6 +100,7 @@ def test_holding_force_scales_with_friction():
         # the pull's cheap normal-force sum starts near the grip's contacts() sum (re-settled at the
         # object's own inertia)
         assert p.normal_force[0] == pytest.approx(r.normal_force_total, rel=tol.SIM_PULL_START_REL)
+        assert r.diagnostics["z_pull_armature"] == "off"  # its own inertia keeps its contacts stiff enough
         assert p.normal_force_at_value == pytest.approx(np.mean(p.normal_force[read]))
         assert r.holding_force_z == pytest.approx(mu * r.pull_z.normal_force_at_value, rel=tol.SIM_SLIDING_FORCE_REL)
         # friction drags both fingers along +z; their clamped end edges stay; the symmetric grip's alike
@@ -258,6 +259,19 @@ def test_the_axial_pull_of_a_light_held_object_starts_from_its_grip():
     assert np.mean(p.force[start]) == pytest.approx(-r.holder_force[0], rel=tol.SIM_X_PULL_START_REL)
     # pulled towards the wider lens it is pushed out: N and the push fall along the path
     assert p.normal_force[-1] < 0.95 * p.normal_force[0] and p.force[0] < p.force[-1] < 0
+
+
+@pytest.mark.slow
+def test_the_z_pull_of_a_light_object_keeps_its_armature():
+    """The same 3 mm circle pulled along z: without its armature N fell by 39% and its friction crept
+    at 0.26 mu N, so the z pull keeps the armature (Z_PULL_SINK_REL) and says so; it starts from the
+    grip's N and slides at Coulomb's mu N. The default circle takes it off (test above)."""
+    cfg = default_gripper()
+    obj = GraspObject(_inscribed_circle(cfg, 0.76 * L), friction=0.5)
+    r = simulate_grip(cfg, obj, preload=0.005 * L, pulls={"z"}, hold_pose=True)
+    assert r.diagnostics["z_pull_armature"].startswith("kept")
+    assert r.pull_z.normal_force[0] == pytest.approx(r.normal_force_total, rel=tol.SIM_PULL_START_REL)
+    assert r.holding_force_z == pytest.approx(0.5 * r.pull_z.normal_force_at_value, rel=tol.SIM_SLIDING_FORCE_REL)
 
 
 @pytest.mark.slow

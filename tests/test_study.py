@@ -28,10 +28,18 @@ def test_embedded_default_loads():
     tri = shapes["triangle"]
     assert tri.config.arrangement == "custom" and tri.config.lower.finger != tri.config.finger  # fig. 5.8
     # the closing direction (docs/model.md): the return stroke for objects held in the left and middle of
-    # the lens, a further stroke for the triangle wedged at the drive end
-    assert all(p < 0 for c in study.cases if c is not tri for p in c.preloads)
-    assert all(p > 0 for p in tri.preloads)
+    # the lens, a further stroke for the triangle wedged at the drive end and the small circles there
+    small = [c for c in study.cases if c.circle_at is not None]
+    assert len(small) >= 2 and all(c.shape == "circle" and c.pose == "held" for c in small)
+    drive_end = [tri, *small]
+    assert all(p < 0 for c in study.cases if c not in drive_end for p in c.preloads)
+    assert all(p > 0 for c in drive_end for p in c.preloads)
     assert all(c.clip is None and study.clips_of(c) for c in study.cases)  # the study's clips = true
+    # the small circles' x pull is slowed for them alone
+    assert all(study.simulation_of(c).pull_x_speed_L < study.simulation.pull_x_speed_L for c in small)
+    assert all(
+        c.simulation is None and study.simulation_of(c) is study.simulation for c in study.cases if c not in small
+    )
 
 
 @pytest.mark.parametrize(
@@ -59,6 +67,12 @@ def test_embedded_default_loads():
         (lambda d: d.update(extra={}), "extra"),
         (lambda d: d["cases"][1].update(name=d["cases"][0]["name"]), "cases[1].name"),
         (lambda d: d["cases"][0].update(element="E"), "cases[0].element"),
+        (lambda d: d["cases"][2].update(circle_at=0.5), "cases[2].circle_at"),  # an ellipse
+        (lambda d: d["cases"][0].update(circle_at=0.95), "cases[0].circle_at"),  # beyond the drive at 0.85 L
+        (lambda d: d["cases"][0].update(circle_at="mid"), "cases[0].circle_at"),
+        (lambda d: d["cases"][0].update(simulation={"pull_x_speed_L": -1.0}), "cases[0].simulation.pull_x_speed_L"),
+        (lambda d: d["cases"][0].update(simulation={"colour": 1}), "cases[0].simulation.colour"),
+        (lambda d: d["cases"][0].update(simulation={"elements": 80}), "cases[0].simulation.elements"),
     ],
     ids=lambda x: x if isinstance(x, str) else "",
 )
@@ -68,6 +82,18 @@ def test_errors_name_the_key(edit, key):
     with pytest.raises(ParameterError) as err:
         parse_study(data)
     assert err.value.parameter == key.replace("[-1]", f"[{len(data['cases']) - 1}]")
+
+
+def test_a_circle_on_the_axis_and_a_case_s_own_simulation_settings():
+    data = copy.deepcopy(_default())
+    data["cases"][0].update(circle_at=0.7, simulation={"pull_x_speed_L": 1e-3, "drag": 5.0})
+    data["simulation"] = {"settle_time_limit": 20.0}
+    study = parse_study(data)
+    case = study.cases[0]
+    assert case.circle_at == pytest.approx(0.7 * case.strip.length)
+    own = study.simulation_of(case)  # the case's table over the study's
+    assert (own.pull_x_speed_L, own.drag, own.settle_time_limit) == (1e-3, 5.0, 20.0)
+    assert study.simulation_of(study.cases[1]).pull_x_speed_L == study.simulation.pull_x_speed_L
 
 
 def test_infeasible_geometry_is_named():

@@ -71,9 +71,10 @@ SIM_HELD_POSE_L = 1e-6
 SIM_FRICTION_SCALING = 0.03
 """F_z(mu) / F_z(mu / 2) may differ from 2 by this (friction is Coulomb, regularised)."""
 SIM_PULL_START_REL = 0.01
-"""N where the pulls start against N of the grip: the pulls take the object's armature off (mj_setConst
-recomputes the constraint softness for its own inertia, softer) and settle again with friction on
-(default circle at 40 elements: 11.453 against 11.483 N, -0.26%)."""
+"""N where the z pull starts against N of the grip: the z pull takes the object's armature off
+(mj_setConst recomputes the constraint softness for its own inertia, softer) and settles again with
+friction on (default circle at 40 elements: 11.453 against 11.483 N, -0.26%), or keeps it where N
+would move by more than sim.protocol.Z_PULL_SINK_REL (the same 1%)."""
 SIM_X_PULL_START_REL = 0.03
 """N and the lock force where a slow x pull of a held object starts, against N and the holder
 force of its grip: the fingers lag the receding object by the pull speed times their relaxation
@@ -199,3 +200,11 @@ SIM_HELD_PROFILE = 0.015
 point's (measured 0.86%)."""
 SIM_HELD_SHAPE = 5e-4
 """Its vertices' distance from the arc after bending, over the radius, at 80 elements (measured 1.9e-4)."""
+
+AXIS_CIRCLE_L = 1e-9
+"""The axis circle's radius against the least distance to the contact surface sampled 1e-6 L apart
+around its closest point (the sampling leaves ~1e-12 L), in L."""
+
+PULLOUT_CURVATURE_REL = 1e-9
+"""The exact pull-out's first frictionless step against the exact grip it starts from (the same
+Newton solve, restarted), relative."""

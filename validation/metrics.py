@@ -12,7 +12,7 @@ from ..analytic.grip import GripPrediction
 from ..analytic.pullout import PulloutCurve
 from ..sim.results import GripResult
 from .results import Metric
-from .study import Study, Targets
+from .study import Targets
 
 NEGLIGIBLE_PULLOUT_MU_N = 0.01
 """Both pull-out peaks below this fraction of mu N: the fingers push the object out by themselves,
@@ -106,15 +106,15 @@ def holding_force_metric(
     )
 
 
-def pull_curves(sim: GripResult, pull_an: PulloutCurve) -> dict:
-    """Both pull-out curves at the analytic steps past the start that the simulated pull reached
-    (the simulated force interpolated at the analytic displacement): how far apart the curves are
-    where both followed the object, whether or not it came out."""
+def pull_curves(sim: GripResult, pull_an: PulloutCurve, upto: float = math.inf) -> dict:
+    """Both pull-out curves at the analytic steps past the start, up to displacement ``upto``, that
+    the simulated pull reached (the simulated force interpolated at the analytic displacement):
+    how far apart the curves are where both followed the object, whether or not it came out."""
     out: dict[str, list[float]] = {"displacement": [], "sim": [], "analytic": [], "rel": []}
     p = sim.pull_x
     if p is None or len(p.displacement) < 2:
         return out
-    reach = float(np.max(p.displacement))
+    reach = min(float(np.max(p.displacement)), upto)
     order = np.argsort(p.displacement, kind="stable")
     for u, fa in zip(pull_an.displacement, pull_an.force):
         if 0.0 < u <= reach and fa > 0.0:
@@ -126,32 +126,64 @@ def pull_curves(sim: GripResult, pull_an: PulloutCurve) -> dict:
     return out
 
 
-def pullout_metric(sim: GripResult, pull_an: PulloutCurve, mu_n: float, targets: Targets, study: Study) -> Metric:
+def _peaks_before(sim: GripResult, pull_an: PulloutCurve, upto: float) -> tuple[float, float]:
+    """(simulated, analytic) peak pull force over the displacements below ``upto``."""
+    p = sim.pull_x
+    assert p is not None
+    fs = p.force[p.displacement < upto]
+    fa = pull_an.force[pull_an.displacement < upto]
+    return (float(max(fs.max(), 0.0)) if len(fs) else 0.0), (float(fa.max()) if len(fa) else 0.0)
+
+
+def pullout_metric(
+    sim: GripResult,
+    pull_an: PulloutCurve,
+    mu_n: float,
+    targets: Targets,
+    at: str,
+    yield_curvature: float = math.inf,
+) -> Metric:
     """F_x is a number to compare only when both say the object came out; an object that neither can
     pull through the base opening agrees in kind, and its "peak" is just where each stopped. An object
     that the fingers push out by themselves (both peaks below NEGLIGIBLE_PULLOUT_MU_N of mu N) has
     F_x = 0 in both. A jam is an analytic curve that ends at the base or in a jump. An analytic curve
     whose solver gave up is a failure, never an agreement, however high its force had climbed: a
-    solver that stops proves nothing about the object."""
+    solver that stops proves nothing about the object. Curves and peaks are compared up to where the
+    analytic path bends the strip to ``yield_curvature`` (1/length; its yield strength): past it the
+    elastic strip of both models is no longer the real one (a grip already past it is compared
+    whole, and the note says so). ``sim`` is the run whose x pull is compared, ``at`` says which."""
     sim_out = sim.pull_x is not None and sim.pull_x.left_grip
     an_out = pull_an.outcome.came_out
-    note = f"sim: {sim.pull_x.criterion if sim.pull_x else 'no pull'}; analytic: {pull_an.outcome}" + (
-        f" ({pull_an.reason})" if pull_an.reason else ""
+    note = f"sim: {sim.pull_x.criterion if sim.pull_x else 'no pull'}; analytic ({pull_an.method} grip): " + (
+        f"{pull_an.outcome}" + (f" ({pull_an.reason})" if pull_an.reason else "")
     )
     f = pull_an.force
-    curve = pull_curves(sim, pull_an)
+    j = pull_an.yield_index(yield_curvature)
+    upto = math.inf
+    if j == 0:
+        note += "; the grip itself bends the strip past its yield strength (compared as an elastic strip)"
+    elif j is not None:
+        upto = float(pull_an.displacement[j])
+        note += f"; the analytic path reaches the strip's yield strength at {1e3 * upto:.3g} mm: compared before it"
+    curve = pull_curves(sim, pull_an, upto)
     curve_note = (
         "; the curves at equal displacement, sim / analytic - 1: "
         + ", ".join(f"{r:+.0%} at {1e3 * u:.3g} mm" for u, r in zip(curve["displacement"], curve["rel"]))
         if curve["displacement"]
         else ""
     )
-    at = f"sim {study.elements} vs analytic {study.analytic_elements[0]}"
+    sim_peak, an_peak = (
+        _peaks_before(sim, pull_an, upto)
+        if sim.pull_x is not None and math.isfinite(upto)
+        else (sim.pullout_force_x, pull_an.peak)
+    )
     details = {
-        "sim": sim.pullout_force_x,
-        "analytic": pull_an.peak,
+        "sim": sim_peak,
+        "analytic": an_peak,
         "sim_outcome": sim.pull_x.outcome.value if sim.pull_x else None,
         "analytic_outcome": pull_an.outcome.value,
+        "analytic_method": pull_an.method,
+        "yield_displacement": upto if math.isfinite(upto) else None,
         "curves": curve,
     }
     target = targets.pullout_force_rel
@@ -172,11 +204,11 @@ def pullout_metric(sim: GripResult, pull_an: PulloutCurve, mu_n: float, targets:
             details,
         )
     value: float | None
-    if sim_out and an_out and max(sim.pullout_force_x or 0.0, pull_an.peak) <= NEGLIGIBLE_PULLOUT_MU_N * mu_n:
+    if sim_out and an_out and max(sim_peak or 0.0, an_peak) <= NEGLIGIBLE_PULLOUT_MU_N * mu_n:
         value, ok = None, True
         note += "; both near 0 (below 1% of mu N): the fingers push the object out, it needs no pull"
     elif sim_out and an_out:
-        value = rel(sim.pullout_force_x, pull_an.peak)
+        value = rel(sim_peak, an_peak)
         ok = value is not None and abs(value) <= target
     else:
         value, ok = None, sim_out == an_out

@@ -79,9 +79,21 @@ def case_plots(
     files.append(save_figure(fig, out_dir / "contact_force.png").name)
 
     fig, ax = figure(figsize=(7, 4))
-    ax.plot(1e3 * pull_an.displacement, pull_an.force, "-o", ms=3, label=f"analytic ({pull_an.outcome})")
-    if sim.pull_x is not None:
-        ax.plot(1e3 * sim.pull_x.displacement, sim.pull_x.force, "-", label="MuJoCo pull along -x")
+    ax.plot(
+        1e3 * pull_an.displacement,
+        pull_an.force,
+        "-o",
+        ms=3,
+        label=f"analytic, {pull_an.method} grip ({pull_an.outcome})",
+    )
+    for run, style in ((finest, "-"), (sim, ":")) if finest is not sim else ((sim, "-"),):
+        if run.pull_x is not None:
+            ax.plot(
+                1e3 * run.pull_x.displacement,
+                run.pull_x.force,
+                style,
+                label=f"MuJoCo pull along -x, {run.settings.elements} elements",
+            )
     ax.set_xlabel("object displacement along -x (mm)")
     ax.set_ylabel("pull force (N)")
     ax.set_yscale("symlog", linthresh=1.0)

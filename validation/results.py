@@ -16,7 +16,7 @@ from ..analytic.rollover import RolloverCheck
 from ..analytic.strength import StrengthCheck
 from ..sim.results import PullTest
 
-REPORT_SCHEMA = "leafgrip-report/3"
+REPORT_SCHEMA = "leafgrip-report/4"
 """The version of report.json's layout: raised whenever a key changes meaning, moves or goes."""
 
 METRICS = (
@@ -110,11 +110,13 @@ class AnalyticSide:
     discrete grip beside it; ``reference``, what the metrics compare the simulation with: "exact",
     or "discrete" where the exact grip's equilibrium is unstable (a free object it finds balanced
     but that turns away when disturbed, ``admissibility['stable']`` False: the discrete grip and
-    MuJoCo follow it to another state); ``pullout``: the pull-out curve (on the discrete grip at its
-    coarsest resolution); ``out_of_plane``: the exact grip pulled along z with the fingers'
-    out-of-plane response (``analytic.holding_force_z``, first order: force_z, planar_force_z,
-    z_slip (m), stiffness_z (N/m), max_twist (rad, per finger), slips in order (finger, s (m),
-    normal_force (N), z (m), force_z (N)), torsion, poisson; or error: why it could not be solved)."""
+    MuJoCo follow it to another state); ``pullout``: the pull-out curve compared (on the exact
+    grip, or, where that could not be followed, on the discrete grip at its coarsest resolution,
+    ``pullout.method`` says which, ``pullout_exact_failure`` why); ``out_of_plane``: the exact grip
+    pulled along z with the fingers' out-of-plane response (``analytic.holding_force_z``, first
+    order: force_z, planar_force_z, z_slip (m), stiffness_z (N/m), max_twist (rad, per finger),
+    slips in order (finger, s (m), normal_force (N), z (m), force_z (N)), torsion, poisson; or
+    error: why it could not be solved)."""
 
     normal_force_total: float
     contact_lengths: tuple[float, float]
@@ -128,6 +130,7 @@ class AnalyticSide:
     pullout: PulloutCurve
     method: str = "exact"
     out_of_plane: Mapping[str, Any] = field(default_factory=dict)
+    pullout_exact_failure: str = ""
 
     def __post_init__(self):
         object.__setattr__(self, "admissibility", _frozen_map(self.admissibility))
@@ -147,15 +150,16 @@ class AnalyticSide:
             "admissibility": dict(self.admissibility),
             "discrete": self.discrete.to_json(),
             "pullout": self.pullout.to_dict(),
+            "pullout_exact_failure": self.pullout_exact_failure,
             "out_of_plane": dict(self.out_of_plane),
         }
 
 
 @dataclass(frozen=True)
 class SimulationSide(SolverSide):
-    """The MuJoCo side: F_z of the finest run's z pull (``pull_z``); the reported run (the first,
-    ``reported_elements``) with both pulls: its F_z (``holding_force_z_reported``), its -x pull
-    (``pull_x``, peak ``pullout_force_x``) and its diagnostics."""
+    """The MuJoCo side: the finest run's pulls (``pull_z``; ``pull_x`` with its peak
+    ``pullout_force_x``); the reported run (the first, ``reported_elements``) with both pulls: its
+    F_z (``holding_force_z_reported``), its F_x (``pullout_force_x_reported``) and its diagnostics."""
 
     reported_elements: int
     holding_force_z_reported: float | None
@@ -163,6 +167,7 @@ class SimulationSide(SolverSide):
     pull_z: PullTest | None
     pull_x: PullTest | None
     diagnostics: Mapping[str, Any]
+    pullout_force_x_reported: float | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "diagnostics", _frozen_map(self.diagnostics))
@@ -173,6 +178,7 @@ class SimulationSide(SolverSide):
             "reported_elements": self.reported_elements,
             "holding_force_z_reported": self.holding_force_z_reported,
             "pullout_force_x": self.pullout_force_x,
+            "pullout_force_x_reported": self.pullout_force_x_reported,
             "pull_z": None if self.pull_z is None else self.pull_z.to_dict(),
             "pull_x": None if self.pull_x is None else self.pull_x.to_dict(),
             "diagnostics": dict(self.diagnostics),

@@ -15,14 +15,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analytic.contact import Ellipse
+from ..analytic.contact import Ellipse, measure_contact
 from ..analytic.errors import ConvergenceError, ParameterError
-from ..analytic.fit import fit_ellipse
+from ..analytic.fit import axis_circle, fit_ellipse
 from ..analytic.grip import GripSettings, solve_grip
 from ..analytic.gripper import bend_lines
 from ..analytic.out_of_plane import holding_force_z
 from ..analytic.polygon_fit import fit_rectangle, fit_triangle
-from ..analytic.pullout import pullout
+from ..analytic.pullout import PulloutOutcome, pullout
 from ..analytic.rollover import ContactLoad, grip_rollover, triangle_rollover
 from ..analytic.strength import bend_line_strength, strength_check
 from ..sim.errors import SimulationError, with_settings_hint
@@ -44,7 +44,11 @@ symmetric pose that is an unstable equilibrium (the ideal ellipse of a preloaded
 
 def ideal_shape(case: Case, upper, lower):
     """The case's ideal object (the fit of its shape family) and the shape both solvers grip: a free
-    ellipse starts TILT turned."""
+    ellipse starts TILT turned. A case with ``circle_at`` grips the circle on the axis there
+    (``analytic.axis_circle``) and its "fit" is that circle's contact measure at the load condition."""
+    if case.circle_at is not None:
+        circle = axis_circle(upper, lower, case.circle_at)
+        return measure_contact(circle, upper, lower), circle
     if case.shape in ("circle", "ellipse"):
         fit = fit_ellipse(upper, lower, shape=case.shape)
         tilt = TILT if case.shape == "ellipse" and case.pose == "free" else 0.0
@@ -102,17 +106,21 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         n_an, cl_an = n_d, cl_d
         against = f"analytic {list(study.analytic_elements)} extrapolated (the exact grip's equilibrium is unstable)"
         shape_at = f"analytic {study.analytic_elements[-1]} (the exact grip's equilibrium is unstable)"
-    say("analytic pull-out")
-    pull_an = pullout(
-        cfg,
-        shape,
-        preload,
-        case.friction,
-        GripSettings(elements=study.analytic_elements[0]),
-        steps=study.pullout_steps,
-        grip=grips[0],
-        hold_pose=held,
-    )
+    say("analytic pull-out (exact grip)")
+    pull_exact = pullout(cfg, shape, preload, case.friction, steps=study.pullout_steps, hold_pose=held, method="exact")
+    pull_an = pull_exact
+    if pull_exact.outcome is PulloutOutcome.SOLVER:
+        say("analytic pull-out (discrete grip: the exact one could not be followed)")
+        pull_an = pullout(
+            cfg,
+            shape,
+            preload,
+            case.friction,
+            GripSettings(elements=study.analytic_elements[0]),
+            steps=study.pullout_steps,
+            grip=grips[0],
+            hold_pose=held,
+        )
     obj = GraspObject(shape, density=case.object_density, friction=case.friction)
     recorder = None
     if study.clips_of(case) and out_dir is not None:
@@ -125,7 +133,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         sim = simulate_grip(
             cfg,
             obj,
-            replace(study.simulation, elements=study.elements),
+            replace(study.simulation_of(case), elements=study.elements),
             preload=preload,
             recorder=recorder,
             hold_pose=held,
@@ -139,14 +147,14 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     conv = [sim]
     for i, n in enumerate(study.convergence_elements):
         last = i == len(study.convergence_elements) - 1
-        say(f"simulation, {n} elements" + (", z pull" if last else ""))
+        say(f"simulation, {n} elements" + (", both pulls" if last else ""))
         conv.append(
             simulate_grip(
                 cfg,
                 obj,
-                replace(study.simulation, elements=n),
+                replace(study.simulation_of(case), elements=n),
                 preload=preload,
-                pulls={"z"} if last else False,
+                pulls=True if last else False,
                 hold_pose=held,
             )
         )
@@ -193,7 +201,15 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         "holding_force_z": holding_force_metric(
             finest, case.friction, n_sim, n_an, elements_sim[-1], t.holding_force_rel, out_of_plane
         ),
-        "pullout_force_x": pullout_metric(sim, pull_an, case.friction * n_an, t, study),
+        "pullout_force_x": pullout_metric(
+            finest,
+            pull_an,
+            case.friction * n_an,
+            t,
+            f"sim {elements_sim[-1]} vs the {pull_an.method} grip"
+            + (f" at {study.analytic_elements[0]} elements" if pull_an.method == "discrete" else ""),
+            _yield_curvature(case),
+        ),
     }
     analytic = AnalyticSide(
         normal_force_total=exact.normal_force_total,
@@ -210,6 +226,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         ),
         reference=reference,
         pullout=pull_an,
+        pullout_exact_failure=pull_exact.reason if pull_an is not pull_exact else "",
         out_of_plane=out_of_plane,
     )
     simulation = SimulationSide(
@@ -217,9 +234,10 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         holding_force_z=finest.holding_force_z,
         reported_elements=study.elements,
         holding_force_z_reported=sim.holding_force_z,
-        pullout_force_x=sim.pullout_force_x,
+        pullout_force_x=finest.pullout_force_x,
         pull_z=finest.pull_z,
-        pull_x=sim.pull_x,
+        pull_x=finest.pull_x,
+        pullout_force_x_reported=sim.pullout_force_x,
         diagnostics=sim.diagnostics,
     )
     holder = None
@@ -281,6 +299,11 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         files=tuple(files),
         wall_s=time.perf_counter() - t0,
     )
+
+
+def _yield_curvature(case: Case) -> float:
+    """The curvature (1/m) at which the case's strip reaches its yield strength: 2 yield / (E t)."""
+    return 2.0 * case.strip.yield_strength / (case.strip.youngs_modulus * case.strip.thickness)
 
 
 def _side(grips, elements, normal_force, contact_lengths) -> dict:
@@ -468,6 +491,8 @@ def _case_inputs(c: Case, clip: bool) -> dict:
         "object_density": c.object_density,
         "strip": c.strip.__dict__,
         "clip": clip,
+        "circle_at": c.circle_at,
+        "settings": None if c.simulation is None else dict(c.simulation.__dict__),
     }
 
 

@@ -12,7 +12,8 @@ from pathlib import Path
 from ..analytic.catalogue import ELEMENTS, Strip
 from ..analytic.errors import ParameterError
 from ..analytic.finger import Reinforcement
-from ..analytic.gripper import MODELS, GripperConfig, LowerFinger
+from ..analytic.fit import axis_circle
+from ..analytic.gripper import MODELS, GripperConfig, LowerFinger, bend_lines
 from ..sim.settings import SimSettings
 
 SHAPES = ("circle", "ellipse", "rectangle", "triangle")
@@ -63,6 +64,14 @@ class Case:
     rectangle_grip: str = "symmetric"
     clip: bool | None = None
     """Whether this case's runs render a clip; None: the study's ``clips``."""
+    circle_at: float | None = None
+    """shape "circle" only: instead of the ideal circle, the circle centred on the gripper axis at
+    x = circle_at (m) that touches the nearer finger surface of the load condition
+    (``analytic.axis_circle``: near the drive end it is small enough to leave through the base
+    opening); None: the ideal circle."""
+    simulation: SimSettings | None = None
+    """The SimSettings of this case's runs (the study's with the case's [cases.simulation] table
+    applied); None: the study's."""
 
 
 def run_folder(case_name: str, preload: float) -> str:
@@ -89,6 +98,10 @@ class Study:
     def clips_of(self, case: Case) -> bool:
         """Whether ``case``'s runs render a clip: its own ``clip``, else the study's ``clips``."""
         return self.clips if case.clip is None else case.clip
+
+    def simulation_of(self, case: Case) -> SimSettings:
+        """The SimSettings ``case``'s runs start from: its own, else the study's."""
+        return self.simulation if case.simulation is None else case.simulation
 
     @property
     def runs(self) -> int:
@@ -137,6 +150,8 @@ _CASE_KEYS = {
     "clip",
     "rectangle_grip",
     "lower",
+    "circle_at",
+    "simulation",
 }
 _LOWER_KEYS = {"model", "y0", "phi0", "element", "reinforcements", "branch", "base_side"}
 _REQUIRED_CASE = {"name", "model", "y0", "stroke", "shape", "preloads", "strip"}
@@ -288,6 +303,12 @@ def parse_study(data: dict, source: str = "") -> Study:
         clip = c.get("clip")
         if clip is not None and not isinstance(clip, bool):
             raise ParameterError(f"{where}.clip", clip, "true or false (absent: the study's clips)")
+        circle_at = None
+        if "circle_at" in c:
+            if shape != "circle":
+                raise ParameterError(f"{where}.circle_at", c["circle_at"], 'absent unless shape = "circle"')
+            circle_at = _number(c, "circle_at", where, 0.0, 1.0, lo_open=True) * strip.length
+        case_sim = _simulation(c["simulation"], simulation, f"{where}.simulation") if "simulation" in c else None
         if "rectangle_grip" in c and shape != "rectangle":
             raise ParameterError(f"{where}.rectangle_grip", rect_grip, 'absent unless shape = "rectangle"')
         L = strip.length
@@ -317,8 +338,27 @@ def parse_study(data: dict, source: str = "") -> Study:
             raise ParameterError(
                 f"{where}.{_case_key(err.parameter)}", err.value, err.bound, "infeasible geometry"
             ) from None
+        if circle_at is not None:
+            try:
+                axis_circle(*bend_lines(config), circle_at)
+            except ParameterError as err:
+                detail = f"centre x = {circle_at:.4g} m"
+                raise ParameterError(f"{where}.circle_at", c["circle_at"], err.bound, detail) from None
         cases.append(
-            Case(name, config, shape, tuple(p * L for p in preloads), strip, friction, density, pose, rect_grip, clip)
+            Case(
+                name,
+                config,
+                shape,
+                tuple(p * L for p in preloads),
+                strip,
+                friction,
+                density,
+                pose,
+                rect_grip,
+                clip,
+                circle_at,
+                case_sim,
+            )
         )
     study = Study(tuple(cases), elements, conv, ana, steps, clips, targets, source, simulation)
     if study.runs > MAX_RUNS:
@@ -344,17 +384,18 @@ def _case_name(name, where: str) -> str:
     return name
 
 
-def _simulation(table) -> SimSettings:
-    """The [simulation] table: SimSettings fields (not elements: the study's resolutions set it)."""
-    _table(table, "simulation", "of SimSettings fields, e.g. settle_time_limit = 20.0")
-    _unknown(table, _SIM_KEYS, "simulation")
+def _simulation(table, base: SimSettings = SimSettings(), where: str = "simulation") -> SimSettings:
+    """A [simulation] table (the study's, or a case's over the study's): SimSettings fields (not
+    elements: the study's resolutions set it) replacing those of ``base``."""
+    _table(table, where, "of SimSettings fields, e.g. settle_time_limit = 20.0")
+    _unknown(table, _SIM_KEYS, where)
     values = {k: (tuple(v) if isinstance(v, list) else v) for k, v in table.items()}
     try:
-        return replace(SimSettings(), **values)
+        return replace(base, **values)
     except ParameterError as err:
-        raise ParameterError(f"simulation.{err.parameter}", err.value, err.bound) from None
+        raise ParameterError(f"{where}.{err.parameter}", err.value, err.bound) from None
     except TypeError as err:
-        raise ParameterError("simulation", table, "SimSettings fields with values of their types", str(err)) from None
+        raise ParameterError(where, table, "SimSettings fields with values of their types", str(err)) from None
 
 
 def _segments(c: dict, where: str) -> tuple[Reinforcement, ...]:
