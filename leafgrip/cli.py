@@ -417,6 +417,13 @@ def _add_validate(sub) -> None:
     v.add_argument(
         "--force", action="store_true", help="let --out replace a folder that is not a leafgrip report, or a file"
     )
+    v.add_argument(
+        "--case",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="run only this case of the study (repeatable; default: every case)",
+    )
     v.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
@@ -455,6 +462,11 @@ def _validate(args) -> int:
     from .validation.views import table
 
     study = load_study(args.config)
+    if args.case:
+        try:
+            study = study.only(args.case)
+        except ParameterError as err:
+            raise ParameterError("--case", err.value, err.bound) from None
     say = None if args.quiet else _progress_line()
     try:
         report = run_study(study, args.out, progress=say, force=args.force)

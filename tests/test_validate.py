@@ -146,6 +146,28 @@ def test_bad_config_exits_2_before_running(tmp_path, capsys):
     assert not (tmp_path / "r").exists()
 
 
+def test_an_unknown_case_exits_2_before_running(tmp_path, capsys):
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text(TINY.format(clips="false", shape=0.5))
+    out = tmp_path / "r"
+    assert (
+        main(["validate", "--config", str(cfg), "--case", "tiny", "--case", "huge", "--out", str(out), "--quiet"]) == 2
+    )
+    err = capsys.readouterr().err
+    assert "--case = 'huge'" in err and "tiny-triangle" in err
+    assert not out.exists()
+
+
+def test_a_study_narrowed_to_some_cases():
+    from leafgrip.validation.study import load_study
+
+    study = load_study()
+    names = [c.name for c in study.cases]
+    only = study.only([names[3], names[1]])
+    assert [c.name for c in only.cases] == [names[1], names[3]]  # the study's order
+    assert (only.elements, only.targets, only.simulation) == (study.elements, study.targets, study.simulation)
+
+
 def test_extrapolation_recovers_the_limit_and_reports_its_order():
     elements = [40, 80, 160]
     for order in (1.2, 1.7, 2.0, 3.0):

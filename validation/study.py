@@ -99,6 +99,16 @@ class Study:
         """Whether ``case``'s runs render a clip: its own ``clip``, else the study's ``clips``."""
         return self.clips if case.clip is None else case.clip
 
+    def only(self, names) -> "Study":
+        """The same study with only the cases named (in the study's order); ParameterError naming
+        ``case`` for a name the study does not have."""
+        names = list(names)
+        have = [c.name for c in self.cases]
+        for name in names:
+            if name not in have:
+                raise ParameterError("case", name, f"one of the study's cases {have}")
+        return replace(self, cases=tuple(c for c in self.cases if c.name in names))
+
     def simulation_of(self, case: Case) -> SimSettings:
         """The SimSettings ``case``'s runs start from: its own, else the study's."""
         return self.simulation if case.simulation is None else case.simulation
