@@ -20,7 +20,7 @@ from .gripper import (
     stroke_sweep,
     upper_supports,
 )
-from .out_of_plane import CurvedStrip, HoldingForceZ, SlipEvent, StripSection, holding_force_z
+from .out_of_plane import CurvedStrip, HoldingForceZ, SlipEvent, StripSection, finger_strip, holding_force_z
 from .polygon_fit import RectangleFit, TriangleFit, fit_rectangle, fit_triangle
 from .pullout import PulloutCurve, PulloutOutcome, pullout
 from .rod import BendLine, RodState, solve_finger
@@ -34,6 +34,7 @@ __all__ = [
     "SlipEvent",
     "StripSection",
     "holding_force_z",
+    "finger_strip",
     "GripPrediction",
     "GripSettings",
     "solve_grip",

@@ -349,10 +349,14 @@ class HoldingForceZ:
         return tuple(float(np.max(np.abs(f.phi))) for f in self.fingers)  # type: ignore[return-value]
 
 
-def _finger_strip(finger: Finger, fg, section: StripSection, natural=None) -> CurvedStrip:
-    """The bent finger of an exact grip as a curved strip, both ends clamped out of the plane; at a
-    reinforced segment's edge the curvature (M + m0) / EI jumps (two samples at the edge). natural:
-    the finger's ``NaturalMoment`` m0 in that grip (None: none)."""
+def finger_strip(finger: Finger, fg, section: StripSection, natural=None) -> CurvedStrip:
+    """The bent ``finger`` as a curved strip, both ends clamped out of the plane, as
+    ``holding_force_z`` builds it: ``fg`` is its state in the plane (anything with ``s``, ``M``,
+    ``theta`` (rad) and ``base_force`` (the internal force at s = 0): an ``ExactFinger`` of an exact
+    grip, or a load condition's bend line); ``section`` its cross-section (with the prestress of the
+    naturally straight finger held bent unless ``section.prestressed`` is False). At a reinforced
+    segment's edge the curvature (M + m0) / EI jumps (two samples at the edge). natural: the
+    finger's ``NaturalMoment`` m0 in that grip (None: none)."""
     s, M = np.asarray(fg.s, dtype=float), np.asarray(fg.M, dtype=float)
     edges = [e * finger.length for r in finger.reinforcements for e in (r.start, r.end) if 0.0 < e < 1.0]
     s_all = np.sort(np.concatenate([s, edges, edges]))
@@ -467,7 +471,7 @@ def _first_order(grip, mu: float, poisson: float, torsion: str, reinforced: str,
     strips, blocks, nodes = [], [], []
     for k, (finger, fg) in enumerate(zip(fingers, grip.fingers)):
         sec = StripSection.of(finger, poisson, torsion, reinforced)
-        strip = _finger_strip(finger, fg, sec, naturals[k])
+        strip = finger_strip(finger, fg, sec, naturals[k])
         at, normal, lever = _contact_nodes(fg, arc_nodes)
         keep = normal > 0.0
         at, normal, lever = at[keep], normal[keep], lever[keep]

@@ -168,12 +168,32 @@ def _settle(model, data, load, steps: int, watch: int) -> int:
     return k + 1
 
 
-def _checked(elements, radius, angle, force):
+def _checked(elements, **positive):
+    """ParameterError naming ``elements`` unless it is an integer in [2, 2000], or any other
+    keyword unless it is a finite number > 0."""
     if not (isinstance(elements, int) and 2 <= elements <= 2000):
         raise ParameterError("elements", elements, "an integer in [2, 2000]")
-    for name, v in (("radius", radius), ("angle", angle), ("force", force)):
+    for name, v in positive.items():
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise ParameterError(name, v, "a finite number > 0")
+
+
+def _z_under_force(model, data, named: Named, body: int, force: float) -> tuple[np.ndarray, int]:
+    """Ramp a z ``force`` (N) onto ``body`` from the settled state and settle again: the strip's
+    vertex z displacements (m) from the state before, and the steps the settle took."""
+    z0 = named.flex_vertices("strip")[:, 2].copy()
+
+    def load(k):
+        data.xfrc_applied[body, 2] = force * min(1.0, k / RAMP_STEPS)
+
+    steps = _settle(model, data, load, RAMP_STEPS, body)
+    return named.flex_vertices("strip")[:, 2] - z0, steps
+
+
+def _profile_error(z: np.ndarray, response) -> float:
+    """Largest difference of the simulated z (the free vertices) from the analytic response sampled
+    at them, relative to the analytic z at the load."""
+    return float(np.max(np.abs(z[2:-2] - response.w)) / abs(response.surface_z[0]))
 
 
 def curved_strip_check(
@@ -186,7 +206,7 @@ def curved_strip_check(
     """A circular arc of ``radius`` (m) over ``angle`` (rad) of ``strip`` as a MuJoCo rod of
     ``elements``, clamped at one end, under the tip z ``force`` (N); the tip's z displacement (the
     mean of the last two vertices, which straddle the tip) against the analytic strip's at the tip."""
-    _checked(elements, radius, angle, force)
+    _checked(elements, radius=radius, angle=angle, force=force)
     arc = radius * angle
     h = arc / elements
     model = _model(strip, _arc(radius, (np.arange(elements + 2) - 0.5) * h), far_clamp=False)
@@ -219,7 +239,7 @@ def held_strip_check(
     uniform moment EI / radius, no force, at every stage), then a z ``force`` (N) at the vertex
     nearest mid-span. Its z displacement there against the analytic strip held bent (the prestress
     M = EI kappa in ``CurvedStrip``) and against the same arc curved at rest (no prestress)."""
-    _checked(elements, radius, angle, force)
+    _checked(elements, radius=radius, angle=angle, force=force)
     arc = radius * angle
     h = arc / elements
     s_vertices = (np.arange(elements + 2) - 0.5) * h
@@ -237,13 +257,8 @@ def held_strip_check(
         data.mocap_quat[far] = [math.cos(0.5 * end_angle), 0.0, 0.0, math.sin(0.5 * end_angle)]
 
     steps = _settle(model, data, bend, BEND_STEPS, loaded)
-    z0 = named.flex_vertices("strip")[:, 2]
-
-    def load(k):
-        data.xfrc_applied[loaded, 2] = force * min(1.0, k / RAMP_STEPS)
-
-    steps += _settle(model, data, load, RAMP_STEPS, loaded)
-    z = named.flex_vertices("strip")[:, 2] - z0
+    z, more = _z_under_force(model, data, named, loaded, force)
+    steps += more
     simulated = float(z[mid])
     bent = _arc(radius, s_vertices[1:-1])
     EI = strip.youngs_modulus * strip.width * strip.thickness**3 / 12.0
@@ -254,7 +269,7 @@ def held_strip_check(
     free = s_vertices[2:-2]  # the vertices between the clamped edges
     held = CurvedStrip(*args, moment=EI / radius).response([at], [force], [0.0], samples=free)
     at_rest = CurvedStrip(*args).response([at], [force], [0.0], samples=[at]).w[0]
-    profile_error = float(np.max(np.abs(z[2:-2] - held.w)) / abs(held.surface_z[0]))
+    profile_error = _profile_error(z, held)
     shape_error = float(np.max(np.linalg.norm(named.flex_vertices("strip")[1:-1] - bent, axis=1)))
     return HeldStripCheck(
         elements, h, simulated, float(held.surface_z[0]), float(at_rest), profile_error, shape_error, steps
@@ -273,9 +288,9 @@ def bent_finger_check(elements: int, at: float = 0.5, force: float = 0.01, confi
 
     from ..analytic.catalogue import default_gripper
     from ..analytic.gripper import bend_lines
-    from ..analytic.out_of_plane import _finger_strip
+    from ..analytic.out_of_plane import finger_strip
 
-    _checked(elements, 1.0, 1.0, force)
+    _checked(elements, force=force)
     if not (isinstance(at, (int, float)) and 0.0 < at < 1.0):
         raise ParameterError("at", at, "a fraction of the finger's length in (0, 1)")
     cfg = default_gripper() if config is None else config
@@ -305,23 +320,18 @@ def bent_finger_check(elements: int, at: float = 0.5, force: float = 0.01, confi
     mid = int(np.argmin(np.abs(s_vertices[2:elements] - at * L))) + 2
     loaded = model.body(f"strip_{mid}").id
     steps = _settle(model, data, lambda k: None, RAMP_STEPS, loaded)
-    settled = named.flex_vertices("strip")
-    z0 = settled[:, 2].copy()
-
-    def load(k):
-        data.xfrc_applied[loaded, 2] = force * min(1.0, k / RAMP_STEPS)
-
-    steps += _settle(model, data, load, RAMP_STEPS, loaded)
-    z = named.flex_vertices("strip")[:, 2] - z0
+    settled = named.flex_vertices("strip").copy()
+    z, more = _z_under_force(model, data, named, loaded, force)
+    steps += more
     sec = StripSection(finger.width, finger.thickness, POISSON)
     fg = SimpleNamespace(s=bend.s, M=bend.M, theta=bend.theta, base_force=bend.Q)
-    held = _finger_strip(finger, fg, sec)
-    at_rest = _finger_strip(finger, fg, replace(sec, prestressed=False))
+    held = finger_strip(finger, fg, sec)
+    at_rest = finger_strip(finger, fg, replace(sec, prestressed=False))
     s_load = float(s_vertices[mid])
     on = s_vertices[2:-2]
     response = held.response([s_load], [force], [0.0], samples=on)
     rest = at_rest.response([s_load], [force], [0.0]).surface_z[0]
-    profile_error = float(np.max(np.abs(z[2:-2] - response.w)) / abs(response.surface_z[0]))
+    profile_error = _profile_error(z, response)
     shape_error = float(np.max(np.linalg.norm(settled[2:-2] - bent[2:-2], axis=1)))
     return HeldStripCheck(
         elements, h, float(z[mid]), float(response.surface_z[0]), float(rest), profile_error, shape_error, steps

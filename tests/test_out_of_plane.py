@@ -78,7 +78,7 @@ def test_a_prestressed_finger_is_reciprocal(model):
     prestress term gives an asymmetry of 3.5e-3)."""
     import dataclasses
 
-    from leafgrip.analytic.out_of_plane import _finger_strip
+    from leafgrip.analytic.out_of_plane import finger_strip
 
     base = default_gripper()
     cfg = GripperConfig(model, base.y0, base.stroke, base.finger)
@@ -87,7 +87,7 @@ def test_a_prestressed_finger_is_reciprocal(model):
     C = {}
     for prestressed in (False, True):
         section = dataclasses.replace(StripSection.of(cfg.finger), prestressed=prestressed)
-        C[prestressed] = _finger_strip(cfg.finger, g.fingers[0], section).surface_compliance(at, np.full(5, 1e-4))
+        C[prestressed] = finger_strip(cfg.finger, g.fingers[0], section).surface_compliance(at, np.full(5, 1e-4))
     asym = np.max(np.abs(C[True] - C[True].T)) / np.max(np.abs(C[True]))
     assert asym < tol.OUT_OF_PLANE_PRESTRESS_SYMMETRY
     assert np.max(np.abs(C[True] / C[False] - 1.0)) > 0.01  # it matters
@@ -244,11 +244,11 @@ def test_a_reinforced_finger_keeps_its_stiffness_jump_at_the_edges():
     from dataclasses import replace
 
     from leafgrip.analytic import Reinforcement
-    from leafgrip.analytic.out_of_plane import _finger_strip
+    from leafgrip.analytic.out_of_plane import finger_strip
 
     finger = Finger(1.0, 1.0, (Reinforcement(0.25, 0.5, 10.0),), thickness=0.003, width=0.03)
     s = np.linspace(0.0, 1.0, 101)
-    strip = _finger_strip(
+    strip = finger_strip(
         finger, SimpleNamespace(s=s, M=np.ones_like(s)), replace(StripSection.of(finger), prestressed=False)
     )
     for edge, (left, right) in ((0.25, (1.0, 10.0)), (0.5, (10.0, 1.0))):  # edges on samples too
@@ -259,7 +259,7 @@ def test_a_reinforced_finger_keeps_its_stiffness_jump_at_the_edges():
         assert strip.kappa[at[0] - 1] == pytest.approx(1.0 / left) and strip.kappa[at[-1] + 1] == pytest.approx(
             1.0 / right
         )
-    plain = _finger_strip(
+    plain = finger_strip(
         finger,
         SimpleNamespace(s=s, M=np.ones_like(s)),
         replace(StripSection.of(finger, reinforced="in-plane"), prestressed=False),
