@@ -27,8 +27,9 @@ from .settings import SimSettings
 Z_PULL_SINK_REL = 0.01
 """The z pull takes the object's armature off (its real inertia along z) unless N then moves by more
 than this fraction of the grip's: MuJoCo's contact softness goes as the inverse weight of the
-bodies in contact, and a light object would sink into the fingers (default circle: -0.26%; a 3 mm
-circle near the drive end: -39%)."""
+bodies in contact, and a light object would sink into the fingers (the default circle at 40
+elements: -0.26%; a 3 mm circle near the drive end at 80: -39%; the default study's held rectangle
+and triangle at 40: -3.2% and -2.8%)."""
 
 
 def _check_placement(config: GripperConfig, obj: GraspObject, stroke: float, settings: SimSettings) -> None:
