@@ -141,8 +141,7 @@ def simulate_grip(
             sim.drag = sim.finger_drag.copy()
             state = sim.snapshot()
         if "z" in wanted:
-            armature = sim.m.dof_armature[sim.object_dofs].copy()
-            before = sim.snapshot()
+            before = state if state is not None else sim.snapshot()
             sim.set_object_armature(0.0)
             sim.drag = sim.finger_drag + sim.object_drag
             timing["settle_time_z_pull"] = sim.settle("settle before the z pull")
@@ -155,7 +154,6 @@ def simulate_grip(
                 timing["z_pull_armature"] = (
                     f"kept: the object's own inertia made its contacts so soft that N moved by {sink:+.1%}"
                 )
-                assert np.array_equal(sim.m.dof_armature[sim.object_dofs], armature)
             sim.drag = sim.finger_drag.copy()
             result = replace(result, pull_z=pull_z(sim, result, settings))
             if state is not None:

@@ -265,3 +265,37 @@ def test_outcomes_say_whether_the_object_left():
     assert {o for o in PulloutOutcome if o.jammed} == {PulloutOutcome.BASE, PulloutOutcome.JUMP}
     with pytest.raises(ValueError):
         PulloutCurve(np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1), 0.5, "gave up")
+
+
+def test_pull_out_peaks_are_compared_before_the_strip_yields():
+    """A released object whose analytic path reaches the yield curvature at its third step: the
+    peaks and the curves are compared only before that displacement, and the metric says where."""
+    from types import SimpleNamespace
+
+    from leafgrip.analytic.pullout import PulloutCurve
+    from leafgrip.sim.results import PullOutcome
+    from leafgrip.validation.metrics import pullout_metric
+    from leafgrip.validation.study import Targets
+
+    u = np.array([0.0, 1e-4, 2e-4, 3e-4, 4e-4])
+    curve = PulloutCurve(
+        u, np.array([1.0, 0.9, 5.0, 0.5, 0.0]), np.zeros(5), np.full(5, 10.0), 0.5, "released",
+        max_curvature=np.array([1.0, 2.0, 3.0, 2.0, 1.0]),
+    )  # fmt: skip
+    sim = SimpleNamespace(
+        pull_x=SimpleNamespace(
+            left_grip=True,
+            criterion="peak (released)",
+            outcome=PullOutcome.RELEASED,
+            displacement=u,
+            force=np.array([1.05, 0.99, 9.0, 0.4, 0.0]),
+        ),
+        pullout_force_x=9.0,
+    )
+    m = pullout_metric(sim, curve, 5.0, Targets(), "sim vs exact", yield_curvature=3.0)
+    assert m.details["yield_displacement"] == pytest.approx(2e-4)
+    assert (m.details["sim"], m.details["analytic"]) == (1.05, 1.0)  # not the 9 and 5 past yield
+    assert m.value == pytest.approx(0.05) and m.passed
+    assert m.details["curves"]["displacement"] == [1e-4]
+    whole = pullout_metric(sim, curve, 5.0, Targets(), "sim vs exact")  # no yield: the whole path
+    assert whole.value == pytest.approx(9.0 / 5.0 - 1.0) and not whole.passed

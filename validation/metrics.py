@@ -107,17 +107,17 @@ def holding_force_metric(
 
 
 def pull_curves(sim: GripResult, pull_an: PulloutCurve, upto: float = math.inf) -> dict:
-    """Both pull-out curves at the analytic steps past the start, up to displacement ``upto``, that
+    """Both pull-out curves at the analytic steps past the start, before displacement ``upto``, that
     the simulated pull reached (the simulated force interpolated at the analytic displacement):
     how far apart the curves are where both followed the object, whether or not it came out."""
     out: dict[str, list[float]] = {"displacement": [], "sim": [], "analytic": [], "rel": []}
     p = sim.pull_x
     if p is None or len(p.displacement) < 2:
         return out
-    reach = min(float(np.max(p.displacement)), upto)
+    reach = float(np.max(p.displacement))
     order = np.argsort(p.displacement, kind="stable")
     for u, fa in zip(pull_an.displacement, pull_an.force):
-        if 0.0 < u <= reach and fa > 0.0:
+        if 0.0 < u <= reach and u < upto and fa > 0.0:
             fs = float(np.interp(u, p.displacement[order], p.force[order]))
             out["displacement"].append(float(u))
             out["sim"].append(fs)
