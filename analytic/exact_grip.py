@@ -114,6 +114,13 @@ NATURAL_STEPS = 2
 """Continuation steps from one natural moment of the fingers to the next (``NaturalMomentGrips``)."""
 SLIDE_HALVINGS = 6
 """Times a pull-out step of the exact grip is cut in half where its contact sets fail."""
+FRICTION_PARTS = 8
+"""Equal steps in mu in which an exact pull-out switches its friction on at the first step."""
+JUMP_RATE = 20.0
+"""A continuation substep whose object pose moves this many times faster than any before it has
+left the path (``_continued``)."""
+JUMP_FLOOR = 1e-3
+"""Pose changes (L, rad) below this never count as a jump."""
 SIDE_SEED_ANGLE = math.radians(20.0)
 """A penetration seeds a point contact on a polygon side only where the rod runs within this angle
 of the side; otherwise a corner contact at the side's nearer end."""
@@ -121,7 +128,12 @@ MERGE_GAP = 1e-4
 """Two neighbouring point contacts that both curve into the object merge into one arc when the free
 rod between them stays this close to the object (in L); otherwise each becomes its own arc."""
 ARC_SEED = 0.01
-"""Half length (in L) of the arc that replaces a point contact when the rod would curve into the object."""
+"""Half length (in L) of the arcs that replace a merged arc's ends, and the longest seed of ONSET_SEEDS."""
+ONSET_SEEDS = (1.5e-4, ARC_SEED)
+"""Half lengths (in L) of the arc that replaces a point contact where the rod would curve into the
+object, each tried where Newton fails from the shorter: an arc that has only just begun (its point's
+curvature only just past the object's, as along a pull-out) is far shorter than ARC_SEED, and on an
+ellipse whose curvature matches the finger's it then grows fast."""
 QUADRATURE_NODES = 48
 """Gauss-Legendre nodes of an ellipse arc's length and energy."""
 
@@ -624,6 +636,7 @@ class _System:
                                 curvature_margin=float(
                                     side * (M[0] + fm.m0(s[:1])[0]) / (EI * fm.stretch(s[:1])[0]) + kc[0]
                                 ),
+                                shear_after=float(Q[0, 0] * nl[0, 0] + Q[1, 0] * nl[1, 0]),
                                 feature=it.feature,
                                 friction=rub[:, 0],
                             )
@@ -634,6 +647,11 @@ class _System:
                     T_a = Q[0] * np.cos(th) + Q[1] * np.sin(th)
                     V_a = -EI * dkc / speed + fm.dm0(s)
                     F_a = side * (Q[0] * nl[0] + Q[1] * nl[1] - V_a)
+                    rub_a = rub_b = np.zeros((2, B))
+                    if self.mu and self.slip:  # Coulomb at the end point forces too, as at a point
+                        t_a = np.stack([np.cos(tau), np.sin(tau)])
+                        rub_a = self.mu * F_a * np.sign(self.slip * t_a[0]) * t_a
+                        T_a = T_a - (rub_a[0] * np.cos(th) + rub_a[1] * np.sin(th))
                     ccw, k2 = self.outline.length(it.feature, v[1], v[2], h)
                     ell = -side * ccw
                     cb, tau_b, kb, dkb, speed_b, n_b = self.outline.curve(it.feature, v[2], pose, h)
@@ -657,11 +675,18 @@ class _System:
                     nl_b = np.stack([-np.sin(th_b), np.cos(th_b)])
                     F_b = v[3]
                     Q = T_b * t_b + V_b * nl_b - F_b * n_b
+                    if self.mu and self.slip:
+                        t_cb = np.stack([np.cos(tau_b), np.sin(tau_b)])
+                        rub_b = self.mu * F_b * np.sign(self.slip * t_cb[0]) * t_cb
+                        Q = Q - rub_b
                     X = np.stack([cb[0], cb[1], th_b, M_b, X[4] + energy])
                     if record:
+                        arc = self._arc_record(
+                            it, fm, EI, float(s[0]), float(ell[0]), v[:, 0], pose[:, 0], float(T_a[0])
+                        )
+                        arc["friction"] = arc["friction"] + rub_a[:, 0] + rub_b[:, 0]
                         contacts.append(
-                            self._arc_record(it, fm, EI, float(s[0]), float(ell[0]), v[:, 0], pose[:, 0], float(T_a[0]))
-                            | dict(force_start=float(F_a[0]), force_end=float(F_b[0]), tension_start=float(T_a[0]))
+                            arc | dict(force_start=float(F_a[0]), force_end=float(F_b[0]), tension_start=float(T_a[0]))
                         )
                     s = s + ell
             r2, M2 = X[:2], X[3]
@@ -1299,6 +1324,7 @@ class _Grip:
         items = [sorted(its + self._new_seeds(k, its), key=lambda it: it.values[0]) for k, its in enumerate(items)]
         seen = set()
         last = "no contact set tried"
+        onset = None  # the last solved set and its seed's index, while its mending seeded an arc at a point
         for attempt in range(ACTIVE_SET_MAX):
             self.tried += 1
             signature = tuple(tuple((it.kind, it.feature) for it in its) for its in items)
@@ -1309,7 +1335,13 @@ class _Grip:
             try:
                 u, norm = self.system.newton(items, u0)
             except ConvergenceError as err:
-                raise ConvergenceError(f"{self._describe(items)}: {err.message}", err.residual) from None
+                if onset is None or onset[-1] + 1 >= len(ONSET_SEEDS):
+                    raise ConvergenceError(f"{self._describe(items)}: {err.message}", err.residual) from None
+                seen.discard(signature)  # the same set again, from a longer seed arc
+                items, bases, offsets, records, pose, seed = onset
+                items, last, _ = self._mend(items, records, pose, seed + 1)
+                onset = (*onset[:5], seed + 1)
+                continue
             bases, off = self.unpack(items, u)
             offsets = np.asarray(off)
             pose = self.pose_of(offsets)
@@ -1317,9 +1349,10 @@ class _Grip:
                 self.system.chain(k, items[k], u_k[:, None], pose[:, None], record=True)[3]
                 for k, u_k in enumerate(self._split(items, u))
             ]
-            fix, last = self._mend(items, records, pose)
+            fix, last, seeded = self._mend(items, records, pose)
             if fix is None:
                 return _Solved(u, norm, records, pose), items, bases, offsets
+            onset = (items, bases, offsets, records, pose, 0) if seeded else None
             items = fix
         raise ConvergenceError(
             f"no admissible contact set after {ACTIVE_SET_MAX}: {self._describe(items)} ({last})", float("nan")
@@ -1344,8 +1377,10 @@ class _Grip:
         return "contact set [" + "; ".join(parts) + "]"
 
     # admissibility and its mending
-    def _mend(self, items, records, pose):
-        """The next contact set, or None when this one is admissible, and what was violated."""
+    def _mend(self, items, records, pose, onset=0):
+        """The next contact set, or None when this one is admissible, and what was violated (and
+        whether it seeded an arc where a point was); a point that becomes an arc is seeded
+        ONSET_SEEDS[onset] long on each side."""
         new = [list(its) for its in items]
         # 1 pulling point forces: drop each finger's worst
         said = []
@@ -1360,7 +1395,11 @@ class _Grip:
             f, i, c = worst
             it = new[k][i]
             lifted = _lifted_middle(c) if c["kind"] == "arc" and c["length"] > 4.0 * ARC_SEED else None
-            if lifted is not None:
+            ends = _pressed_ends(c) if c["kind"] == "arc" and lifted is None else None
+            if ends is not None:
+                new[k][i : i + 1] = [_Item("point", it.feature, part) for part in ends]
+                said.append(f"the {it.label()} pulls all along ({f:.3g} EI/L^2): a point contact at each end")
+            elif lifted is not None:
                 new[k][i : i + 1] = [_Item(kind, it.feature, part) for kind, part in lifted]
                 said.append(f"the middle of the {it.label()} lifts off ({f:.3g} EI/L^2): an arc on each side of it")
             elif c["kind"] == "arc" and it.merged and c["length"] > 4.0 * ARC_SEED:
@@ -1379,7 +1418,7 @@ class _Grip:
                 del new[k][i]
                 said.append(f"the {it.label()} pulls ({f:.3g} EI/L^2): dropped")
         if said:
-            return new, "; ".join(said)
+            return new, "; ".join(said), False
         # 2 order of the contacts along each finger, arcs of positive length, sides within their ends
         for k, rec in enumerate(records):
             fm = self.system.fingers[k]
@@ -1394,7 +1433,7 @@ class _Grip:
                     else:
                         merged = [prev.values[0], prev.values[1]] + tail
                     new[k][i - 1 : i + 1] = [_Item("arc", it.feature, merged)]
-                    return new, f"the {prev.label()} and the {it.label()} overlap: one arc"
+                    return new, f"the {prev.label()} and the {it.label()} overlap: one arc", False
                 if c["s"] < end - GAP_TOL:
                     raise ConvergenceError(
                         f"{self._describe(items)}: the contacts overlap on the finger at s = {c['s']:.4g}", 0.0
@@ -1402,7 +1441,7 @@ class _Grip:
                 ell = c.get("length", 0.0)
                 if ell < -GAP_TOL:
                     new[k][i] = _Item("point", it.feature, [c["s"], c["sigma"][0], 0.0])
-                    return new, f"the {it.label()} has a negative length: it becomes a point"
+                    return new, f"the {it.label()} has a negative length: it becomes a point", False
                 if c["kind"] == "arc" and c["feature"][0] == "ellipse" and fm.edges_inside(c["s"], c["s"] + ell):
                     raise ConvergenceError(
                         f"{self._describe(items)}: the curved arc at s = {c['s']:.4g} crosses a stiffness edge", 0.0
@@ -1419,12 +1458,14 @@ class _Grip:
                                 ("corner", corner),
                                 [c["s"], max(c["force"] if c["kind"] != "arc" else c["force_start"], 0.0)],
                             )
-                            return new, f"the {it.label()} runs off side {j}: a corner contact at vertex {corner}"
+                            why = f"the {it.label()} runs off side {j}: a corner contact at vertex {corner}"
+                            return new, why, False
                 end = c["s"] + ell
             if end > fm.length + GAP_TOL:
                 raise ConvergenceError(f"{self._describe(items)}: a contact lies beyond the finger's end", 0.0)
         # 3 a point contact where the rod curves into the object becomes an arc (two such points
         # with the rod between them lying on the curve: one arc between them)
+        seeded = False
         for k, rec in enumerate(records):
             cs = rec["contacts"]
             fm = self.system.fingers[k]
@@ -1445,13 +1486,15 @@ class _Grip:
                     said.append(f"the {it.label()} and the next curve into the object: one arc between them")
                     break
                 speed = self.outline.curve(it.feature, np.array([c["sigma"]]), np.zeros((3, 1)), fm.h)[4][0]
-                dsig = ARC_SEED * fm.side / speed  # sigma decreases along s when the object is on the right
-                seed = [c["s"] - ARC_SEED, c["sigma"] + dsig, c["sigma"] - dsig, 0.5 * c["force"]]
+                half = ONSET_SEEDS[onset]
+                dsig = half * fm.side / speed  # sigma decreases along s when the object is on the right
+                seed = [c["s"] - half, c["sigma"] + dsig, c["sigma"] - dsig, self._end_force(fm, it, c, half, dsig)]
                 new[k][i] = _Item("arc", it.feature, seed)
                 said.append(f"the {it.label()} curves into the object: it becomes an arc")
+                seeded = True
                 break
         if said:
-            return new, "; ".join(said)
+            return new, "; ".join(said), seeded
         # 4 penetration of the free pieces, and of polygon vertices into the fingers
         for k, rec in enumerate(records):
             fm = self.system.fingers[k]
@@ -1465,8 +1508,18 @@ class _Grip:
                 new[k] = sorted(new[k] + [add], key=lambda it: it.values[0])
                 said.append(f"the {'upper' if k == 0 else 'lower'} finger penetrates near s = {add.values[0]:.4f}")
         if said:
-            return new, "; ".join(said)
-        return None, "admissible"
+            return new, "; ".join(said), False
+        return None, "admissible", False
+
+    def _end_force(self, fm, it, c, half, dsig) -> float:
+        """The end force that seeds the arc replacing point contact ``c`` (ending at its sigma -
+        dsig): the one that leaves the rod's shear after the arc what it was after the point, so the
+        short arc starts where the point was (the arc's own shear, -EI dk/ds, need not split the
+        point's force in half: on an ellipse it does not)."""
+        s_b = c["s"] + half
+        _, _, _, dk, speed, _ = self.outline.curve(it.feature, np.array([c["sigma"] - dsig]), np.zeros((3, 1)), fm.h)
+        V_b = -fm.stiffness(s_b) * dk[0] / speed[0] + float(fm.dm0(np.array([s_b]))[0])
+        return fm.side * (V_b - c["shear_after"])
 
     def _largest_gap(self, fm, rec, s0, s1, pose) -> float:
         """Largest gap (in L) between the object and finger k's free surface on (s0, s1)."""
@@ -1495,6 +1548,16 @@ class _Grip:
             if depth > GAP_TOL:  # the vertex is past the surface, inside the finger
                 out.append((j, _Item("corner", ("corner", i), [float(s[j]), 0.0])))
         return out
+
+
+def _pressed_ends(c) -> list | None:
+    """An arc whose end forces press but whose pressure pulls all along it (a compressed rod on a
+    convex object lifts off between two contacts): a point contact's unknowns at each end, carrying
+    that end's force; None otherwise."""
+    if min(c["force_start"], c["force_end"]) < -FORCE_TOL or np.any(_arc_pressure(c) >= -FORCE_TOL):
+        return None
+    s, _, _, _, _, _, sig = c["samples"]
+    return [[c["s"], sig[0], c["force_start"]], [float(s[-1]), sig[-1], c["force_end"]]]
 
 
 def _lifted_middle(c) -> list | None:
@@ -1767,6 +1830,8 @@ def exact_slides(config, shape, preload, mu, shifts, motions, hold_pose=False):
     grip = _Grip(config, shape, preload, bool(hold_pose), False)
     state = grip.start_slide(grip.solve())
     x = x0 = float(grip.system.pose0[0])
+    if len(motions) and mu:
+        _, state = _friction_on(grip, state, x, mu, float(motions[0]))
     origin, L = 0.0, grip.L  # origin: where the present grip's placed x lies in the first one's offsets
     for shift, motion in zip(shifts, motions):
         target = x0 + float(shift) / L - origin
@@ -1779,7 +1844,7 @@ def exact_slides(config, shape, preload, mu, shifts, motions, hold_pose=False):
             try:
                 grip = _Grip(config, grip.outline.held(pose), preload, bool(hold_pose), False, hold_x=True)
                 state = grip.start_slide(grip.solve())
-                solved, state = grip.slide_to(state, 0.0, mu, float(motion))
+                solved, state = _friction_on(grip, state, 0.0, mu, float(motion))
             except ConvergenceError as again:
                 raise ConvergenceError(
                     f"{err.message}; solved afresh at the object's x there: {again.message}", again.residual
@@ -1788,21 +1853,50 @@ def exact_slides(config, shape, preload, mu, shifts, motions, hold_pose=False):
         yield _result(grip, solved, mu), restarted
 
 
-def _slide(grip: _Grip, state: list, x: float, target: float, mu: float, motion: float):
-    """``grip.slide_to`` from x to ``target``, in as many equal substeps as it takes (halved up to
-    SLIDE_HALVINGS times where a substep's contact sets fail)."""
-    parts, done = 1, 0
+def _continued(solve, state: list, a: float, b: float, parts: int = 1, pose=None):
+    """``solve(state, value)`` (-> solved, state) followed from value a (where the object's pose is
+    ``pose``, None: not known) to b in ``parts`` or as many more equal substeps as it takes: the
+    rest of the way halved, up to SLIDE_HALVINGS times, where a substep's contact sets fail or its
+    object pose jumps (moves more than JUMP_RATE times faster per unit of the value than in any
+    substep before, and by more than JUMP_FLOOR: Newton found another equilibrium, not the next one
+    along the path)."""
+    done, fastest = 0, 0.0
     while True:
         try:
             for j in range(done + 1, parts + 1):
-                solved, state = grip.slide_to(state, x + (target - x) * j / parts, mu, motion)
-                done = j
-            return solved, state, target
+                at = a + (b - a) * j / parts
+                solved, new = solve(state, at)
+                if pose is not None:
+                    move = float(np.max(np.abs(solved.pose - pose)))
+                    rate = move / abs((b - a) / parts)
+                    if fastest and move > JUMP_FLOOR and rate > JUMP_RATE * fastest:
+                        raise ConvergenceError(
+                            f"the object's pose jumps by {move:.3g} (L, rad) in a substep at {at:.6g}: "
+                            "another equilibrium",
+                            move,
+                        )
+                    fastest = max(fastest, rate)
+                state, pose, done = new, solved.pose.copy(), j
+            return solved, state
         except ConvergenceError:
             if parts >= 2**SLIDE_HALVINGS:
                 raise
-            x = x + (target - x) * done / parts
+            a = a + (b - a) * done / parts
             parts, done = 2 * (parts - done), 0
+
+
+def _slide(grip: _Grip, state: list, x: float, target: float, mu: float, motion: float):
+    """``grip.slide_to`` from x to ``target`` with friction ``mu`` (``_continued`` in x)."""
+    solved, state = _continued(lambda st, at: grip.slide_to(st, at, mu, motion), state, x, target)
+    return solved, state, target
+
+
+def _friction_on(grip: _Grip, state: list, x: float, mu: float, motion: float):
+    """``grip.slide_to`` at x with friction ``mu`` from a frictionless ``state`` (``_continued`` in
+    mu: the friction turns a free object, as far as 0.2 rad for the default study's ellipse, which
+    one Newton solve from the frictionless grip does not follow)."""
+    pose = grip.pose_of(state[2])
+    return _continued(lambda st, m: grip.slide_to(st, x, m, motion), state, 0.0, mu, FRICTION_PARTS, pose)
 
 
 def _result(grip: _Grip, solved: _Solved, mu: float) -> ExactGrip:

@@ -99,3 +99,85 @@ def test_a_small_circle_near_the_drive_end_is_released_under_load():
     assert free.max_curvature[0] == pytest.approx(kappa, rel=tol.PULLOUT_CURVATURE_REL)
     assert free.force[0] == pytest.approx(grip.object_resultant()[0][0], rel=tol.PULLOUT_CURVATURE_REL)
     assert free.yield_index(kappa * (1 - 1e-6)) == 0 and free.yield_index(np.inf) is None
+
+
+def test_an_arc_that_pulls_all_along_splits_into_its_ends():
+    """The default study's polyester circle (Model 1, y0 = 0, 1 mm strip, mu = 0.4) pulled 2.2 mm
+    along -x: the strip wraps the circle; a short arc seeded where the rod curved into the object
+    pulled all along (compressed) with pressing end forces, became a point that curved into it
+    again, and the contact sets cycled. Split into its two end points instead, the active set finds
+    an admissible grip: no penetration, no pull anywhere, in balance to round-off. Its arcs slide
+    with Coulomb's friction on their end forces too: mu N in all along the arc's tangents, so the
+    friction force lies between mu N cos(the arc's turn) and mu N (the end forces alone are 97% of
+    N here)."""
+    from leafgrip.analytic.catalogue import STRIPS, element
+    from leafgrip.analytic.exact_grip import exact_slides
+    from leafgrip.analytic.gripper import GripperConfig
+
+    cfg = GripperConfig("clamped-pinned", 0.0, 0.015, STRIPS["polyester"].finger(element("A")))
+    circle = fit_ellipse(*bend_lines(cfg), shape="circle").ellipse
+    (first, _), (pulled, _) = exact_slides(cfg, circle, -0.0005, 0.4, [0.0, -0.0022], [-1.0, -1.0])
+    a = pulled.admissibility
+    assert a.min_gap >= -tol.EXACT_GRIP_GAP_L and a.min_pressure >= 0 and a.min_point_force >= 0
+    assert a.newton_residual < tol.EXACT_GRIP_REL
+    assert pulled.normal_force_total > 3 * first.normal_force_total  # it jams: N rises steeply
+    arcs = [(f, c) for f in pulled.fingers for c in f.contacts if c.kind == "arc"]
+    assert arcs
+    for f, c in arcs:
+        turn = abs(float(np.diff(np.interp([c.s_start, c.s_end], f.s, np.unwrap(f.theta)))[0]))
+        friction = float(np.hypot(*c.friction_force))
+        assert 0.4 * c.normal_force * np.cos(turn) <= friction <= 0.4 * c.normal_force * (1 + tol.FORCE_REL)
+
+
+def test_a_continuation_refuses_a_jump_to_another_equilibrium():
+    """``_continued`` (the exact pull-out's steps in x and its friction switched on in mu) halves the
+    rest of the way where a substep's pose leaps far ahead of the path, and gives up where every
+    substep does; a solver on a smooth path is followed in the steps asked for."""
+    from types import SimpleNamespace
+
+    from leafgrip.analytic.errors import ConvergenceError
+    from leafgrip.analytic.exact_grip import JUMP_RATE, _continued
+
+    def path(longest, beyond=0.0):
+        """The path's pose is the value; a step longer than ``longest`` to a value past ``beyond``
+        lands on another equilibrium, 10 away (JUMP_RATE times 0.25 of the path's pace)."""
+        calls = []
+
+        def solve(state, at):
+            calls.append(at)
+            leap = 10.0 if at > beyond and at - state > longest else 0.0
+            return SimpleNamespace(pose=np.array([at + leap, 0.0, 0.0])), at
+
+        return solve, calls
+
+    assert 10.0 / 0.25 > JUMP_RATE
+    smooth, calls = path(np.inf)
+    solved, state = _continued(smooth, 0.0, 0.0, 1.0, parts=8, pose=np.zeros(3))
+    assert solved.pose[0] == pytest.approx(1.0) and len(calls) == 8
+    jumpy, calls = path(0.2, beyond=0.3)  # quarter steps past 0.3 jump; eighths do not
+    solved, state = _continued(jumpy, 0.0, 0.0, 1.0, parts=4, pose=np.zeros(3))
+    assert solved.pose[0] == pytest.approx(1.0) and state == pytest.approx(1.0)
+    assert len(calls) > 4
+    leaping, _ = path(-1.0, beyond=0.3)  # every step past 0.3 jumps
+    with pytest.raises(ConvergenceError, match="jumps"):
+        _continued(leaping, 0.0, 0.0, 1.0, parts=4, pose=np.zeros(3))
+
+
+def test_the_friction_turns_the_free_ellipse_along_its_own_branch():
+    """The default study's ellipse (free, started 0.02 rad turned; its frictionless grip turns it a
+    further 0.42 rad; ``object_pose`` turns the shape given): the friction switched on in one Newton
+    solve, mu = 0.5 found the mirror image of the sliding grip (-0.22 rad against +0.22 from the
+    axis, the same N). Switched on in steps, with jumps refused, it turns back part of the way in
+    the same sense, and the grip it slides from is admissible."""
+    from leafgrip.analytic.contact import Ellipse
+    from leafgrip.analytic.exact_grip import exact_slides
+
+    fit = fit_ellipse(*bend_lines(CFG), shape="ellipse")
+    ellipse = Ellipse(fit.center, fit.semi_axes, fit.angle + 0.02)
+    still = solve_grip(CFG, ellipse, PRELOAD, 0.5, method="exact")
+    ((sliding, _),) = list(exact_slides(CFG, ellipse, PRELOAD, 0.5, [0.0], [-1.0]))
+    turn = still.object_pose[2]
+    assert turn > 0.3
+    assert 0.0 < sliding.object_pose[2] < turn
+    a = sliding.admissibility
+    assert a.min_gap >= -tol.EXACT_GRIP_GAP_L and a.min_pressure >= 0 and a.min_point_force >= 0
