@@ -299,3 +299,47 @@ def test_pull_out_peaks_are_compared_before_the_strip_yields():
     assert m.details["curves"]["displacement"] == [1e-4]
     whole = pullout_metric(sim, curve, 5.0, Targets(), "sim vs exact")  # no yield: the whole path
     assert whole.value == pytest.approx(9.0 / 5.0 - 1.0) and not whole.passed
+
+
+def test_a_solver_failure_past_the_yield_step_is_outside_the_compared_range():
+    """An analytic path whose solver gave up only after it bent the strip to its yield strength was
+    followed over the whole compared range: it agrees with a simulation that keeps the object up to
+    that displacement, and disagrees with one that lets it out before; the same failure before the
+    yield step is a miss whatever the simulation does."""
+    from types import SimpleNamespace
+
+    from leafgrip.analytic.pullout import PulloutCurve
+    from leafgrip.sim.results import PullOutcome
+    from leafgrip.validation.metrics import pullout_metric
+    from leafgrip.validation.study import Targets
+
+    u = np.array([0.0, 1e-4, 2e-4])
+
+    def analytic(curvature):
+        return PulloutCurve(
+            u, np.array([1.0, 2.0, 4.0]), np.zeros(3), np.full(3, 10.0), 0.5, "solver", "Newton stalled",
+            max_curvature=np.array(curvature),
+        )  # fmt: skip
+
+    def simulated(outcome, until):
+        return SimpleNamespace(
+            pull_x=SimpleNamespace(
+                left_grip=outcome.left_grip,
+                criterion=str(outcome),
+                outcome=outcome,
+                displacement=np.linspace(0.0, until, 5),
+                force=np.linspace(1.0, 3.0, 5),
+            ),
+            pullout_force_x=3.0,
+        )
+
+    yields = analytic([1.0, 3.0, 4.0])  # the strip yields at the second step, 1e-4
+    held = pullout_metric(simulated(PullOutcome.STILL_HELD, 5e-3), yields, 5.0, Targets(), "x", yield_curvature=3.0)
+    assert held.passed and held.value is None and "bounded by the strip's strength" in held.note
+    late = pullout_metric(simulated(PullOutcome.RELEASED, 5e-3), yields, 5.0, Targets(), "x", yield_curvature=3.0)
+    assert late.passed  # it comes out only past the yield displacement
+    early = pullout_metric(simulated(PullOutcome.RELEASED, 5e-5), yields, 5.0, Targets(), "x", yield_curvature=3.0)
+    assert not early.passed and "comes out before the strip yields" in early.note
+    elastic = analytic([1.0, 2.0, 2.5])  # the solver gave up before any yield: a miss
+    failed = pullout_metric(simulated(PullOutcome.STILL_HELD, 5e-3), elastic, 5.0, Targets(), "x", yield_curvature=3.0)
+    assert not failed.passed and "the analytic pull-out failed" in failed.note

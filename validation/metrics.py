@@ -151,7 +151,11 @@ def pullout_metric(
     solver that stops proves nothing about the object. Curves and peaks are compared up to where the
     analytic path bends the strip to ``yield_curvature`` (1/length; its yield strength): past it the
     elastic strip of both models is no longer the real one (a grip already past it is compared
-    whole, and the note says so). ``sim`` is the run whose x pull is compared, ``at`` says which."""
+    whole, and the note says so). So an analytic path followed to that point whose solver gave up
+    only past it covers the whole compared range: it agrees where the simulated object does not
+    come out before the yield displacement either (F_x is then bounded by the strip's strength), as
+    a jam agrees where it stays in up to there. ``sim`` is the run whose x pull is compared, ``at``
+    says which."""
     sim_out = sim.pull_x is not None and sim.pull_x.left_grip
     an_out = pull_an.outcome.came_out
     note = f"sim: {sim.pull_x.criterion if sim.pull_x else 'no pull'}; analytic ({pull_an.method} grip): " + (
@@ -187,6 +191,27 @@ def pullout_metric(
         "curves": curve,
     }
     target = targets.pullout_force_rel
+    sim_out_before = sim_out and (
+        not math.isfinite(upto) or sim.pull_x is None or float(sim.pull_x.displacement[-1]) < upto
+    )
+    if not an_out and not pull_an.outcome.jammed and j is not None and j >= 1:
+        ok = not sim_out_before
+        return Metric(
+            None,
+            target,
+            ok,
+            at,
+            note + "; the analytic path was followed to the strip's yield strength and its solver gave up only "
+            "past it, outside the compared range: "
+            + (
+                "neither lets the object out before the strip yields (F_x is bounded by the strip's strength, "
+                "not by friction)"
+                if ok
+                else "the simulated object comes out before the strip yields, the analytic one does not"
+            )
+            + curve_note,
+            details,
+        )
     if not an_out and not pull_an.outcome.jammed:
         climbed = (
             f" after its force had climbed to {pull_an.peak:.3g} N ({pull_an.peak / f[0]:.3g} times its "
@@ -211,7 +236,7 @@ def pullout_metric(
         value = rel(sim_peak, an_peak)
         ok = value is not None and abs(value) <= target
     else:
-        value, ok = None, sim_out == an_out
+        value, ok = None, sim_out_before == an_out
         note += "; not compared: " + (
             "both keep the object (it cannot leave through the base opening)"
             if ok

@@ -111,8 +111,9 @@ class AnalyticSide:
     or "discrete" where the exact grip's equilibrium is unstable (a free object it finds balanced
     but that turns away when disturbed, ``admissibility['stable']`` False: the discrete grip and
     MuJoCo follow it to another state); ``pullout``: the pull-out curve compared (on the exact
-    grip, or, where that could not be followed, on the discrete grip at its coarsest resolution,
-    ``pullout.method`` says which, ``pullout_exact_failure`` why); ``out_of_plane``: the exact grip
+    grip, or, where that could not be followed as far as the strip's yield strength, on the
+    discrete grip at its coarsest resolution, ``pullout.method`` says which,
+    ``pullout_exact_failure`` why); ``out_of_plane``: the exact grip
     pulled along z with the fingers' out-of-plane response (``analytic.holding_force_z``, first
     order: force_z, planar_force_z, z_slip (m), stiffness_z (N/m), max_twist (rad, per finger),
     slips in order (finger, s (m), normal_force (N), z (m), force_z (N)), torsion, poisson; or

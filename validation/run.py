@@ -109,7 +109,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     say("analytic pull-out (exact grip)")
     pull_exact = pullout(cfg, shape, preload, case.friction, steps=study.pullout_steps, hold_pose=held, method="exact")
     pull_an = pull_exact
-    if pull_exact.outcome is PulloutOutcome.SOLVER:
+    if pull_exact.outcome is PulloutOutcome.SOLVER and pull_exact.yield_index(_yield_curvature(case)) is None:
         say("analytic pull-out (discrete grip: the exact one could not be followed)")
         pull_an = pullout(
             cfg,
