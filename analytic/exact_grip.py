@@ -815,12 +815,22 @@ class _System:
                 J[np.ix_(rows, cols)] += d[self.free_pose]
         return R, J
 
+    def _finite_jacobian(self, items, u):
+        """``jacobian`` with numpy's overflow and invalid-value warnings off: a wild iterate's rods
+        may integrate to inf or NaN, which ``newton`` rejects (its line search backs off, and at the
+        start a ConvergenceError says so), never passes on."""
+        with np.errstate(over="ignore", invalid="ignore"):
+            R, J = self.jacobian(items, u)
+        return R, J
+
     def newton(self, items, u):
         """Newton's method from u: full steps while the residual stays within NEWTON_GROWTH of the
         last (the first steps after a change of stroke or contact set may raise it), halved steps
         otherwise."""
-        R, J = self.jacobian(items, u)
+        R, J = self._finite_jacobian(items, u)
         norm = float(np.linalg.norm(R))
+        if not (np.isfinite(norm) and np.all(np.isfinite(J))):
+            raise ConvergenceError("the residual or its Jacobian is not finite at the start", norm)
         for _ in range(NEWTON_MAX):
             if np.max(np.abs(R)) < NEWTON_TOL:
                 return u, float(np.max(np.abs(R)))
@@ -831,9 +841,9 @@ class _System:
             alpha = 1.0
             while True:
                 trial = u + alpha * du
-                Rt, Jt = self.jacobian(items, trial)
+                Rt, Jt = self._finite_jacobian(items, trial)
                 nt = float(np.linalg.norm(Rt))
-                if np.isfinite(nt) and nt < NEWTON_GROWTH * norm:
+                if np.isfinite(nt) and np.all(np.isfinite(Jt)) and nt < NEWTON_GROWTH * norm:
                     break
                 alpha *= 0.5
                 if alpha < 1.0 / 64:
@@ -1247,7 +1257,7 @@ class _Grip:
         npose = len(self.system.free_pose)
         if not npose or self.system.spring != 0.0:
             return np.zeros(0), np.zeros((0, 0))
-        _, J = self.system.jacobian(items, u)
+        _, J = self.system._finite_jacobian(items, u)
         A, B, C, D = J[:-npose, :-npose], J[:-npose, -npose:], J[-npose:, :-npose], J[-npose:, -npose:]
         K = D - C @ np.linalg.solve(A, B)
         return np.linalg.eigh(0.5 * (K + K.T))

@@ -34,6 +34,9 @@ def _reinforcement(text: str) -> Reinforcement:
         raise argparse.ArgumentTypeError(str(err))
 
 
+ELEMENT_HELP = "the thesis's finger element A-D (the catalogue's segments, as a study's element); not with --reinforce"
+
+
 def _gripper_arguments() -> argparse.ArgumentParser:
     g = argparse.ArgumentParser(add_help=False)
     g.add_argument("--model", choices=MODELS, default="clamped-clamped")
@@ -70,6 +73,7 @@ def _gripper_arguments() -> argparse.ArgumentParser:
         metavar="START:END:FACTOR",
         help="reinforced segment (fractions of L) with stiffness factor; repeatable",
     )
+    g.add_argument("--element", choices=sorted(catalogue.ELEMENTS), default=None, help=ELEMENT_HELP)
     return g
 
 
@@ -77,7 +81,14 @@ def every_command() -> argparse.ArgumentParser:
     """The options every subcommand has."""
     g = argparse.ArgumentParser(add_help=False)
     g.add_argument("--debug", action="store_true", help="on a failure, print the Python traceback too")
+    g.add_argument("--version", action="version", version=_version(), help="print leafgrip's version and exit")
     return g
+
+
+def _version() -> str:
+    from . import __version__
+
+    return f"leafgrip {__version__}"
 
 
 EXIT_CODES = (
@@ -105,6 +116,7 @@ def build_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]
         epilog="exit status: " + "; ".join(f"{c} {m.split(':')[0]}" for c, m in EXIT_CODES),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    p.add_argument("--version", action="version", version=_version(), help="print leafgrip's version and exit")
     sub = p.add_subparsers(dest="command", required=True)
     common = _gripper_arguments()
     b = sub.add_parser(
@@ -135,19 +147,67 @@ def build_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]
     return p, sub
 
 
+OPTION_OF = {
+    "model": "--model",
+    "y0": "--y0",
+    "stroke": "--stroke",
+    "phi0": "--phi0",
+    "arrangement": "--arrangement",
+    "branch": "--branch",
+    "length": "--length",
+    "EI": "--EI",
+    "thickness": "--thickness",
+    "width": "--strip WIDTH",
+    "youngs_modulus": "--strip E",
+    "density": "--density",
+    "reinforcements": "--reinforce",
+}
+"""The command-line option of each gripper parameter, for error messages that name what was typed."""
+
+
+LENGTHS = {"y0", "stroke", "length", "thickness", "width"}
+"""The gripper parameters that are lengths (their errors say the unit)."""
+
+
+def _as_option(err: ParameterError, unit: str) -> ParameterError:
+    """``err`` naming the option the user typed (``OPTION_OF``), and for a length its unit; else
+    ``err`` itself."""
+    name = err.parameter.rsplit(".", 1)[-1]
+    option = OPTION_OF.get(name)
+    if option is None:
+        return err
+    return ParameterError(option, err.value, err.bound + (f" (lengths in {unit})" if name in LENGTHS else ""))
+
+
+def _reinforcements(args) -> tuple[Reinforcement, ...]:
+    """The reinforced segments of --element (the catalogue's) or of --reinforce, not both."""
+    if args.element is not None:
+        if args.reinforce:
+            raise ParameterError("--element", args.element, "unset when --reinforce gives the segments")
+        return catalogue.element(args.element)
+    return tuple(args.reinforce)
+
+
 def _config(args) -> GripperConfig:
+    try:
+        return _analytic_config(args)
+    except ParameterError as err:
+        raise _as_option(err, "m, as --strip" if args.strip is not None else "the units of --length") from None
+
+
+def _analytic_config(args) -> GripperConfig:
     if args.strip is not None:
         if args.EI is not None:
             raise ParameterError("EI", args.EI, "unset when --strip gives the section")
         if args.thickness is not None:
             raise ParameterError("thickness", args.thickness, "unset when --strip gives the section")
         w, t, E = args.strip
-        finger = Finger.from_strip(args.length, w, t, E, tuple(args.reinforce))
+        finger = Finger.from_strip(args.length, w, t, E, _reinforcements(args))
     else:
         finger = Finger(
             args.length,
             1.0 if args.EI is None else args.EI,
-            tuple(args.reinforce),
+            _reinforcements(args),
             thickness=0.0 if args.thickness is None else args.thickness,
         )
     phi0 = degrees_option("phi0", args.phi0, args.model)
@@ -357,6 +417,7 @@ def _add_simulate(sub) -> None:
         metavar="START:END:FACTOR",
         help="reinforced segment (fractions of L) with stiffness factor; repeatable",
     )
+    s.add_argument("--element", choices=sorted(catalogue.ELEMENTS), default=None, help=ELEMENT_HELP)
     s.add_argument("--elements", type=int, default=40, help="bending cells per finger")
     s.add_argument(
         "--object",
@@ -424,6 +485,14 @@ def _add_validate(sub) -> None:
         metavar="NAME",
         help="run only this case of the study (repeatable; default: every case)",
     )
+    v.add_argument("--no-clips", action="store_true", help="render no clips (each takes a minute or more)")
+    v.add_argument(
+        "--quick",
+        action="store_true",
+        help="a first look: coarse resolutions (Study.quick), no clips, each case's first preload; "
+        "its numbers are not converged",
+    )
+    v.add_argument("--list", action="store_true", help="list the study's cases with their estimated times and exit")
     v.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
@@ -453,13 +522,8 @@ def _sim_settings(args):
 
 
 def _validate(args) -> int:
-    from .sim import load_mujoco
-    from .sim.errors import SimulationError, with_settings_hint
-
-    load_mujoco()
-    from .validation.run import run_study
     from .validation.study import load_study
-    from .validation.views import table
+    from .validation.views import case_list
 
     study = load_study(args.config)
     if args.case:
@@ -467,6 +531,20 @@ def _validate(args) -> int:
             study = study.only(args.case)
         except ParameterError as err:
             raise ParameterError("--case", err.value, err.bound) from None
+    if args.quick:
+        study = study.quick()
+    elif args.no_clips:
+        study = study.without_clips()
+    if args.list:
+        print("\n".join(case_list(study)))
+        return 0
+    from .sim import load_mujoco
+    from .sim.errors import SimulationError, with_settings_hint
+
+    load_mujoco()
+    from .validation.run import run_study
+    from .validation.views import notice_lines, table
+
     say = None if args.quiet else _progress_line()
     try:
         report = run_study(study, args.out, progress=say, force=args.force)
@@ -474,32 +552,58 @@ def _validate(args) -> int:
         raise with_settings_hint(err, "validate") from None
     if not args.quiet and sys.stderr.isatty():
         sys.stderr.write("\n")
-    print("\n".join(table(report.results)))
-    print(f"report: {args.out}/summary.md, {args.out}/report.json")
+    print("\n".join(table(report.results) + notice_lines(report.results)))
+    if study.quick_look:
+        print("a quick look (--quick): coarse and not converged; run without --quick for the comparison")
+    print(f"report: {args.out}/summary.md, {args.out}/summary.json, {args.out}/report.json")
     return 0 if report.passed else 1
 
 
 def _progress_line():
-    """Progress messages on one terminal line (carriage return and erase), or one line each when
-    stderr is not a terminal (a log file gets no escape codes)."""
+    """Progress messages on one terminal line (carriage return and erase), or, when stderr is not a
+    terminal, plain lines without escape codes: one per message, but a message that only moves a
+    trailing percentage on is written at each quarter."""
     tty = sys.stderr.isatty()
+    last = {"stem": None, "quarter": -1}
 
     def say(message: str) -> None:
-        sys.stderr.write(f"\r\033[K  {message}" if tty else f"  {message}\n")
+        if tty:
+            sys.stderr.write(f"\r\033[K  {message}")
+        else:
+            stem, percent = _percent_split(message)
+            quarter = -1 if percent is None else min(int(percent // 25), 4)
+            if stem == last["stem"] and quarter == last["quarter"]:
+                return
+            last.update(stem=stem, quarter=quarter)
+            sys.stderr.write(f"  {message}\n")
         sys.stderr.flush()
 
     return say
 
 
+def _percent_split(message: str) -> tuple[str, float | None]:
+    """(the message without a trailing "NN%", NN), or (message, None) without one."""
+    head, _, tail = message.rpartition(" ")
+    if head and tail.endswith("%"):
+        try:
+            return head, float(tail[:-1])
+        except ValueError:
+            pass
+    return message, None
+
+
 def _sim_config(args) -> GripperConfig:
     """The gripper of ``leafgrip simulate``'s options (SI)."""
     w, t, E = args.strip
-    finger = Finger.from_strip(args.length, w, t, E, tuple(args.reinforce), density=args.density)
     phi0 = degrees_option("phi0", args.phi0, args.model)
     phi0 = None if phi0 is None else math.radians(phi0)
-    return GripperConfig(
-        model=args.model, y0=args.y0, stroke=args.stroke, finger=finger, phi0=phi0, arrangement=args.arrangement
-    )
+    try:
+        finger = Finger.from_strip(args.length, w, t, E, _reinforcements(args), density=args.density)
+        return GripperConfig(
+            model=args.model, y0=args.y0, stroke=args.stroke, finger=finger, phi0=phi0, arrangement=args.arrangement
+        )
+    except ParameterError as err:
+        raise _as_option(err, "m") from None
 
 
 def _progress(quiet: bool):
@@ -573,10 +677,6 @@ def main(argv=None) -> int:
         action = _simulate if args.command == "simulate" else _validate
         return guarded(lambda: action(args), errors, debug=args.debug)
     return run(args)
-
-
-if __name__ == "__main__":
-    sys.exit(main())
 
 
 if __name__ == "__main__":

@@ -96,7 +96,7 @@ def test_bad_input_exits_2_and_names_the_parameter(tmp_path, capsys, args, param
     out = tmp_path / "bend.png"
     assert main(["bend", *args, "--out", str(out)]) == 2
     err = capsys.readouterr().err
-    assert f"{parameter} = " in err
+    assert f"--{parameter} = " in err
     assert not out.exists() and not list(tmp_path.iterdir())
 
 
@@ -163,3 +163,33 @@ def test_fit_rectangle_from_the_command_line(capsys):
     assert fit["shape"] == "rectangle" and len(fit["corners"]) == 4 and fit["contact_length"] > 0.3
     assert main(["fit", "--shape", "rectangle", "--method", "thesis", "--out", "none"]) == 2
     assert "method = " in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", [[], ["bend"], ["fit"], ["simulate"], ["validate"]])
+def test_every_command_says_its_version(capsys, command):
+    from leafgrip import __version__
+
+    with pytest.raises(SystemExit) as stop:
+        main([*command, "--version"])
+    assert stop.value.code == 0
+    assert capsys.readouterr().out.strip() == f"leafgrip {__version__}"
+
+
+def test_errors_name_the_option_typed_and_the_unit_of_lengths(capsys):
+    assert main(["simulate", "--stroke", "15", "--no-pulls", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "--stroke = 15.0 is invalid" in err and "(lengths in m)" in err
+    assert main(["bend", "--stroke", "3", "--out", "none"]) == 2
+    assert "--stroke = 3.0" in capsys.readouterr().err
+
+
+def test_element_is_the_catalogue_s_segments(capsys):
+    from leafgrip.analytic.catalogue import element
+
+    segments = [f"{r.start}:{r.end}:{r.factor}" for r in element("D")]
+    assert main(["bend", "--element", "D", "--json", "--out", "none"]) == 0
+    by_element = json.loads(capsys.readouterr().out)
+    assert main(["bend", *[a for seg in segments for a in ("--reinforce", seg)], "--json", "--out", "none"]) == 0
+    assert json.loads(capsys.readouterr().out) == by_element
+    assert main(["bend", "--element", "D", "--reinforce", "0.1:0.2:3", "--out", "none"]) == 2
+    assert "--element = 'D'" in capsys.readouterr().err

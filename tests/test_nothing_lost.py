@@ -569,7 +569,7 @@ def test_a_huge_modulus_is_refused_not_printed_as_infinity(capsys):
             "--json",
         ]
     )
-    assert code == 2 and "youngs_modulus = 1e+300" in capsys.readouterr().err
+    assert code == 2 and "--strip E = 1e+300" in capsys.readouterr().err
 
 
 def test_a_result_with_a_non_finite_number_is_never_printed():

@@ -118,3 +118,48 @@ def test_shipped_studies_by_name():
     assert [c.name for c in study.cases] == ["model2-y0-circle"]
     with pytest.raises(ParameterError, match="shipped study .*model2-y0-circle"):
         load_study("no-such-study")
+
+
+def test_an_unknown_key_says_the_nearest_known_one():
+    data = copy.deepcopy(_default())
+    data["cases"][0]["preload"] = data["cases"][0].pop("preloads")
+    with pytest.raises(ParameterError) as err:
+        parse_study(data)
+    assert err.value.parameter == "cases[0].preload" and "did you mean 'preloads'?" in str(err.value)
+    data = copy.deepcopy(_default())
+    data["study"]["zzz"] = 1  # nothing near it: no guess
+    with pytest.raises(ParameterError) as err:
+        parse_study(data)
+    assert "did you mean" not in str(err.value)
+
+
+def test_the_quick_look_and_a_study_without_clips():
+    from leafgrip.validation.study import QUICK_ELEMENTS, QUICK_PULLOUT_STEPS, load_study
+
+    study = load_study()
+    assert any(study.clips_of(c) for c in study.cases) and any(len(c.preloads) > 1 for c in study.cases)
+    bare = study.without_clips()
+    assert not any(bare.clips_of(c) for c in bare.cases)
+    assert [c.preloads for c in bare.cases] == [c.preloads for c in study.cases] and not bare.quick_look
+    quick = study.quick()
+    assert quick.quick_look and not any(quick.clips_of(c) for c in quick.cases)
+    assert (quick.elements, quick.convergence_elements, quick.analytic_elements) == (
+        QUICK_ELEMENTS,
+        (),
+        (QUICK_ELEMENTS,),
+    )
+    assert quick.pullout_steps == QUICK_PULLOUT_STEPS
+    assert [c.preloads for c in quick.cases] == [c.preloads[:1] for c in study.cases]
+    assert quick.estimated_seconds() < study.estimated_seconds() / 5
+
+
+def test_run_estimates_count_the_elements_and_a_slower_x_pull():
+    from leafgrip.validation.study import load_study
+
+    study = load_study()
+    est = {c.name: study.run_estimate(c) for c in study.cases}
+    slow = [c.name for c in study.cases if study.simulation_of(c).pull_x_speed_L < study.simulation.pull_x_speed_L]
+    assert slow and all(est[n] > est[study.cases[0].name] for n in slow)
+    coarse = study.quick()
+    assert all(coarse.run_estimate(c) < est[c.name] for c in coarse.cases)
+    assert study.estimated_seconds() == pytest.approx(sum(est[c.name] * len(c.preloads) for c in study.cases))

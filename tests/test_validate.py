@@ -119,6 +119,16 @@ def test_report_is_complete(report, capsys):
     assert [c["clip"] for c in data["study"]["cases"]] == [True, False]
     assert not list((out / tri["folder"]).glob("*.mp4")) and not list((out / tri["folder"]).glob("final.png"))
     assert "non-rollover (thesis eq. 33)" in summary
+    assert f"[{r['folder']}/clip.mp4]" in summary and f"![final frame]({r['folder']}/final.png)" in summary
+    # summary.json: one compact entry per run beside the full report
+    compact = json.loads((out / "summary.json").read_text())
+    assert compact["schema"] == "leafgrip-summary/1" and compact["pass"] == data["pass"]
+    assert [x["folder"] for x in compact["runs"]] == [x["folder"] for x in data["results"]]
+    for x, full in zip(compact["runs"], data["results"]):
+        assert x["metrics"] == {
+            k: {"value": m["value"], "target": m["target"], "pass": m["pass"]} for k, m in full["metrics"].items()
+        }
+        assert x["notices"] == full["notices"] and (x["pass"] or x["reason"])
     # 12 elements are far from converged forces: outside the 5% targets, so the exit status says so
     assert code == (0 if data["pass"] else 1)
     assert not data["pass"]
@@ -178,3 +188,30 @@ def test_extrapolation_recovers_the_limit_and_reports_its_order():
     limit, used = extrapolate([9.5, 8.9, 9.1], elements)
     assert used == 2.0 and limit == pytest.approx(9.1 + 0.2 / 3.0)
     assert extrapolate([7.0], [40]) == (7.0, None)
+
+
+def test_list_prints_the_cases_and_runs_nothing(tmp_path, capsys):
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text(TINY.format(clips="false", shape=0.5))
+    assert main(["validate", "--config", str(cfg), "--list", "--out", str(tmp_path / "r")]) == 0
+    out = capsys.readouterr().out
+    assert "tiny " in out and "tiny-triangle" in out and "2 runs, about" in out
+    assert not (tmp_path / "r").exists()
+    assert main(["validate", "--config", str(cfg), "--list", "--quick"]) == 0
+    assert "quick look" in capsys.readouterr().out
+
+
+def test_progress_in_a_log_is_plain_lines_a_quarter_apart(capsys):
+    from leafgrip.cli import _percent_split, _progress_line
+
+    assert _percent_split("tiny: simulation: x pull 37%") == ("tiny: simulation: x pull", 37.0)
+    assert _percent_split("tiny: exact grip") == ("tiny: exact grip", None)
+    say = _progress_line()  # capsys's stderr is not a terminal
+    for p in range(0, 101):
+        say(f"tiny: simulation: z pull {p}%")
+    say("tiny: simulation, 80 elements")
+    lines = capsys.readouterr().err.splitlines()
+    assert lines == [f"  tiny: simulation: z pull {p}%" for p in (0, 25, 50, 75, 100)] + [
+        "  tiny: simulation, 80 elements"
+    ]
+    assert not any("\r" in line or "\033" in line for line in lines)

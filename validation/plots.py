@@ -12,6 +12,7 @@ from ..analytic.grip import GripPrediction
 from ..analytic.plot import figure, save_figure
 from ..analytic.pullout import PulloutCurve
 from ..sim.results import GripResult
+from .metrics import extrapolate
 from .study import Case, Study
 
 
@@ -58,23 +59,33 @@ def case_plots(
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
-    ax.set_title(f"{case.name}, preload {1e3 * preload:+.2f} mm: grip")
+    ax.set_title(f"{case.name}, preload {1e3 * preload:+.2f} mm: grip (exact and MuJoCo centrelines)")
     ax.legend(loc="best", fontsize=8)
     files.append(save_figure(fig, out_dir / "grip.png").name)
 
+    title = f"{case.name}, preload {1e3 * preload:+.2f} mm"
     fig, axes = figure(2, 1, figsize=(7, 5.5), sharex=True)
     for k, (ax, name) in enumerate(zip(axes, ("upper", "lower"))):
         f = fine.fingers[k]
+        h_d = f.s[-1] / (len(f.s) - 1)  # the discrete grip's element length: force per node / h
         n = f.normal_force
         on = n > 0
-        ax.plot(1e3 * f.s[on], n[on], "o", ms=3, color="C2", label=f"discrete (per node, {len(f.s) - 1} el.)")
-        _exact_contact_forces(ax, exact.fingers[k])
+        ax.plot(1e3 * f.s[on], n[on] / h_d, "o", ms=3, color="C2", label=f"discrete grip, {len(f.s) - 1} el.")
         c = finest.contacts
         sel = c.finger == k
-        ax.plot(1e3 * c.s[sel], c.normal_force[sel], "x", ms=7, color="C3", label="MuJoCo (per contact)")
-        ax.set_ylabel(f"{name}: normal force (N)")
-        ax.legend(fontsize=8)
-    axes[0].set_title("contact force along the fingers")
+        h_s = finest.arc_lengths[k][-1] / finest.settings.elements
+        ax.plot(
+            1e3 * c.s[sel],
+            c.normal_force[sel] / h_s,
+            "x",
+            ms=7,
+            color="C3",
+            label=f"MuJoCo, {finest.settings.elements} el.",
+        )
+        _exact_contact_forces(ax, exact.fingers[k])
+        ax.set_ylabel(f"{name}: pressure (N/m)")
+        ax.legend(fontsize=8, loc="upper left")
+    axes[0].set_title(f"{title}: contact pressure along the fingers (force per element length)")
     axes[1].set_xlabel("arc length s (mm)")
     files.append(save_figure(fig, out_dir / "contact_force.png").name)
 
@@ -97,25 +108,53 @@ def case_plots(
     ax.set_xlabel("object displacement along -x (mm)")
     ax.set_ylabel("pull force (N)")
     ax.set_yscale("symlog", linthresh=1.0)
-    ax.set_title("axial pull-out")
+    ax.set_title(f"{title}: axial pull-out")
     ax.legend(fontsize=8)
     files.append(save_figure(fig, out_dir / "pullout.png").name)
 
-    fig, ax = figure(figsize=(6, 4))
-    ax.plot(study.analytic_elements, [g.normal_force_total for g in grips], "o-", color="C2", label="discrete grip")
-    ax.axhline(exact.normal_force_total, color="C0", lw=1.2, label="exact grip")
-    ax.plot([study.elements, *study.convergence_elements], [r.normal_force_total for r in conv], "s-", label="MuJoCo")
+    fig, ax = figure(figsize=(6.5, 4.2))
+    reference = exact.normal_force_total
+    band = study.targets.normal_force_rel
+    ax.axhspan(
+        reference * (1 - band), reference * (1 + band), color="C0", alpha=0.12, label=f"exact grip +-{100 * band:g}%"
+    )
+    ax.axhline(reference, color="C0", lw=1.2, label=f"exact grip {reference:.4g} N")
+    sides = (
+        ("discrete grip", study.analytic_elements, [g.normal_force_total for g in grips], "o-", "C2"),
+        ("MuJoCo", (study.elements, *study.convergence_elements), [r.normal_force_total for r in conv], "s-", "C3"),
+    )
+    ticks: set[int] = set()
+    for name, elements, values, style, colour in sides:
+        limit, order = extrapolate(values, elements)
+        steady = _monotone(values)
+        how = (f"extrapolated {limit:.4g} N, order {order:.2f}" if order is not None else "one resolution") + (
+            "" if steady else "; NOT MONOTONE"
+        )
+        ax.plot(elements, values, style, color=colour, label=f"{name} ({how})")
+        if order is not None:
+            ax.plot([elements[-1], 2 * elements[-1]], [values[-1], limit], ":", color=colour)
+            ax.plot([2 * elements[-1]], [limit], "*", ms=10, color=colour)
+        ticks |= set(elements)
     ax.set_xscale("log")
-    ax.set_xlabel("elements per finger")
-    ax.set_ylabel("total normal force (N)")
-    ax.set_title("convergence")
-    ax.legend(fontsize=8)
+    ax.set_xticks(sorted(ticks))
+    ax.set_xticklabels([str(t) for t in sorted(ticks)])
+    ax.minorticks_off()
+    ax.set_xlabel("elements per finger (star: the extrapolation, drawn at twice the finest)")
+    ax.set_ylabel("total normal force N_total (N)")
+    ax.set_title(f"{title}: convergence of N_total")
+    ax.legend(fontsize=7)
     files.append(save_figure(fig, out_dir / "convergence.png").name)
     return files
 
 
+def _monotone(values) -> bool:
+    """Whether a sequence over refinements moves one way (fewer than three values: True)."""
+    d = np.diff(np.asarray(values, dtype=float))
+    return bool(np.all(d >= 0) or np.all(d <= 0))
+
+
 def _exact_contact_forces(ax, finger) -> None:
-    """The exact grip's point, corner and arc-end forces (N) as stems; arc pressures (N/m) on a
+    """The exact grip's arc pressures (N/m) on ``ax``, its point, corner and arc-end forces (N) on a
     second axis."""
     s, force = [], []
     for c in finger.contacts:
@@ -125,14 +164,11 @@ def _exact_contact_forces(ax, finger) -> None:
         else:
             s.append(c.s_start)
             force.append(c.force)
+    for i, c in enumerate(c for c in finger.contacts if c.kind == "arc"):
+        ax.plot(1e3 * c.s, c.pressure, "-", color="C0", alpha=0.7, label="exact grip, arc pressure" if i == 0 else None)
     if s:
-        ax.plot(1e3 * np.array(s), force, "D", ms=6, mfc="none", color="C0", label="exact grip (point forces)")
-    arcs = [c for c in finger.contacts if c.kind == "arc"]
-    if arcs:
         twin = ax.twinx()
-        for i, c in enumerate(arcs):
-            twin.plot(
-                1e3 * c.s, c.pressure, "-", color="C0", alpha=0.6, label="exact grip (arc pressure)" if i == 0 else None
-            )
-        twin.set_ylabel("arc pressure (N/m)")
+        twin.plot(1e3 * np.array(s), force, "D", ms=6, mfc="none", color="C0", label="exact grip, point forces")
+        twin.set_ylabel("point force (N)")
+        twin.set_ylim(bottom=0.0)
         twin.legend(loc="upper right", fontsize=8)

@@ -16,7 +16,7 @@ from ..analytic.rollover import RolloverCheck
 from ..analytic.strength import StrengthCheck
 from ..sim.results import PullTest
 
-REPORT_SCHEMA = "leafgrip-report/4"
+REPORT_SCHEMA = "leafgrip-report/5"
 """The version of report.json's layout: raised whenever a key changes meaning, moves or goes."""
 
 METRICS = (
@@ -255,6 +255,34 @@ class CaseResult:
         """Every metric within its target (a failed case never passes)."""
         return self.error is None and all(m.passed for m in self.metrics.values())
 
+    @property
+    def notices(self) -> tuple[str, ...]:
+        """What the physics of this run asks a reader to know, one line each (the report's and the
+        terminal's notices, never Python warnings): a strip bent past its yield strength, a pull
+        that stuck and slipped, never slid or still held the object (its force a lower bound), an
+        analytic side that is not the exact grip, an analytic pull-out that stopped."""
+        if self.error is not None:
+            return ()
+        out = [
+            f"{name}: bent past the yield strength, {v.max_stress / 1e6:.0f} MPa at s = {1e3 * v.s_max:.1f} mm "
+            f"against {v.yield_strength / 1e6:.0f} MPa (both models stay elastic)"
+            for name, v in self.strength.items()
+            if v.exceeded
+        ]
+        s, a = self.simulation, self.analytic
+        if s is not None:
+            for pull in (s.pull_z, s.pull_x):
+                if pull is not None and pull.outcome.value in ("stick-slip", "not slid", "jammed", "still held"):
+                    out.append(f"MuJoCo's {pull.direction} pull: {pull.outcome.value} ({pull.criterion})")
+        if a is not None:
+            if a.reference != "exact":
+                out.append("the analytic side is the discrete grip: the exact grip's equilibrium is unstable")
+            if a.pullout_exact_failure:
+                out.append(f"the exact pull-out could not be followed: {a.pullout_exact_failure}")
+            if a.pullout.outcome.value not in ("path end", "released"):
+                out.append(f"the analytic pull-out ({a.pullout.method} grip) ended: {a.pullout.outcome.value}")
+        return tuple(out)
+
     def to_json(self) -> dict:
         if self.error is not None:
             return {
@@ -283,6 +311,7 @@ class CaseResult:
             "metrics": {k: m.to_json() for k, m in self.metrics.items()},
             "files": list(self.files),
             "pass": self.passed,
+            "notices": list(self.notices),
             "wall_s": self.wall_s,
         }
         if self.holder is not None:

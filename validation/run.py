@@ -10,6 +10,7 @@ import math
 import os
 import platform
 import time
+import warnings
 from dataclasses import replace
 from pathlib import Path
 
@@ -24,7 +25,7 @@ from ..analytic.out_of_plane import holding_force_z
 from ..analytic.polygon_fit import fit_rectangle, fit_triangle
 from ..analytic.pullout import PulloutOutcome, pullout
 from ..analytic.rollover import ContactLoad, grip_rollover, triangle_rollover
-from ..analytic.strength import bend_line_strength, strength_check
+from ..analytic.strength import YieldWarning, bend_line_strength, strength_check
 from ..sim.errors import SimulationError, with_settings_hint
 from ..sim.objects import GraspObject
 from ..sim.protocol import simulate_grip
@@ -32,8 +33,8 @@ from .metrics import centerline_distance, compare, extrapolate, holding_force_me
 from .plots import case_plots
 from .reportdir import ReportFolder
 from .results import AnalyticSide, CaseResult, DiscreteSide, HolderForce, SimulationSide, StudyReport
-from .study import Case, Study, run_folder
-from .views import markdown, report_json
+from .study import Case, Study, duration_text, run_folder
+from .views import markdown, report_json, summary_json
 
 CLIP_FRAME_TIME = 0.1
 """s of simulated time between a study clip's frames (software rendering costs ~50 ms a frame)."""
@@ -423,20 +424,30 @@ def run_study(study: Study, out: str | Path | None, progress=None, force: bool =
                 progress(note)
     try:
         results = []
-        for case in study.cases:
-            for preload in case.preloads:
-                name = run_folder(case.name, preload)
-                case_dir = None
-                if folder is not None:
-                    case_dir = folder.build / name
-                    case_dir.mkdir(parents=True)
-                try:
-                    r = run_case(case, preload, study, case_dir, progress)
-                except SimulationError as err:
-                    r = _failed(case, preload, name, with_settings_hint(err, "validate"))
-                except (ConvergenceError, ParameterError) as err:
-                    r = _failed(case, preload, name, err)
-                results.append(replace(r, folder=name))
+        runs = [(case, preload) for case in study.cases for preload in case.preloads]
+        estimates = [study.run_estimate(case) for case, _ in runs]
+        started = time.perf_counter()
+        for i, (case, preload) in enumerate(runs):
+            name = run_folder(case.name, preload)
+            step = None
+            if progress is not None:
+                done = sum(estimates[:i])
+                pace = (time.perf_counter() - started) / done if i else 1.0
+                left = duration_text(pace * sum(estimates[i:]))
+                step = _prefixed(progress, f"[run {i + 1} of {len(runs)}, about {left} left] ")
+            case_dir = None
+            if folder is not None:
+                case_dir = folder.build / name
+                case_dir.mkdir(parents=True)
+            try:
+                with warnings.catch_warnings():  # reported as the run's notices (CaseResult.notices)
+                    warnings.simplefilter("ignore", YieldWarning)
+                    r = run_case(case, preload, study, case_dir, step)
+            except SimulationError as err:
+                r = _failed(case, preload, name, with_settings_hint(err, "validate"))
+            except (ConvergenceError, ParameterError) as err:
+                r = _failed(case, preload, name, err)
+            results.append(replace(r, folder=name))
         report = StudyReport(
             study={
                 "source": study.source,
@@ -444,6 +455,7 @@ def run_study(study: Study, out: str | Path | None, progress=None, force: bool =
                 "convergence_elements": list(study.convergence_elements),
                 "analytic_elements": list(study.analytic_elements),
                 "pullout_steps": study.pullout_steps,
+                "quick": study.quick_look,
                 "targets": dict(study.targets.__dict__),
                 "cases": [_case_inputs(c, study.clips_of(c)) for c in study.cases],
             },
@@ -454,11 +466,17 @@ def run_study(study: Study, out: str | Path | None, progress=None, force: bool =
         if folder is not None:
             (folder.build / "report.json").write_text(report_json(report))
             (folder.build / "summary.md").write_text(markdown(report))
+            (folder.build / "summary.json").write_text(summary_json(report))
             folder.commit()
         return report
     finally:
         if folder is not None:
             folder.close()
+
+
+def _prefixed(progress, prefix: str):
+    """``progress`` with every message prefixed."""
+    return lambda message: progress(prefix + message)
 
 
 def _failed(case: Case, preload: float, folder: str, err: Exception) -> CaseResult:

@@ -4,6 +4,7 @@ its key and the problem before anything runs). Elements A-D and the Strip type a
 
 from __future__ import annotations
 
+import difflib
 import math
 import tomllib
 from dataclasses import dataclass, field, fields, replace
@@ -36,6 +37,14 @@ SECONDS_PER_RUN = 75.0
 runs, scripts/benchmark_validate.py), at its resolutions: simulation 40 + 80 + 160 elements, analytic
 40 + 80 + 160. Estimates scale it by the elements a study simulates and solves."""
 DEFAULT_RESOLUTION = (40 + 80 + 160, 40 + 80 + 160)
+DEFAULT_X_PATH_L = 0.3
+"""A typical default x-pull path (the object's extent plus the margin), in L, for estimates only."""
+X_PULL_SECONDS = 1.0
+"""Wall seconds per simulated second of x pull at 160 elements, for estimates only."""
+QUICK_ELEMENTS = 40
+"""Elements per finger of ``Study.quick`` (simulation and the discrete cross-check)."""
+QUICK_PULLOUT_STEPS = 5
+"""Analytic pull-out steps of ``Study.quick``."""
 
 
 @dataclass(frozen=True)
@@ -94,6 +103,8 @@ class Study:
     targets: Targets = field(default_factory=Targets)
     source: str = ""
     simulation: SimSettings = field(default_factory=SimSettings)
+    quick_look: bool = False
+    """Made by ``quick``: coarse, not converged (the report says so)."""
 
     def clips_of(self, case: Case) -> bool:
         """Whether ``case``'s runs render a clip: its own ``clip``, else the study's ``clips``."""
@@ -109,6 +120,25 @@ class Study:
                 raise ParameterError("case", name, f"one of the study's cases {have}")
         return replace(self, cases=tuple(c for c in self.cases if c.name in names))
 
+    def without_clips(self) -> "Study":
+        """The same study rendering no clips (``--no-clips``: a clip takes a minute or more)."""
+        return replace(self, clips=False, cases=tuple(replace(c, clip=False) for c in self.cases))
+
+    def quick(self) -> "Study":
+        """A first look (``--quick``): QUICK_ELEMENTS simulated and solved once (no convergence
+        runs, the discrete cross-check at the same resolution), QUICK_PULLOUT_STEPS pull-out steps,
+        no clips, each case at its first preload. Its numbers are not converged: a miss may be
+        the resolution's, a pass is no proof."""
+        return replace(
+            self.without_clips(),
+            elements=QUICK_ELEMENTS,
+            convergence_elements=(),
+            analytic_elements=(QUICK_ELEMENTS,),
+            pullout_steps=QUICK_PULLOUT_STEPS,
+            cases=tuple(replace(c, clip=False, preloads=c.preloads[:1]) for c in self.cases),
+            quick_look=True,
+        )
+
     def simulation_of(self, case: Case) -> SimSettings:
         """The SimSettings ``case``'s runs start from: its own, else the study's."""
         return self.simulation if case.simulation is None else case.simulation
@@ -119,9 +149,20 @@ class Study:
         return sum(len(c.preloads) for c in self.cases)
 
     def estimated_seconds(self) -> float:
-        """A rough wall time of the whole study on this project's 2-core machine (SECONDS_PER_RUN
-        scaled by the elements simulated and solved per run)."""
-        return self.runs * run_seconds(self.elements, self.convergence_elements, self.analytic_elements)
+        """A rough wall time of the whole study on this project's 2-core machine (the sum of
+        ``run_estimate`` over its runs)."""
+        return sum(self.run_estimate(c) * len(c.preloads) for c in self.cases)
+
+    def run_estimate(self, case: Case) -> float:
+        """A rough wall time (s) of one run of ``case``: SECONDS_PER_RUN scaled by the elements
+        simulated and solved, plus the simulated x pull's extra time where the case's own settings
+        pull more slowly than the default (X_PULL_SECONDS per simulated second per 160 elements)."""
+        base = run_seconds(self.elements, self.convergence_elements, self.analytic_elements)
+        sim, default = self.simulation_of(case), SimSettings()
+        path = sim.pull_x_path_L if sim.pull_x_path_L is not None else DEFAULT_X_PATH_L
+        extra = path / sim.pull_x_speed_L - DEFAULT_X_PATH_L / default.pull_x_speed_L
+        finest = max((self.elements, *self.convergence_elements))
+        return base + max(extra, 0.0) * X_PULL_SECONDS * finest / 160
 
 
 def run_seconds(elements: int, convergence_elements, analytic_elements) -> float:
@@ -131,7 +172,7 @@ def run_seconds(elements: int, convergence_elements, analytic_elements) -> float
     return SECONDS_PER_RUN * 0.5 * (sim + ana)
 
 
-def _duration(seconds: float) -> str:
+def duration_text(seconds: float) -> str:
     if seconds < 120:
         return f"{seconds:.0f} s"
     if seconds < 2 * 3600:
@@ -191,11 +232,12 @@ def _integers(value, where: str, lo: int, hi: int) -> tuple[int, ...]:
 def _unknown(table: dict, allowed: set, where: str) -> None:
     for key in table:
         if key not in allowed:
+            near = difflib.get_close_matches(str(key), sorted(allowed), n=1)
             raise ParameterError(
                 f"{where}.{key}" if where else key,
                 table[key],
                 f"one of the known keys {sorted(allowed)}",
-                "unknown key",
+                "unknown key" + (f"; did you mean {near[0]!r}?" if near else ""),
             )
 
 
@@ -376,7 +418,7 @@ def parse_study(data: dict, source: str = "") -> Study:
             "cases",
             f"{study.runs} runs (cases x preloads)",
             f"at most {MAX_RUNS} runs in one study",
-            f"this one would take about {_duration(study.estimated_seconds())} on 2 cores; "
+            f"this one would take about {duration_text(study.estimated_seconds())} on 2 cores; "
             "split it into several studies",
         )
     return study

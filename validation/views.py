@@ -9,6 +9,9 @@ from collections.abc import Sequence
 import numpy as np
 
 from .results import CaseResult, Metric, StudyReport
+from .study import Study, duration_text
+
+SUMMARY_SCHEMA = "leafgrip-summary/1"
 
 
 def _pct(v: float | None) -> str:
@@ -155,6 +158,16 @@ def markdown(report: StudyReport) -> str:
         f"Study: `{report.study['source']}`; {len(report.results)} runs; "
         f"all within targets: **{'yes' if report.passed else 'no'}**.",
         "",
+        *(
+            [
+                f"**A quick look** (`--quick`): {report.study['elements']} elements, no convergence runs, "
+                "one preload per case, no clips. Its numbers are not converged: a miss may be the "
+                "resolution's, and a pass proves nothing.",
+                "",
+            ]
+            if report.study.get("quick")
+            else []
+        ),
         READING_GUIDE,
         "",
         "```",
@@ -188,12 +201,66 @@ def markdown(report: StudyReport) -> str:
             "Strength: "
             + ", ".join(f"{k} {v.max_stress / 1e6:.0f} MPa (margin {v.margin:.2f})" for k, v in r.strength.items())
             + ".",
+            *(["", "Notices:", *(f"- {n}" for n in r.notices)] if r.notices else []),
             "",
             f"![grip]({r.folder}/grip.png) ![contact force]({r.folder}/contact_force.png)",
             f"![pull-out]({r.folder}/pullout.png) ![convergence]({r.folder}/convergence.png)",
+            *([f"Clip: [{r.folder}/clip.mp4]({r.folder}/clip.mp4)"] if "clip.mp4" in r.files else []),
+            *([f"![final frame]({r.folder}/final.png)"] if "final.png" in r.files else []),
             "",
         ]
     return "\n".join(lines)
+
+
+def notice_lines(results: Sequence[CaseResult]) -> list[str]:
+    """The terminal's notices after the table: each run's ``notices``, one line each."""
+    out = [f"{r.case} {1e3 * r.preload:+.2f} mm: {n}" for r in results for n in r.notices]
+    return ["notices:", *(f"  {line}" for line in out)] if out else []
+
+
+def case_list(study: Study) -> list[str]:
+    """``leafgrip validate --list``: the study's cases with their shapes, preloads (mm) and
+    estimated wall times on this project's 2-core machine."""
+    head = f"{'case':32s} {'model':16s} {'shape':10s} {'pose':5s} {'preloads (mm)':>18s} {'estimate':>9s}"
+    rows = [head, "-" * len(head)]
+    for c in study.cases:
+        pre = ", ".join(f"{1e3 * p:+.2f}" for p in c.preloads)
+        est = duration_text(study.run_estimate(c) * len(c.preloads))
+        rows.append(f"{c.name:32s} {str(c.config.model):16s} {c.shape:10s} {c.pose:5s} {pre:>18s} {est:>9s}")
+    rows.append(
+        f"{study.runs} runs, about {duration_text(study.estimated_seconds())} in all"
+        + (" (quick look: coarse, not converged)" if study.quick_look else "")
+    )
+    return rows
+
+
+def summary_json(report: StudyReport) -> str:
+    """summary.json: one entry per run (its metrics' values, targets and passes, whether it
+    passed, why not, its notices), beside the full report.json (schema SUMMARY_SCHEMA)."""
+    runs = []
+    for r in report.results:
+        failing = [f"{k}: {m.note}" if m.note else k for k, m in r.metrics.items() if not m.passed]
+        runs.append(
+            {
+                "case": r.case,
+                "preload_m": r.preload,
+                "folder": r.folder,
+                "pass": r.passed,
+                "reason": r.error if r.error is not None else ("; ".join(failing) or None),
+                "metrics": {k: {"value": m.value, "target": m.target, "pass": m.passed} for k, m in r.metrics.items()},
+                "notices": list(r.notices),
+            }
+        )
+    out = {
+        "schema": SUMMARY_SCHEMA,
+        "report_schema": report.schema,
+        "source": report.study.get("source", ""),
+        "quick": bool(report.study.get("quick", False)),
+        "units": "SI (m, N); metric values are relative (sim / analytic - 1), shape_L in L",
+        "pass": report.passed,
+        "runs": runs,
+    }
+    return json.dumps(out, indent=2, default=_json_default)
 
 
 def _json_default(o):
