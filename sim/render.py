@@ -173,9 +173,12 @@ class ClipRecorder:
         self.frames: list[np.ndarray] = []
         self.renderer = None
         self._next = 0.0
+        self.metres_per_pixel: float | None = None
+        """The frames' scale in the fingers' plane z = 0 (m per pixel), known once started."""
 
     def start(self, sim) -> None:
         self.renderer = OffscreenRenderer(sim.m, self.width, self.height, self.backend)
+        self.metres_per_pixel = metres_per_pixel(sim.m, CAMERA, self.height)
         self._next = sim.d.time
         self.maybe_capture(sim)
 
@@ -196,9 +199,14 @@ class ClipRecorder:
             self.renderer = None
 
     def write(
-        self, mp4: str | Path | None = None, gif: str | Path | None = None, png: str | Path | None = None
+        self,
+        mp4: str | Path | None = None,
+        gif: str | Path | None = None,
+        png: str | Path | None = None,
+        caption: str = "",
     ) -> list[Path]:
-        """Write the clip (MP4, GIF) and the last frame (PNG) into existing folders; every file is
+        """Write the clip (MP4, GIF) and the last frame (PNG: with a scale bar in the fingers' plane
+        and ``caption`` above it, e.g. the object's pose) into existing folders; every file is
         written to a temporary name beside it first and all are renamed once all are complete, so a
         crash never leaves a half-written file or a clip beside another run's frame."""
         if not self.frames:
@@ -221,6 +229,8 @@ class ClipRecorder:
                 elif kind == "gif":
                     step = max(1, len(self.frames) // 150)
                     imageio.mimwrite(tmp, self.frames[::step], duration=1000.0 * step / self.fps, loop=0)
+                elif self.metres_per_pixel is not None:
+                    _annotated_frame(self.frames[-1], self.metres_per_pixel, caption, tmp)
                 else:
                     imageio.imwrite(tmp, self.frames[-1])
                 os.chmod(tmp, 0o644)
@@ -231,3 +241,37 @@ class ClipRecorder:
         for tmp, path in written:  # every file complete: only now do they replace what was there
             os.replace(tmp, path)
         return [path for _, path in written]
+
+
+def metres_per_pixel(model, camera: str, height: int) -> float:
+    """The scale (m per pixel) of a ``height``-pixel frame of ``camera``, a camera of the world body
+    looking straight down -z (models/scene.xml's "front"), in the plane z = 0 of the fingers."""
+    cam = model.camera(camera)
+    distance = float(model.cam_pos[cam.id][2])
+    return 2.0 * distance * float(np.tan(np.radians(model.cam_fovy[cam.id]) / 2.0)) / height
+
+
+SCALE_BARS = (1e-3, 2e-3, 5e-3, 10e-3, 20e-3, 50e-3, 100e-3)
+"""Scale bar lengths (m): the longest that fits in a fifth of the frame's width."""
+
+
+def _annotated_frame(frame: np.ndarray, metres_per_pixel: float, caption: str, path) -> None:
+    """The frame as a PNG at its own pixel size with a scale bar (in the fingers' plane) in its lower
+    left corner and ``caption`` above it."""
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Rectangle
+
+    h, w = frame.shape[:2]
+    dpi = 100.0
+    fig = Figure(figsize=(w / dpi, (h + 40) / dpi), dpi=dpi)
+    ax = fig.add_axes((0.0, 0.0, 1.0, h / (h + 40)))
+    ax.imshow(frame, interpolation="nearest")
+    ax.set_axis_off()
+    fits = [b for b in SCALE_BARS if b / metres_per_pixel <= w / 5] or [SCALE_BARS[0]]
+    bar = fits[-1]
+    px = bar / metres_per_pixel
+    ax.add_patch(Rectangle((12, h - 18), px, 6, color="white", ec="black", lw=0.8))
+    ax.text(12 + px / 2, h - 24, f"{1e3 * bar:g} mm", color="white", ha="center", va="bottom", fontsize=9,
+            bbox=dict(facecolor="black", alpha=0.5, lw=0, pad=1))  # fmt: skip
+    fig.text(0.01, 1.0 - 20 / (h + 40), caption, fontsize=9, va="center", ha="left")
+    fig.savefig(path, format="png", dpi=dpi)

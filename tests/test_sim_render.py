@@ -4,6 +4,7 @@ import os
 
 import numpy as np
 import pytest
+import tolerances as tol
 
 from leafgrip.analytic.catalogue import default_gripper
 from leafgrip.analytic.errors import EnvironmentProblem
@@ -49,5 +50,19 @@ def test_clip_files_are_written_whole(recorder, tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["grip.gif", "grip.mp4", "grip.png"]  # no temporary leftovers
     frames = imageio.mimread(tmp_path / "grip.mp4", memtest=False)
     assert len(frames) == len(recorder.frames)
-    png = imageio.imread(tmp_path / "grip.png")
-    assert png.shape == (180, 320, 3)
+    png = imageio.imread(tmp_path / "grip.png")[..., :3]  # the last frame, a caption band above it
+    assert png.shape == (180 + 40, 320, 3)
+    assert np.abs(png[40:].astype(float) - recorder.frames[-1].astype(float)).mean() < 2.0
+
+
+def test_the_scale_of_the_frames_is_the_fingers_span(recorder):
+    """``metres_per_pixel`` (the final frame's scale bar) read against the picture: the fingers run
+    from the base at x = 0 to the drive at x = L - d, and their clamped end edges half an element
+    h beyond each (measured: 92.0 mm against 90.0 mm at 0.74 mm a pixel)."""
+    cfg = default_gripper()
+    h = cfg.finger.length / 20
+    last = recorder.frames[-1].astype(float)
+    finger = np.all(np.abs(last - FINGER_RGB) < 40, axis=2)
+    cols = np.flatnonzero(finger.any(axis=0))
+    span = (cols.max() - cols.min() + 1) * recorder.metres_per_pixel
+    assert span == pytest.approx(cfg.finger.length - cfg.stroke + h, rel=tol.RENDER_SCALE_REL)

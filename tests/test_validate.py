@@ -3,6 +3,7 @@ plots, clip), the exit status, and a crash that leaves the previous report in pl
 
 import json
 
+import numpy as np
 import pytest
 
 import leafgrip.validation.run as validate
@@ -215,3 +216,63 @@ def test_progress_in_a_log_is_plain_lines_a_quarter_apart(capsys):
         "  tiny: simulation, 80 elements"
     ]
     assert not any("\r" in line or "\033" in line for line in lines)
+
+
+def _browser():
+    """Headless Chromium (Debian's chromium-headless-shell or chromium), or None."""
+    import shutil
+
+    return shutil.which("chromium-headless-shell") or shutil.which("chromium")
+
+
+@pytest.mark.slow
+def test_every_figure_the_reports_reference_is_there(report):
+    """Browser-free: each link of summary.md names a file of the report; each figure of report.html
+    is embedded PNG data, its clip MP4 data, and every run's plots are among them."""
+    import base64
+    import re
+
+    _, out, _ = report
+    summary = (out / "summary.md").read_text()
+    links = re.findall(r"\]\(([^)]+)\)", summary)
+    assert links and all((out / link).is_file() for link in links), [x for x in links if not (out / x).is_file()]
+    page = (out / "report.html").read_text()
+    images = re.findall(r'<img src="data:image/png;base64,([^"]+)"', page)
+    videos = re.findall(r'<video [^>]*src="data:video/mp4;base64,([^"]+)"', page)
+    pngs = [name for name in links if name.endswith(".png")]
+    assert len(images) == len(pngs) and len(videos) == sum(name.endswith(".mp4") for name in links) == 1
+    assert all(base64.b64decode(b)[:8] == b"\x89PNG\r\n\x1a\n" for b in images)
+    assert base64.b64decode(videos[0])[4:8] == b"ftyp"
+    assert 'id="results"' in page and 'src="http' not in page  # self-contained
+
+
+@pytest.mark.slow
+def test_the_html_report_opens_in_a_browser(report, tmp_path):
+    """Headless Chromium opens report.html: its DOM has the results table with a link to each run,
+    and the screenshot is not blank and shows the table's pass and miss cells."""
+    import os
+    import subprocess
+
+    from matplotlib.image import imread
+
+    browser = _browser()
+    if browser is None:
+        if os.environ.get("LEAFGRIP_REQUIRE_BROWSER"):
+            pytest.fail("no headless Chromium (Debian: apt-get install chromium-headless-shell)")
+        pytest.skip("no headless Chromium (Debian: apt-get install chromium-headless-shell)")
+    _, out, _ = report
+    url = (out / "report.html").resolve().as_uri()
+    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--window-size=1280,900"]
+    dom = subprocess.run([browser, *flags, "--dump-dom", url], capture_output=True, text=True, timeout=120).stdout
+    data = json.loads((out / "report.json").read_text())
+    assert '<table class="sortable" id="results">' in dom
+    for r in data["results"]:
+        assert f">{r['case']}</a>" in dom
+    shot = tmp_path / "report.png"
+    subprocess.run([browser, *flags, f"--screenshot={shot}", url], capture_output=True, timeout=120, check=True)
+    pixels = imread(shot)[..., :3]
+    assert pixels.std() > 0.05  # not a blank page
+    rgb = np.round(pixels * 255).astype(int)
+    green = np.all(np.abs(rgb - [0xDD, 0xFF, 0xDD]) <= 2, axis=-1).sum()
+    red = np.all(np.abs(rgb - [0xFF, 0xDD, 0xDD]) <= 2, axis=-1).sum()
+    assert green > 200 and red > 200  # the table's cells, coloured by pass and miss

@@ -208,3 +208,8 @@ around its closest point (the sampling leaves ~1e-12 L), in L."""
 PULLOUT_CURVATURE_REL = 1e-9
 """The exact pull-out's first frictionless step against the exact grip it starts from (the same
 Newton solve, restarted), relative."""
+
+RENDER_SCALE_REL = 0.04
+"""The clip camera's scale (``sim.render.metres_per_pixel``) against the fingers' span in the
+picture at 320 x 180 pixels (0.74 mm a pixel): a pixel at each end and the rod's drawn end caps
+(measured +2.3%)."""

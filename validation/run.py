@@ -34,7 +34,7 @@ from .plots import case_plots
 from .reportdir import ReportFolder
 from .results import AnalyticSide, CaseResult, DiscreteSide, HolderForce, SimulationSide, StudyReport
 from .study import Case, Study, duration_text, run_folder
-from .views import markdown, report_json, summary_json
+from .views import html_report, markdown, report_json, summary_json
 
 CLIP_FRAME_TIME = 0.1
 """s of simulated time between a study clip's frames (software rendering costs ~50 ms a frame)."""
@@ -141,7 +141,13 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
             progress=(lambda phase, f: say(f"simulation: {phase} {100 * f:.0f}%")) if progress else None,
         )
         if recorder is not None and out_dir is not None:
-            clip = [str(p.name) for p in recorder.write(mp4=out_dir / "clip.mp4", png=out_dir / "final.png")]
+            x, y, angle = sim.object_pose
+            caption = (
+                f"{case.name}, preload {1e3 * preload:+.2f} mm, {study.elements} elements, end of the pulls; "
+                f"grip pose x {1e3 * x:.2f} mm, y {1e3 * y:.2f} mm, {math.degrees(angle):.1f} deg"
+            )
+            written = recorder.write(mp4=out_dir / "clip.mp4", png=out_dir / "final.png", caption=caption)
+            clip = [str(p.name) for p in written]
     finally:
         if recorder is not None:
             recorder.close()
@@ -467,6 +473,10 @@ def run_study(study: Study, out: str | Path | None, progress=None, force: bool =
             (folder.build / "report.json").write_text(report_json(report))
             (folder.build / "summary.md").write_text(markdown(report))
             (folder.build / "summary.json").write_text(summary_json(report))
+            build = folder.build
+            (build / "report.html").write_text(
+                html_report(report, lambda rel: (build / rel).read_bytes() if (build / rel).is_file() else None)
+            )
             folder.commit()
         return report
     finally:

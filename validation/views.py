@@ -144,9 +144,11 @@ READING_GUIDE = (
     "finest simulation run's sliding force along z, carried to the extrapolated N by Coulomb's law, "
     "against the analytic out-of-plane prediction (mu N at slip, with the fingers' twist and their "
     "shorter projection fed back into the grip; the planar mu N where that has no fixed point, said "
-    "so); F_x compares the pull-outs of the reported (coarsest) runs "
-    "(the analytic one on the discrete grip), and only where both let the object out. Plots and the "
-    "clip of each run are in its folder."
+    "so); F_x compares the finest simulation's pull-out along -x with the analytic pull-out on the exact "
+    "grip (on the discrete grip where the exact one cannot be followed as far as the strip's yield), "
+    "up to where the strip yields, as a number only where both let the object out (a jam in both "
+    "agrees; an analytic solver failure before yield is a miss). Plots and the clip of each run are "
+    "in its folder."
 )
 
 
@@ -158,16 +160,7 @@ def markdown(report: StudyReport) -> str:
         f"Study: `{report.study['source']}`; {len(report.results)} runs; "
         f"all within targets: **{'yes' if report.passed else 'no'}**.",
         "",
-        *(
-            [
-                f"**A quick look** (`--quick`): {report.study['elements']} elements, no convergence runs, "
-                "one preload per case, no clips. Its numbers are not converged: a miss may be the "
-                "resolution's, and a pass proves nothing.",
-                "",
-            ]
-            if report.study.get("quick")
-            else []
-        ),
+        *([f"**{quick_text(report)}**", ""] if report.study.get("quick") else []),
         READING_GUIDE,
         "",
         "```",
@@ -185,23 +178,9 @@ def markdown(report: StudyReport) -> str:
         for k, m in r.metrics.items():
             v = "n/a" if m.value is None else (f"{100 * m.value:.3f}% of L" if k == "shape_L" else _pct(m.value))
             lines.append(f"| {k} | {v} | {100 * m.target:g}% | {'yes' if m.passed else 'no'} |")
-        a, s = r.analytic, r.simulation
-        d = a.discrete
         lines += [
             "",
-            f"N_total: exact grip {a.normal_force_total:.6g} N ({exact_contacts_text(a)}); discrete grip "
-            f"{', '.join(f'{v:.4g}' for v in d.normal_force_total)} N at {list(d.elements)} elements "
-            f"(extrapolated {d.normal_force_extrapolated:.4g} N); MuJoCo "
-            f"{', '.join(f'{v:.4g}' for v in s.normal_force_total)} N at {list(s.elements)} elements.",
-            *reference_lines(r),
-            fz_line(r.metrics["holding_force_z"], s.elements[-1]),
-            out_of_plane_line(a),
-            f"Pull-out: {r.metrics['pullout_force_x'].note}.",
-            *[f"{line}." for line in held_lines(r)],
-            "Strength: "
-            + ", ".join(f"{k} {v.max_stress / 1e6:.0f} MPa (margin {v.margin:.2f})" for k, v in r.strength.items())
-            + ".",
-            *(["", "Notices:", *(f"- {n}" for n in r.notices)] if r.notices else []),
+            *run_text(r),
             "",
             f"![grip]({r.folder}/grip.png) ![contact force]({r.folder}/contact_force.png)",
             f"![pull-out]({r.folder}/pullout.png) ![convergence]({r.folder}/convergence.png)",
@@ -210,6 +189,162 @@ def markdown(report: StudyReport) -> str:
             "",
         ]
     return "\n".join(lines)
+
+
+def quick_text(report: StudyReport) -> str:
+    """What a quick look is, for its report."""
+    return (
+        f"A quick look (--quick): {report.study['elements']} elements, no convergence runs, one preload per "
+        "case, no clips. Its numbers are not converged: a miss may be the resolution's, and a pass proves nothing."
+    )
+
+
+PLOTS = (
+    ("grip.png", "grip"),
+    ("contact_force.png", "contact pressure"),
+    ("pullout.png", "pull-out"),
+    ("convergence.png", "convergence"),
+    ("final.png", "final frame of the clip"),
+)
+"""A run's figures in report.html, in order, with their alt texts."""
+
+_HTML_STYLE = """
+body { font-family: sans-serif; max-width: 1200px; margin: 1em auto; padding: 0 1em; color: #222; }
+table { border-collapse: collapse; margin: 0.5em 0; }
+th, td { border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: right; }
+th { background: #eee; cursor: pointer; }
+td:first-child, th:first-child { text-align: left; }
+td.miss { background: #fdd; font-weight: bold; }
+td.pass { background: #dfd; }
+.banner { background: #ffd; padding: 0.5em; border: 1px solid #cc8; }
+figure { display: inline-block; margin: 0.3em; }
+figure img { max-width: 560px; border: 1px solid #ccc; }
+video { max-width: 560px; }
+"""
+
+_HTML_SORT = """
+document.querySelectorAll("table.sortable th").forEach((th, col) => th.addEventListener("click", () => {
+  const body = th.closest("table").tBodies[0];
+  const key = (r) => { const t = r.cells[col].dataset.v ?? r.cells[col].textContent; const n = parseFloat(t);
+    return isNaN(n) ? t : n; };
+  const up = th.dataset.up !== "1"; th.dataset.up = up ? "1" : "0";
+  [...body.rows].sort((a, b) => (key(a) > key(b) ? 1 : key(a) < key(b) ? -1 : 0) * (up ? 1 : -1))
+    .forEach((r) => body.appendChild(r));
+}));
+"""
+
+TABLE_METRICS = (
+    ("shape_L", "shape (% of L)"),
+    ("contact_length_upper", "contact up"),
+    ("contact_length_lower", "contact lo"),
+    ("normal_force_total", "N_total"),
+    ("holding_force_z", "F_z"),
+    ("pullout_force_x", "F_x"),
+)
+
+
+def run_anchor(r: CaseResult) -> str:
+    """The id of a run's section in report.html."""
+    return "run-" + "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in r.folder)
+
+
+def html_report(report: StudyReport, read) -> str:
+    """report.html: one self-contained page (plots embedded as PNG data, the clip as an MP4 that
+    plays in the page): the table (sortable by a click on a column; each case linked to its
+    section), the notices, and per run its metrics, the numbers behind them and its figures.
+    ``read(path)``: the bytes of a file of the report folder (a run's ``folder/name``), or None."""
+    from base64 import b64encode
+    from html import escape
+
+    def data(path: str, kind: str) -> str | None:
+        blob = read(path)
+        return None if blob is None else f"data:{kind};base64,{b64encode(blob).decode('ascii')}"
+
+    out = [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8"><title>leafgrip validation report</title>',
+        f"<style>{_HTML_STYLE}</style></head><body>",
+        "<h1>leafgrip validation report</h1>",
+        f"<p>Study: <code>{escape(str(report.study.get('source', '')))}</code>; {len(report.results)} runs; all "
+        f"within targets: <strong>{'yes' if report.passed else 'no'}</strong>. Relative differences are "
+        "sim / analytic - 1, SI units.</p>",
+    ]
+    if report.study.get("quick"):
+        out.append(f'<p class="banner">{escape(quick_text(report))}</p>')
+    out.append(f"<p>{escape(READING_GUIDE)}</p>")
+    head = "".join(f"<th>{escape(t)}</th>" for t in ("case", "preload (mm)", *(n for _, n in TABLE_METRICS), "ok"))
+    out += ['<table class="sortable" id="results"><thead><tr>', head, "</tr></thead><tbody>"]
+    for r in report.results:
+        cells = [f'<td><a href="#{run_anchor(r)}">{escape(r.case)}</a></td>', f"<td>{1e3 * r.preload:+.3f}</td>"]
+        if r.error is not None:
+            cells.append(f'<td class="miss" colspan="{len(TABLE_METRICS) + 1}">failed: {escape(r.error)}</td>')
+        else:
+            for key, _ in TABLE_METRICS:
+                m = r.metrics[key]
+                v = m.value
+                text = "n/a" if v is None else (f"{100 * v:.3f}" if key == "shape_L" else f"{100 * v:+.2f}%")
+                sort = "" if v is None else f' data-v="{abs(v):.6g}"'
+                cells.append(f'<td class="{"pass" if m.passed else "miss"}"{sort}>{text}</td>')
+            cells.append(f'<td class="{"pass" if r.passed else "miss"}">{"yes" if r.passed else "NO"}</td>')
+        out.append("<tr>" + "".join(cells) + "</tr>")
+    out.append("</tbody></table>")
+    notices = [(r, n) for r in report.results for n in r.notices]
+    if notices:
+        out.append("<h2>Notices</h2><ul>")
+        out += [f'<li><a href="#{run_anchor(r)}">{escape(r.case)}</a>: {escape(n)}</li>' for r, n in notices]
+        out.append("</ul>")
+    for r in report.results:
+        out.append(f'<h2 id="{run_anchor(r)}">{escape(r.case)}, preload {1e3 * r.preload:+.3f} mm</h2>')
+        if r.error is not None:
+            out.append(f"<p>Failed: {escape(r.error)}</p>")
+            continue
+        out.append("<table><thead><tr><th>metric</th><th>sim vs analytic</th><th>target</th><th>within</th>")
+        out.append("</tr></thead><tbody>")
+        for k, m in r.metrics.items():
+            v = "n/a" if m.value is None else (f"{100 * m.value:.3f}% of L" if k == "shape_L" else _pct(m.value))
+            out.append(
+                f'<tr><td>{escape(k)}</td><td class="{"pass" if m.passed else "miss"}">{v}</td>'
+                f"<td>{100 * m.target:g}%</td><td>{'yes' if m.passed else 'no'}</td></tr>"
+            )
+        out.append("</tbody></table>")
+        out += [f"<p>{escape(line)}</p>" for line in run_text(r) if line and line != "Notices:" and line[:2] != "- "]
+        if r.notices:
+            out += ["<p>Notices:</p><ul>", *(f"<li>{escape(n)}</li>" for n in r.notices), "</ul>"]
+        for name, alt in PLOTS:
+            src = data(f"{r.folder}/{name}", "image/png") if name in r.files else None
+            if src is not None:
+                out.append(
+                    f'<figure><img src="{src}" alt="{escape(alt)}"><figcaption>{escape(alt)}</figcaption></figure>'
+                )
+        clip = data(f"{r.folder}/clip.mp4", "video/mp4") if "clip.mp4" in r.files else None
+        if clip is not None:
+            out.append(
+                f'<figure><video controls loop muted src="{clip}"></video><figcaption>clip</figcaption></figure>'
+            )
+    out += [f"<script>{_HTML_SORT}</script>", "</body></html>"]
+    return "\n".join(out)
+
+
+def run_text(r: CaseResult) -> list[str]:
+    """The numbers behind one run's metrics, a line each (summary.md's and report.html's)."""
+    assert r.analytic is not None and r.simulation is not None
+    a, s = r.analytic, r.simulation
+    d = a.discrete
+    return [
+        f"N_total: exact grip {a.normal_force_total:.6g} N ({exact_contacts_text(a)}); discrete grip "
+        f"{', '.join(f'{v:.4g}' for v in d.normal_force_total)} N at {list(d.elements)} elements "
+        f"(extrapolated {d.normal_force_extrapolated:.4g} N); MuJoCo "
+        f"{', '.join(f'{v:.4g}' for v in s.normal_force_total)} N at {list(s.elements)} elements.",
+        *reference_lines(r),
+        fz_line(r.metrics["holding_force_z"], s.elements[-1]),
+        out_of_plane_line(a),
+        f"Pull-out: {r.metrics['pullout_force_x'].note}.",
+        *[f"{line}." for line in held_lines(r)],
+        "Strength: "
+        + ", ".join(f"{k} {v.max_stress / 1e6:.0f} MPa (margin {v.margin:.2f})" for k, v in r.strength.items())
+        + ".",
+        *(["", "Notices:", *(f"- {n}" for n in r.notices)] if r.notices else []),
+    ]
 
 
 def notice_lines(results: Sequence[CaseResult]) -> list[str]:
