@@ -15,7 +15,8 @@
 
   <asset>
     <texture type="skybox" builtin="gradient" rgb1="0.3 0.5 0.7" rgb2="0 0 0" width="512" height="3072"/>
-    <!-- With texuniform, texrepeat counts cells per metre: 100 draws a 10 mm grid behind the strips. -->
+    <!-- texuniform with texrepeat 100 draws a 20 mm grid behind the strips (measured: lines 48 pixels
+         apart in a 640 x 360 clip, 0.414 mm a pixel in the backdrop's plane, sim.render.metres_per_pixel). -->
     <texture type="2d" name="backdrop" builtin="checker" mark="edge" rgb1="0.85 0.87 0.9" rgb2="0.85 0.87 0.9"
              markrgb="0.6 0.64 0.7" width="300" height="300"/>
     <material name="backdrop" texture="backdrop" texuniform="true" texrepeat="100 100" reflectance="0"/>
