@@ -305,7 +305,9 @@ def test_a_solver_failure_past_the_yield_step_is_outside_the_compared_range():
     """An analytic path whose solver gave up only after it bent the strip to its yield strength was
     followed over the whole compared range: it agrees with a simulation that keeps the object up to
     that displacement, and disagrees with one that lets it out before; the same failure before the
-    yield step is a miss whatever the simulation does."""
+    yield step is a miss whatever the simulation does. A path past yield from its first step (the
+    sliding friction building up at the grip's pose) has nothing to compare where the grip itself
+    is within the strength, and is compared whole, as an elastic strip, where the grip is not."""
     from types import SimpleNamespace
 
     from leafgrip.analytic.pullout import PulloutCurve
@@ -343,3 +345,10 @@ def test_a_solver_failure_past_the_yield_step_is_outside_the_compared_range():
     elastic = analytic([1.0, 2.0, 2.5])  # the solver gave up before any yield: a miss
     failed = pullout_metric(simulated(PullOutcome.STILL_HELD, 5e-3), elastic, 5.0, Targets(), "x", yield_curvature=3.0)
     assert not failed.passed and "the analytic pull-out failed" in failed.note
+    at_once = analytic([3.5, 4.0, 5.0])  # past yield from the first step, the friction on at the grip's pose
+    held = simulated(PullOutcome.STILL_HELD, 5e-3)
+    building = pullout_metric(held, at_once, 5.0, Targets(), "x", yield_curvature=3.0)
+    assert building.passed and building.value is None and "before the object moves" in building.note
+    assert building.details["yield_displacement"] == 0.0
+    whole = pullout_metric(held, at_once, 5.0, Targets(), "x", yield_curvature=3.0, grip_yields=True)
+    assert not whole.passed and "the grip itself bends the strip past its yield strength" in whole.note

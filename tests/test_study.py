@@ -153,13 +153,11 @@ def test_the_quick_look_and_a_study_without_clips():
     assert quick.estimated_seconds() < study.estimated_seconds() / 5
 
 
-def test_run_estimates_count_the_elements_and_a_slower_x_pull():
-    from leafgrip.validation.study import load_study
+def test_run_estimates_count_the_elements_simulated_and_solved():
+    from leafgrip.validation.study import SECONDS_PER_RUN, load_study
 
     study = load_study()
-    est = {c.name: study.run_estimate(c) for c in study.cases}
-    slow = [c.name for c in study.cases if study.simulation_of(c).pull_x_speed_L < study.simulation.pull_x_speed_L]
-    assert slow and all(est[n] > est[study.cases[0].name] for n in slow)
-    coarse = study.quick()
-    assert all(coarse.run_estimate(c) < est[c.name] for c in coarse.cases)
-    assert study.estimated_seconds() == pytest.approx(sum(est[c.name] * len(c.preloads) for c in study.cases))
+    est = [study.run_estimate(c) for c in study.cases]
+    assert est == [SECONDS_PER_RUN] * len(est)  # the default resolutions are the calibration's
+    assert study.estimated_seconds() == pytest.approx(SECONDS_PER_RUN * study.runs)
+    assert all(study.quick().run_estimate(c) < SECONDS_PER_RUN / 3 for c in study.cases)

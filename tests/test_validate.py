@@ -276,3 +276,15 @@ def test_the_html_report_opens_in_a_browser(report, tmp_path):
     green = np.all(np.abs(rgb - [0xDD, 0xFF, 0xDD]) <= 2, axis=-1).sum()
     red = np.all(np.abs(rgb - [0xFF, 0xDD, 0xDD]) <= 2, axis=-1).sum()
     assert green > 200 and red > 200  # the table's cells, coloured by pass and miss
+
+
+def test_a_convergence_that_turns_back_is_not_extrapolated():
+    from leafgrip.validation.metrics import limit, monotone
+
+    elements = [40, 80, 160]
+    steady = [9.0 + 5.0 / n**2 for n in elements]
+    assert monotone(steady) and limit(steady, elements)[:2] == pytest.approx(extrapolate(steady, elements))
+    turning = [8.693, 8.213, 8.549]  # the turned ellipse's discrete N before leafgrip 0.2 (issue 14)
+    assert not monotone(turning)
+    assert limit(turning, elements) == (8.549, None, False)
+    assert monotone([5.0]) and limit([5.0], [40]) == (5.0, None, True)

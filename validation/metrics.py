@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from ..analytic.grip import GripPrediction
-from ..analytic.pullout import PulloutCurve
+from ..analytic.pullout import PulloutCurve, PulloutOutcome
 from ..sim.results import GripResult
 from .results import Metric
 from .study import Targets
@@ -43,6 +43,22 @@ def extrapolate(values, elements) -> tuple[float, float | None]:
             if 0.5 <= p <= 4.0:
                 order = p
     return v[-1] + (v[-1] - v[-2]) / (r**order - 1.0), order
+
+
+def monotone(values) -> bool:
+    """Whether a quantity over refinements moves one way (fewer than three values: True)."""
+    d = np.diff(np.asarray(values, dtype=float))
+    return bool(np.all(d >= 0) or np.all(d <= 0))
+
+
+def limit(values, elements) -> tuple[float, float | None, bool]:
+    """(value, order, monotone): ``extrapolate``'s limit and order where the values converge
+    monotonically; where they do not, the finest value, order None and False (a convergence that
+    turns back is not extrapolated)."""
+    if not monotone(values):
+        return float(values[-1]), None, False
+    value, order = extrapolate(values, elements)
+    return value, order, True
 
 
 def centerline_distance(sim: GripResult, grip: GripPrediction) -> float:
@@ -142,6 +158,7 @@ def pullout_metric(
     targets: Targets,
     at: str,
     yield_curvature: float = math.inf,
+    grip_yields: bool = False,
 ) -> Metric:
     """F_x is a number to compare only when both say the object came out; an object that neither can
     pull through the base opening agrees in kind, and its "peak" is just where each stopped. An object
@@ -150,12 +167,13 @@ def pullout_metric(
     whose solver gave up is a failure, never an agreement, however high its force had climbed: a
     solver that stops proves nothing about the object. Curves and peaks are compared up to where the
     analytic path bends the strip to ``yield_curvature`` (1/length; its yield strength): past it the
-    elastic strip of both models is no longer the real one (a grip already past it is compared
-    whole, and the note says so). So an analytic path followed to that point whose solver gave up
-    only past it covers the whole compared range: it agrees where the simulated object does not
-    come out before the yield displacement either (F_x is then bounded by the strip's strength), as
-    a jam agrees where it stays in up to there. ``sim`` is the run whose x pull is compared, ``at``
-    says which."""
+    elastic strip of both models is no longer the real one (a grip already past it, ``grip_yields``,
+    is compared whole, and the note says so; a grip within it whose pull-out starts past it, the
+    sliding friction building up at the grip's pose, has nothing before yield to compare). So an
+    analytic path followed to that point whose solver gave up only past it covers the whole compared
+    range: it agrees where the simulated object does not come out before the yield displacement
+    either (F_x is then bounded by the strip's strength), as a jam agrees where it stays in up to
+    there. ``sim`` is the run whose x pull is compared, ``at`` says which."""
     sim_out = sim.pull_x is not None and sim.pull_x.left_grip
     an_out = pull_an.outcome.came_out
     note = f"sim: {sim.pull_x.criterion if sim.pull_x else 'no pull'}; analytic ({pull_an.method} grip): " + (
@@ -164,8 +182,14 @@ def pullout_metric(
     f = pull_an.force
     j = pull_an.yield_index(yield_curvature)
     upto = math.inf
-    if j == 0:
+    if j == 0 and grip_yields:
         note += "; the grip itself bends the strip past its yield strength (compared as an elastic strip)"
+    elif j == 0:
+        upto = float(pull_an.displacement[0])
+        note += (
+            "; the pull's sliding friction, building up at the grip's pose, bends the strip past its yield "
+            "strength before the object moves (the grip itself is within it): nothing before yield to compare"
+        )
     elif j is not None:
         upto = float(pull_an.displacement[j])
         note += f"; the analytic path reaches the strip's yield strength at {1e3 * upto:.3g} mm: compared before it"
@@ -194,15 +218,17 @@ def pullout_metric(
     sim_out_before = sim_out and (
         not math.isfinite(upto) or sim.pull_x is None or float(sim.pull_x.displacement[-1]) < upto
     )
-    if not an_out and not pull_an.outcome.jammed and j is not None and j >= 1:
+    if math.isfinite(upto) and (not an_out and not pull_an.outcome.jammed or upto <= pull_an.displacement[0]):
         ok = not sim_out_before
         return Metric(
             None,
             target,
             ok,
             at,
-            note + "; the analytic path was followed to the strip's yield strength and its solver gave up only "
-            "past it, outside the compared range: "
+            note
+            + "; the analytic path was followed to the strip's yield strength and "
+            + ("its solver gave up" if pull_an.outcome is PulloutOutcome.SOLVER else f"ended ({pull_an.outcome})")
+            + " only past it, outside the compared range: "
             + (
                 "neither lets the object out before the strip yields (F_x is bounded by the strip's strength, "
                 "not by friction)"

@@ -12,7 +12,7 @@ from ..analytic.grip import GripPrediction
 from ..analytic.plot import figure, save_figure
 from ..analytic.pullout import PulloutCurve
 from ..sim.results import GripResult
-from .metrics import extrapolate
+from .metrics import extrapolate, monotone
 from .study import Case, Study
 
 
@@ -125,8 +125,8 @@ def case_plots(
     )
     ticks: set[int] = set()
     for name, elements, values, style, colour in sides:
-        limit, order = extrapolate(values, elements)
-        steady = _monotone(values)
+        steady = monotone(values)
+        limit, order = extrapolate(values, elements) if steady else (values[-1], None)
         how = (f"extrapolated {limit:.4g} N, order {order:.2f}" if order is not None else "one resolution") + (
             "" if steady else "; NOT MONOTONE"
         )
@@ -145,12 +145,6 @@ def case_plots(
     ax.legend(fontsize=7)
     files.append(save_figure(fig, out_dir / "convergence.png").name)
     return files
-
-
-def _monotone(values) -> bool:
-    """Whether a sequence over refinements moves one way (fewer than three values: True)."""
-    d = np.diff(np.asarray(values, dtype=float))
-    return bool(np.all(d >= 0) or np.all(d <= 0))
 
 
 def _exact_contact_forces(ax, finger) -> None:

@@ -62,8 +62,9 @@ class Metric:
 class SolverSide:
     """One solver's grips of a case over its resolutions (``elements`` per finger): the total normal
     force (N) at each and extrapolated (Richardson, with the ``order`` observed; None: one
-    resolution), the (upper, lower) contact lengths (m) at each and extrapolated, the drive force
-    (N), the object's pose (x, y, angle), and F_z (N) as this side reports it."""
+    resolution, or a convergence that is not monotone), the (upper, lower) contact lengths (m) at
+    each and extrapolated, the drive force (N), the object's pose (x, y, angle), and F_z (N) as
+    this side reports it."""
 
     elements: tuple[int, ...]
     normal_force_total: tuple[float, ...]
@@ -74,6 +75,9 @@ class SolverSide:
     drive_force: tuple[float, ...]
     object_pose: tuple[tuple[float, float, float], ...]
     holding_force_z: float | None
+    monotone: bool = field(default=True, kw_only=True)
+    """Whether N_total moves one way over the resolutions; where not, ``normal_force_extrapolated``
+    is the finest value (and ``order`` None): a convergence that turns back is not extrapolated."""
 
     def to_json(self) -> dict:
         return {
@@ -81,6 +85,7 @@ class SolverSide:
             "normal_force_total": list(self.normal_force_total),
             "normal_force_extrapolated": self.normal_force_extrapolated,
             "order": self.order,
+            "monotone": self.monotone,
             "contact_lengths": [list(c) for c in self.contact_lengths],
             "contact_lengths_extrapolated": list(self.contact_lengths_extrapolated),
             "drive_force": list(self.drive_force),

@@ -29,7 +29,7 @@ from ..analytic.strength import YieldWarning, bend_line_strength, strength_check
 from ..sim.errors import SimulationError, with_settings_hint
 from ..sim.objects import GraspObject
 from ..sim.protocol import simulate_grip
-from .metrics import centerline_distance, compare, extrapolate, holding_force_metric, pullout_metric, rel
+from .metrics import centerline_distance, compare, holding_force_metric, limit, pullout_metric, rel
 from .plots import case_plots
 from .reportdir import ReportFolder
 from .results import AnalyticSide, CaseResult, DiscreteSide, HolderForce, SimulationSide, StudyReport
@@ -95,8 +95,8 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         solve_grip(cfg, shape, preload, case.friction, GripSettings(elements=n), hold_pose=held, method="discrete")
         for n in study.analytic_elements
     ]
-    n_d, order_d = extrapolate([g.normal_force_total for g in grips], study.analytic_elements)
-    cl_d = tuple(extrapolate([g.contact_lengths[k] for g in grips], study.analytic_elements)[0] for k in (0, 1))
+    n_d, order_d, steady_d = limit([g.normal_force_total for g in grips], study.analytic_elements)
+    cl_d = tuple(limit([g.contact_lengths[k] for g in grips], study.analytic_elements)[0] for k in (0, 1))
     if exact.admissibility.stable:
         fine, reference = exact, "exact"
         n_an, cl_an = exact.normal_force_total, tuple(exact.contact_lengths)
@@ -107,10 +107,26 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         n_an, cl_an = n_d, cl_d
         against = f"analytic {list(study.analytic_elements)} extrapolated (the exact grip's equilibrium is unstable)"
         shape_at = f"analytic {study.analytic_elements[-1]} (the exact grip's equilibrium is unstable)"
+    strength = {
+        "load_upper": bend_line_strength(upper, case.strip.yield_strength, f"{case.name} upper"),
+        "load_lower": bend_line_strength(lower, case.strip.yield_strength, f"{case.name} lower"),
+    }
+    for k, f in enumerate(fine.fingers):
+        finger = cfg.finger if k == 0 or cfg.lower is None else cfg.lower.finger
+        kappa = f.M / finger.stiffness_at(f.s) if fine is exact else np.gradient(f.theta, f.s)
+        strength[f"grip_{'upper' if k == 0 else 'lower'}"] = strength_check(
+            finger,
+            f.s,
+            kappa,
+            case.strip.yield_strength,
+            f"{case.name} grip",
+        )
+    grip_yields = strength["grip_upper"].exceeded or strength["grip_lower"].exceeded
     say("analytic pull-out (exact grip)")
     pull_exact = pullout(cfg, shape, preload, case.friction, steps=study.pullout_steps, hold_pose=held, method="exact")
     pull_an = pull_exact
-    if pull_exact.outcome is PulloutOutcome.SOLVER and pull_exact.yield_index(_yield_curvature(case)) is None:
+    reached = pull_exact.yield_index(_yield_curvature(case))
+    if pull_exact.outcome is PulloutOutcome.SOLVER and (reached is None or (reached == 0 and grip_yields)):
         say("analytic pull-out (discrete grip: the exact one could not be followed)")
         pull_an = pullout(
             cfg,
@@ -167,22 +183,8 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         )
     finest = conv[-1]
     elements_sim = (study.elements, *study.convergence_elements)
-    n_sim, order_sim = extrapolate([r.normal_force_total for r in conv], elements_sim)
-    cl_sim = tuple(extrapolate([r.contact_lengths[k] for r in conv], elements_sim)[0] for k in (0, 1))
-    strength = {
-        "load_upper": bend_line_strength(upper, case.strip.yield_strength, f"{case.name} upper"),
-        "load_lower": bend_line_strength(lower, case.strip.yield_strength, f"{case.name} lower"),
-    }
-    for k, f in enumerate(fine.fingers):
-        finger = cfg.finger if k == 0 or cfg.lower is None else cfg.lower.finger
-        kappa = f.M / finger.stiffness_at(f.s) if fine is exact else np.gradient(f.theta, f.s)
-        strength[f"grip_{'upper' if k == 0 else 'lower'}"] = strength_check(
-            finger,
-            f.s,
-            kappa,
-            case.strip.yield_strength,
-            f"{case.name} grip",
-        )
+    n_sim, order_sim, steady_sim = limit([r.normal_force_total for r in conv], elements_sim)
+    cl_sim = tuple(limit([r.contact_lengths[k] for r in conv], elements_sim)[0] for k in (0, 1))
     t = study.targets
     out_of_plane = _out_of_plane(exact, case.friction)
     converged = f"sim {list(elements_sim)} extrapolated vs {against}"
@@ -216,6 +218,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
             f"sim {elements_sim[-1]} vs the {pull_an.method} grip"
             + (f" at {study.analytic_elements[0]} elements" if pull_an.method == "discrete" else ""),
             _yield_curvature(case),
+            grip_yields=grip_yields,
         ),
     }
     analytic = AnalyticSide(
@@ -228,6 +231,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         admissibility=_admissibility(exact),
         discrete=DiscreteSide(
             **_side(grips, study.analytic_elements, (n_d, order_d), cl_d),
+            monotone=steady_d,
             holding_force_z=case.friction * n_d,
             kkt_residual=tuple(g.kkt_residual for g in grips),
         ),
@@ -238,6 +242,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     )
     simulation = SimulationSide(
         **_side(conv, elements_sim, (n_sim, order_sim), cl_sim),
+        monotone=steady_sim,
         holding_force_z=finest.holding_force_z,
         reported_elements=study.elements,
         holding_force_z_reported=sim.holding_force_z,

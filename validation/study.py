@@ -32,15 +32,12 @@ MAX_NAME = 64
 """Longest case name: it names a folder of the report."""
 MAX_RUNS = 100
 """Most runs (cases x preloads) one study may have: about two hours here at the default resolutions."""
-SECONDS_PER_RUN = 75.0
-"""Measured wall time of one run of the default study on this project's 2-core machine (525 s for its 7
-runs, scripts/benchmark_validate.py), at its resolutions: simulation 40 + 80 + 160 elements, analytic
-40 + 80 + 160. Estimates scale it by the elements a study simulates and solves."""
+SECONDS_PER_RUN = 236.0
+"""Measured wall time of one run of the default study on this project's 2-core machine, alone (its
+9 runs took 2124 s, 103-386 s each, `leafgrip validate` on the commit after issue 13's exact
+pull-out work), at its resolutions: simulation 40 + 80 + 160 elements, analytic 40 + 80 + 160.
+Estimates scale it by the elements a study simulates and solves."""
 DEFAULT_RESOLUTION = (40 + 80 + 160, 40 + 80 + 160)
-DEFAULT_X_PATH_L = 0.3
-"""A typical default x-pull path (the object's extent plus the margin), in L, for estimates only."""
-X_PULL_SECONDS = 1.0
-"""Wall seconds per simulated second of x pull at 160 elements, for estimates only."""
 QUICK_ELEMENTS = 40
 """Elements per finger of ``Study.quick`` (simulation and the discrete cross-check)."""
 QUICK_PULLOUT_STEPS = 5
@@ -155,14 +152,9 @@ class Study:
 
     def run_estimate(self, case: Case) -> float:
         """A rough wall time (s) of one run of ``case``: SECONDS_PER_RUN scaled by the elements
-        simulated and solved, plus the simulated x pull's extra time where the case's own settings
-        pull more slowly than the default (X_PULL_SECONDS per simulated second per 160 elements)."""
-        base = run_seconds(self.elements, self.convergence_elements, self.analytic_elements)
-        sim, default = self.simulation_of(case), SimSettings()
-        path = sim.pull_x_path_L if sim.pull_x_path_L is not None else DEFAULT_X_PATH_L
-        extra = path / sim.pull_x_speed_L - DEFAULT_X_PATH_L / default.pull_x_speed_L
-        finest = max((self.elements, *self.convergence_elements))
-        return base + max(extra, 0.0) * X_PULL_SECONDS * finest / 160
+        simulated and solved (the same for every case: the default study's runs took from 0.4 to
+        1.6 times the mean, with no simple rule by case)."""
+        return run_seconds(self.elements, self.convergence_elements, self.analytic_elements)
 
 
 def run_seconds(elements: int, convergence_elements, analytic_elements) -> float:
