@@ -150,14 +150,15 @@ def test_the_quick_look_and_a_study_without_clips():
     )
     assert quick.pullout_steps == QUICK_PULLOUT_STEPS
     assert [c.preloads for c in quick.cases] == [c.preloads[:1] for c in study.cases]
-    assert quick.estimated_seconds() < study.estimated_seconds() / 5
+    assert quick.estimated_seconds() < study.estimated_seconds() / 3
 
 
 def test_run_estimates_count_the_elements_simulated_and_solved():
-    from leafgrip.validation.study import SECONDS_PER_RUN, load_study
+    from leafgrip.validation.study import FIXED_SECONDS_PER_RUN, SECONDS_PER_RUN, load_study
 
     study = load_study()
     est = [study.run_estimate(c) for c in study.cases]
     assert est == [SECONDS_PER_RUN] * len(est)  # the default resolutions are the calibration's
     assert study.estimated_seconds() == pytest.approx(SECONDS_PER_RUN * study.runs)
     assert all(study.quick().run_estimate(c) < SECONDS_PER_RUN / 3 for c in study.cases)
+    assert all(study.quick().run_estimate(c) > FIXED_SECONDS_PER_RUN for c in study.cases)

@@ -35,8 +35,10 @@ MAX_RUNS = 100
 SECONDS_PER_RUN = 236.0
 """Measured wall time of one run of the default study on this project's 2-core machine, alone (its
 9 runs took 2124 s, 103-386 s each, `leafgrip validate` on the commit after issue 13's exact
-pull-out work), at its resolutions: simulation 40 + 80 + 160 elements, analytic 40 + 80 + 160.
-Estimates scale it by the elements a study simulates and solves."""
+pull-out work), at its resolutions: simulation 40 + 80 + 160 elements, analytic 40 + 80 + 160."""
+FIXED_SECONDS_PER_RUN = 35.0
+"""The part of SECONDS_PER_RUN that does not scale with the elements (the exact grip and pull-out,
+the out-of-plane solve): fitted to the quick look too, whose 8 runs at 40 elements took 508 s."""
 DEFAULT_RESOLUTION = (40 + 80 + 160, 40 + 80 + 160)
 QUICK_ELEMENTS = 40
 """Elements per finger of ``Study.quick`` (simulation and the discrete cross-check)."""
@@ -151,17 +153,18 @@ class Study:
         return sum(self.run_estimate(c) * len(c.preloads) for c in self.cases)
 
     def run_estimate(self, case: Case) -> float:
-        """A rough wall time (s) of one run of ``case``: SECONDS_PER_RUN scaled by the elements
-        simulated and solved (the same for every case: the default study's runs took from 0.4 to
-        1.6 times the mean, with no simple rule by case)."""
+        """A rough wall time (s) of one run of ``case``: ``run_seconds`` of the study's resolutions
+        (the same for every case: the default study's runs took from 0.4 to 1.6 times the mean,
+        with no simple rule by case)."""
         return run_seconds(self.elements, self.convergence_elements, self.analytic_elements)
 
 
 def run_seconds(elements: int, convergence_elements, analytic_elements) -> float:
-    """Rough wall time of one run (s): SECONDS_PER_RUN scaled by the elements it simulates and solves."""
+    """Rough wall time of one run (s): FIXED_SECONDS_PER_RUN, and the rest of SECONDS_PER_RUN scaled
+    by the elements it simulates and solves."""
     sim = (elements + sum(convergence_elements)) / DEFAULT_RESOLUTION[0]
     ana = sum(analytic_elements) / DEFAULT_RESOLUTION[1]
-    return SECONDS_PER_RUN * 0.5 * (sim + ana)
+    return FIXED_SECONDS_PER_RUN + (SECONDS_PER_RUN - FIXED_SECONDS_PER_RUN) * 0.5 * (sim + ana)
 
 
 def duration_text(seconds: float) -> str:
