@@ -17,6 +17,17 @@ from ..analytic.strength import StrengthCheck
 from ..sim.results import PullTest
 
 REPORT_SCHEMA = "leafgrip-report/5"
+REPORT_UNITS = {
+    "length": "m",
+    "force": "N",
+    "moment": "N m",
+    "angle": "rad (keys ending _deg: degrees)",
+    "time": "s",
+    "curvature": "1/m",
+    "stress": "Pa",
+    "relative": "sim / analytic - 1",
+}
+"""The units of report.json, written into it (its key ``units``)."""
 """The version of report.json's layout: raised whenever a key changes meaning, moves or goes."""
 
 METRICS = (
@@ -352,6 +363,7 @@ class StudyReport:
     def to_json(self) -> dict:
         return {
             "schema": self.schema,
+            "units": dict(REPORT_UNITS),
             "study": dict(self.study),
             "versions": dict(self.versions),
             "settings": dict(self.settings),

@@ -27,7 +27,7 @@ def table(results: Sequence[CaseResult]) -> list[str]:
     rows = [head, "-" * len(head)]
     for r in results:
         if r.error is not None:
-            rows.append(f"{r.case:32s} {1e3 * r.preload:+7.2f}m  failed: {r.error}")
+            rows.append(f"{r.case:32s} {1e3 * r.preload:+8.2f}  failed: {r.error}")
             continue
         m = r.metrics
 
@@ -37,7 +37,7 @@ def table(results: Sequence[CaseResult]) -> list[str]:
         shape = m["shape_L"].value
         turns = "" if r.simulation is None or r.simulation.monotone else "~"
         rows.append(
-            f"{r.case:32s} {1e3 * r.preload:+7.2f}m "
+            f"{r.case:32s} {1e3 * r.preload:+8.2f} "
             f"{'n/a' if shape is None else f'{100 * shape:8.3f}%'}{mark('shape_L')}"
             f"{_pct(m['contact_length_upper'].value):>10s}{mark('contact_length_upper')}"
             f"{_pct(m['contact_length_lower'].value):>10s}{mark('contact_length_lower')}"
@@ -46,7 +46,7 @@ def table(results: Sequence[CaseResult]) -> list[str]:
             f"{_pct(m['pullout_force_x'].value):>8s}{mark('pullout_force_x')}"
             f"  {'yes' if r.passed else 'NO'}"
         )
-    rows.append("(* outside its target; shape in % of L; the rest sim / analytic - 1)")
+    rows.append("(* outside its target; preload in mm, shape in % of L; the rest sim / analytic - 1)")
     if any(r.simulation is not None and not r.simulation.monotone for r in results):
         rows.append("(~ MuJoCo's N_total is not monotone over its resolutions: its finest value, not extrapolated)")
     rows += [line for r in results for line in held_lines(r)]
