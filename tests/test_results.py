@@ -352,3 +352,7 @@ def test_a_solver_failure_past_the_yield_step_is_outside_the_compared_range():
     assert building.details["yield_displacement"] == 0.0
     whole = pullout_metric(held, at_once, 5.0, Targets(), "x", yield_curvature=3.0, grip_yields=True)
     assert not whole.passed and "the grip itself bends the strip past its yield strength" in whole.note
+    # a grip past yield is compared whole even where the pulled path (a coarse discrete grip, whose
+    # curvature at a clamp is lower) reaches the yield curvature only later
+    later = pullout_metric(held, yields, 5.0, Targets(), "x", yield_curvature=3.0, grip_yields=True)
+    assert not later.passed and later.details["yield_displacement"] is None

@@ -182,7 +182,7 @@ def pullout_metric(
     f = pull_an.force
     j = pull_an.yield_index(yield_curvature)
     upto = math.inf
-    if j == 0 and grip_yields:
+    if grip_yields:  # whatever the pulled path's own curvature says (a coarse discrete grip's is lower)
         note += "; the grip itself bends the strip past its yield strength (compared as an elastic strip)"
     elif j == 0:
         upto = float(pull_an.displacement[0])

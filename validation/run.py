@@ -126,7 +126,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     pull_exact = pullout(cfg, shape, preload, case.friction, steps=study.pullout_steps, hold_pose=held, method="exact")
     pull_an = pull_exact
     reached = pull_exact.yield_index(_yield_curvature(case))
-    if pull_exact.outcome is PulloutOutcome.SOLVER and (reached is None or (reached == 0 and grip_yields)):
+    if pull_exact.outcome is PulloutOutcome.SOLVER and (reached is None or grip_yields):
         say("analytic pull-out (discrete grip: the exact one could not be followed)")
         pull_an = pullout(
             cfg,

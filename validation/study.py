@@ -33,9 +33,9 @@ MAX_NAME = 64
 MAX_RUNS = 100
 """Most runs (cases x preloads) one study may have: about two hours here at the default resolutions."""
 SECONDS_PER_RUN = 236.0
-"""Measured wall time of one run of the default study on this project's 2-core machine, alone (its
-9 runs took 2124 s, 103-386 s each, `leafgrip validate` on the commit after issue 13's exact
-pull-out work), at its resolutions: simulation 40 + 80 + 160 elements, analytic 40 + 80 + 160."""
+"""Measured wall time of one run of the default study on this project's 2-core machine (its 9 runs
+took 2124 s, 103-386 s each, `leafgrip validate` on b944457, tests running on the other core part of
+the time), at its resolutions: simulation 40 + 80 + 160 elements, analytic 40 + 80 + 160."""
 FIXED_SECONDS_PER_RUN = 35.0
 """The part of SECONDS_PER_RUN that does not scale with the elements (the exact grip and pull-out,
 the out-of-plane solve): fitted to the quick look too, whose 8 runs at 40 elements took 508 s."""
