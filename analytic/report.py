@@ -50,11 +50,15 @@ def require_finite_summary(summary, where: str = "") -> None:
 
 
 def bend_report_config(config: GripperConfig) -> dict:
-    """The inputs of a gripper as plain numbers (angles in degrees)."""
+    """The inputs of a gripper as plain numbers: lengths in the finger's units, and y0 and the stroke
+    also as fractions of its length L (``y0_L``, ``stroke_L``, what the command line takes); angles
+    in degrees."""
     return {
         "model": config.model,
         "y0": config.y0,
         "stroke": config.stroke,
+        "y0_L": config.y0 / config.finger.length,
+        "stroke_L": config.stroke / config.finger.length,
         "phi0_deg": None if config.phi0 is None else float(np.degrees(config.phi0)),
         "arrangement": config.arrangement,
         "branch": config.branch,

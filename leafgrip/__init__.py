@@ -15,7 +15,7 @@ import importlib.util
 import sys
 from pathlib import Path
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 _SUBPACKAGES = ("analytic", "sim", "validation")
 _HERE = Path(__file__).resolve().parent

@@ -36,44 +36,100 @@ def _reinforcement(text: str) -> Reinforcement:
 
 ELEMENT_HELP = "the thesis's finger element A-D (the catalogue's segments, as a study's element); not with --reinforce"
 
+UNITS = (
+    "units: SI (m, N, Pa, kg/m^3) unless an option's name says otherwise: -L, a fraction of the finger "
+    "length L (--y0-L, --stroke-L, --preload-L); -deg, degrees (--phi0-deg); --reinforce's START and END "
+    "are fractions of L"
+)
+"""The one convention of every door (options, study TOML keys, messages), said in every --help."""
 
-def _gripper_arguments() -> argparse.ArgumentParser:
+RENAMED = {"--y0": "--y0-L", "--stroke": "--stroke-L", "--phi0": "--phi0-deg", "--preload": "--preload-L"}
+"""Options renamed in leafgrip 0.3 (their unit now in the name): the old spelling is refused with the
+new one. They stay defined so that argparse does not take them for abbreviations of the new names,
+which would read the same number in other units."""
+
+
+class _Renamed(argparse.Action):
+    """An old spelling of a renamed option (RENAMED): recorded, refused by ``refuse_renamed``."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        setattr(namespace, "renamed", [*getattr(namespace, "renamed", []), (option_string, values)])
+
+
+def _renamed_arguments(parser: argparse.ArgumentParser, options) -> None:
+    for option in options:
+        parser.add_argument(option, action=_Renamed, dest="renamed", default=[], help=argparse.SUPPRESS)
+
+
+def refuse_renamed(args) -> None:
+    """A ParameterError for the first old spelling given (RENAMED), saying the new one and, for a
+    length, the value it takes there (the old one was in the units of --length: metres)."""
+    for option, text in getattr(args, "renamed", []):
+        new = RENAMED[option]
+        try:
+            value = float(text)
+        except ValueError:
+            value = text
+        if new.endswith("-L"):
+            hint = f"a fraction of the finger length L, e.g. {option} {text} with --length {args.length:g} is "
+            hint += f"{new} {value / args.length:g}" if isinstance(value, float) else f"{new} <{option} / L>"
+        else:
+            hint = f"in degrees, the same number: {new} {text}"
+        raise ParameterError(option, value, f"given as {new}, {hint}", "renamed in leafgrip 0.3")
+
+
+def _geometry_arguments() -> argparse.ArgumentParser:
+    """The gripper's geometry, the same on bend, fit and simulate (lengths as fractions of L)."""
     g = argparse.ArgumentParser(add_help=False)
     g.add_argument("--model", choices=MODELS, default="clamped-clamped")
-    g.add_argument("--y0", type=float, default=0.1, help="base offset from the axis (length units)")
+    g.add_argument("--y0-L", type=float, default=0.1, help="base offset from the axis (fraction of L)")
     g.add_argument(
-        "--phi0",
+        "--phi0-deg",
         type=float,
         default=None,
-        help="base clamp angle in DEGREES (Model 2 only; default 23 for clamped-clamped)",
+        help="base clamp angle in degrees (Model 2 only; default 23 for clamped-clamped)",
     )
-    g.add_argument("--stroke", type=float, default=0.15, help="stroke d: drive at x = L - d (length units)")
+    g.add_argument("--stroke-L", type=float, default=0.15, help="stroke d: drive at x = L - d (fraction of L)")
     g.add_argument("--arrangement", choices=[a for a in ARRANGEMENTS if a != "custom"], default="symmetric")
-    g.add_argument("--branch", type=int, choices=(1, -1), default=1, help="+1: fingers bow away from the axis")
-    g.add_argument("--length", type=float, default=1.0, help="finger length L")
-    g.add_argument("--EI", type=float, default=None, help="bending stiffness (default 1, or E w t^3/12 with --strip)")
-    g.add_argument(
-        "--thickness",
-        type=float,
-        default=None,
-        help="strip thickness t for the contact surfaces (default 0, or the --strip thickness)",
-    )
-    g.add_argument(
-        "--strip",
-        nargs=3,
-        type=float,
-        metavar=("WIDTH", "THICKNESS", "E"),
-        help="SI strip: width (m), thickness (m), Young's modulus (Pa); then --length is in m",
-    )
     g.add_argument(
         "--reinforce",
         type=_reinforcement,
         action="append",
         default=[],
         metavar="START:END:FACTOR",
-        help="reinforced segment (fractions of L) with stiffness factor; repeatable",
+        help="reinforced segment, START and END fractions of L, with its stiffness factor; repeatable",
     )
     g.add_argument("--element", choices=sorted(catalogue.ELEMENTS), default=None, help=ELEMENT_HELP)
+    _renamed_arguments(g, ("--y0", "--stroke", "--phi0"))
+    return g
+
+
+def _gripper_arguments() -> argparse.ArgumentParser:
+    """bend's and fit's gripper: the geometry, and the finger nondimensional or an SI strip."""
+    g = argparse.ArgumentParser(add_help=False, parents=[_geometry_arguments()])
+    g.add_argument("--branch", type=int, choices=(1, -1), default=1, help="+1: fingers bow away from the axis")
+    g.add_argument(
+        "--length",
+        type=float,
+        default=1.0,
+        help="finger length L (m; default 1 m with EI = 1 N m^2: the thesis's nondimensional gripper)",
+    )
+    g.add_argument(
+        "--EI", type=float, default=None, help="bending stiffness (N m^2; default 1, or E w t^3/12 of --strip)"
+    )
+    g.add_argument(
+        "--thickness",
+        type=float,
+        default=None,
+        help="strip thickness t for the contact surfaces (m; default 0, or the --strip thickness)",
+    )
+    g.add_argument(
+        "--strip",
+        nargs=3,
+        type=float,
+        metavar=("WIDTH", "THICKNESS", "E"),
+        help="the finger as a strip: width (m), thickness (m), Young's modulus (Pa); not with --EI, --thickness",
+    )
     return g
 
 
@@ -124,7 +180,8 @@ def build_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]
         parents=[common, every_command()],
         help="bend lines of both fingers in the load condition",
         description="Solve and plot the load-condition bend lines. Defaults: the thesis's "
-        "Model 2 geometry, nondimensional (L = 1, EI = 1).",
+        "Model 2 geometry, nondimensional (L = 1 m, EI = 1 N m^2).",
+        epilog=UNITS,
     )
     b.add_argument("--out", default="bend.png", help="plot path (.png/.pdf/.svg); 'none' for no plot")
     b.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -134,6 +191,7 @@ def build_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]
         help="the ideal object the bent fingers hold best",
         description="Fit the object with the largest contact length in the gripping zone of "
         "the load condition and print it as JSON.",
+        epilog=UNITS,
     )
     f.add_argument("--shape", choices=("ellipse", "circle", "rectangle", "triangle"), default="ellipse")
     f.add_argument(
@@ -149,9 +207,9 @@ def build_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]
 
 OPTION_OF = {
     "model": "--model",
-    "y0": "--y0",
-    "stroke": "--stroke",
-    "phi0": "--phi0",
+    "y0": "--y0-L",
+    "stroke": "--stroke-L",
+    "phi0": "--phi0-deg",
     "arrangement": "--arrangement",
     "branch": "--branch",
     "length": "--length",
@@ -165,18 +223,20 @@ OPTION_OF = {
 """The command-line option of each gripper parameter, for error messages that name what was typed."""
 
 
-LENGTHS = {"y0", "stroke", "length", "thickness", "width"}
-"""The gripper parameters that are lengths (their errors say the unit)."""
+LENGTHS = {"length", "thickness", "width"}
+"""The gripper parameters given in metres (their errors say so)."""
 
 
-def _as_option(err: ParameterError, unit: str) -> ParameterError:
-    """``err`` naming the option the user typed (``OPTION_OF``), and for a length its unit; else
-    ``err`` itself."""
+def _as_option(err: ParameterError, in_L: bool = False) -> ParameterError:
+    """``err`` naming the option the user typed (``OPTION_OF``), and for a length its unit (``in_L``:
+    the error of the geometry solved at L = 1, whose lengths are fractions of L); else ``err``
+    itself."""
     name = err.parameter.rsplit(".", 1)[-1]
     option = OPTION_OF.get(name)
     if option is None:
         return err
-    return ParameterError(option, err.value, err.bound + (f" (lengths in {unit})" if name in LENGTHS else ""))
+    unit = " (lengths in L)" if in_L else " (lengths in m)" if name in LENGTHS else ""
+    return ParameterError(option, err.value, err.bound + unit)
 
 
 def _reinforcements(args) -> tuple[Reinforcement, ...]:
@@ -189,10 +249,30 @@ def _reinforcements(args) -> tuple[Reinforcement, ...]:
 
 
 def _config(args) -> GripperConfig:
+    """bend's and fit's gripper: the geometry checked in fractions of L, then the finger (SI)."""
+    refuse_renamed(args)
+    _geometry_in_L(args)
     try:
         return _analytic_config(args)
     except ParameterError as err:
-        raise _as_option(err, "m, as --strip" if args.strip is not None else "the units of --length") from None
+        raise _as_option(err) from None
+
+
+def _geometry_in_L(args) -> None:
+    """The geometry options (--y0-L, --stroke-L, --phi0-deg, --reinforce) checked on a finger of
+    length 1, so that an error names the option in its own unit (a fraction of L, not metres)."""
+    phi0 = degrees_option("phi0-deg", args.phi0_deg, args.model)
+    try:
+        GripperConfig(
+            args.model,
+            args.y0_L,
+            args.stroke_L,
+            Finger(1.0, 1.0, _reinforcements(args)),
+            phi0=None if phi0 is None else np.radians(phi0),
+            arrangement=args.arrangement,
+        )
+    except ParameterError as err:
+        raise _as_option(err, in_L=True) from None
 
 
 def _analytic_config(args) -> GripperConfig:
@@ -210,11 +290,11 @@ def _analytic_config(args) -> GripperConfig:
             _reinforcements(args),
             thickness=0.0 if args.thickness is None else args.thickness,
         )
-    phi0 = degrees_option("phi0", args.phi0, args.model)
+    phi0 = degrees_option("phi0-deg", args.phi0_deg, args.model)
     return GripperConfig(
         args.model,
-        args.y0,
-        args.stroke,
+        args.y0_L * finger.length,
+        args.stroke_L * finger.length,
         finger,
         phi0=None if phi0 is None else np.radians(phi0),
         arrangement=args.arrangement,
@@ -244,11 +324,13 @@ def _clean(v: float) -> float:
     return 0.0 if abs(v) < 1e-12 else v
 
 
-def _print_bend(summary: dict, si: bool) -> None:
-    u = "m, N, N m, J" if si else "lengths in L, forces in EI/L^2, moments in EI/L, energy in EI/L"
+def _print_bend(summary: dict, nondimensional: bool) -> None:
+    u = "m, N, N m, J"
+    if nondimensional:
+        u += "; L = 1 m, EI = 1 N m^2: lengths in L, forces in EI/L^2, moments and energy in EI/L"
     c = summary["config"]
     phi = "" if c["phi0_deg"] is None else f", phi0 = {c['phi0_deg']:g} deg"
-    print(f"{c['model']} ({c['arrangement']}), y0 = {c['y0']:g}, stroke = {c['stroke']:g}{phi}   [{u}]")
+    print(f"{c['model']} ({c['arrangement']}), y0 = {c['y0_L']:g} L, stroke = {c['stroke_L']:g} L{phi}   [{u}]")
     rows = [
         ("max deflection from chord", "max_deflection", "{:.6f}"),
         ("drive force on finger (x, y)", "drive_force", "({:.6g}, {:.6g})"),
@@ -370,7 +452,7 @@ def _run(args) -> None:
         if args.json:
             print(json.dumps(summary, indent=2))
         else:
-            _print_bend(summary, si=args.strip is not None)
+            _print_bend(summary, nondimensional=args.strip is None and args.length == 1.0 and args.EI in (None, 1.0))
     elif args.command == "fit":
         from .analytic.report import fit_report
 
@@ -388,17 +470,13 @@ def _run(args) -> None:
 def _add_simulate(sub) -> None:
     s = sub.add_parser(
         "simulate",
-        parents=[every_command()],
-        help="the gripper simulated in MuJoCo (SI units)",
+        parents=[_geometry_arguments(), every_command()],
+        help="the gripper simulated in MuJoCo",
         description="Simulate the load condition, or the grip of an object and its pull tests, "
-        "in MuJoCo. Defaults: the embedded gripper (Model 2, y0 = 10 mm, phi0 = 23 deg, "
-        "d = 15 mm, 100 x 10 x 0.3 mm spring steel).",
+        "in MuJoCo. Defaults: the embedded gripper (Model 2, y0 = 0.1 L, phi0 = 23 deg, "
+        "d = 0.15 L, 100 x 10 x 0.3 mm spring steel).",
+        epilog=UNITS,
     )
-    s.add_argument("--model", choices=MODELS, default="clamped-clamped")
-    s.add_argument("--y0", type=float, default=0.1 * catalogue.LENGTH, help="base offset from the axis (m)")
-    s.add_argument("--phi0", type=float, default=None, help="base clamp angle in DEGREES (Model 2; default 23)")
-    s.add_argument("--stroke", type=float, default=0.15 * catalogue.LENGTH, help="stroke d (m)")
-    s.add_argument("--arrangement", choices=[a for a in ARRANGEMENTS if a != "custom"], default="symmetric")
     s.add_argument("--length", type=float, default=catalogue.LENGTH, help="finger length L (m)")
     s.add_argument(
         "--strip",
@@ -409,15 +487,6 @@ def _add_simulate(sub) -> None:
         help="strip width (m), thickness (m), Young's modulus (Pa)",
     )
     s.add_argument("--density", type=float, default=catalogue.DENSITY, help="strip density (kg/m^3)")
-    s.add_argument(
-        "--reinforce",
-        type=_reinforcement,
-        action="append",
-        default=[],
-        metavar="START:END:FACTOR",
-        help="reinforced segment (fractions of L) with stiffness factor; repeatable",
-    )
-    s.add_argument("--element", choices=sorted(catalogue.ELEMENTS), default=None, help=ELEMENT_HELP)
     s.add_argument("--elements", type=int, default=40, help="bending cells per finger")
     s.add_argument(
         "--object",
@@ -426,12 +495,13 @@ def _add_simulate(sub) -> None:
         help="grip the ideal object of this shape (analytic fit at the stroke); none: load condition",
     )
     s.add_argument(
-        "--preload",
+        "--preload-L",
         type=float,
         default=None,
-        help="grip stroke change delta_d (m); default -0.005 L (the return stroke closes on an "
+        help="grip stroke change delta_d (fraction of L); default -0.005 (the return stroke closes on an "
         "object in the middle of the lens, docs/model.md)",
     )
+    _renamed_arguments(s, ("--preload",))
     s.add_argument("--friction", type=float, default=0.5, help="finger-object Coulomb friction mu")
     s.add_argument("--object-density", type=float, default=1200.0, help="object density (kg/m^3)")
     s.add_argument("--no-pulls", action="store_true", help="skip the z and x pull tests")
@@ -593,17 +663,36 @@ def _percent_split(message: str) -> tuple[str, float | None]:
 
 
 def _sim_config(args) -> GripperConfig:
-    """The gripper of ``leafgrip simulate``'s options (SI)."""
+    """The gripper of ``leafgrip simulate``'s options: the geometry checked in fractions of L, then
+    the strip (SI)."""
+    refuse_renamed(args)
+    _geometry_in_L(args)
     w, t, E = args.strip
-    phi0 = degrees_option("phi0", args.phi0, args.model)
+    phi0 = degrees_option("phi0-deg", args.phi0_deg, args.model)
     phi0 = None if phi0 is None else math.radians(phi0)
     try:
         finger = Finger.from_strip(args.length, w, t, E, _reinforcements(args), density=args.density)
         return GripperConfig(
-            model=args.model, y0=args.y0, stroke=args.stroke, finger=finger, phi0=phi0, arrangement=args.arrangement
+            model=args.model,
+            y0=args.y0_L * args.length,
+            stroke=args.stroke_L * args.length,
+            finger=finger,
+            phi0=phi0,
+            arrangement=args.arrangement,
         )
     except ParameterError as err:
-        raise _as_option(err, "m") from None
+        raise _as_option(err) from None
+
+
+def _preload(args) -> float | None:
+    """--preload-L in metres, checked in fractions of L (None: simulate's default)."""
+    from .sim.report import MAX_PRELOAD_L
+
+    if args.preload_L is None:
+        return None
+    if not math.isfinite(args.preload_L) or abs(args.preload_L) > MAX_PRELOAD_L:
+        raise ParameterError("--preload-L", args.preload_L, f"within +-{MAX_PRELOAD_L:g} (a fraction of L)")
+    return args.preload_L * args.length
 
 
 def _progress(quiet: bool):
@@ -635,12 +724,13 @@ def _simulate(args) -> None:
     load_mujoco()
     from .sim.report import simulate_report
 
+    config = _sim_config(args)
     try:
         summary = simulate_report(
-            _sim_config(args),
+            config,
             shape=None if args.object == "none" else args.object,
             settings=_sim_settings(args),
-            preload=args.preload,
+            preload=_preload(args),
             friction=args.friction,
             object_density=args.object_density,
             pulls=not args.no_pulls,

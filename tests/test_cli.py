@@ -15,7 +15,19 @@ def test_bend_default_plots_and_prints(tmp_path, capsys):
     out = tmp_path / "bend.png"
     assert (
         main(
-            ["bend", "--model", "clamped-clamped", "--y0", "0.1", "--phi0", "23", "--stroke", "0.15", "--out", str(out)]
+            [
+                "bend",
+                "--model",
+                "clamped-clamped",
+                "--y0-L",
+                "0.1",
+                "--phi0-deg",
+                "23",
+                "--stroke-L",
+                "0.15",
+                "--out",
+                str(out),
+            ]
         )
         == 0
     )
@@ -32,9 +44,9 @@ def test_bend_json_matches_the_library(capsys):
                 "bend",
                 "--model",
                 "clamped-pinned",
-                "--y0",
+                "--y0-L",
                 "0.1",
-                "--stroke",
+                "--stroke-L",
                 "0.2",
                 "--reinforce",
                 "0.3:0.6:10",
@@ -67,10 +79,10 @@ def test_bend_strip_in_si_units_reports_stress(capsys):
                 "210e9",
                 "--length",
                 "0.1",
-                "--y0",
-                "0.01",
-                "--stroke",
-                "0.015",
+                "--y0-L",
+                "0.1",
+                "--stroke-L",
+                "0.15",
                 "--out",
                 "none",
                 "--json",
@@ -86,10 +98,10 @@ def test_bend_strip_in_si_units_reports_stress(capsys):
 @pytest.mark.parametrize(
     "args, parameter",
     [
-        (["--stroke", "1.5"], "stroke"),
-        (["--y0", "0.5", "--stroke", "0.01"], "stroke"),
+        (["--stroke-L", "1.5"], "stroke-L"),
+        (["--y0-L", "0.5", "--stroke-L", "0.01"], "stroke-L"),
         (["--length", "-1"], "length"),
-        (["--model", "clamped-pinned", "--phi0", "10"], "phi0"),
+        (["--model", "clamped-pinned", "--phi0-deg", "10"], "phi0-deg"),
     ],
 )
 def test_bad_input_exits_2_and_names_the_parameter(tmp_path, capsys, args, parameter):
@@ -135,9 +147,9 @@ def test_fit_prints_json_and_plots(tmp_path, capsys):
                 "circle",
                 "--model",
                 "clamped-pinned",
-                "--y0",
+                "--y0-L",
                 "0.1",
-                "--stroke",
+                "--stroke-L",
                 "0.15",
                 "--out",
                 str(out),
@@ -155,7 +167,7 @@ def test_fit_prints_json_and_plots(tmp_path, capsys):
 
 
 def test_fit_rectangle_from_the_command_line(capsys):
-    args = ["fit", "--shape", "rectangle", "--y0", "0", "--phi0", "0", "--stroke", "0.1", "--out", "none"]
+    args = ["fit", "--shape", "rectangle", "--y0-L", "0", "--phi0-deg", "0", "--stroke-L", "0.1", "--out", "none"]
     for seg in ("0.1:0.3:1e6", "0.4:0.6:1e6", "0.7:0.9:1e6"):
         args += ["--reinforce", seg]
     assert main(args) == 0
@@ -176,11 +188,43 @@ def test_every_command_says_its_version(capsys, command):
 
 
 def test_errors_name_the_option_typed_and_the_unit_of_lengths(capsys):
-    assert main(["simulate", "--stroke", "15", "--no-pulls", "--quiet"]) == 2
+    assert main(["simulate", "--stroke-L", "1.5", "--no-pulls", "--quiet"]) == 2
     err = capsys.readouterr().err
-    assert "--stroke = 15.0 is invalid" in err and "(lengths in m)" in err
-    assert main(["bend", "--stroke", "3", "--out", "none"]) == 2
-    assert "--stroke = 3.0" in capsys.readouterr().err
+    assert "--stroke-L = 1.5 is invalid" in err and "(lengths in L)" in err
+    assert main(["simulate", "--length", "0", "--no-pulls", "--quiet"]) == 2
+    assert "--length = 0.0 is invalid" in (err := capsys.readouterr().err) and "(lengths in m)" in err
+    assert main(["bend", "--stroke-L", "3", "--out", "none"]) == 2
+    assert "--stroke-L = 3.0" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "command, old, value, new",
+    [
+        (["bend", "--out", "none"], "--stroke", "0.15", "--stroke-L 0.15"),
+        (["bend", "--out", "none", "--length", "0.1", "--strip", "0.01", "3e-4", "2e11"], "--y0", "0.01", "--y0-L 0.1"),
+        (["fit", "--out", "none"], "--phi0", "20", "--phi0-deg 20"),
+        (["simulate", "--quiet", "--no-pulls"], "--stroke", "0.015", "--stroke-L 0.15"),
+        (["simulate", "--quiet", "--object", "circle"], "--preload", "-0.0005", "--preload-L -0.005"),
+    ],
+)
+def test_the_old_spellings_are_refused_with_the_new_one_and_its_value(capsys, command, old, value, new):
+    """The options renamed in 0.3 (their unit in the name) stay defined to be refused: an
+    abbreviation of the new name would read the old number in the other unit."""
+    assert main([*command, old, value]) == 2
+    err = capsys.readouterr().err
+    assert f"{old} = " in err and f"given as {new.split()[0]}" in err and new in err and "renamed" in err
+
+
+def test_the_geometry_takes_fractions_of_L_whatever_the_length(capsys):
+    """--y0-L and --stroke-L are fractions of --length: the SI strip's bend line is the
+    nondimensional one scaled by L."""
+    assert main(["bend", "--out", "none", "--json"]) == 0
+    unit = json.loads(capsys.readouterr().out)
+    args = ["bend", "--out", "none", "--json", "--length", "0.1", "--strip", "0.01", "3e-4", "2e11"]
+    assert main(args) == 0
+    si = json.loads(capsys.readouterr().out)
+    assert si["config"]["stroke"] == pytest.approx(0.015) and si["config"]["stroke_L"] == pytest.approx(0.15)
+    assert si["upper"]["max_deflection"] == pytest.approx(0.1 * unit["upper"]["max_deflection"], rel=1e-9)
 
 
 def test_element_is_the_catalogue_s_segments(capsys):

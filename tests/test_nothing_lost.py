@@ -50,11 +50,11 @@ yield_strength = 1.6e9
 [[cases]]
 name = "{name}"
 model = "clamped-clamped"
-y0 = 0.1
-phi0 = 23.0
-stroke = 0.15
+y0_L = 0.1
+phi0_deg = 23.0
+stroke_L = 0.15
 shape = "circle"
-preloads = {preloads}
+preloads_L = {preloads}
 strip = "steel"
 """
 
@@ -299,8 +299,8 @@ def test_validate_into_an_unwritable_folder_fails_before_running(unwritable, tmp
 @pytest.mark.parametrize(
     "name, preloads, key",
     [
-        ("twice", "[-0.005, -0.0050001]", "cases[0].preloads[1]"),
-        ("twice", "[-0.005, -0.005]", "cases[0].preloads[1]"),
+        ("twice", "[-0.005, -0.0050001]", "cases[0].preloads_L[1]"),
+        ("twice", "[-0.005, -0.005]", "cases[0].preloads_L[1]"),
         ("..", "[-0.005]", "cases[0].name"),
         (".hidden", "[-0.005]", "cases[0].name"),
         ("x" * 300, "[-0.005]", "cases[0].name"),
@@ -560,10 +560,10 @@ def test_a_huge_modulus_is_refused_not_printed_as_infinity(capsys):
             "1e300",
             "--length",
             "0.1",
-            "--y0",
-            "0.01",
-            "--stroke",
-            "0.015",
+            "--y0-L",
+            "0.1",
+            "--stroke-L",
+            "0.15",
             "--out",
             "none",
             "--json",
@@ -628,9 +628,9 @@ def test_plots_into_an_unwritable_folder_are_an_environment_problem(unwritable, 
     "args, says",
     [
         (["--length", "1e200"], "length = 1e+200"),
-        (["--phi0", "90"], "--phi0 = 90.0 is invalid: must be in (-90, 90) degrees"),
-        (["--y0", "nan"], "y0 = nan is invalid"),
-        (["--model", "clamped-pinned", "--phi0", "10"], "--phi0 = 10.0"),
+        (["--phi0-deg", "90"], "--phi0-deg = 90.0 is invalid: must be in (-90, 90) degrees"),
+        (["--y0-L", "nan"], "--y0-L = nan is invalid"),
+        (["--model", "clamped-pinned", "--phi0-deg", "10"], "--phi0-deg = 10.0"),
     ],
 )
 def test_bad_values_are_named_in_the_units_they_were_given(capsys, args, says):
@@ -643,10 +643,13 @@ def test_bad_values_are_named_in_the_units_they_were_given(capsys, args, says):
     "args, says",
     [
         (["--object-density", "-1"], "object_density = -1.0"),
-        (["--object", "circle", "--preload", "0.06"], "preload = 0.06 is invalid: must be within +-0.1 L"),
+        (
+            ["--object", "circle", "--preload-L", "0.6"],
+            "--preload-L = 0.6 is invalid: must be within +-0.1 (a fraction of L)",
+        ),
         (["--sim-setting", "drag=-1"], "--sim-setting drag = -1"),
         (["--sim-setting", "no_such=1"], "--sim-setting = 'no_such=1'"),
-        (["--phi0", "90"], "in (-90, 90) degrees"),
+        (["--phi0-deg", "90"], "in (-90, 90) degrees"),
     ],
 )
 def test_simulate_bad_values_are_named(capsys, args, says):

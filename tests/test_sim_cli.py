@@ -45,7 +45,7 @@ def test_simulate_object_json_and_clip(tmp_path, capsys):
 def test_simulate_bad_input_exits_non_zero(capsys):
     assert main(["simulate", "--quiet", "--density", "-1"]) == 2
     assert "density" in capsys.readouterr().err
-    assert main(["simulate", "--quiet", "--model", "clamped-pinned", "--phi0", "10"]) == 2
+    assert main(["simulate", "--quiet", "--model", "clamped-pinned", "--phi0-deg", "10"]) == 2
 
 
 def test_analytic_subcommands_still_run(tmp_path, capsys):

@@ -46,9 +46,9 @@ def test_embedded_default_loads():
     "edit, key",
     [
         (lambda d: d["cases"][0].update(colour="red"), "cases[0].colour"),
-        (lambda d: d["cases"][1].pop("stroke"), "cases[1].stroke"),
-        (lambda d: d["cases"][0].update(stroke=-0.1), "cases[0].stroke"),
-        (lambda d: d["cases"][0].update(y0=0.6), "cases[0].y0"),
+        (lambda d: d["cases"][1].pop("stroke_L"), "cases[1].stroke_L"),
+        (lambda d: d["cases"][0].update(stroke_L=-0.1), "cases[0].stroke_L"),
+        (lambda d: d["cases"][0].update(y0_L=0.6), "cases[0].y0_L"),
         (lambda d: d["cases"][0].update(strip="titanium"), "cases[0].strip"),
         (lambda d: d["cases"][0].update(shape="square"), "cases[0].shape"),
         (lambda d: d["cases"][0].update(pose="glued"), "cases[0].pose"),
@@ -56,10 +56,10 @@ def test_embedded_default_loads():
         (lambda d: d["cases"][0].update(clip="yes"), "cases[0].clip"),
         (lambda d: d["cases"][0].update(arrangement="custom"), "cases[0].lower"),
         (lambda d: d["cases"][-1]["lower"].update(colour="red"), "cases[-1].lower.colour"),
-        (lambda d: d["cases"][-1]["lower"].pop("y0"), "cases[-1].lower.y0"),
+        (lambda d: d["cases"][-1]["lower"].pop("y0_L"), "cases[-1].lower.y0_L"),
         (lambda d: d["cases"][-1]["lower"].update(branch=2), "cases[-1].lower.branch"),
-        (lambda d: d["cases"][1].update(phi0=10.0), "cases[1].phi0"),
-        (lambda d: d["cases"][0].update(preloads=[0.5]), "cases[0].preloads[0]"),
+        (lambda d: d["cases"][1].update(phi0_deg=10.0), "cases[1].phi0_deg"),
+        (lambda d: d["cases"][0].update(preloads_L=[0.5]), "cases[0].preloads_L[0]"),
         (lambda d: d["strips"]["steel"].update(youngs_modulus=-1.0), "strips.steel.youngs_modulus"),
         (lambda d: d["strips"]["steel"].pop("density"), "strips.steel.density"),
         (lambda d: d["study"].update(elements=1), "study.elements"),
@@ -67,9 +67,9 @@ def test_embedded_default_loads():
         (lambda d: d.update(extra={}), "extra"),
         (lambda d: d["cases"][1].update(name=d["cases"][0]["name"]), "cases[1].name"),
         (lambda d: d["cases"][0].update(element="E"), "cases[0].element"),
-        (lambda d: d["cases"][2].update(circle_at=0.5), "cases[2].circle_at"),  # an ellipse
-        (lambda d: d["cases"][0].update(circle_at=0.95), "cases[0].circle_at"),  # beyond the drive at 0.85 L
-        (lambda d: d["cases"][0].update(circle_at="mid"), "cases[0].circle_at"),
+        (lambda d: d["cases"][2].update(circle_at_L=0.5), "cases[2].circle_at_L"),  # an ellipse
+        (lambda d: d["cases"][0].update(circle_at_L=0.95), "cases[0].circle_at_L"),  # beyond the drive at 0.85 L
+        (lambda d: d["cases"][0].update(circle_at_L="mid"), "cases[0].circle_at_L"),
         (lambda d: d["cases"][0].update(simulation={"pull_x_speed_L": -1.0}), "cases[0].simulation.pull_x_speed_L"),
         (lambda d: d["cases"][0].update(simulation={"colour": 1}), "cases[0].simulation.colour"),
         (lambda d: d["cases"][0].update(simulation={"elements": 80}), "cases[0].simulation.elements"),
@@ -86,7 +86,7 @@ def test_errors_name_the_key(edit, key):
 
 def test_a_circle_on_the_axis_and_a_case_s_own_simulation_settings():
     data = copy.deepcopy(_default())
-    data["cases"][0].update(circle_at=0.7, simulation={"pull_x_speed_L": 1e-3, "drag": 5.0})
+    data["cases"][0].update(circle_at_L=0.7, simulation={"pull_x_speed_L": 1e-3, "drag": 5.0})
     data["simulation"] = {"settle_time_limit": 20.0}
     study = parse_study(data)
     case = study.cases[0]
@@ -98,10 +98,40 @@ def test_a_circle_on_the_axis_and_a_case_s_own_simulation_settings():
 
 def test_infeasible_geometry_is_named():
     data = copy.deepcopy(_default())
-    data["cases"][0].update(y0=0.4, stroke=0.05)  # supports further apart than the finger is long
+    data["cases"][0].update(y0_L=0.4, stroke_L=0.05)  # supports further apart than the finger is long
     with pytest.raises(ParameterError) as err:
         parse_study(data)
     assert err.value.parameter.startswith("cases[0].") and "infeasible" in str(err.value)
+
+
+@pytest.mark.parametrize(
+    "old, new, where",
+    [
+        ("y0", "y0_L", None),
+        ("stroke", "stroke_L", None),
+        ("preloads", "preloads_L", None),
+        ("phi0", "phi0_deg", None),
+        ("y0", "y0_L", "lower"),
+    ],
+)
+def test_the_keys_renamed_in_0_3_are_refused_with_the_new_name(old, new, where):
+    """A study of leafgrip 0.2 (the same numbers, the unit now in the key) is told what to write."""
+    data = copy.deepcopy(_default())
+    table = data["cases"][-1]["lower"] if where else data["cases"][0]
+    table[old] = table.pop(new)
+    with pytest.raises(ParameterError) as err:
+        parse_study(data)
+    assert err.value.parameter.endswith(f".{old}") and f"given as {new}" in str(err.value)
+    assert f"{new} = {table[old]!r}" in str(err.value) and "renamed" in str(err.value)
+
+
+def test_infeasible_geometry_is_said_in_fractions_of_L():
+    data = copy.deepcopy(_default())
+    data["cases"][0].update(y0_L=0.4, stroke_L=0.05)
+    with pytest.raises(ParameterError) as err:
+        parse_study(data)
+    assert err.value.parameter == "cases[0].stroke_L" and err.value.value == 0.05
+    assert "(lengths in L)" in str(err.value)
 
 
 def test_missing_and_broken_files(tmp_path):
@@ -122,10 +152,10 @@ def test_shipped_studies_by_name():
 
 def test_an_unknown_key_says_the_nearest_known_one():
     data = copy.deepcopy(_default())
-    data["cases"][0]["preload"] = data["cases"][0].pop("preloads")
+    data["cases"][0]["preload_L"] = data["cases"][0].pop("preloads_L")
     with pytest.raises(ParameterError) as err:
         parse_study(data)
-    assert err.value.parameter == "cases[0].preload" and "did you mean 'preloads'?" in str(err.value)
+    assert err.value.parameter == "cases[0].preload_L" and "did you mean 'preloads_L'?" in str(err.value)
     data = copy.deepcopy(_default())
     data["study"]["zzz"] = 1  # nothing near it: no guess
     with pytest.raises(ParameterError) as err:

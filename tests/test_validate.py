@@ -32,30 +32,30 @@ yield_strength = 1.6e9
 [[cases]]
 name = "tiny"
 model = "clamped-clamped"
-y0 = 0.1
-phi0 = 23.0
-stroke = 0.15
+y0_L = 0.1
+phi0_deg = 23.0
+stroke_L = 0.15
 shape = "circle"
-preloads = [-0.005]
+preloads_L = [-0.005]
 strip = "steel"
 
 [[cases]]
 name = "tiny-triangle"
 model = "clamped-clamped"
-y0 = 0.1
-phi0 = 23.0
-stroke = 0.15
+y0_L = 0.1
+phi0_deg = 23.0
+stroke_L = 0.15
 element = "D"
 arrangement = "custom"
 shape = "triangle"
 pose = "held"
-preloads = [0.002]
+preloads_L = [0.002]
 strip = "steel"
 clip = false
 
 [cases.lower]
 model = "clamped-clamped"
-y0 = 0.0
+y0_L = 0.0
 reinforcements = [[0.1, 0.3, 50.0], [0.35, 0.65, 50.0], [0.7, 0.9, 50.0]]
 """
 

@@ -18,7 +18,7 @@ from ..sim.results import PullTest
 
 REPORT_SCHEMA = "leafgrip-report/5"
 REPORT_UNITS = {
-    "length": "m",
+    "length": "m (keys ending _L: fractions of the finger length L)",
     "force": "N",
     "moment": "N m",
     "angle": "rad (keys ending _deg: degrees)",

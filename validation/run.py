@@ -499,12 +499,17 @@ def _failed(case: Case, preload: float, folder: str, err: Exception) -> CaseResu
 
 
 def _case_inputs(c: Case, clip: bool) -> dict:
+    """A case's inputs in report.json: SI, and the lengths the study gives as fractions of L (keys
+    ending _L) as typed."""
     cfg = c.config
+    L = cfg.finger.length
     return {
         "name": c.name,
         "model": cfg.model,
         "y0": cfg.y0,
         "stroke": cfg.stroke,
+        "y0_L": cfg.y0 / L,
+        "stroke_L": cfg.stroke / L,
         "phi0_deg": None if cfg.phi0 is None else math.degrees(cfg.phi0),
         "arrangement": cfg.arrangement,
         "reinforcements": [[r.start, r.end, r.factor] for r in cfg.finger.reinforcements],
@@ -516,15 +521,18 @@ def _case_inputs(c: Case, clip: bool) -> dict:
         else {
             "model": cfg.lower.model,
             "y0": cfg.lower.y0,
+            "y0_L": cfg.lower.y0 / L,
             "phi0_deg": None if cfg.lower.phi0 is None else math.degrees(cfg.lower.phi0),
             "reinforcements": [[r.start, r.end, r.factor] for r in cfg.lower.finger.reinforcements],
         },
         "preloads": list(c.preloads),
+        "preloads_L": [p / L for p in c.preloads],
         "friction": c.friction,
         "object_density": c.object_density,
         "strip": c.strip.__dict__,
         "clip": clip,
         "circle_at": c.circle_at,
+        "circle_at_L": None if c.circle_at is None else c.circle_at / L,
         "settings": None if c.simulation is None else dict(c.simulation.__dict__),
     }
 

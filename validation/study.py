@@ -11,7 +11,7 @@ from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
 from ..analytic.catalogue import ELEMENTS, Strip
-from ..analytic.errors import ParameterError
+from ..analytic.errors import ParameterError, show
 from ..analytic.finger import Reinforcement
 from ..analytic.fit import axis_circle
 from ..analytic.gripper import MODELS, GripperConfig, LowerFinger, bend_lines
@@ -59,7 +59,8 @@ class Targets:
 
 @dataclass(frozen=True)
 class Case:
-    """One validation case: a gripper, its ideal object and the preloads (fractions of L)."""
+    """One validation case: a gripper, its ideal object and the preloads (m; the study's TOML gives
+    them as fractions of L, ``preloads_L``)."""
 
     name: str
     config: GripperConfig
@@ -74,7 +75,7 @@ class Case:
     """Whether this case's runs render a clip; None: the study's ``clips``."""
     circle_at: float | None = None
     """shape "circle" only: instead of the ideal circle, the circle centred on the gripper axis at
-    x = circle_at (m) that touches the nearer finger surface of the load condition
+    x = circle_at (m; the TOML's ``circle_at_L`` times L) that touches the nearer finger surface of the load condition
     (``analytic.axis_circle``: near the drive end it is small enough to leave through the base
     opening); None: the ideal circle."""
     simulation: SimSettings | None = None
@@ -181,14 +182,14 @@ _STRIP_KEYS = {"width", "thickness", "length", "youngs_modulus", "density", "yie
 _CASE_KEYS = {
     "name",
     "model",
-    "y0",
-    "phi0",
-    "stroke",
+    "y0_L",
+    "phi0_deg",
+    "stroke_L",
     "element",
     "reinforcements",
     "arrangement",
     "shape",
-    "preloads",
+    "preloads_L",
     "strip",
     "friction",
     "object_density",
@@ -196,11 +197,20 @@ _CASE_KEYS = {
     "clip",
     "rectangle_grip",
     "lower",
-    "circle_at",
+    "circle_at_L",
     "simulation",
 }
-_LOWER_KEYS = {"model", "y0", "phi0", "element", "reinforcements", "branch", "base_side"}
-_REQUIRED_CASE = {"name", "model", "y0", "stroke", "shape", "preloads", "strip"}
+_LOWER_KEYS = {"model", "y0_L", "phi0_deg", "element", "reinforcements", "branch", "base_side"}
+_REQUIRED_CASE = {"name", "model", "y0_L", "stroke_L", "shape", "preloads_L", "strip"}
+RENAMED_KEYS = {
+    "y0": "y0_L",
+    "stroke": "stroke_L",
+    "preloads": "preloads_L",
+    "circle_at": "circle_at_L",
+    "phi0": "phi0_deg",
+}
+"""Case keys renamed in leafgrip 0.3, their unit now in the name (``_L``: a fraction of the finger
+length L; ``_deg``: degrees): the same numbers as before. The old key is refused with the new one."""
 
 
 def _table(value, where: str, what: str) -> dict:
@@ -226,6 +236,15 @@ def _integers(value, where: str, lo: int, hi: int) -> tuple[int, ...]:
 
 def _unknown(table: dict, allowed: set, where: str) -> None:
     for key in table:
+        if key in RENAMED_KEYS and RENAMED_KEYS[key] in allowed:
+            new = RENAMED_KEYS[key]
+            unit = "a fraction of the finger length L" if new.endswith("_L") else "degrees"
+            raise ParameterError(
+                f"{where}.{key}" if where else key,
+                table[key],
+                f"given as {new} ({unit}, the same number: {new} = {show(table[key])})",
+                "renamed in leafgrip 0.3",
+            )
         if key not in allowed:
             near = difflib.get_close_matches(str(key), sorted(allowed), n=1)
             raise ParameterError(
@@ -319,30 +338,30 @@ def parse_study(data: dict, source: str = "") -> Study:
             raise ParameterError(f"{where}.strip", c["strip"], f"one of the [strips] {sorted(strips)}")
         shape = _string(c["shape"], f"{where}.shape", SHAPES)
         segs = _segments(c, where)
-        y0 = _number(c, "y0", where, 0.0, 0.5)
-        stroke = _number(c, "stroke", where, 0.0, 0.6, lo_open=True)
-        preloads = c["preloads"]
+        y0 = _number(c, "y0_L", where, 0.0, 0.5)
+        stroke = _number(c, "stroke_L", where, 0.0, 0.6, lo_open=True)
+        preloads = c["preloads_L"]
         if not isinstance(preloads, list) or not preloads:
-            raise ParameterError(f"{where}.preloads", preloads, "a non-empty list of fractions of L")
+            raise ParameterError(f"{where}.preloads_L", preloads, "a non-empty list of fractions of L")
         folders = {}
         for j, p in enumerate(preloads):
-            _check(p, f"{where}.preloads[{j}]", -0.1, 0.1)
+            _check(p, f"{where}.preloads_L[{j}]", -0.1, 0.1)
             folder = run_folder(name, p * strip.length)
             if folder in folders:
                 raise ParameterError(
-                    f"{where}.preloads[{j}]",
+                    f"{where}.preloads_L[{j}]",
                     p,
                     f"at least 0.001 mm (in L: "
-                    f"{1e-6 / strip.length:.3g}) from preloads[{folders[folder]}] = "
+                    f"{1e-6 / strip.length:.3g}) from preloads_L[{folders[folder]}] = "
                     f"{preloads[folders[folder]]!r}",
                     f"both would be reported in {folder}",
                 )
             folders[folder] = j
         phi0 = None
         if model == "clamped-clamped":
-            phi0 = math.radians(_number(c, "phi0", where, -60.0, 60.0) if "phi0" in c else 0.0)
-        elif "phi0" in c:
-            raise ParameterError(f"{where}.phi0", c["phi0"], "absent for the clamped-pinned model")
+            phi0 = math.radians(_number(c, "phi0_deg", where, -60.0, 60.0) if "phi0_deg" in c else 0.0)
+        elif "phi0_deg" in c:
+            raise ParameterError(f"{where}.phi0_deg", c["phi0_deg"], "absent for the clamped-pinned model")
         friction = _number(c, "friction", where, 0.0, 2.0) if "friction" in c else 0.5
         density = _number(c, "object_density", where, 0.0, None, lo_open=True) if "object_density" in c else 1200.0
         pose = _string(c.get("pose", "free"), f"{where}.pose", POSES)
@@ -351,10 +370,10 @@ def parse_study(data: dict, source: str = "") -> Study:
         if clip is not None and not isinstance(clip, bool):
             raise ParameterError(f"{where}.clip", clip, "true or false (absent: the study's clips)")
         circle_at = None
-        if "circle_at" in c:
+        if "circle_at_L" in c:
             if shape != "circle":
-                raise ParameterError(f"{where}.circle_at", c["circle_at"], 'absent unless shape = "circle"')
-            circle_at = _number(c, "circle_at", where, 0.0, 1.0, lo_open=True) * strip.length
+                raise ParameterError(f"{where}.circle_at_L", c["circle_at_L"], 'absent unless shape = "circle"')
+            circle_at = _number(c, "circle_at_L", where, 0.0, 1.0, lo_open=True) * strip.length
         case_sim = _simulation(c["simulation"], simulation, f"{where}.simulation") if "simulation" in c else None
         if "rectangle_grip" in c and shape != "rectangle":
             raise ParameterError(f"{where}.rectangle_grip", rect_grip, 'absent unless shape = "rectangle"')
@@ -362,35 +381,46 @@ def parse_study(data: dict, source: str = "") -> Study:
         arrangement = _string(
             c.get("arrangement", "symmetric"), f"{where}.arrangement", ("symmetric", "transposed", "custom")
         )
-        lower = None
         if ("lower" in c) != (arrangement == "custom"):
             raise ParameterError(
                 f"{where}.lower", c.get("lower"), 'a [cases.lower] table exactly when arrangement = "custom"'
             )
-        if "lower" in c:
-            lower = _lower_finger(c["lower"], f"{where}.lower", strip)
-        try:
-            config = GripperConfig(
-                model=model,
-                y0=y0 * L,
-                stroke=stroke * L,
-                finger=strip.finger(segs),
-                phi0=phi0,
-                arrangement=arrangement,
-                lower=lower,
-            )
-            for p in preloads:
-                config.with_stroke(config.stroke + p * L)
-        except ParameterError as err:
-            raise ParameterError(
-                f"{where}.{_case_key(err.parameter)}", err.value, err.bound, "infeasible geometry"
-            ) from None
+        # The geometry first on the strip scaled to L = 1, so that an infeasible one is reported in the
+        # key's own unit (a fraction of L), then on the strip itself.
+        for on in (replace(strip, length=1.0), strip):
+            lower = None if "lower" not in c else _lower_finger(c["lower"], f"{where}.lower", on)
+            try:
+                config = GripperConfig(
+                    model=model,
+                    y0=y0 * on.length,
+                    stroke=stroke * on.length,
+                    finger=on.finger(segs),
+                    phi0=phi0,
+                    arrangement=arrangement,
+                    lower=lower,
+                )
+                for j, p in enumerate(preloads):
+                    try:
+                        config.with_stroke(config.stroke + p * on.length)
+                    except ParameterError as err:
+                        raise ParameterError(
+                            f"preloads_L[{j}]",
+                            p,
+                            f"such that the grip stroke d + delta_d = {err.value:g} is {err.bound}",
+                        ) from None
+            except ParameterError as err:
+                raise ParameterError(
+                    f"{where}.{_case_key(err.parameter)}",
+                    err.value,
+                    err.bound + (" (lengths in L)" if on.length == 1.0 else " (lengths in m)"),
+                    "infeasible geometry",
+                ) from None
         if circle_at is not None:
             try:
                 axis_circle(*bend_lines(config), circle_at)
             except ParameterError as err:
                 detail = f"centre x = {circle_at:.4g} m"
-                raise ParameterError(f"{where}.circle_at", c["circle_at"], err.bound, detail) from None
+                raise ParameterError(f"{where}.circle_at_L", c["circle_at_L"], err.bound, detail) from None
         cases.append(
             Case(
                 name,
@@ -461,19 +491,19 @@ def _segments(c: dict, where: str) -> tuple[Reinforcement, ...]:
 
 
 def _lower_finger(table, where: str, strip: Strip) -> LowerFinger:
-    """The lower finger of a custom arrangement, on the case's strip (y0 in L, phi0 in degrees)."""
-    _table(table, where, "of the lower finger's model, y0, phi0, element")
+    """The lower finger of a custom arrangement, on the case's strip (y0_L in L, phi0_deg in degrees)."""
+    _table(table, where, "of the lower finger's model, y0_L, phi0_deg, element")
     _unknown(table, _LOWER_KEYS, where)
-    for key in ("model", "y0"):
+    for key in ("model", "y0_L"):
         if key not in table:
             raise ParameterError(f"{where}.{key}", None, "given", "missing value")
     model = _string(table["model"], f"{where}.model", MODELS)
-    y0 = _number(table, "y0", where, 0.0, 0.5)
+    y0 = _number(table, "y0_L", where, 0.0, 0.5)
     phi0 = None
     if model == "clamped-clamped":
-        phi0 = math.radians(_number(table, "phi0", where, -60.0, 60.0) if "phi0" in table else 0.0)
-    elif "phi0" in table:
-        raise ParameterError(f"{where}.phi0", table["phi0"], "absent for the clamped-pinned model")
+        phi0 = math.radians(_number(table, "phi0_deg", where, -60.0, 60.0) if "phi0_deg" in table else 0.0)
+    elif "phi0_deg" in table:
+        raise ParameterError(f"{where}.phi0_deg", table["phi0_deg"], "absent for the clamped-pinned model")
     try:
         return LowerFinger(
             strip.finger(_segments(table, where)),
@@ -484,13 +514,14 @@ def _lower_finger(table, where: str, strip: Strip) -> LowerFinger:
             table.get("base_side", "left"),
         )
     except ParameterError as err:
-        raise ParameterError(f"{where}.{err.parameter.removeprefix('lower.')}", err.value, err.bound) from None
+        raise ParameterError(
+            f"{where}.{_case_key(err.parameter.removeprefix('lower.'))}", err.value, err.bound
+        ) from None
 
 
 def _case_key(parameter: str) -> str:
-    return {"stroke": "stroke", "y0": "y0", "phi0": "phi0", "model": "model", "arrangement": "arrangement"}.get(
-        parameter, parameter
-    )
+    """The case key of a GripperConfig parameter (its TOML spelling)."""
+    return {"stroke": "stroke_L", "y0": "y0_L", "phi0": "phi0_deg"}.get(parameter, parameter)
 
 
 def load_study(path: str | Path | None = None) -> Study:
