@@ -559,8 +559,8 @@ def _add_validate(sub) -> None:
     v.add_argument(
         "--quick",
         action="store_true",
-        help="a first look: coarse resolutions (Study.quick), no clips, each case's first preload; "
-        "its numbers are not converged",
+        help="a first look at the grips in about a minute (Study.quick): 40 elements, no convergence runs, "
+        "no pulls (no F_z, F_x), no clips, each case's first preload; its numbers are not converged",
     )
     v.add_argument("--list", action="store_true", help="list the study's cases with their estimated times and exit")
     v.add_argument("--quiet", action="store_true", help="no progress on stderr")

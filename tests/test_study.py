@@ -164,7 +164,7 @@ def test_an_unknown_key_says_the_nearest_known_one():
 
 
 def test_the_quick_look_and_a_study_without_clips():
-    from leafgrip.validation.study import QUICK_ELEMENTS, QUICK_PULLOUT_STEPS, load_study
+    from leafgrip.validation.study import QUICK_ELEMENTS, load_study
 
     study = load_study()
     assert any(study.clips_of(c) for c in study.cases) and any(len(c.preloads) > 1 for c in study.cases)
@@ -178,17 +178,18 @@ def test_the_quick_look_and_a_study_without_clips():
         (),
         (QUICK_ELEMENTS,),
     )
-    assert quick.pullout_steps == QUICK_PULLOUT_STEPS
+    assert study.pulls and not quick.pulls and not bare.quick_look and bare.pulls
     assert [c.preloads for c in quick.cases] == [c.preloads[:1] for c in study.cases]
     assert quick.estimated_seconds() < study.estimated_seconds() / 3
 
 
 def test_run_estimates_count_the_elements_simulated_and_solved():
-    from leafgrip.validation.study import FIXED_SECONDS_PER_RUN, SECONDS_PER_RUN, load_study
+    from leafgrip.validation.study import FIXED_SECONDS_PER_RUN, GRIP_ONLY_SECONDS, load_study, run_seconds
 
     study = load_study()
-    est = [study.run_estimate(c) for c in study.cases]
-    assert est == [SECONDS_PER_RUN] * len(est)  # the default resolutions are the calibration's
-    assert study.estimated_seconds() == pytest.approx(SECONDS_PER_RUN * study.runs)
-    assert all(study.quick().run_estimate(c) < SECONDS_PER_RUN / 3 for c in study.cases)
-    assert all(study.quick().run_estimate(c) > FIXED_SECONDS_PER_RUN for c in study.cases)
+    assert study.estimated_seconds() == pytest.approx(sum(study.run_estimate(c) * len(c.preloads) for c in study.cases))
+    finer = [run_seconds(40, (80, 160, n), (40, 80, 160)) for n in (160, 320)]
+    assert FIXED_SECONDS_PER_RUN < run_seconds(40, (), (40,)) < finer[0] < finer[1]  # more elements, longer
+    quick = study.quick()
+    assert quick.run_estimate(quick.cases[0]) == pytest.approx(GRIP_ONLY_SECONDS)  # its calibration
+    assert quick.estimated_seconds() < study.estimated_seconds() / 20  # no pulls, one preload, 40 elements

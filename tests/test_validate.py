@@ -202,6 +202,35 @@ def test_list_prints_the_cases_and_runs_nothing(tmp_path, capsys):
     assert "quick look" in capsys.readouterr().out
 
 
+@pytest.mark.slow
+def test_the_quick_look_is_the_grip_only(tmp_path, capsys):
+    """--quick: the grip at 40 elements, no pulls on either side (no F_z, F_x metrics, no pull-out
+    curve or plot, the table says so), and a report whose links all exist."""
+    import re
+
+    from leafgrip.validation.results import GRIP_METRICS
+    from leafgrip.validation.study import QUICK_ELEMENTS
+
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text(TINY.format(clips="true", shape=0.5))
+    out = tmp_path / "quick"
+    code = main(["validate", "--config", str(cfg), "--case", "tiny", "--quick", "--out", str(out), "--quiet"])
+    text = capsys.readouterr().out
+    assert code in (0, 1)
+    data = json.loads((out / "report.json").read_text())
+    assert data["study"]["quick"] and not data["study"]["pulls"]
+    (r,) = data["results"]
+    assert tuple(r["metrics"]) == GRIP_METRICS and r["analytic"]["pullout"] is None
+    assert r["simulation"]["elements"] == [QUICK_ELEMENTS] and r["simulation"]["pull_x"] is None
+    assert r["simulation"]["pull_z"] is None and "pullout.png" not in r["files"] and "clip.mp4" not in r["files"]
+    row = next(line for line in text.splitlines() if line.startswith("tiny "))
+    assert row.split()[-3:-1] == ["-", "-"] and "no F_z and no F_x" in text
+    summary = (out / "summary.md").read_text()
+    links = re.findall(r"\]\(([^)]+)\)", summary)
+    assert links and all((out / link).is_file() for link in links)
+    assert "no pulls" in summary and json.loads((out / "summary.json").read_text())["quick"]
+
+
 def test_progress_in_a_log_is_plain_lines_a_quarter_apart(capsys):
     from leafgrip.cli import _percent_split, _progress_line
 

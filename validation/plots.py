@@ -22,14 +22,15 @@ def case_plots(
     exact: ExactGrip,
     grips: list[GripPrediction],
     conv: list[GripResult],
-    pull_an: PulloutCurve,
+    pull_an: PulloutCurve | None,
     study: Study,
     out_dir: Path,
 ) -> list[str]:
     """The plots of one case into ``out_dir``: the grip (the exact grip's and the finest
     simulation's centrelines and the object), the contact force along the fingers (the exact grip's
     point forces and arc pressures, the finest discrete grip's node forces, MuJoCo's contacts), the
-    pull-out curves and the convergence of N over elements against the exact grip's. ``grips``: the
+    pull-out curves (where pulled: ``pull_an`` None, no pulls) and the convergence of N over elements
+    against the exact grip's. ``grips``: the
     discrete grips by resolution; ``conv``: the simulated runs, the reported one (both pulls) first.
     Returns the file names written."""
     fine, finest, sim = grips[-1], conv[-1], conv[0]
@@ -89,6 +90,14 @@ def case_plots(
     axes[1].set_xlabel("arc length s (mm)")
     files.append(save_figure(fig, out_dir / "contact_force.png").name)
 
+    if pull_an is not None:
+        files.append(_pullout_plot(pull_an, finest, sim, title, out_dir))
+    files.append(_convergence_plot(exact, grips, conv, study, title, out_dir))
+    return files
+
+
+def _pullout_plot(pull_an: PulloutCurve, finest: GripResult, sim: GripResult, title: str, out_dir: Path) -> str:
+    """The analytic pull-out path and MuJoCo's x pulls (the finest and the reported run)."""
     fig, ax = figure(figsize=(7, 4))
     ax.plot(
         1e3 * pull_an.displacement,
@@ -110,8 +119,13 @@ def case_plots(
     ax.set_yscale("symlog", linthresh=1.0)
     ax.set_title(f"{title}: axial pull-out")
     ax.legend(fontsize=8)
-    files.append(save_figure(fig, out_dir / "pullout.png").name)
+    return save_figure(fig, out_dir / "pullout.png").name
 
+
+def _convergence_plot(
+    exact: ExactGrip, grips: list[GripPrediction], conv: list[GripResult], study: Study, title: str, out_dir: Path
+) -> str:
+    """N_total over the resolutions of both sides against the exact grip and its target band."""
     fig, ax = figure(figsize=(6.5, 4.2))
     reference = exact.normal_force_total
     band = study.targets.normal_force_rel
@@ -143,8 +157,7 @@ def case_plots(
     ax.set_ylabel("total normal force N_total (N)")
     ax.set_title(f"{title}: convergence of N_total")
     ax.legend(fontsize=7)
-    files.append(save_figure(fig, out_dir / "convergence.png").name)
-    return files
+    return save_figure(fig, out_dir / "convergence.png").name
 
 
 def _exact_contact_forces(ax, finger) -> None:

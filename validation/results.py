@@ -16,7 +16,8 @@ from ..analytic.rollover import RolloverCheck
 from ..analytic.strength import StrengthCheck
 from ..sim.results import PullTest
 
-REPORT_SCHEMA = "leafgrip-report/5"
+REPORT_SCHEMA = "leafgrip-report/6"
+"""The version of report.json's layout: raised whenever a key changes meaning, moves or goes."""
 REPORT_UNITS = {
     "length": "m (keys ending _L: fractions of the finger length L)",
     "force": "N",
@@ -28,7 +29,6 @@ REPORT_UNITS = {
     "relative": "sim / analytic - 1",
 }
 """The units of report.json, written into it (its key ``units``)."""
-"""The version of report.json's layout: raised whenever a key changes meaning, moves or goes."""
 
 METRICS = (
     "shape_L",
@@ -38,7 +38,10 @@ METRICS = (
     "holding_force_z",
     "pullout_force_x",
 )
-"""The metrics of every case, in the order of the table."""
+"""The metrics of a case, in the order of the table; a study without pulls (``Study.quick``) has only
+the first four (GRIP_METRICS)."""
+GRIP_METRICS = METRICS[:4]
+"""The metrics of the grip itself, without the pulls."""
 
 
 def _frozen_map(value) -> MappingProxyType:
@@ -144,7 +147,7 @@ class AnalyticSide:
     admissibility: Mapping[str, Any]
     discrete: DiscreteSide
     reference: str
-    pullout: PulloutCurve
+    pullout: PulloutCurve | None
     method: str = "exact"
     out_of_plane: Mapping[str, Any] = field(default_factory=dict)
     pullout_exact_failure: str = ""
@@ -166,7 +169,7 @@ class AnalyticSide:
             "contacts": [dict(c) for c in self.contacts],
             "admissibility": dict(self.admissibility),
             "discrete": self.discrete.to_json(),
-            "pullout": self.pullout.to_dict(),
+            "pullout": None if self.pullout is None else self.pullout.to_dict(),
             "pullout_exact_failure": self.pullout_exact_failure,
             "out_of_plane": dict(self.out_of_plane),
         }
@@ -295,7 +298,7 @@ class CaseResult:
                 out.append("the analytic side is the discrete grip: the exact grip's equilibrium is unstable")
             if a.pullout_exact_failure:
                 out.append(f"the exact pull-out could not be followed: {a.pullout_exact_failure}")
-            if a.pullout.outcome.value not in ("path end", "released"):
+            if a.pullout is not None and a.pullout.outcome.value not in ("path end", "released"):
                 out.append(f"the analytic pull-out ({a.pullout.method} grip) ended: {a.pullout.outcome.value}")
         return tuple(out)
 

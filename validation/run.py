@@ -122,11 +122,15 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
             f"{case.name} grip",
         )
     grip_yields = strength["grip_upper"].exceeded or strength["grip_lower"].exceeded
-    say("analytic pull-out (exact grip)")
-    pull_exact = pullout(cfg, shape, preload, case.friction, steps=study.pullout_steps, hold_pose=held, method="exact")
-    pull_an = pull_exact
-    reached = pull_exact.yield_index(_yield_curvature(case))
-    if pull_exact.outcome is PulloutOutcome.SOLVER and (reached is None or grip_yields):
+    pull_an = pull_exact = None
+    if study.pulls:
+        say("analytic pull-out (exact grip)")
+        pull_exact = pullout(
+            cfg, shape, preload, case.friction, steps=study.pullout_steps, hold_pose=held, method="exact"
+        )
+        pull_an = pull_exact
+    reached = None if pull_exact is None else pull_exact.yield_index(_yield_curvature(case))
+    if pull_exact is not None and pull_exact.outcome is PulloutOutcome.SOLVER and (reached is None or grip_yields):
         say("analytic pull-out (discrete grip: the exact one could not be followed)")
         pull_an = pullout(
             cfg,
@@ -144,7 +148,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         from ..sim.render import ClipRecorder
 
         recorder = ClipRecorder(frame_time=CLIP_FRAME_TIME, fps=20)
-    say(f"simulation, {study.elements} elements, both pulls")
+    say(f"simulation, {study.elements} elements" + (", both pulls" if study.pulls else ""))
     clip: list[str] = []
     try:
         sim = simulate_grip(
@@ -152,6 +156,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
             obj,
             replace(study.simulation_of(case), elements=study.elements),
             preload=preload,
+            pulls=study.pulls,
             recorder=recorder,
             hold_pose=held,
             progress=(lambda phase, f: say(f"simulation: {phase} {100 * f:.0f}%")) if progress else None,
@@ -186,7 +191,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
     n_sim, order_sim, steady_sim = limit([r.normal_force_total for r in conv], elements_sim)
     cl_sim = tuple(limit([r.contact_lengths[k] for r in conv], elements_sim)[0] for k in (0, 1))
     t = study.targets
-    out_of_plane = _out_of_plane(exact, case.friction)
+    out_of_plane = _out_of_plane(exact, case.friction) if study.pulls else {}
     converged = f"sim {list(elements_sim)} extrapolated vs {against}"
     metrics = {
         "shape_L": compare(
@@ -207,10 +212,12 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
             discrete=n_d,
             order_discrete=order_d,
         ),
-        "holding_force_z": holding_force_metric(
+    }
+    if pull_an is not None:  # the pulls (not in a quick look)
+        metrics["holding_force_z"] = holding_force_metric(
             finest, case.friction, n_sim, n_an, elements_sim[-1], t.holding_force_rel, out_of_plane
-        ),
-        "pullout_force_x": pullout_metric(
+        )
+        metrics["pullout_force_x"] = pullout_metric(
             finest,
             pull_an,
             case.friction * n_an,
@@ -219,8 +226,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
             + (f" at {study.analytic_elements[0]} elements" if pull_an.method == "discrete" else ""),
             _yield_curvature(case),
             grip_yields=grip_yields,
-        ),
-    }
+        )
     analytic = AnalyticSide(
         normal_force_total=exact.normal_force_total,
         contact_lengths=tuple(exact.contact_lengths),
@@ -237,7 +243,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         ),
         reference=reference,
         pullout=pull_an,
-        pullout_exact_failure=pull_exact.reason if pull_an is not pull_exact else "",
+        pullout_exact_failure=pull_exact.reason if pull_exact is not None and pull_an is not pull_exact else "",
         out_of_plane=out_of_plane,
     )
     simulation = SimulationSide(
@@ -467,6 +473,7 @@ def run_study(study: Study, out: str | Path | None, progress=None, force: bool =
                 "analytic_elements": list(study.analytic_elements),
                 "pullout_steps": study.pullout_steps,
                 "quick": study.quick_look,
+                "pulls": study.pulls,
                 "targets": dict(study.targets.__dict__),
                 "cases": [_case_inputs(c, study.clips_of(c)) for c in study.cases],
             },

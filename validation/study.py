@@ -38,12 +38,15 @@ took 2124 s, 103-386 s each, `leafgrip validate` on b944457, tests running on th
 the time), at its resolutions: simulation 40 + 80 + 160 elements, analytic 40 + 80 + 160."""
 FIXED_SECONDS_PER_RUN = 35.0
 """The part of SECONDS_PER_RUN that does not scale with the elements (the exact grip and pull-out,
-the out-of-plane solve): fitted to the quick look too, whose 8 runs at 40 elements took 508 s."""
+the out-of-plane solve): fitted to the default study with both pulls at 40 elements only (8 runs,
+508 s: leafgrip 0.2's quick look)."""
+GRIP_ONLY_SECONDS = 9.9
+"""Measured wall time of one run without pulls at QUICK_ELEMENTS, simulation and discrete grip: the
+quick look of the default study, 8 runs in 79 s (7.0-17.1 s each; `leafgrip validate --quick`, alone
+on this project's 2-core machine, 81 s with the start)."""
 DEFAULT_RESOLUTION = (40 + 80 + 160, 40 + 80 + 160)
 QUICK_ELEMENTS = 40
 """Elements per finger of ``Study.quick`` (simulation and the discrete cross-check)."""
-QUICK_PULLOUT_STEPS = 5
-"""Analytic pull-out steps of ``Study.quick``."""
 
 
 @dataclass(frozen=True)
@@ -105,6 +108,9 @@ class Study:
     simulation: SimSettings = field(default_factory=SimSettings)
     quick_look: bool = False
     """Made by ``quick``: coarse, not converged (the report says so)."""
+    pulls: bool = True
+    """Whether each run pulls the object (F_z and F_x, both sides: most of a run's time); False
+    (``quick``): the grip only, its shape, contact lengths and N_total."""
 
     def clips_of(self, case: Case) -> bool:
         """Whether ``case``'s runs render a clip: its own ``clip``, else the study's ``clips``."""
@@ -125,18 +131,19 @@ class Study:
         return replace(self, clips=False, cases=tuple(replace(c, clip=False) for c in self.cases))
 
     def quick(self) -> "Study":
-        """A first look (``--quick``): QUICK_ELEMENTS simulated and solved once (no convergence
-        runs, the discrete cross-check at the same resolution), QUICK_PULLOUT_STEPS pull-out steps,
-        no clips, each case at its first preload. Its numbers are not converged: a miss may be
-        the resolution's, a pass is no proof."""
+        """A first look (``--quick``): the grip only (no pulls: the z and x pulls and the analytic
+        pull-out are three quarters of a run), QUICK_ELEMENTS simulated and solved once (no
+        convergence runs, the discrete cross-check at the same resolution), no clips, each case at
+        its first preload. Its numbers are not converged: a miss may be the resolution's, a pass
+        is no proof."""
         return replace(
             self.without_clips(),
             elements=QUICK_ELEMENTS,
             convergence_elements=(),
             analytic_elements=(QUICK_ELEMENTS,),
-            pullout_steps=QUICK_PULLOUT_STEPS,
             cases=tuple(replace(c, clip=False, preloads=c.preloads[:1]) for c in self.cases),
             quick_look=True,
+            pulls=False,
         )
 
     def simulation_of(self, case: Case) -> SimSettings:
@@ -157,14 +164,18 @@ class Study:
         """A rough wall time (s) of one run of ``case``: ``run_seconds`` of the study's resolutions
         (the same for every case: the default study's runs took from 0.4 to 1.6 times the mean,
         with no simple rule by case)."""
-        return run_seconds(self.elements, self.convergence_elements, self.analytic_elements)
+        return run_seconds(self.elements, self.convergence_elements, self.analytic_elements, self.pulls)
 
 
-def run_seconds(elements: int, convergence_elements, analytic_elements) -> float:
-    """Rough wall time of one run (s): FIXED_SECONDS_PER_RUN, and the rest of SECONDS_PER_RUN scaled
-    by the elements it simulates and solves."""
-    sim = (elements + sum(convergence_elements)) / DEFAULT_RESOLUTION[0]
-    ana = sum(analytic_elements) / DEFAULT_RESOLUTION[1]
+def run_seconds(elements: int, convergence_elements, analytic_elements, pulls: bool = True) -> float:
+    """Rough wall time of one run (s). With the pulls: FIXED_SECONDS_PER_RUN, and the rest of
+    SECONDS_PER_RUN scaled by the elements it simulates and solves; without: GRIP_ONLY_SECONDS scaled
+    by them."""
+    simulated = elements + sum(convergence_elements)
+    solved = sum(analytic_elements)
+    if not pulls:
+        return GRIP_ONLY_SECONDS * (simulated + solved) / (2 * QUICK_ELEMENTS)
+    sim, ana = simulated / DEFAULT_RESOLUTION[0], solved / DEFAULT_RESOLUTION[1]
     return FIXED_SECONDS_PER_RUN + (SECONDS_PER_RUN - FIXED_SECONDS_PER_RUN) * 0.5 * (sim + ana)
 
 

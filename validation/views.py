@@ -8,7 +8,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .results import CaseResult, Metric, StudyReport
+from .results import METRICS, CaseResult, Metric, StudyReport
 from .study import Study, duration_text
 
 SUMMARY_SCHEMA = "leafgrip-summary/1"
@@ -16,6 +16,10 @@ SUMMARY_SCHEMA = "leafgrip-summary/1"
 
 def _pct(v: float | None) -> str:
     return "n/a" if v is None else f"{100 * v:+.2f}%"
+
+
+NOT_RUN = "-"
+"""A metric's cell where the run did not compare it (a quick look runs no pulls: no F_z, no F_x)."""
 
 
 def table(results: Sequence[CaseResult]) -> list[str]:
@@ -32,7 +36,10 @@ def table(results: Sequence[CaseResult]) -> list[str]:
         m = r.metrics
 
         def mark(k: str) -> str:
-            return " " if m[k].passed else "*"
+            return " " if k not in m or m[k].passed else "*"
+
+        def pct(k: str) -> str:
+            return _pct(m[k].value) if k in m else NOT_RUN
 
         shape = m["shape_L"].value
         turns = "" if r.simulation is None or r.simulation.monotone else "~"
@@ -42,11 +49,13 @@ def table(results: Sequence[CaseResult]) -> list[str]:
             f"{_pct(m['contact_length_upper'].value):>10s}{mark('contact_length_upper')}"
             f"{_pct(m['contact_length_lower'].value):>10s}{mark('contact_length_lower')}"
             f"{_pct(m['normal_force_total'].value) + turns:>8s}{mark('normal_force_total')}"
-            f"{_pct(m['holding_force_z'].value):>8s}{mark('holding_force_z')}"
-            f"{_pct(m['pullout_force_x'].value):>8s}{mark('pullout_force_x')}"
+            f"{pct('holding_force_z'):>8s}{mark('holding_force_z')}"
+            f"{pct('pullout_force_x'):>8s}{mark('pullout_force_x')}"
             f"  {'yes' if r.passed else 'NO'}"
         )
     rows.append("(* outside its target; preload in mm, shape in % of L; the rest sim / analytic - 1)")
+    if any(r.error is None and len(r.metrics) < len(METRICS) for r in results):
+        rows.append(f"({NOT_RUN} not compared: a quick look runs no pulls, so no F_z and no F_x)")
     if any(r.simulation is not None and not r.simulation.monotone for r in results):
         rows.append("(~ MuJoCo's N_total is not monotone over its resolutions: its finest value, not extrapolated)")
     rows += [line for r in results for line in held_lines(r)]
@@ -185,10 +194,8 @@ def markdown(report: StudyReport) -> str:
             "",
             *run_text(r),
             "",
-            f"![grip]({r.folder}/grip.png) ![contact force]({r.folder}/contact_force.png)",
-            f"![pull-out]({r.folder}/pullout.png) ![convergence]({r.folder}/convergence.png)",
+            " ".join(f"![{alt}]({r.folder}/{name})" for name, alt in PLOTS if name in r.files),
             *([f"Clip: [{r.folder}/clip.mp4]({r.folder}/clip.mp4)"] if "clip.mp4" in r.files else []),
-            *([f"![final frame]({r.folder}/final.png)"] if "final.png" in r.files else []),
             "",
         ]
     return "\n".join(lines)
@@ -197,8 +204,9 @@ def markdown(report: StudyReport) -> str:
 def quick_text(report: StudyReport) -> str:
     """What a quick look is, for its report."""
     return (
-        f"A quick look (--quick): {report.study['elements']} elements, no convergence runs, one preload per "
-        "case, no clips. Its numbers are not converged: a miss may be the resolution's, and a pass proves nothing."
+        f"A quick look (--quick): the grip only, {report.study['elements']} elements, no convergence runs, no "
+        "pulls (no F_z, no F_x), one preload per case, no clips. Its numbers are not converged: a miss may be the "
+        "resolution's, and a pass proves nothing."
     )
 
 
@@ -283,6 +291,9 @@ def html_report(report: StudyReport, read) -> str:
             cells.append(f'<td class="miss" colspan="{len(TABLE_METRICS) + 1}">failed: {escape(r.error)}</td>')
         else:
             for key, _ in TABLE_METRICS:
+                if key not in r.metrics:
+                    cells.append(f"<td>{NOT_RUN}</td>")
+                    continue
                 m = r.metrics[key]
                 v = m.value
                 text = "n/a" if v is None else (f"{100 * v:.3f}" if key == "shape_L" else f"{100 * v:+.2f}%")
@@ -339,9 +350,12 @@ def run_text(r: CaseResult) -> list[str]:
         f"(extrapolated {d.normal_force_extrapolated:.4g} N); MuJoCo "
         f"{', '.join(f'{v:.4g}' for v in s.normal_force_total)} N at {list(s.elements)} elements.",
         *reference_lines(r),
-        fz_line(r.metrics["holding_force_z"], s.elements[-1]),
-        out_of_plane_line(a),
-        f"Pull-out: {r.metrics['pullout_force_x'].note}.",
+        *(
+            [fz_line(r.metrics["holding_force_z"], s.elements[-1]), out_of_plane_line(a)]
+            if "holding_force_z" in r.metrics
+            else ["F_z: no pulls in a quick look."]
+        ),
+        f"Pull-out: {r.metrics['pullout_force_x'].note}." if "pullout_force_x" in r.metrics else "Pull-out: not run.",
         *[f"{line}." for line in held_lines(r)],
         "Strength: "
         + ", ".join(f"{k} {v.max_stress / 1e6:.0f} MPa (margin {v.margin:.2f})" for k, v in r.strength.items())
