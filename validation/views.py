@@ -193,6 +193,7 @@ def markdown(report: StudyReport) -> str:
         lines += [
             "",
             *run_text(r),
+            *(["", "Notices:", *(f"- {n}" for n in r.notices)] if r.notices else []),
             "",
             " ".join(f"![{alt}]({r.folder}/{name})" for name, alt in PLOTS if name in r.files),
             *([f"Clip: [{r.folder}/clip.mp4]({r.folder}/clip.mp4)"] if "clip.mp4" in r.files else []),
@@ -215,7 +216,7 @@ PLOTS = (
     ("contact_force.png", "contact pressure"),
     ("pullout.png", "pull-out"),
     ("convergence.png", "convergence"),
-    ("final.png", "final frame of the clip"),
+    ("final.png", "final frame"),
 )
 """A run's figures in report.html, in order, with their alt texts."""
 
@@ -321,7 +322,7 @@ def html_report(report: StudyReport, read) -> str:
                 f"<td>{100 * m.target:g}%</td><td>{'yes' if m.passed else 'no'}</td></tr>"
             )
         out.append("</tbody></table>")
-        out += [f"<p>{escape(line)}</p>" for line in run_text(r) if line and line != "Notices:" and line[:2] != "- "]
+        out += [f"<p>{escape(line)}</p>" for line in run_text(r)]
         if r.notices:
             out += ["<p>Notices:</p><ul>", *(f"<li>{escape(n)}</li>" for n in r.notices), "</ul>"]
         for name, alt in PLOTS:
@@ -360,7 +361,6 @@ def run_text(r: CaseResult) -> list[str]:
         "Strength: "
         + ", ".join(f"{k} {v.max_stress / 1e6:.0f} MPa (margin {v.margin:.2f})" for k, v in r.strength.items())
         + ".",
-        *(["", "Notices:", *(f"- {n}" for n in r.notices)] if r.notices else []),
     ]
 
 
