@@ -37,7 +37,7 @@ from scipy.optimize import brentq, minimize_scalar
 from .contact import SURFACE_SAMPLES, ContactMeasure, Ellipse, HasContact, Surface, measure_contact
 from .errors import ConvergenceError, ParameterError, require_finite
 from .finger import Finger, Support
-from .frozen import freeze_arrays
+from .frozen import ReadOnlyArrays, freeze_arrays
 from .gripper import Arrangement, GripperConfig, Model
 from .rod import DEFAULT_TOL, BendLine, solve_finger
 
@@ -60,7 +60,7 @@ NEWTON_XTOL = 1e-13
 
 
 @dataclass(frozen=True)
-class CentredCircleGrip(HasContact):
+class CentredCircleGrip(HasContact, ReadOnlyArrays):
     """The exact grip of a centred circle (length and force units of the config; per finger unless
     said). kind: "points" (two point contacts per finger) or "arc" (a contact arc with point forces
     at its ends). contact_start: s of the first point contact, or where the arc begins (the contact

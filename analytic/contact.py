@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ParameterError
-from .frozen import freeze_arrays
+from .frozen import ReadOnlyArrays, freeze_arrays
 from .gripper import check_fingers_apart, close_zone, contact_surface
 from .rod import BendLine
 
@@ -465,7 +465,7 @@ def polyline_signed_distance(points, closed) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class ContactMeasure:
+class ContactMeasure(ReadOnlyArrays):
     """Contact between an object and both finger surfaces.
 
     contact_length: total (length). contact_lengths: (upper, lower). contact_intervals: per finger a
@@ -514,7 +514,7 @@ class HasContact:
         return float("inf") if self.contact is None else self.contact.min_clearance
 
 
-class FittedContact(HasContact):
+class FittedContact(HasContact, ReadOnlyArrays):
     """A fit's contact: its ``ContactMeasure`` and the tolerances it was measured with; the fit's
     arrays are read-only."""
 

@@ -50,7 +50,7 @@ import numpy as np
 from .chebyshev import antiderivative_matrix, lobatto
 from .contact import ContactMeasure, Ellipse, HasContact, Polygon, Surface, measure_contact, signed_area
 from .errors import ConvergenceError, ParameterError
-from .frozen import freeze_arrays
+from .frozen import ReadOnlyArrays, freeze_arrays
 from .gripper import GripperConfig, bend_lines
 from .rod import BendLine
 
@@ -232,7 +232,7 @@ def _spectral_tools(n: int):
 
 
 @dataclass(frozen=True)
-class NaturalMoment:
+class NaturalMoment(ReadOnlyArrays):
     """A moment m0(s) that a finger's section carries on top of its bending: M = EI theta' - m0, so
     a free stretch curves by the natural curvature m0 / EI more than its moment alone would bend
     it (the out-of-plane moment rotated into the weak axis by the strip's twist, m0 = -B phi
@@ -863,7 +863,7 @@ class _System:
 
 
 @dataclass(frozen=True)
-class ExactContact:
+class ExactContact(ReadOnlyArrays):
     """One contact of a finger (caller's units). kind: "point", "arc" or "corner". s_start, s_end:
     where it begins and ends on the finger's centreline (equal for a point or corner). force: a
     point's or corner's force (along the object's outward normal, resp. the finger's surface normal;
@@ -891,7 +891,7 @@ class ExactContact:
 
 
 @dataclass(frozen=True)
-class ExactFinger:
+class ExactFinger(ReadOnlyArrays):
     """One finger of the exact grip (caller's units): samples ``s``, ``points`` (M, 2) centreline,
     ``theta`` (rad, modulo 2 pi: a contact arc takes the object's tangent angle, so theta may jump
     by 2 pi there; np.unwrap before differencing it), ``M`` and ``surface`` (M, 2, the centreline

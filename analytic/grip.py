@@ -23,7 +23,7 @@ from scipy.optimize import minimize, nnls
 from .contact import ContactMeasure, Ellipse, HasContact, Polygon, measure_contact, signed_area
 from .errors import ConvergenceError, ParameterError, require_finite
 from .finger import Finger
-from .frozen import freeze_arrays
+from .frozen import ReadOnlyArrays, freeze_arrays
 from .gripper import GripperConfig, bend_lines
 from .rod import BendLine
 
@@ -56,7 +56,7 @@ class GripSettings:
 
 
 @dataclass(frozen=True)
-class FingerGrip:
+class FingerGrip(ReadOnlyArrays):
     """One finger in the grip: ``s`` node arc lengths (length), ``points`` (N+1, 2) centreline,
     ``theta`` tangent angle at the nodes, ``surface`` (N+1, 2) contact surface points,
     ``contact_force`` (N+1, 2) force of the object on the finger at each node (force),

@@ -59,7 +59,7 @@ from scipy.linalg import expm
 
 from .errors import ConvergenceError, ParameterError
 from .finger import Finger
-from .frozen import freeze_arrays
+from .frozen import ReadOnlyArrays, freeze_arrays
 
 ARC_NODES = 4
 """Friction nodes per contact arc: the arc's pressure lumped onto this many equal stretches (each
@@ -143,7 +143,7 @@ class StripSection:
 
 
 @dataclass(frozen=True)
-class StripResponse:
+class StripResponse(ReadOnlyArrays):
     """The out-of-plane state along a strip at ``s`` (length): ``w`` z displacement (length), ``phi``
     twist about the tangent (rad, right-handed about t), ``psi`` rotation about the in-plane normal
     n = z x t (rad), ``V`` z shear force, ``T`` torsion moment, ``B`` bending moment about n (the

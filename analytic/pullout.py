@@ -13,7 +13,7 @@ import numpy as np
 
 from .contact import Ellipse, Polygon
 from .errors import ConvergenceError, ParameterError, require_finite
-from .frozen import TextEnum, freeze_arrays
+from .frozen import ReadOnlyArrays, TextEnum, freeze_arrays
 from .grip import GripPrediction, GripSettings, solve_grip
 from .gripper import GripperConfig
 
@@ -50,7 +50,7 @@ RELEASE_LOAD_FRACTION = 0.05
 
 
 @dataclass(frozen=True)
-class PulloutCurve:
+class PulloutCurve(ReadOnlyArrays):
     """The axial pull-out prediction: the object moved quasi-statically along -x by ``displacement``
     (length, >= 0) from its grip pose, its y (and angle) free. ``form_force``: the x force of the
     contact pressure against the motion; ``friction_force``: the x force of Coulomb sliding friction

@@ -7,13 +7,14 @@ to match."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
-from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 
 from ..analytic.contact import ContactMeasure, HasContact
-from ..analytic.frozen import TextEnum, freeze_arrays
+from ..analytic.frozen import FrozenMap, ReadOnlyArrays, TextEnum, freeze_arrays
 from ..analytic.gripper import GripperConfig
 from .settings import SimSettings
 
@@ -42,7 +43,7 @@ class PullOutcome(TextEnum):
 
 
 @dataclass(frozen=True)
-class Contacts:
+class Contacts(ReadOnlyArrays):
     """Every finger-object contact: ``finger`` 0 upper / 1 lower, ``s`` arc length on that finger (m),
     ``point`` (K, 3) (m), ``normal`` (K, 3) unit normal from the finger to the object,
     ``normal_force`` and ``friction_force`` (K,) (N, from mj_contactForce), ``depth`` (K,) penetration (m)."""
@@ -71,7 +72,7 @@ class Contacts:
 
 
 @dataclass(frozen=True)
-class PullTest:
+class PullTest(ReadOnlyArrays):
     """A pull test: ``force`` (N) against ``displacement`` of the object (m) at ``time`` (s simulated);
     ``value``: the reported force (N; F_z: the mean sliding force, F_x: the peak); ``outcome``: how
     the pull ended; ``criterion``: how ``value`` was found, in words; ``rate``: N/s (z) or m/s (x)
@@ -125,7 +126,7 @@ class PullTest:
 
 
 @dataclass(frozen=True)
-class GripResult(HasContact):
+class GripResult(HasContact, ReadOnlyArrays):
     """What one simulated run measured (SI: m, N, rad, s).
 
     centerlines: (upper, lower) (N, 2) centreline points at ``arc_lengths`` (s from 0 at the base to L
@@ -160,11 +161,11 @@ class GripResult(HasContact):
     object_pose: tuple[float, float, float] | None = None
     holder_force: tuple[float, float, float] | None = None
     delta_c: float = 0.0
-    diagnostics: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
+    diagnostics: Mapping[str, Any] = field(default_factory=FrozenMap)
 
     def __post_init__(self):
         freeze_arrays(self)
-        object.__setattr__(self, "diagnostics", MappingProxyType(dict(self.diagnostics)))
+        object.__setattr__(self, "diagnostics", FrozenMap(self.diagnostics))
 
     @property
     def holding_force_z(self) -> float | None:

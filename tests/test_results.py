@@ -3,6 +3,7 @@ case result (every key it writes is in docs/report-schema.md)."""
 
 import dataclasses
 import json
+import pickle
 import re
 from pathlib import Path
 
@@ -229,6 +230,14 @@ def test_results_are_frozen_and_their_arrays_read_only():
     with pytest.raises(TypeError):
         g.diagnostics["steps"] = 2  # type: ignore[index]
     assert g.contact_length == 0.0 and g.holding_force_z is None  # no object, no contact, no pull
+    back = pickle.loads(pickle.dumps(r))  # as a result comes back from a worker (leafgrip.sweep)
+    with pytest.raises(ValueError, match="read-only"):
+        back.simulation.pull_z.force[0] = 1.0
+    with pytest.raises(ValueError, match="read-only"):
+        back.analytic.pullout.displacement[0] = 1.0
+    with pytest.raises(TypeError):
+        pickle.loads(pickle.dumps(g)).diagnostics["steps"] = 2  # type: ignore[index]
+    assert np.array_equal(back.simulation.pull_z.force, r.simulation.pull_z.force)
 
 
 def test_analytic_results_hold_their_contact_measure_and_are_frozen():

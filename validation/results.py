@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from types import MappingProxyType
 from typing import Any
 
+from ..analytic.frozen import FrozenMap
 from ..analytic.pullout import PulloutCurve
 from ..analytic.rollover import RolloverCheck
 from ..analytic.strength import StrengthCheck
@@ -44,8 +44,8 @@ GRIP_METRICS = METRICS[:4]
 """The metrics of the grip itself, without the pulls."""
 
 
-def _frozen_map(value) -> MappingProxyType:
-    return MappingProxyType(dict(value or {}))
+def _frozen_map(value) -> FrozenMap:
+    return FrozenMap(value or {})
 
 
 @dataclass(frozen=True)
