@@ -6,6 +6,8 @@
 - ``leafgrip.sim`` (MuJoCo >= 4.0): the same gripper with elastic rod fingers and the object.
 - ``leafgrip.validation``: studies comparing the two, their metrics and reports.
 - ``leafgrip.cli``: the ``leafgrip`` command.
+- ``leafgrip.sweep(fn, inputs, jobs=..., scheduler=...)``: independent tasks on every core or on a
+  Dask cluster, results in input order (``leafgrip.analytic.sweep``).
 
 Layers: analytic <- sim <- validation <- cli; nothing imports upwards (tests/test_layers.py).
 """
@@ -39,3 +41,13 @@ class _CheckoutFinder(importlib.abc.MetaPathFinder):
 
 if not (_HERE / "analytic").is_dir() and (_HERE.parent / "analytic" / "__init__.py").is_file():
     sys.meta_path.insert(0, _CheckoutFinder())
+
+
+def __getattr__(name: str):
+    """``leafgrip.sweep``: ``leafgrip.analytic.sweep.sweep``, imported when first asked for (so that
+    ``import leafgrip`` stays light)."""
+    if name == "sweep":
+        from .analytic.sweep import sweep
+
+        return sweep
+    raise AttributeError(f"module 'leafgrip' has no attribute {name!r}")

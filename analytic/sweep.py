@@ -1,0 +1,284 @@
+"""Independent tasks on every core of a machine, or on a Dask cluster: ``sweep`` (issue 15).
+
+One API for a laptop and a cluster, both through the ``concurrent.futures`` interface: locally the
+tasks run in joblib's process pool (loky: each worker a fresh Python process, so each builds its
+own MuJoCo model, and results come back pickled); given a scheduler address they run on a Dask
+distributed cluster (the optional extra ``leafgrip[dask]``). ``jobs=1`` runs them in this process,
+one after another. Results come back in input order whatever order the tasks finish in.
+
+Faults: a task that raises stops the sweep with its exception (the tasks not yet finished are
+cancelled; a study's tasks record their own failures instead, ``validation.run``). A worker lost
+mid-task (a crash, the OOM killer) is retried once: locally the tasks that were running when a
+worker died are run again one at a time in a worker of their own after the others, and the one
+that kills its worker again is lost; on a cluster the scheduler retries a task whose worker died
+(Dask's ``distributed.scheduler.allowed-failures``) and reports it lost after that. A lost task's
+result is ``on_lost(input, reason)``, or, without ``on_lost``, the sweep raises ``WorkerLost``.
+Ctrl-C cancels every task and stops the local workers.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import tempfile
+import time
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import FIRST_COMPLETED, wait
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .errors import EnvironmentProblem, ParameterError
+
+SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
+"""The environment variable that names a Dask scheduler when ``scheduler`` is not given."""
+
+
+class WorkerLost(RuntimeError):
+    """A task whose worker died under it on its first run and on its retry."""
+
+    def __init__(self, index: int, reason: str):
+        self.index = index
+        self.reason = reason
+        super().__init__(f"task {index}: its worker was lost twice ({reason})")
+
+
+@dataclass(frozen=True)
+class SweepState:
+    """Where a sweep stands: tasks ``done`` (finished, a lost one included), ``running`` (handed to
+    a worker, at most one per worker), ``failed`` (lost), ``total``, ``elapsed`` wall seconds and
+    ``left``, a rough estimate of the seconds left (None before the first task finishes)."""
+
+    done: int
+    running: int
+    failed: int
+    total: int
+    elapsed: float
+    left: float | None
+
+
+def machine_cores() -> int:
+    """The cores this process may run on (its CPU affinity where the system says, else all)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def scheduler_address(scheduler: str | None) -> str | None:
+    """``scheduler``, else $DASK_SCHEDULER_ADDRESS, else None (run locally)."""
+    if scheduler is not None:
+        return scheduler
+    return os.environ.get(SCHEDULER_ENV) or None
+
+
+def sweep(
+    fn: Callable[[Any], Any],
+    inputs: Iterable,
+    jobs: int | None = None,
+    scheduler: str | None = None,
+    progress: Callable[[SweepState], None] | None = None,
+    on_lost: Callable[[Any, str], Any] | None = None,
+    weights: Sequence[float] | None = None,
+) -> list:
+    """``[fn(x) for x in inputs]``, the calls run in parallel: ``jobs`` worker processes on this
+    machine (None: its cores, ``machine_cores``; 1: in this process, one after another), or the
+    workers of the Dask cluster at ``scheduler`` ("tcp://host:8786"; None: $DASK_SCHEDULER_ADDRESS,
+    else this machine). ``fn`` and the inputs must pickle (a module-level function) when the calls
+    leave this process. ``progress`` is called with a ``SweepState`` whenever a task finishes.
+    ``weights``: each task's rough relative cost, for the estimate of the time left and to hand out
+    the longest first. Faults: see the module's docstring."""
+    items = list(inputs)
+    if weights is not None:
+        weights = [float(w) for w in weights]
+        if len(weights) != len(items) or not all(w > 0 for w in weights):
+            raise ParameterError("weights", f"{len(weights)} weights", f"{len(items)} positive weights, one per input")
+    address = scheduler_address(scheduler)
+    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
+        raise ParameterError("jobs", jobs, "an integer >= 1 (None: the machine's cores)")
+    if address is None and jobs is None:
+        jobs = machine_cores()
+    clock = _Clock(len(items), weights, progress)
+    if not items:
+        return []
+    if address is None and jobs == 1:
+        out = []
+        for i, x in enumerate(items):
+            clock.started(1)
+            out.append(fn(x))
+            clock.finished(i)
+        return out
+    _check_pickles(fn, items)
+    order = sorted(range(len(items)), key=lambda i: -weights[i]) if weights is not None else list(range(len(items)))
+    if address is not None:
+        return _on_cluster(fn, items, order, address, clock, on_lost)
+    return _on_cores(fn, items, order, min(jobs, len(items)), clock, on_lost)
+
+
+class _Clock:
+    """Counts and times a sweep's tasks for its progress callback."""
+
+    def __init__(self, total: int, weights, progress):
+        self.total, self.weights, self.progress = total, weights, progress
+        self.start = time.perf_counter()
+        self.done_weight = 0.0
+        self.done = self.failed = self.running = 0
+
+    def started(self, running: int) -> None:
+        """``running`` tasks handed out; the first call says so (nothing has finished yet)."""
+        first = self.running == 0 and self.done == 0
+        self.running = running
+        if first and self.progress is not None:
+            self.progress(SweepState(0, running, 0, self.total, time.perf_counter() - self.start, None))
+
+    def finished(self, index: int, lost: bool = False, running: int | None = None) -> None:
+        self.done += 1
+        self.failed += int(lost)
+        self.done_weight += 1.0 if self.weights is None else self.weights[index]
+        if running is not None:
+            self.running = running
+        if self.progress is None:
+            return
+        elapsed = time.perf_counter() - self.start
+        total_weight = float(self.total) if self.weights is None else sum(self.weights)
+        left = elapsed * (total_weight - self.done_weight) / self.done_weight if self.done_weight else None
+        self.progress(
+            SweepState(self.done, self.running if self.done < self.total else 0, self.failed, self.total, elapsed, left)
+        )
+
+
+def _check_pickles(fn, items) -> None:
+    try:
+        pickle.dumps(fn)
+    except Exception as err:
+        raise ParameterError(
+            "fn", getattr(fn, "__qualname__", fn), "a function that pickles (defined at a module's top level)", str(err)
+        ) from None
+    for i, x in enumerate(items):
+        try:
+            pickle.dumps(x)
+        except Exception as err:
+            raise ParameterError(f"inputs[{i}]", type(x).__name__, "an input that pickles", str(err)) from None
+
+
+def _marked_call(fn, x, mark: str):
+    """``fn(x)`` in a worker, having first left the file ``mark``: the tasks that were running when
+    a worker died are those marked and not finished."""
+    Path(mark).touch()
+    return fn(x)
+
+
+def _broken(err: BaseException) -> bool:
+    """Whether ``err`` says the local pool lost a worker (not an exception of the task)."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    from joblib.externals.loky.process_executor import TerminatedWorkerError
+
+    return isinstance(err, (TerminatedWorkerError, BrokenProcessPool))
+
+
+def _on_cores(fn, items, order, jobs: int, clock: _Clock, on_lost) -> list:
+    """The tasks in a local loky pool of ``jobs`` workers; the suspects of a lost worker again, one
+    at a time, after the others."""
+    from joblib.externals.loky import get_reusable_executor
+
+    results: dict[int, Any] = {}
+    with tempfile.TemporaryDirectory(prefix="leafgrip-sweep-") as marks:
+        pending, suspects = list(order), []
+        while pending:
+            lost_worker = _pool_pass(get_reusable_executor(max_workers=jobs), fn, items, pending, marks, results, clock)
+            unfinished = [i for i in pending if i not in results]
+            if not lost_worker:
+                break
+            running = [i for i in unfinished if Path(marks, f"{i}.started").exists()]
+            suspects += running
+            pending = [i for i in unfinished if i not in running]
+            for i in running:
+                Path(marks, f"{i}.started").unlink()
+        for i in suspects:  # each alone, so that the one that kills its worker again is known
+            if _pool_pass(get_reusable_executor(max_workers=1), fn, items, [i], marks, results, clock):
+                reason = "the worker process died running it, on its first run and on its retry"
+                if on_lost is None:
+                    raise WorkerLost(i, reason)
+                results[i] = on_lost(items[i], reason)
+                clock.finished(i, lost=True)
+    return [results[i] for i in range(len(items))]
+
+
+def _pool_pass(executor, fn, items, indices, marks, results, clock: _Clock) -> bool:
+    """Submit ``indices`` to ``executor`` and collect their results into ``results`` as they come;
+    True when a worker was lost (the pass ends there, its unfinished tasks left out of ``results``).
+    A task's own exception stops the workers (the tasks still running with it) and is raised; so is
+    Ctrl-C."""
+    futures = {executor.submit(_marked_call, fn, items[i], str(Path(marks, f"{i}.started"))): i for i in indices}
+    workers = executor._max_workers
+    clock.started(min(workers, len(futures)))
+    waiting = set(futures)
+    try:
+        while waiting:
+            finished, waiting = wait(waiting, return_when=FIRST_COMPLETED)
+            for future in finished:
+                err = future.exception()
+                if err is not None:
+                    if _broken(err):
+                        for other in waiting:
+                            other.cancel()
+                        return True
+                    for other in waiting:
+                        other.cancel()
+                    executor.shutdown(wait=True, kill_workers=True)  # the running ones stop too
+                    raise err
+                i = futures[future]
+                results[i] = future.result()
+                clock.finished(i, running=min(workers, len(waiting)))
+    except KeyboardInterrupt:
+        for other in waiting:
+            other.cancel()
+        executor.shutdown(wait=False, kill_workers=True)
+        raise
+    return False
+
+
+def _on_cluster(fn, items, order, address: str, clock: _Clock, on_lost) -> list:
+    """The tasks on the Dask cluster at ``address`` (``leafgrip[dask]``), handed out in ``order``."""
+    try:
+        from distributed import Client, as_completed
+        from distributed.scheduler import KilledWorker
+    except ImportError:
+        raise EnvironmentProblem(
+            f"scheduler {address}", "Dask's distributed is not installed", 'pip install "leafgrip[dask]"'
+        ) from None
+    try:
+        client = Client(address, timeout="20s")
+    except OSError as err:
+        raise EnvironmentProblem(
+            f"scheduler {address}", f"cannot connect: {err}", "is dask-scheduler running there?"
+        ) from None
+    results: dict[int, Any] = {}
+    futures: dict = {}
+    try:
+        workers = max(1, sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()))
+        for k, i in enumerate(order):
+            futures[client.submit(fn, items[i], pure=False, priority=len(order) - k)] = i
+        clock.started(min(workers, len(futures)))
+        for future in as_completed(list(futures)):
+            i = futures[future]
+            left = len(futures) - len(results) - 1
+            try:
+                results[i] = future.result()
+                clock.finished(i, running=min(workers, left))
+            except KilledWorker as err:
+                reason = f"Dask's scheduler lost the workers running it ({err})"
+                if on_lost is None:
+                    raise WorkerLost(i, reason) from None
+                results[i] = on_lost(items[i], reason)
+                clock.finished(i, lost=True, running=min(workers, left))
+    except BaseException:
+        client.cancel(list(futures))
+        raise
+    finally:
+        client.close()
+    return [results[i] for i in range(len(items))]
+
+
+__all__ = ["SweepState", "WorkerLost", "machine_cores", "sweep"]
