@@ -4,7 +4,8 @@ One API for a laptop and a cluster, both through the ``concurrent.futures`` inte
 tasks run in joblib's process pool (loky: each worker a fresh Python process, so each builds its
 own MuJoCo model, and results come back pickled); given a scheduler address they run on a Dask
 distributed cluster (the optional extra ``leafgrip[dask]``). ``jobs=1`` runs them in this process,
-one after another. Results come back in input order whatever order the tasks finish in.
+one after another. Results come back in input order whatever order the tasks finish in, and they
+are the same whatever the jobs or the scheduler: every task runs with one BLAS thread.
 
 Faults: a task that raises stops the sweep with its exception (the tasks not yet finished are
 cancelled; a study's tasks record their own failures instead, ``validation.run``). A worker lost
@@ -105,7 +106,7 @@ def sweep(
         out = []
         for i, x in enumerate(items):
             clock.started(1)
-            out.append(fn(x))
+            out.append(_one_thread(fn, x))
             clock.finished(i)
         return out
     _check_pickles(fn, items)
@@ -161,11 +162,21 @@ def _check_pickles(fn, items) -> None:
             raise ParameterError(f"inputs[{i}]", type(x).__name__, "an input that pickles", str(err)) from None
 
 
+def _one_thread(fn, x):
+    """``fn(x)`` with the BLAS and OpenMP pools of this process at one thread: the same summation
+    order in every process, so a result does not depend on where it ran (Dask's workers start at
+    one thread, this process at one per core), and the workers do not oversubscribe the cores."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):
+        return fn(x)
+
+
 def _marked_call(fn, x, mark: str):
     """``fn(x)`` in a worker, having first left the file ``mark``: the tasks that were running when
     a worker died are those marked and not finished."""
     Path(mark).touch()
-    return fn(x)
+    return _one_thread(fn, x)
 
 
 def _broken(err: BaseException) -> bool:
@@ -259,7 +270,7 @@ def _on_cluster(fn, items, order, address: str, clock: _Clock, on_lost) -> list:
     try:
         workers = max(1, sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()))
         for k, i in enumerate(order):
-            futures[client.submit(fn, items[i], pure=False, priority=len(order) - k)] = i
+            futures[client.submit(_one_thread, fn, items[i], pure=False, priority=len(order) - k)] = i
         clock.started(min(workers, len(futures)))
         for future in as_completed(list(futures)):
             i = futures[future]

@@ -21,6 +21,7 @@ from .analytic import catalogue
 from .analytic.errors import ConvergenceError, EnvironmentProblem, ParameterError
 from .analytic.finger import Finger, Reinforcement
 from .analytic.gripper import ARRANGEMENTS, MODELS, GripperConfig
+from .analytic.sweep import SCHEDULER_ENV
 
 
 def _reinforcement(text: str) -> Reinforcement:
@@ -563,6 +564,21 @@ def _add_validate(sub) -> None:
         "no pulls (no F_z, F_x), no clips, each case's first preload; its numbers are not converged",
     )
     v.add_argument("--list", action="store_true", help="list the study's cases with their estimated times and exit")
+    v.add_argument(
+        "--jobs",
+        type=int,
+        default=None,
+        metavar="N",
+        help="runs at a time, each in a worker process of its own (default: this machine's cores; 1: one after "
+        "another in this process, each run's phases in the progress)",
+    )
+    v.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help=f"run on the Dask cluster whose scheduler is at ADDRESS, e.g. tcp://host:8786 (default: ${SCHEDULER_ENV}; "
+        'needs pip install "leafgrip[dask]")',
+    )
     v.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
@@ -615,9 +631,11 @@ def _validate(args) -> int:
     from .validation.run import run_study
     from .validation.views import notice_lines, table
 
+    if args.jobs is not None and args.jobs < 1:
+        raise ParameterError("--jobs", args.jobs, ">= 1")
     say = None if args.quiet else _progress_line()
     try:
-        report = run_study(study, args.out, progress=say, force=args.force)
+        report = run_study(study, args.out, progress=say, force=args.force, jobs=args.jobs, scheduler=args.scheduler)
     except SimulationError as err:
         raise with_settings_hint(err, "validate") from None
     if not args.quiet and sys.stderr.isatty():

@@ -89,7 +89,9 @@ def report(tmp_path, quick):
     """An earlier report in tmp_path/report, and the study that made it."""
     cfg = study_file(tmp_path)
     out = tmp_path / "report"
-    assert main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"]) == 1  # a failed case: exit 1
+    assert (
+        main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(out), "--quiet"]) == 1
+    )  # a failed case: exit 1
     assert (out / MARKER).is_file() and (out / "report.json").is_file()
     return cfg, out
 
@@ -131,7 +133,10 @@ def test_out_never_replaces_the_current_folder(tmp_path, monkeypatch, capsys, qu
     cfg = study_file(tmp_path)
     monkeypatch.chdir(work)
     before = snapshot(tmp_path)
-    assert main(["validate", "--config", str(cfg), "--out", out.format(cwd=work), "--quiet", "--force"]) == 2
+    assert (
+        main(["validate", "--jobs", "1", "--config", str(cfg), "--out", out.format(cwd=work), "--quiet", "--force"])
+        == 2
+    )
     err = capsys.readouterr().err
     assert "--out" in err and err.count("\n") == 1
     assert snapshot(tmp_path) == before
@@ -146,25 +151,25 @@ def test_out_refuses_a_file_and_a_foreign_folder_unless_forced(tmp_path, capsys,
     (foreign / "cat.jpg").write_bytes(b"\xff\xd8")
     before = snapshot(tmp_path)
     for out in (mine, foreign):
-        assert main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"]) == 2
+        assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(out), "--quiet"]) == 2
         err = capsys.readouterr().err
         assert f"--out = '{out}'" in err and "--force" in err
     assert snapshot(tmp_path) == before
     assert not leftovers(tmp_path, "results.csv") and not leftovers(tmp_path, "photos")
-    assert main(["validate", "--config", str(cfg), "--out", str(foreign), "--quiet", "--force"]) == 1
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(foreign), "--quiet", "--force"]) == 1
     assert (foreign / MARKER).is_file() and not (foreign / "cat.jpg").exists()
-    assert main(["validate", "--config", str(cfg), "--out", str(mine), "--quiet", "--force"]) == 1
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(mine), "--quiet", "--force"]) == 1
     assert (mine / MARKER).is_file()
 
 
 def test_an_empty_folder_and_an_earlier_report_are_replaced(tmp_path, report, capsys):
     cfg, out = report
     (out / "report.json").write_text("stale")
-    assert main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"]) == 1
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(out), "--quiet"]) == 1
     assert json.loads((out / "report.json").read_text())["results"][0]["case"] == "quick"
     empty = tmp_path / "empty"
     empty.mkdir()
-    assert main(["validate", "--config", str(cfg), "--out", str(empty), "--quiet"]) == 1
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(empty), "--quiet"]) == 1
     assert (empty / MARKER).is_file()
     assert not leftovers(tmp_path, "report") and not leftovers(tmp_path, "empty")
 
@@ -177,7 +182,7 @@ def test_a_failed_run_leaves_the_earlier_report_byte_identical(tmp_path, report,
         raise TypeError("a bug in a case")
 
     monkeypatch.setattr(validate, "run_case", broken)
-    assert main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"]) == 70
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(out), "--quiet"]) == 70
     err = capsys.readouterr().err
     assert "internal error" in err and "Traceback" not in err
     assert snapshot(tmp_path) == before
@@ -190,7 +195,7 @@ def test_debug_shows_the_traceback(tmp_path, report, monkeypatch, capsys):
         raise TypeError("a bug in a case")
 
     monkeypatch.setattr(validate, "run_case", broken)
-    assert main(["validate", "--config", str(cfg), "--out", str(out), "--quiet", "--debug"]) == 70
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(out), "--quiet", "--debug"]) == 70
     assert "Traceback" in capsys.readouterr().err
 
 
@@ -198,11 +203,13 @@ def test_a_second_run_into_the_same_report_is_refused_and_told_who_writes_it(tmp
     cfg, out = report
     before = snapshot(out)
     with ReportFolder(out):
-        assert main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"]) == 5
+        assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(out), "--quiet"]) == 5
         err = capsys.readouterr().err
         assert "another leafgrip validate is writing this report" in err and f"pid {os.getpid()}" in err
     assert snapshot(out) == before
-    assert main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"]) == 1  # the lock went with it
+    assert (
+        main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(out), "--quiet"]) == 1
+    )  # the lock went with it
     assert not leftovers(tmp_path, "report")
 
 
@@ -218,7 +225,7 @@ def slow_case(case, preload, study, out_dir, progress=None):
 
 validate.run_case = slow_case
 from leafgrip.cli import main
-sys.exit(main(["validate", "--config", sys.argv[1], "--out", sys.argv[2], "--quiet"]))
+sys.exit(main(["validate", "--jobs", "1", "--config", sys.argv[1], "--out", sys.argv[2], "--quiet"]))
 """
 
 
@@ -253,7 +260,7 @@ def test_a_killed_run_keeps_the_report_and_the_next_run_cleans_up(tmp_path, repo
     proc.wait(timeout=30)
     assert snapshot(out) == before
     assert any(n.startswith(".report.tmp.") for n in leftovers(tmp_path, "report"))  # SIGKILL leaves it
-    assert main(["validate", "--config", str(cfg), "--out", str(out)]) == 1
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(out)]) == 1
     assert "removed .report.tmp." in capsys.readouterr().err
     assert leftovers(tmp_path, "report") == []
 
@@ -271,7 +278,7 @@ def test_a_run_killed_between_the_two_renames_has_its_report_put_back(tmp_path, 
         raise TypeError("a bug in a case")
 
     monkeypatch.setattr(validate, "run_case", broken)
-    assert main(["validate", "--config", str(cfg), "--out", str(out)]) == 70
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(out)]) == 70
     assert "restored the report a killed run had moved to .report.old.12345" in capsys.readouterr().err
     assert snapshot(out) == before and not leftovers(tmp_path, "report")
 
@@ -280,7 +287,7 @@ def test_without_an_atomic_exchange_the_report_is_still_replaced(tmp_path, repor
     cfg, out = report
     monkeypatch.setattr("leafgrip.validation.reportdir._exchange", lambda a, b: False)
     (out / "summary.md").write_text("stale")
-    assert main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"]) == 1
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(out), "--quiet"]) == 1
     assert (out / "summary.md").read_text() != "stale" and not leftovers(tmp_path, "report")
 
 
@@ -288,7 +295,7 @@ def test_validate_into_an_unwritable_folder_fails_before_running(unwritable, tmp
     ran = []
     monkeypatch.setattr(validate, "run_case", lambda *a, **k: ran.append(1))
     cfg = study_file(tmp_path)
-    assert main(["validate", "--config", str(cfg), "--out", str(unwritable / "report"), "--quiet"]) == 5
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(unwritable / "report"), "--quiet"]) == 5
     err = capsys.readouterr().err
     assert "environment problem" in err and str(unwritable) in err and not ran
 
@@ -309,7 +316,7 @@ def test_validate_into_an_unwritable_folder_fails_before_running(unwritable, tmp
 )
 def test_case_folders_are_safe_and_distinct(tmp_path, capsys, quick, name, preloads, key):
     cfg = study_file(tmp_path, name=name, preloads=preloads)
-    assert main(["validate", "--config", str(cfg), "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(tmp_path / "r"), "--quiet"]) == 2
     assert f"{key} = " in capsys.readouterr().err
     assert not (tmp_path / "r").exists() and not leftovers(tmp_path, "r")
 
@@ -341,7 +348,7 @@ def test_study_values_of_the_wrong_shape_are_named(tmp_path, capsys, quick, edit
     text = STUDY.format(name="quick", preloads="[-0.005]").replace(*edit)
     cfg = tmp_path / "bad.toml"
     cfg.write_text(text)
-    code = main(["validate", "--config", str(cfg), "--out", str(tmp_path / "r"), "--quiet"])
+    code = main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(tmp_path / "r"), "--quiet"])
     err = capsys.readouterr().err
     assert code == 2 and err.startswith("leafgrip: error: ") and err.count("\n") == 1
     assert f"{key} = " in err if key else "= " in err
@@ -351,16 +358,16 @@ def test_study_values_of_the_wrong_shape_are_named(tmp_path, capsys, quick, edit
 def test_invalid_utf8_and_a_folder_as_config_are_bad_input(tmp_path, capsys):
     cfg = tmp_path / "latin1.toml"
     cfg.write_bytes(STUDY.format(name="caf\xe9", preloads="[-0.005]").encode("latin-1"))
-    assert main(["validate", "--config", str(cfg), "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(tmp_path / "r"), "--quiet"]) == 2
     assert "UTF-8" in capsys.readouterr().err
-    assert main(["validate", "--config", str(tmp_path), "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert main(["validate", "--jobs", "1", "--config", str(tmp_path), "--out", str(tmp_path / "r"), "--quiet"]) == 2
     assert "not a folder" in capsys.readouterr().err
 
 
 def test_too_many_runs_are_refused_with_an_estimate(tmp_path, capsys):
     preloads = "[" + ", ".join(f"{-0.0001 - 1e-5 * k:.6f}" for k in range(5000)) + "]"
     cfg = study_file(tmp_path, preloads=preloads)
-    assert main(["validate", "--config", str(cfg), "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(tmp_path / "r"), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "5000 runs" in err and f"at most {MAX_RUNS} runs" in err and " h on 2 cores" in err
 

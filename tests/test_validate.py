@@ -144,7 +144,7 @@ def test_crash_leaves_the_previous_report(report, monkeypatch):
         raise RuntimeError("interrupted")
 
     monkeypatch.setattr(validate, "run_case", boom)
-    assert main(["validate", "--config", str(cfg), "--out", str(out), "--quiet"]) == 70  # a bug, said so
+    assert main(["validate", "--jobs", "1", "--config", str(cfg), "--out", str(out), "--quiet"]) == 70  # a bug, said so
     assert (out / "report.json").read_text() == before
     assert sorted(p.name for p in out.parent.iterdir()) == sorted(["report", "tiny.toml"])
 
@@ -229,6 +229,56 @@ def test_the_quick_look_is_the_grip_only(tmp_path, capsys):
     links = re.findall(r"\]\(([^)]+)\)", summary)
     assert links and all((out / link).is_file() for link in links)
     assert "no pulls" in summary and json.loads((out / "summary.json").read_text())["quick"]
+
+
+TIMINGS = {"wall_s", "wall_time", "real_time_factor"}
+"""The keys of report.json that hold how long something took, not what it computed."""
+
+
+def _computed(report: dict):
+    """report.json without its timings."""
+
+    def strip(value):
+        if isinstance(value, dict):
+            return {k: strip(v) for k, v in value.items() if k not in TIMINGS}
+        if isinstance(value, list):
+            return [strip(v) for v in value]
+        return value
+
+    return strip(report)
+
+
+def _validate(cfg, out, *options) -> tuple[int, dict, bytes]:
+    code = main(["validate", "--config", str(cfg), "--out", str(out), "--quiet", *options])
+    return code, json.loads((out / "report.json").read_text()), (out / "summary.md").read_bytes()
+
+
+@pytest.mark.slow
+def test_two_jobs_compute_what_one_does(tmp_path):
+    """The tiny study (both cases, both pulls, no clips) on two worker processes and in this one:
+    report.json bit for bit the same apart from the timings, summary.md the same, the same figures."""
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text(TINY.format(clips="false", shape=0.5))
+    serial = _validate(cfg, tmp_path / "serial", "--jobs", "1")
+    pooled = _validate(cfg, tmp_path / "pooled", "--jobs", "2")
+    assert serial[0] == pooled[0] and _computed(serial[1]) == _computed(pooled[1]) and serial[2] == pooled[2]
+    for r in serial[1]["results"]:
+        names = sorted(p.name for p in (tmp_path / "serial" / r["folder"]).iterdir())
+        assert names == sorted(p.name for p in (tmp_path / "pooled" / r["folder"]).iterdir()) and names
+
+
+@pytest.mark.slow
+def test_a_dask_cluster_computes_what_one_process_does(tmp_path):
+    """The quick look of the tiny study on a LocalCluster of two worker processes (--scheduler)
+    against the same in this process."""
+    distributed = pytest.importorskip("distributed")
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text(TINY.format(clips="false", shape=0.5))
+    serial = _validate(cfg, tmp_path / "serial", "--jobs", "1", "--quick")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c:
+        dask = _validate(cfg, tmp_path / "dask", "--quick", "--scheduler", c.scheduler_address)
+    assert serial[0] == dask[0] and _computed(serial[1]) == _computed(dask[1]) and serial[2] == dask[2]
+    assert len(dask[1]["results"]) == 2
 
 
 def test_progress_in_a_log_is_plain_lines_a_quarter_apart(capsys):

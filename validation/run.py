@@ -9,12 +9,14 @@ from __future__ import annotations
 import math
 import os
 import platform
+import tempfile
 import time
 import warnings
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from ..analytic.contact import Ellipse, measure_contact
 from ..analytic.errors import ConvergenceError, ParameterError
@@ -26,6 +28,7 @@ from ..analytic.polygon_fit import fit_rectangle, fit_triangle
 from ..analytic.pullout import PulloutOutcome, pullout
 from ..analytic.rollover import ContactLoad, grip_rollover, triangle_rollover
 from ..analytic.strength import YieldWarning, bend_line_strength, strength_check
+from ..analytic.sweep import SweepState, scheduler_address, sweep
 from ..sim.errors import SimulationError, with_settings_hint
 from ..sim.objects import GraspObject
 from ..sim.protocol import simulate_grip
@@ -422,8 +425,22 @@ def _versions() -> dict:
     }
 
 
-def run_study(study: Study, out: str | Path | None, progress=None, force: bool = False) -> StudyReport:
+def run_study(
+    study: Study,
+    out: str | Path | None,
+    progress=None,
+    force: bool = False,
+    jobs: int | None = 1,
+    scheduler: str | None = None,
+) -> StudyReport:
     """Run every case and preload of ``study``; write the report folder ``out`` (None: no files).
+
+    The runs are independent tasks (``analytic.sweep``): ``jobs`` worker processes on this machine
+    (None: its cores; 1, the default: one after another in this process, with each run's phases
+    in the progress), or the Dask cluster at ``scheduler`` (or $DASK_SCHEDULER_ADDRESS). Each task
+    builds its own models and returns its result and its files, which are written here; the
+    numbers do not depend on where a run ran. A run that fails (``run_one``) is recorded as failed,
+    one whose worker died twice as lost; any other exception stops the study.
 
     Nothing is lost (``ReportFolder``): ``out`` must be new, empty or an earlier report
     (``force``: any folder or file but the current folder and those above it), checked and locked
@@ -440,31 +457,23 @@ def run_study(study: Study, out: str | Path | None, progress=None, force: bool =
             if progress is not None:
                 progress(note)
     try:
-        results = []
         runs = [(case, preload) for case in study.cases for preload in case.preloads]
         estimates = [study.run_estimate(case) for case, _ in runs]
-        started = time.perf_counter()
-        for i, (case, preload) in enumerate(runs):
-            name = run_folder(case.name, preload)
-            step = None
-            if progress is not None:
-                done = sum(estimates[:i])
-                pace = (time.perf_counter() - started) / done if i else 1.0
-                left = duration_text(pace * sum(estimates[i:]))
-                step = _prefixed(progress, f"[run {i + 1} of {len(runs)}, about {left} left] ")
-            case_dir = None
-            if folder is not None:
-                case_dir = folder.build / name
-                case_dir.mkdir(parents=True)
-            try:
-                with warnings.catch_warnings():  # reported as the run's notices (CaseResult.notices)
-                    warnings.simplefilter("ignore", YieldWarning)
-                    r = run_case(case, preload, study, case_dir, step)
-            except SimulationError as err:
-                r = _failed(case, preload, name, with_settings_hint(err, "validate"))
-            except (ConvergenceError, ParameterError) as err:
-                r = _failed(case, preload, name, err)
-            results.append(replace(r, folder=name))
+        if jobs == 1 and scheduler_address(scheduler) is None:
+            results = _serial(runs, estimates, study, folder, progress)
+        else:
+            tasks = [RunTask(case, preload, study, folder is not None) for case, preload in runs]
+            say = None if progress is None else (lambda s: progress(sweep_text(s, "runs")))
+            outputs = sweep(
+                _run_task, tasks, jobs=jobs, scheduler=scheduler, progress=say, on_lost=_lost, weights=estimates
+            )
+            results = []
+            for r, files in outputs:
+                if folder is not None:
+                    (folder.build / r.folder).mkdir(parents=True)
+                    for name, data in files.items():
+                        (folder.build / r.folder / name).write_bytes(data)
+                results.append(r)
         report = StudyReport(
             study={
                 "source": study.source,
@@ -494,6 +503,77 @@ def run_study(study: Study, out: str | Path | None, progress=None, force: bool =
     finally:
         if folder is not None:
             folder.close()
+
+
+def _serial(runs, estimates, study: Study, folder, progress) -> list[CaseResult]:
+    """The runs one after another in this process, each run's phases in the progress."""
+    results = []
+    started = time.perf_counter()
+    for i, (case, preload) in enumerate(runs):
+        step = None
+        if progress is not None:
+            done = sum(estimates[:i])
+            pace = (time.perf_counter() - started) / done if i else 1.0
+            left = duration_text(pace * sum(estimates[i:]))
+            step = _prefixed(progress, f"[run {i + 1} of {len(runs)}, about {left} left] ")
+        case_dir = None
+        if folder is not None:
+            case_dir = folder.build / run_folder(case.name, preload)
+            case_dir.mkdir(parents=True)
+        results.append(run_one(case, preload, study, case_dir, step))
+    return results
+
+
+def run_one(case: Case, preload: float, study: Study, out_dir: Path | None, progress=None) -> CaseResult:
+    """``run_case``, its failure (a SimulationError, with the settings' hint; a ConvergenceError or
+    ParameterError) recorded as a failed run rather than raised: one run's failure does not stop
+    the study. Anything else is a bug or the machine's problem and stops the study (its exit status
+    says which), leaving the earlier report as it was."""
+    name = run_folder(case.name, preload)
+    try:
+        # One BLAS thread, as in every worker of a sweep: the numbers do not depend on --jobs.
+        with warnings.catch_warnings(), threadpool_limits(limits=1):  # warnings: the run's notices
+            warnings.simplefilter("ignore", YieldWarning)
+            r = run_case(case, preload, study, out_dir, progress)
+    except SimulationError as err:
+        r = _failed(case, preload, name, with_settings_hint(err, "validate"))
+    except (ConvergenceError, ParameterError) as err:
+        r = _failed(case, preload, name, err)
+    return replace(r, folder=name)
+
+
+@dataclass(frozen=True)
+class RunTask:
+    """One run of a study as a task for a worker: the case, the preload (m), the study, whether to
+    make its files."""
+
+    case: Case
+    preload: float
+    study: Study
+    files: bool
+
+
+def _run_task(task: RunTask) -> tuple[CaseResult, dict[str, bytes]]:
+    """A run in a worker: its result and its files (name: bytes), made in a temporary folder of the
+    worker's own (a worker on another host cannot write the report)."""
+    with tempfile.TemporaryDirectory(prefix="leafgrip-run-") as tmp:
+        out_dir = Path(tmp) / "run" if task.files else None
+        if out_dir is not None:
+            out_dir.mkdir()
+        r = run_one(task.case, task.preload, task.study, out_dir)
+        files = {p.name: p.read_bytes() for p in sorted(out_dir.iterdir())} if out_dir is not None else {}
+    return r, files
+
+
+def _lost(task: RunTask, reason: str) -> tuple[CaseResult, dict[str, bytes]]:
+    name = run_folder(task.case.name, task.preload)
+    return CaseResult(task.case.name, task.preload, name, error=f"WorkerLost: {reason}"), {}
+
+
+def sweep_text(state: SweepState, what: str) -> str:
+    """A sweep's progress as one line: "[3 of 9 runs done, 2 running, 0 failed, about 12 min left]"."""
+    left = "" if state.left is None else f", about {duration_text(state.left)} left"
+    return f"[{state.done} of {state.total} {what} done, {state.running} running, {state.failed} failed{left}]"
 
 
 def _prefixed(progress, prefix: str):
