@@ -113,7 +113,7 @@ def sweep(
     order = sorted(range(len(items)), key=lambda i: -weights[i]) if weights is not None else list(range(len(items)))
     if address is not None:
         return _on_cluster(fn, items, order, address, clock, on_lost)
-    return _on_cores(fn, items, order, min(jobs, len(items)), clock, on_lost)
+    return _on_cores(fn, items, order, min(jobs or machine_cores(), len(items)), clock, on_lost)
 
 
 class _Clock:
