@@ -206,6 +206,55 @@ def exact_grip_benchmark(repeats: int = 3) -> dict:
     return out
 
 
+PARALLEL_FIT_TASKS = 1000
+"""Bend-line + fit evaluations of ``parallel_fit_benchmark`` (issue 15's figure)."""
+
+
+def bend_and_fit(geometry: tuple[str, float, float]) -> float:
+    """One design evaluation, as a sweep task: the load condition of (model, y0, stroke) on the unit
+    element-A finger and its ideal ellipse's contact length (L)."""
+    from .fit import fit_ellipse
+
+    model, y0, stroke = geometry
+    phi0 = np.radians(23.0) if model == "clamped-clamped" else None
+    upper, lower = bend_lines(GripperConfig(Model(model), y0, stroke, Finger(1.0, 1.0), phi0=phi0))
+    return float(fit_ellipse(upper, lower).contact_length)
+
+
+def parallel_fit_benchmark(tasks: int = PARALLEL_FIT_TASKS, jobs=(1, 2), repeats: int = 3) -> dict:
+    """``tasks`` bend-line + fit evaluations (Models 1 and 2, y0 in [0, 0.15], d in [0.1, 0.25])
+    through ``sweep`` with each of ``jobs``, the runs interleaved, ``repeats`` each: the median wall
+    time per jobs, every run's, and the speed-up of each over the first (the baseline, same run).
+    The results must agree whatever the jobs (checked)."""
+    from .sweep import sweep
+
+    side = int(np.ceil(np.sqrt(tasks / 2)))
+    grid = [
+        (model, float(y0), float(d))
+        for model in ("clamped-clamped", "clamped-pinned")
+        for y0 in np.linspace(0.0, 0.15, side)
+        for d in np.linspace(0.10, 0.25, side)
+    ][:tasks]
+    walls: dict[int, list[float]] = {j: [] for j in jobs}
+    first = None
+    for _ in range(repeats):
+        for j in jobs:
+            t = time.perf_counter()
+            out = sweep(bend_and_fit, grid, jobs=j)
+            walls[j].append(time.perf_counter() - t)
+            if first is None:
+                first = out
+            elif out != first:
+                raise AssertionError(f"jobs={j} computed other contact lengths than jobs={jobs[0]}")
+    median = {j: float(np.median(w)) for j, w in walls.items()}
+    return {
+        "tasks": len(grid),
+        "seconds": median,
+        "runs": walls,
+        "speedup": {j: median[jobs[0]] / median[j] for j in jobs},
+    }
+
+
 def machine() -> dict:
     return {
         "python": platform.python_version(),
