@@ -1,11 +1,13 @@
 """The simulated gripper built in code with ``mujoco.MjSpec`` on the static scene of ``models/``.
 
 Each finger is a raw 1D flex with box-section rod elasticity (discrete elastic rods): vertices at
-the cell centres ``s_i = (i - 1/2) h``, ``h = L / elements``, plus one vertex outside each end so that
-the clamped end edges are centred on the support points (a clamp made from an edge acts at the
-edge's midpoint; docs/mujoco-rods.md). The free length between the supports is then exactly L and
-every bending vertex owns one cell of length h. The two vertices of each end edge belong to the
-support body (a clamp); a pinned base (Model 1) is a clamp on a free hinge. Reinforced segments
+the cell centres ``s_i = (i - 1/2) h``, ``h = L / elements`` (``mesh="uniform"``) or graded by the
+analytic grip (``mesh="graded"``, ``sim.mesh``), plus one vertex outside each end mirrored about
+the support, so that the clamped end edges are centred on the support points (a clamp made from an
+edge acts at the edge's midpoint; docs/mujoco-rods.md). The free length between the supports is
+then exactly L and every bending vertex owns the cell between its edges' midpoints. The two
+vertices of each end edge belong to the support body (a clamp); a pinned base (Model 1) is a clamp
+on a free hinge. Reinforced segments
 scale the bending records of the vertices whose cells they cover (``apply_reinforcements``).
 """
 
@@ -20,8 +22,9 @@ import numpy as np
 from ..analytic.contact import signed_area
 from ..analytic.errors import ParameterError
 from ..analytic.finger import Finger
-from ..analytic.gripper import Arrangement, GripperConfig, Model
+from ..analytic.gripper import Arrangement, GripperConfig, Model, bend_lines
 from .errors import SimulationError
+from .mesh import MeshGrading, load_condition_grading, uniform_vertices
 from .named import flex_id
 from .objects import GraspObject
 from .settings import SimSettings
@@ -186,14 +189,16 @@ def _joint_equality(spec, name, joint, settings):
     return eq
 
 
-def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings) -> FingerRod:
+def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings, s: np.ndarray) -> FingerRod:
+    """The flex of one finger with its vertices at the reference arc lengths ``s`` (m, n + 2 of
+    them, ``sim.mesh``): each bending vertex has the mass of its cell (between its edges'
+    midpoints), each end vertex half its end edge's, each twist joint the inertia of its edge."""
     f = p.finger
     L, t, w = f.length, f.thickness, f.width
     n = settings.elements
-    h = L / n
-    s = (np.arange(n + 2) - 0.5) * h
-    dual = np.full(n + 2, h)
-    dual[0] = dual[-1] = 0.5 * h
+    edge = np.diff(s)
+    h = float(edge[0])  # the clamped end edge, centred on its support (length 2 s_1)
+    dual = np.concatenate([[0.5 * edge[0]], 0.5 * (edge[:-1] + edge[1:]), [0.5 * edge[-1]]])
     mass = f.density * w * t * dual * settings.mass_scale
     name = p.side
     carriage = spec.body(p.base_carriage)
@@ -238,7 +243,7 @@ def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings) -> Fin
     a, bhalf = 0.5 * t, 0.5 * w
     twist = []
     for e in range(1, n):
-        me = f.density * w * t * h * settings.mass_scale
+        me = f.density * w * t * edge[e] * settings.mass_scale
         tb = spec.worldbody.add_body(name=f"{name}_twist_{e}")
         tb.explicitinertial = True
         tb.mass = 1e-9
@@ -274,6 +279,26 @@ def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings) -> Fin
     return FingerRod(
         p, s, h, bodies, dual, support.name, f"{name}_base_y", f"{name}_base_angle", f"{name}_base_y", angle_eq, twist
     )
+
+
+def finger_vertices(
+    config: GripperConfig, settings: SimSettings, grading: tuple[MeshGrading, MeshGrading] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The reference arc lengths (m) of the upper and lower finger's vertices: ``settings.elements``
+    cells, uniform or graded (``build_model``)."""
+    L, n = config.finger.length, settings.elements
+    if settings.mesh == "uniform":
+        if grading is not None:
+            raise ParameterError("grading", "given", 'None with mesh = "uniform" (or mesh = "graded")')
+        return uniform_vertices(n, L), uniform_vertices(n, L)
+    if grading is None:
+        grading = tuple(load_condition_grading(b) for b in bend_lines(config))
+    if len(grading) != 2 or not all(isinstance(g, MeshGrading) for g in grading):
+        raise ParameterError("grading", grading, "two MeshGrading (upper, lower)")
+    for side, g in zip(("upper", "lower"), grading):
+        if abs(g.length - L) > 1e-9 * L:
+            raise ParameterError(f"grading ({side})", g.length, f"a density over the finger length {L:g} m")
+    return grading[0].vertices(n), grading[1].vertices(n)
 
 
 def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: SimSettings) -> tuple[str, str]:
@@ -434,9 +459,15 @@ def apply_reinforcements(model: mujoco.MjModel, rod: FingerRod) -> None:
 
 
 def build_model(
-    config: GripperConfig, obj: GraspObject | None = None, settings: SimSettings = SimSettings()
+    config: GripperConfig,
+    obj: GraspObject | None = None,
+    settings: SimSettings = SimSettings(),
+    grading: tuple[MeshGrading, MeshGrading] | None = None,
 ) -> GripperModel:
-    """The simulated gripper of ``config`` (SI units) holding ``obj`` (None: the load condition)."""
+    """The simulated gripper of ``config`` (SI units) holding ``obj`` (None: the load condition).
+    With ``settings.mesh == "graded"`` the fingers' vertices follow ``grading`` (upper, lower;
+    ``sim.mesh.grip_grading`` of the analytic grip), by default the load condition's curvature at
+    ``config.stroke`` (``load_condition_grading``)."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
     if obj is not None and not isinstance(obj, GraspObject):
@@ -456,7 +487,8 @@ def build_model(
     spec.option.timestep = settings.timestep
     L = config.finger.length
     _scale_static_parts(spec, L)
-    rods = (_add_finger(spec, upper_p, settings), _add_finger(spec, lower_p, settings))
+    vertices = finger_vertices(config, settings, grading)
+    rods = tuple(_add_finger(spec, p, settings, v) for p, v in zip((upper_p, lower_p), vertices))
     body = geom = None
     if obj is not None:
         body, geom = _add_object(spec, obj, obj.depth or config.finger.width, settings)

@@ -14,9 +14,11 @@ import numpy as np
 
 from ..analytic.contact import inside_polygon, measure_contact, zone_polygon
 from ..analytic.errors import ParameterError, require_finite
+from ..analytic.grip import GripSettings, solve_grip
 from ..analytic.gripper import GripperConfig, smallest_stroke
 from ..analytic.placement import CLEAR_SEARCH_STEP_L, CLEAR_SEARCH_STEPS, clear_stroke, placement_overlap
 from .errors import SimulationError
+from .mesh import grip_grading
 from .model import HELD_JOINTS, build_model
 from .objects import GraspObject
 from .pulls import pull_x, pull_z
@@ -24,6 +26,8 @@ from .results import GripResult
 from .runtime import GripperSim
 from .settings import SimSettings
 
+GRADING_ELEMENTS = 80
+"""Elements of the discrete analytic grip that grades a simulated mesh when none is given."""
 Z_PULL_SINK_REL = 0.01
 """The z pull takes the object's armature off (its real inertia along z) unless N then moves by more
 than this fraction of the grip's: MuJoCo's contact softness goes as the inverse weight of the
@@ -64,6 +68,7 @@ def simulate_grip(
     progress=None,
     recorder=None,
     hold_pose: bool = False,
+    grading=None,
 ) -> GripResult:
     """Simulate the gripper of ``config`` (SI units): the load condition at ``config.stroke`` when
     ``obj`` is None, else the grip of ``obj`` at the stroke ``config.stroke + preload`` (m) and the
@@ -71,7 +76,10 @@ def simulate_grip(
     ``progress(phase, fraction)`` is called during long phases; ``recorder`` (sim.render.ClipRecorder)
     captures frames. ``hold_pose``: lock the object's x, y and yaw at its placed pose through the
     grip and the z pull (the -x pull frees x): the grip of an object held by a fixture or by
-    friction, compared with ``analytic.solve_grip(hold_pose=True)``."""
+    friction, compared with ``analytic.solve_grip(hold_pose=True)``. ``grading``: with
+    ``settings.mesh == "graded"``, the fingers' vertex densities (``sim.mesh.grip_grading`` of the
+    analytic grip of the same object and preload); None: from the discrete analytic grip
+    (``GRADING_ELEMENTS``), or for the load condition from its bend lines."""
     if not isinstance(config, GripperConfig):
         raise ParameterError("config", config, "a GripperConfig")
     preload = require_finite("preload", preload)
@@ -86,7 +94,19 @@ def simulate_grip(
             raise ParameterError("preload", preload, f"a grip stroke d + preload in ({d_min:.6g}, {L:g}) m")
     elif preload != 0.0:
         raise ParameterError("preload", preload, "0 without an object (the load condition)")
-    gm = build_model(config, obj, settings)
+    if settings.mesh == "graded" and grading is None and obj is not None:
+        grading = grip_grading(
+            solve_grip(
+                config,
+                obj.shape,
+                preload,
+                obj.friction,
+                GripSettings(elements=GRADING_ELEMENTS),
+                hold_pose=hold_pose,
+                method="discrete",
+            )
+        )
+    gm = build_model(config, obj, settings, grading)
     sim = GripperSim(gm, progress)
     sim.frames = recorder
     d_min = smallest_stroke(config)

@@ -14,6 +14,7 @@ from ..analytic.errors import ParameterError, require_finite, require_positive
 
 MIN_ELEMENTS = 4
 MAX_ELEMENTS = 400
+MESHES = ("uniform", "graded")
 
 
 def _positive(name, value):
@@ -25,6 +26,8 @@ class SimSettings:
     """How the gripper is simulated and measured.
 
     elements: bending cells per finger over its free length L (the clamped edges are extra).
+    mesh: "uniform" (cells of L / elements) or "graded" (cells sized by the analytic prediction of
+    the same grip: small on the contact arcs and where the finger bends most; ``sim.mesh``).
     timestep: s. mass_scale: finger vertex masses are multiplied by this; it makes the soft edge
     and support constraints stiff (their compliance goes as 1 / mass) and slows the dynamics, so
     it is valid only for the quasi-static answers measured here (tests compare 1e4 and 1e5).
@@ -55,6 +58,7 @@ class SimSettings:
     """
 
     elements: int = 40
+    mesh: str = "uniform"
     timestep: float = 1e-3
     mass_scale: float = 1e5
     object_mass_scale: float = 1e3
@@ -85,6 +89,8 @@ class SimSettings:
             raise ParameterError("elements", self.elements, "an integer")
         if not MIN_ELEMENTS <= self.elements <= MAX_ELEMENTS:
             raise ParameterError("elements", self.elements, f"between {MIN_ELEMENTS} and {MAX_ELEMENTS}")
+        if self.mesh not in MESHES:
+            raise ParameterError("mesh", self.mesh, " or ".join(f'"{m}"' for m in MESHES))
         for name in (
             "timestep",
             "mass_scale",

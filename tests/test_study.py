@@ -193,3 +193,13 @@ def test_run_estimates_count_the_elements_simulated_and_solved():
     quick = study.quick()
     assert quick.run_estimate(quick.cases[0]) == pytest.approx(GRIP_ONLY_SECONDS)  # its calibration
     assert quick.estimated_seconds() < study.estimated_seconds() / 20  # no pulls, one preload, 40 elements
+
+
+def test_a_study_may_grade_its_meshes():
+    data = copy.deepcopy(_default())
+    data["simulation"] = {"mesh": "graded"}
+    assert parse_study(data).simulation_of(parse_study(data).cases[0]).mesh == "graded"
+    data["simulation"] = {"mesh": "adaptive"}
+    with pytest.raises(ParameterError) as err:
+        parse_study(data)
+    assert "mesh" in str(err.value) and "graded" in str(err.value)

@@ -281,6 +281,22 @@ def test_a_dask_cluster_computes_what_one_process_does(tmp_path):
     assert len(dask[1]["results"]) == 2
 
 
+@pytest.mark.slow
+def test_a_study_on_graded_meshes(tmp_path):
+    """[simulation] mesh = "graded": the tiny circle's quick look on meshes graded by its exact
+    grip, recorded in the report's settings; the simulated grip is another one than on the uniform
+    mesh (the vertices moved) but the same grip (within the coarse meshes' difference)."""
+    cfg = tmp_path / "tiny.toml"
+    text = TINY.format(clips="false", shape=0.5)
+    cfg.write_text(text)
+    uniform = _validate(cfg, tmp_path / "uniform", "--quick", "--case", "tiny", "--jobs", "1")[1]
+    cfg.write_text(text.replace("[targets]", '[simulation]\nmesh = "graded"\n\n[targets]', 1))
+    graded = _validate(cfg, tmp_path / "graded", "--quick", "--case", "tiny", "--jobs", "1")[1]
+    assert graded["settings"]["mesh"] == "graded" and uniform["settings"]["mesh"] == "uniform"
+    n_uniform, n_graded = (r["results"][0]["simulation"]["normal_force_total"][0] for r in (uniform, graded))
+    assert n_graded != n_uniform and abs(n_graded / n_uniform - 1.0) < 0.5
+
+
 def test_progress_in_a_log_is_plain_lines_a_quarter_apart(capsys):
     from leafgrip.cli import _percent_split, _progress_line
 

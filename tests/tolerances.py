@@ -49,6 +49,10 @@ SIM_DRIVE_FORCE_REL = 0.02
 SIM_CONVERGENCE_ORDER = 1.7
 """Least observed order of the centreline error between successive refinements (the rod model is
 second order: measured 1.98-2.02 over 10-160 elements)."""
+GRADED_GAIN = 0.15
+"""A graded mesh's normal-force error over a uniform one's at the same elements (40), both against
+uniform 160, on the element-D rectangle held on its corners (measured 0.08: 73.4 and 143.2 N
+against 71.1 N)."""
 SIM_STATIC_SHAPE_L = 2e-5
 """Largest centreline change from a speed-up option (mass scaling, drag, timestep) or another start,
 in L (measured up to 1e-5 L)."""

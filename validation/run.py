@@ -30,6 +30,7 @@ from ..analytic.rollover import ContactLoad, grip_rollover, triangle_rollover
 from ..analytic.strength import YieldWarning, bend_line_strength, strength_check
 from ..analytic.sweep import SweepState, scheduler_address, sweep
 from ..sim.errors import SimulationError, with_settings_hint
+from ..sim.mesh import grip_grading
 from ..sim.objects import GraspObject
 from ..sim.protocol import simulate_grip
 from .metrics import centerline_distance, compare, holding_force_metric, limit, pullout_metric, rel
@@ -146,6 +147,8 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
             hold_pose=held,
         )
     obj = GraspObject(shape, density=case.object_density, friction=case.friction)
+    # A graded mesh follows the analytic grip that the simulation is compared with.
+    grading = grip_grading(fine) if study.simulation_of(case).mesh == "graded" else None
     recorder = None
     if study.clips_of(case) and out_dir is not None:
         from ..sim.render import ClipRecorder
@@ -163,6 +166,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
             recorder=recorder,
             hold_pose=held,
             progress=(lambda phase, f: say(f"simulation: {phase} {100 * f:.0f}%")) if progress else None,
+            grading=grading,
         )
         if recorder is not None and out_dir is not None:
             x, y, angle = sim.object_pose
@@ -187,6 +191,7 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
                 preload=preload,
                 pulls=True if last else False,
                 hold_pose=held,
+                grading=grading,
             )
         )
     finest = conv[-1]
