@@ -56,6 +56,37 @@ def validate_study(repeats: int = 3) -> dict:
     }
 
 
+def study_jobs(repeats: int = 3, jobs=(1, 2), quick: bool = True) -> dict:
+    """The embedded default study (its quick look with ``quick``) with each of ``jobs`` worker
+    processes (1 first: the serial baseline of the same run), the runs interleaved, ``repeats``
+    each, into scratch reports: the median wall time per jobs, every run's, and the ratio of each
+    to the serial one (issue 15's target: at most 0.6 with 2 jobs on 2 cores)."""
+    import tempfile
+    from pathlib import Path
+
+    from .run import run_study
+    from .study import load_study
+
+    if not isinstance(repeats, int) or repeats < 1:
+        raise ParameterError("repeats", repeats, "an integer >= 1")
+    study = load_study().quick() if quick else load_study()
+    walls: dict[int, list[float]] = {j: [] for j in jobs}
+    for _ in range(repeats):
+        for j in jobs:
+            with tempfile.TemporaryDirectory() as scratch:
+                t = time.perf_counter()
+                run_study(study, Path(scratch) / "report", jobs=j)
+                walls[j].append(time.perf_counter() - t)
+    median = {j: float(np.median(w)) for j, w in walls.items()}
+    return {
+        "runs_per_study": sum(len(c.preloads) for c in study.cases),
+        "quick": quick,
+        "seconds": median,
+        "all_seconds": walls,
+        "ratio": {j: median[j] / median[jobs[0]] for j in jobs},
+    }
+
+
 def exact_grip_cases(repeats: int = 3, studies=("default", "model2-y0-circle")) -> list[dict]:
     """The exact grip of every case and preload of the shipped ``studies``, each solved ``repeats``
     times afresh (median wall time): what it touches with, N_total (N), contact lengths (m), drive
