@@ -621,8 +621,13 @@ def _validate(args) -> int:
         study = study.quick()
     elif args.no_clips:
         study = study.without_clips()
+    if args.jobs is not None and args.jobs < 1:
+        raise ParameterError("--jobs", args.jobs, ">= 1")
     if args.list:
-        print("\n".join(case_list(study)))
+        from .analytic.sweep import machine_cores, scheduler_address
+
+        workers = 1 if scheduler_address(args.scheduler) is not None else args.jobs or machine_cores()
+        print("\n".join(case_list(study, workers)))
         return 0
     from .sim import load_mujoco
     from .sim.errors import SimulationError, with_settings_hint
@@ -631,8 +636,6 @@ def _validate(args) -> int:
     from .validation.run import run_study
     from .validation.views import notice_lines, table
 
-    if args.jobs is not None and args.jobs < 1:
-        raise ParameterError("--jobs", args.jobs, ">= 1")
     say = None if args.quiet else _progress_line()
     try:
         report = run_study(study, args.out, progress=say, force=args.force, jobs=args.jobs, scheduler=args.scheduler)

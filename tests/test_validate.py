@@ -2,6 +2,7 @@
 plots, clip), the exit status, and a crash that leaves the previous report in place."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -194,10 +195,13 @@ def test_extrapolation_recovers_the_limit_and_reports_its_order():
 def test_list_prints_the_cases_and_runs_nothing(tmp_path, capsys):
     cfg = tmp_path / "tiny.toml"
     cfg.write_text(TINY.format(clips="false", shape=0.5))
-    assert main(["validate", "--config", str(cfg), "--list", "--out", str(tmp_path / "r")]) == 0
+    assert main(["validate", "--config", str(cfg), "--list", "--jobs", "1", "--out", str(tmp_path / "r")]) == 0
     out = capsys.readouterr().out
     assert "tiny " in out and "tiny-triangle" in out and "2 runs, about" in out
     assert not (tmp_path / "r").exists()
+    assert main(["validate", "--config", str(cfg), "--list", "--jobs", "2"]) == 0
+    last = capsys.readouterr().out.splitlines()[-1]
+    assert re.fullmatch(r"2 runs: about (.+) one after another, about (.+) on 2 workers \(--jobs 2\)", last), last
     assert main(["validate", "--config", str(cfg), "--list", "--quick"]) == 0
     assert "quick look" in capsys.readouterr().out
 

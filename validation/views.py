@@ -370,19 +370,25 @@ def notice_lines(results: Sequence[CaseResult]) -> list[str]:
     return ["notices:", *(f"  {line}" for line in out)] if out else []
 
 
-def case_list(study: Study) -> list[str]:
+def case_list(study: Study, workers: int = 1) -> list[str]:
     """``leafgrip validate --list``: the study's cases with their shapes, preloads (mm) and
-    estimated wall times on this project's 2-core machine."""
+    estimated wall times on this project's 2-core machine, and the whole study's one after another
+    and, with ``workers`` > 1, on that many (the runs in rounds of ``workers``: equal estimates)."""
     head = f"{'case':32s} {'model':16s} {'shape':10s} {'pose':5s} {'preloads (mm)':>18s} {'estimate':>9s}"
     rows = [head, "-" * len(head)]
     for c in study.cases:
         pre = ", ".join(f"{1e3 * p:+.2f}" for p in c.preloads)
         est = duration_text(study.run_estimate(c) * len(c.preloads))
         rows.append(f"{c.name:32s} {str(c.config.model):16s} {c.shape:10s} {c.pose:5s} {pre:>18s} {est:>9s}")
-    rows.append(
-        f"{study.runs} runs, about {duration_text(study.estimated_seconds())} in all"
-        + (" (quick look: coarse, not converged)" if study.quick_look else "")
-    )
+    total = f"{study.runs} runs, about {duration_text(study.estimated_seconds())} in all"
+    if workers > 1 and study.runs > 1:
+        rounds = -(-study.runs // workers)
+        longest = max(study.run_estimate(c) for c in study.cases)
+        total = (
+            f"{study.runs} runs: about {duration_text(study.estimated_seconds())} one after another, "
+            f"about {duration_text(rounds * longest)} on {workers} workers (--jobs {workers})"
+        )
+    rows.append(total + (" (quick look: coarse, not converged)" if study.quick_look else ""))
     return rows
 
 
