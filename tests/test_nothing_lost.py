@@ -252,6 +252,35 @@ def test_terminated_and_interrupted_runs_clean_up_and_keep_the_report(tmp_path, 
     assert snapshot(tmp_path) == before  # the earlier report as it was, no temporary folder, no lock
 
 
+@pytest.mark.slow
+def test_ctrl_c_stops_the_worker_processes_and_keeps_the_report(tmp_path, report):
+    """--jobs 2 with real runs (two preloads, one per worker): Ctrl-C once both workers run, and
+    the command exits 130, every worker process is gone and the earlier report is as it was."""
+    import psutil
+
+    cfg, out = report
+    cfg.write_text(STUDY.format(name="quick", preloads="[-0.005, -0.006]"))
+    before = snapshot(tmp_path)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "leafgrip.cli", "validate", "--jobs", "2", "--config", str(cfg), "--out", str(out)],
+        cwd=str(REPO),
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 60
+    workers: list = []
+    while len(workers) < 2:
+        assert proc.poll() is None and time.monotonic() < deadline, "the workers never started"
+        workers = [c for c in psutil.Process(proc.pid).children(recursive=True) if "loky" in " ".join(c.cmdline())]
+        time.sleep(0.1)
+    time.sleep(1.0)  # both in their runs
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=30) == 130, proc.stderr.read()
+    gone, alive = psutil.wait_procs(workers, timeout=10)
+    assert not alive, [w.cmdline() for w in alive]
+    assert snapshot(tmp_path) == before
+
+
 def test_a_killed_run_keeps_the_report_and_the_next_run_cleans_up(tmp_path, report, capsys):
     cfg, out = report
     before = snapshot(out)
