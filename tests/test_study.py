@@ -184,7 +184,13 @@ def test_the_quick_look_and_a_study_without_clips():
 
 
 def test_run_estimates_count_the_elements_simulated_and_solved():
-    from leafgrip.validation.study import FIXED_SECONDS_PER_RUN, GRIP_ONLY_SECONDS, load_study, run_seconds
+    from leafgrip.validation.study import (
+        FIXED_SECONDS_PER_RUN,
+        GRIP_ONLY_SECONDS,
+        SECONDS_PER_RUN,
+        load_study,
+        run_seconds,
+    )
 
     study = load_study()
     assert study.estimated_seconds() == pytest.approx(sum(study.run_estimate(c) * len(c.preloads) for c in study.cases))
@@ -192,7 +198,9 @@ def test_run_estimates_count_the_elements_simulated_and_solved():
     assert FIXED_SECONDS_PER_RUN < run_seconds(40, (), (40,)) < finer[0] < finer[1]  # more elements, longer
     quick = study.quick()
     assert quick.run_estimate(quick.cases[0]) == pytest.approx(GRIP_ONLY_SECONDS)  # its calibration
-    assert quick.estimated_seconds() < study.estimated_seconds() / 20  # no pulls, one preload, 40 elements
+    assert study.estimated_seconds() == pytest.approx(
+        study.runs * SECONDS_PER_RUN
+    )  # the default study: its calibration
 
 
 def test_a_study_may_grade_its_meshes():

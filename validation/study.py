@@ -32,18 +32,19 @@ MAX_NAME = 64
 """Longest case name: it names a folder of the report."""
 MAX_RUNS = 100
 """Most runs (cases x preloads) one study may have: about two hours here at the default resolutions."""
-SECONDS_PER_RUN = 236.0
-"""Measured wall time of one run of the default study on this project's 2-core machine (its 9 runs
-took 2124 s, 103-386 s each, `leafgrip validate` on b944457, tests running on the other core part of
-the time), at its resolutions: simulation 40 + 80 + 160 elements, analytic 40 + 80 + 160."""
+SECONDS_PER_RUN = 140.0
+"""Measured wall time of one run of the default study on this project's 2-core machine, one after
+another: its 9 runs in 1263 s (`python scripts/benchmark_jobs.py --full --repeats 1`, alone; the
+runs at one BLAS thread each; 2124 s on b944457 with tests beside it part of the time), at its
+resolutions: simulation 40 + 80 + 160 elements, analytic 40 + 80 + 160."""
 FIXED_SECONDS_PER_RUN = 35.0
 """The part of SECONDS_PER_RUN that does not scale with the elements (the exact grip and pull-out,
 the out-of-plane solve): fitted to the default study with both pulls at 40 elements only (8 runs,
 508 s: leafgrip 0.2's quick look)."""
-GRIP_ONLY_SECONDS = 9.9
+GRIP_ONLY_SECONDS = 8.9
 """Measured wall time of one run without pulls at QUICK_ELEMENTS, simulation and discrete grip: the
-quick look of the default study, 8 runs in 79 s (7.0-17.1 s each; `leafgrip validate --quick`, alone
-on this project's 2-core machine, 81 s with the start)."""
+quick look of the default study, 8 runs in 71 s one after another (`leafgrip validate --quick --jobs
+1`, the start included, alone on this project's 2-core machine; 38 s with --jobs 2)."""
 DEFAULT_RESOLUTION = (40 + 80 + 160, 40 + 80 + 160)
 QUICK_ELEMENTS = 40
 """Elements per finger of ``Study.quick`` (simulation and the discrete cross-check)."""
