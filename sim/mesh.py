@@ -27,8 +27,9 @@ from ..analytic.frozen import ReadOnlyArrays, freeze_arrays
 CURVATURE_POWER = 0.5
 """The density goes as ``(|kappa| L + CURVATURE_FLOOR) ** CURVATURE_POWER``."""
 CURVATURE_FLOOR = 1.0
-"""|kappa| L of a straight finger's density: where the finger is straight the cells are as if it
-were bent to a radius of L (the chord sag there is not what limits the accuracy)."""
+"""Added to |kappa| L before the power: a straight part of the finger keeps the cells that a
+curvature of 1 / L would have without it, instead of none (its chord sag is zero, its bending
+error is not)."""
 CONTACT_WEIGHT = 4.0
 """Density multiplier on the predicted contact arcs: the simulated normal force follows the
 interference of finger and object, which the chord sag of the contact arc's edges changes."""
