@@ -130,7 +130,6 @@ class FingerRod:
 
     placement: Placement
     s: np.ndarray
-    h: float
     vertex_bodies: list[str]
     dual: np.ndarray
     base_support: str
@@ -277,7 +276,7 @@ def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings, s: np.
         angle_eq = f"{name}_base_angle"
         _joint_equality(spec, angle_eq, f"{name}_base_angle", settings)
     return FingerRod(
-        p, s, h, bodies, dual, support.name, f"{name}_base_y", f"{name}_base_angle", f"{name}_base_y", angle_eq, twist
+        p, s, bodies, dual, support.name, f"{name}_base_y", f"{name}_base_angle", f"{name}_base_y", angle_eq, twist
     )
 
 
@@ -293,7 +292,8 @@ def finger_vertices(
         return uniform_vertices(n, L), uniform_vertices(n, L)
     if grading is None:
         grading = tuple(load_condition_grading(b) for b in bend_lines(config))
-    if len(grading) != 2 or not all(isinstance(g, MeshGrading) for g in grading):
+    pair = isinstance(grading, (tuple, list)) and len(grading) == 2
+    if not pair or not all(isinstance(g, MeshGrading) for g in grading):
         raise ParameterError("grading", grading, "two MeshGrading (upper, lower)")
     for side, g in zip(("upper", "lower"), grading):
         if abs(g.length - L) > 1e-9 * L:
