@@ -184,23 +184,16 @@ def test_the_quick_look_and_a_study_without_clips():
 
 
 def test_run_estimates_count_the_elements_simulated_and_solved():
-    from leafgrip.validation.study import (
-        FIXED_SECONDS_PER_RUN,
-        GRIP_ONLY_SECONDS,
-        SECONDS_PER_RUN,
-        load_study,
-        run_seconds,
-    )
+    from leafgrip.validation.study import ANALYTIC_SECONDS, load_study, run_seconds
 
     study = load_study()
     assert study.estimated_seconds() == pytest.approx(sum(study.run_estimate(c) * len(c.preloads) for c in study.cases))
     finer = [run_seconds(40, (80, 160, n), (40, 80, 160)) for n in (160, 320)]
-    assert FIXED_SECONDS_PER_RUN < run_seconds(40, (), (40,)) < finer[0] < finer[1]  # more elements, longer
-    quick = study.quick()
-    assert quick.run_estimate(quick.cases[0]) == pytest.approx(GRIP_ONLY_SECONDS)  # its calibration
-    assert study.estimated_seconds() == pytest.approx(
-        study.runs * SECONDS_PER_RUN
-    )  # the default study: its calibration
+    assert ANALYTIC_SECONDS[0] < run_seconds(40, (), (40,)) < finer[0] < finer[1]  # more elements, longer
+    # the fits against what they were fitted to (docs/performance.md): the whole default study one
+    # run after another in 1263 s, its quick look in 71 s
+    assert study.estimated_seconds() == pytest.approx(1263.0, rel=0.15)
+    assert study.quick().estimated_seconds() == pytest.approx(71.0, rel=0.15)
 
 
 def test_a_study_may_grade_its_meshes():

@@ -31,8 +31,8 @@ def dies_on_three(x):
 
 
 def dies_once(path):
-    """Dies the first time it runs (it leaves ``path`` behind), returns 1 on its retry."""
-    if not os.path.exists(path):
+    """Dies the first time it runs (it leaves ``path`` behind), returns 1 on its retry; None: 1."""
+    if path is not None and not os.path.exists(path):
         open(path, "w").close()
         os._exit(3)
     return 1
@@ -70,8 +70,10 @@ def test_a_worker_lost_twice_is_recorded_and_the_others_are_not():
 
 
 def test_a_worker_lost_once_is_retried(tmp_path):
-    marks = [str(tmp_path / f"ran{k}") for k in range(3)]
-    assert sweep(dies_once, marks, jobs=2) == [1, 1, 1]
+    """One task kills its worker on its first run; the task beside it may be killed with it (the
+    pool stops every worker), and both are run again. (Two tasks that die on their first run could
+    not both pass: the one killed beside the other before its own first run dies on its retry.)"""
+    assert sweep(dies_once, [str(tmp_path / "ran"), None, None], jobs=2) == [1, 1, 1]
 
 
 def test_bad_arguments_are_named():

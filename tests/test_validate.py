@@ -289,7 +289,8 @@ def test_a_dask_cluster_computes_what_one_process_does(tmp_path):
 def test_a_study_on_graded_meshes(tmp_path):
     """[simulation] mesh = "graded": the tiny circle's quick look on meshes graded by its exact
     grip, recorded in the report's settings; the simulated grip is another one than on the uniform
-    mesh (the vertices moved) but the same grip (within the coarse meshes' difference)."""
+    mesh (the vertices moved) but the same grip (within the coarse meshes' difference); with
+    --jobs 2 (its simulation a task of a second sweep) the same report."""
     cfg = tmp_path / "tiny.toml"
     text = TINY.format(clips="false", shape=0.5)
     cfg.write_text(text)
@@ -299,6 +300,9 @@ def test_a_study_on_graded_meshes(tmp_path):
     assert graded["settings"]["mesh"] == "graded" and uniform["settings"]["mesh"] == "uniform"
     n_uniform, n_graded = (r["results"][0]["simulation"]["normal_force_total"][0] for r in (uniform, graded))
     assert n_graded != n_uniform and abs(n_graded / n_uniform - 1.0) < 0.5
+    # as tasks, its simulation after its analytic phase (the densities come from the exact grip)
+    pooled = _validate(cfg, tmp_path / "pooled", "--quick", "--case", "tiny", "--jobs", "2")[1]
+    assert _computed(pooled) == _computed(graded)
 
 
 def test_progress_in_a_log_is_plain_lines_a_quarter_apart(capsys):

@@ -51,9 +51,7 @@ def case_plots(
             "--",
             color="C3",
             lw=1.2,
-            label=f"MuJoCo ({study.convergence_elements[-1] if study.convergence_elements else study.elements} el.)"
-            if k == 0
-            else None,
+            label=f"MuJoCo ({finest.settings.elements} el.)" if k == 0 else None,
         )
     b = exact.held_shape.boundary(360)
     ax.fill(1e3 * b[:, 0], 1e3 * b[:, 1], color="C1", alpha=0.3, label="object (exact grip's pose)")
@@ -135,7 +133,7 @@ def _convergence_plot(
     ax.axhline(reference, color="C0", lw=1.2, label=f"exact grip {reference:.4g} N")
     sides = (
         ("discrete grip", study.analytic_elements, [g.normal_force_total for g in grips], "o-", "C2"),
-        ("MuJoCo", (study.elements, *study.convergence_elements), [r.normal_force_total for r in conv], "s-", "C3"),
+        ("MuJoCo", [r.settings.elements for r in conv], [r.normal_force_total for r in conv], "s-", "C3"),
     )
     ticks: set[int] = set()
     for name, elements, values, style, colour in sides:

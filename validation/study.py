@@ -32,19 +32,20 @@ MAX_NAME = 64
 """Longest case name: it names a folder of the report."""
 MAX_RUNS = 100
 """Most runs (cases x preloads) one study may have: about two hours here at the default resolutions."""
-SECONDS_PER_RUN = 140.0
-"""Measured wall time of one run of the default study on this project's 2-core machine, one after
-another: its 9 runs in 1263 s (`python scripts/benchmark_jobs.py --full --repeats 1`, alone; the
-runs at one BLAS thread each; 2124 s on b944457 with tests beside it part of the time), at its
-resolutions: simulation 40 + 80 + 160 elements, analytic 40 + 80 + 160."""
-FIXED_SECONDS_PER_RUN = 35.0
-"""The part of SECONDS_PER_RUN that does not scale with the elements (the exact grip and pull-out,
-the out-of-plane solve): fitted to the default study with both pulls at 40 elements only (8 runs,
-508 s: leafgrip 0.2's quick look)."""
-GRIP_ONLY_SECONDS = 8.9
-"""Measured wall time of one run without pulls at QUICK_ELEMENTS, simulation and discrete grip: the
-quick look of the default study, 8 runs in 71 s one after another (`leafgrip validate --quick --jobs
-1`, the start included, alone on this project's 2-core machine; 38 s with --jobs 2)."""
+ANALYTIC_SECONDS = (40.0, 0.04)
+"""A run's analytic phase with the pulls (s): fixed (the exact grip, the exact pull-out and its
+discrete fallback, the out-of-plane z pull) and per element of the discrete cross-check, measured
+on this project's 2-core machine (`leafgrip validate --jobs 1`, the default study, each phase timed
+from the progress lines): 15 to 125 s a run (the element-D rectangle's discrete pull-out 100 s)."""
+PULLED_SIMULATION_SECONDS = (2.0, 0.33)
+"""A MuJoCo grip with both pulls (s): fixed and per element per finger, measured as ANALYTIC_SECONDS
+(7 to 19 s at 40 elements, 28 to 98 s at 160)."""
+GRIP_SIMULATION_SECONDS = (0.7, 0.075)
+"""A MuJoCo grip without pulls (s): fixed and per element per finger (4 to 6 s at 80 elements)."""
+QUICK_ANALYTIC_SECONDS = (4.0, 0.03)
+"""A run's analytic phase without pulls (s): the exact grip and the discrete cross-check, fitted
+with GRIP_SIMULATION_SECONDS to the quick look of the default study, 8 runs in 71 s one after
+another (`leafgrip validate --quick --jobs 1`, the start included, alone; 38 s with --jobs 2)."""
 DEFAULT_RESOLUTION = (40 + 80 + 160, 40 + 80 + 160)
 QUICK_ELEMENTS = 40
 """Elements per finger of ``Study.quick`` (simulation and the discrete cross-check)."""
@@ -93,6 +94,16 @@ def run_folder(case_name: str, preload: float) -> str:
 
 
 @dataclass(frozen=True)
+class SimulationRun:
+    """One simulation of a run: the MuJoCo grip at ``elements`` per finger, with both pulls or
+    none (``pulls``), recording the clip (``clip``) or not."""
+
+    elements: int
+    pulls: bool
+    clip: bool
+
+
+@dataclass(frozen=True)
 class Study:
     """A validation study: its cases, the resolutions of both sides (elements per finger), whether
     clips are rendered, the targets, and ``simulation``: the SimSettings every run starts from (its
@@ -104,6 +115,14 @@ class Study:
     analytic_elements: tuple[int, ...] = (80, 160)
     pullout_steps: int = 20
     clips: bool = True
+    refine_error: float = 0.02
+    """A run simulates once more at twice its finest resolution (up to ``max_elements``) while its
+    finest simulation's N_total is estimated further than this (relative) from its converged value
+    (``validation.phases.refinement``: Richardson over the run's own resolutions)."""
+    max_elements: int = 320
+    """The finest resolution a run's refinement may reach (elements per finger; a study file's
+    default: twice its finest, one refinement); the finest of ``elements`` and
+    ``convergence_elements``: no refinement."""
     targets: Targets = field(default_factory=Targets)
     source: str = ""
     simulation: SimSettings = field(default_factory=SimSettings)
@@ -142,6 +161,7 @@ class Study:
             elements=QUICK_ELEMENTS,
             convergence_elements=(),
             analytic_elements=(QUICK_ELEMENTS,),
+            max_elements=QUICK_ELEMENTS,
             cases=tuple(replace(c, clip=False, preloads=c.preloads[:1]) for c in self.cases),
             quick_look=True,
             pulls=False,
@@ -161,23 +181,54 @@ class Study:
         ``run_estimate`` over its runs)."""
         return sum(self.run_estimate(c) * len(c.preloads) for c in self.cases)
 
+    def simulation_runs(self, case: Case, files: bool = False) -> tuple[SimulationRun, ...]:
+        """A run's simulations in the order of its convergence study: the reported resolution
+        (``elements``, with the study's pulls, and the clip where ``case`` has one and ``files``
+        are made), then ``convergence_elements``, the finest with both pulls."""
+        last = len(self.convergence_elements) - 1
+        return (
+            SimulationRun(self.elements, self.pulls, files and self.clips_of(case)),
+            *(SimulationRun(n, i == last, False) for i, n in enumerate(self.convergence_elements)),
+        )
+
+    def phase_estimates(self, case: Case) -> tuple[float, ...]:
+        """Rough wall times (s) of a run's phases: its analytic phase, then each of its
+        ``simulation_runs`` (``phase_seconds``; the same for every case)."""
+        return phase_seconds(self.analytic_elements, self.simulation_runs(case), self.pulls)
+
     def run_estimate(self, case: Case) -> float:
-        """A rough wall time (s) of one run of ``case``: ``run_seconds`` of the study's resolutions
-        (the same for every case: the default study's runs took from 0.4 to 1.6 times the mean,
-        with no simple rule by case)."""
-        return run_seconds(self.elements, self.convergence_elements, self.analytic_elements, self.pulls)
+        """A rough wall time (s) of one run of ``case``, its phases one after another (the default
+        study's runs took from 0.4 to 1.6 times the mean, with no simple rule by case)."""
+        return sum(self.phase_estimates(case))
+
+
+def phase_seconds(analytic_elements, simulations, pulls: bool = True) -> tuple[float, ...]:
+    """Rough wall times (s) of a run's phases on this project's 2-core machine, one after another:
+    the analytic phase (ANALYTIC_SECONDS with the pulls, QUICK_ANALYTIC_SECONDS without, each
+    fixed part plus seconds per element of the discrete cross-check) and each ``SimulationRun`` of
+    ``simulations`` (PULLED_SIMULATION_SECONDS with both pulls, GRIP_SIMULATION_SECONDS without:
+    fixed plus seconds per element)."""
+    fixed, per_element = ANALYTIC_SECONDS if pulls else QUICK_ANALYTIC_SECONDS
+    out = [fixed + per_element * sum(analytic_elements)]
+    for sim in simulations:
+        fixed, per_element = PULLED_SIMULATION_SECONDS if sim.pulls else GRIP_SIMULATION_SECONDS
+        out.append(fixed + per_element * sim.elements)
+    return tuple(out)
 
 
 def run_seconds(elements: int, convergence_elements, analytic_elements, pulls: bool = True) -> float:
-    """Rough wall time of one run (s). With the pulls: FIXED_SECONDS_PER_RUN, and the rest of
-    SECONDS_PER_RUN scaled by the elements it simulates and solves; without: GRIP_ONLY_SECONDS scaled
-    by them."""
-    simulated = elements + sum(convergence_elements)
-    solved = sum(analytic_elements)
-    if not pulls:
-        return GRIP_ONLY_SECONDS * (simulated + solved) / (2 * QUICK_ELEMENTS)
-    sim, ana = simulated / DEFAULT_RESOLUTION[0], solved / DEFAULT_RESOLUTION[1]
-    return FIXED_SECONDS_PER_RUN + (SECONDS_PER_RUN - FIXED_SECONDS_PER_RUN) * 0.5 * (sim + ana)
+    """Rough wall time (s) of one run, its phases (``phase_seconds``) one after another."""
+    study = Study(cases=(), elements=elements, convergence_elements=tuple(convergence_elements), pulls=pulls)
+    return sum(phase_seconds(analytic_elements, study.simulation_runs(None), pulls))
+
+
+def makespan(durations, workers: int) -> float:
+    """The wall time of tasks of ``durations`` (s) on ``workers``, handed out longest first to the
+    worker free first (as ``analytic.sweep`` does)."""
+    free = [0.0] * max(1, workers)
+    for d in sorted(durations, reverse=True):
+        free[free.index(min(free))] += d
+    return max(free)
 
 
 def duration_text(seconds: float) -> str:
@@ -188,7 +239,15 @@ def duration_text(seconds: float) -> str:
     return f"{seconds / 3600:.1f} h"
 
 
-_STUDY_KEYS = {"elements", "convergence_elements", "analytic_elements", "pullout_steps", "clips"}
+_STUDY_KEYS = {
+    "elements",
+    "convergence_elements",
+    "analytic_elements",
+    "pullout_steps",
+    "clips",
+    "refine_error",
+    "max_elements",
+}
 _SIM_KEYS = {f.name for f in fields(SimSettings)} - {"elements"}
 _STRIP_KEYS = {"width", "thickness", "length", "youngs_modulus", "density", "yield_strength"}
 _CASE_KEYS = {
@@ -307,6 +366,11 @@ def parse_study(data: dict, source: str = "") -> Study:
     clips = st.get("clips", True)
     if not isinstance(clips, bool):
         raise ParameterError("study.clips", clips, "true or false")
+    refine_error = _number(st, "refine_error", "study", 0, 1, lo_open=True) if "refine_error" in st else 0.02
+    finest = max((elements, *conv))
+    max_elements = (
+        _number(st, "max_elements", "study", finest, 800, integer=True) if "max_elements" in st else 2 * finest
+    )
     tg = _table(data.get("targets", {}), "targets", "[targets] with shape_L, normal_force_rel, ...")
     _unknown(tg, set(Targets.__dataclass_fields__), "targets")
     targets = Targets(**{k: _number(tg, k, "targets", 0, None, lo_open=True) for k in tg})
@@ -449,7 +513,19 @@ def parse_study(data: dict, source: str = "") -> Study:
                 case_sim,
             )
         )
-    study = Study(tuple(cases), elements, conv, ana, steps, clips, targets, source, simulation)
+    study = Study(
+        cases=tuple(cases),
+        elements=elements,
+        convergence_elements=conv,
+        analytic_elements=ana,
+        pullout_steps=steps,
+        clips=clips,
+        refine_error=refine_error,
+        max_elements=max_elements,
+        targets=targets,
+        source=source,
+        simulation=simulation,
+    )
     if study.runs > MAX_RUNS:
         raise ParameterError(
             "cases",

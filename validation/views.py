@@ -9,7 +9,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .results import METRICS, CaseResult, Metric, StudyReport
-from .study import Study, duration_text
+from .study import Study, duration_text, makespan
 
 SUMMARY_SCHEMA = "leafgrip-summary/1"
 
@@ -373,7 +373,7 @@ def notice_lines(results: Sequence[CaseResult]) -> list[str]:
 def case_list(study: Study, workers: int = 1) -> list[str]:
     """``leafgrip validate --list``: the study's cases with their shapes, preloads (mm) and
     estimated wall times on this project's 2-core machine, and the whole study's one after another
-    and, with ``workers`` > 1, on that many (the runs in rounds of ``workers``: equal estimates)."""
+    and, with ``workers`` > 1, on that many (its runs' phases as tasks, longest first: ``makespan``)."""
     head = f"{'case':32s} {'model':16s} {'shape':10s} {'pose':5s} {'preloads (mm)':>18s} {'estimate':>9s}"
     rows = [head, "-" * len(head)]
     for c in study.cases:
@@ -382,11 +382,10 @@ def case_list(study: Study, workers: int = 1) -> list[str]:
         rows.append(f"{c.name:32s} {str(c.config.model):16s} {c.shape:10s} {c.pose:5s} {pre:>18s} {est:>9s}")
     total = f"{study.runs} runs, about {duration_text(study.estimated_seconds())} in all"
     if workers > 1 and study.runs > 1:
-        rounds = -(-study.runs // workers)
-        longest = max(study.run_estimate(c) for c in study.cases)
+        phases = [t for c in study.cases for _ in c.preloads for t in study.phase_estimates(c)]
         total = (
             f"{study.runs} runs: about {duration_text(study.estimated_seconds())} one after another, "
-            f"about {duration_text(rounds * longest)} on {workers} workers (--jobs {workers})"
+            f"about {duration_text(makespan(phases, workers))} on {workers} workers (--jobs {workers})"
         )
     rows.append(total + (" (quick look: coarse, not converged)" if study.quick_look else ""))
     return rows

@@ -1,0 +1,126 @@
+"""A study's runs as phase tasks (issue 15): the analytic phase and each simulation of a run are
+tasks of their own; what a run reports does not depend on how its phases were run. Here with the
+phases replaced by stand-ins (the orchestration, in this process: ``jobs=1`` of ``sweep``); the real
+phases through worker processes and a Dask cluster are in test_validate.py."""
+
+from dataclasses import replace
+from types import SimpleNamespace
+
+import pytest
+
+import leafgrip.validation.phases as phases
+import leafgrip.validation.run as validate
+from leafgrip.analytic.errors import ConvergenceError
+from leafgrip.sim.errors import SimulationError
+from leafgrip.validation.results import CaseResult
+from leafgrip.validation.study import load_study, makespan
+
+
+@pytest.fixture
+def study():
+    s = load_study().only(["model2-y0.1-circle", "fig5.8-triangle"]).without_clips()
+    return replace(s, cases=tuple(replace(c, preloads=c.preloads[:1]) for c in s.cases))
+
+
+class Record:
+    """Stand-in phases that record what they were asked and fail where told."""
+
+    def __init__(self, monkeypatch, fail_analytic=(), fail_simulation=(), slow=()):
+        self.calls = []
+        self.slow = set(slow)  # cases whose N_total converges as 1 + 100 / n^2 (4% off at 160)
+        self.fail_analytic, self.fail_simulation = set(fail_analytic), set(fail_simulation)
+        for module in (validate, phases):  # the tasks' and run_case's
+            monkeypatch.setattr(module, "analytic_phase", self.analytic)
+            monkeypatch.setattr(module, "simulation_phase", self.simulate)
+            monkeypatch.setattr(module, "compare_phases", self.compare)
+        monkeypatch.setattr(validate, "AnalyticPhase", Phase)
+
+    def analytic(self, case, preload, study, say=None):
+        self.calls.append(("analytic", case.name))
+        if case.name in self.fail_analytic:
+            raise ConvergenceError("stand-in analytic", 1.0)
+        return Phase(grading=f"grading of {case.name}")
+
+    def simulate(self, case, preload, study, run, shape, grading, out_dir, say=None, detail=False):
+        self.calls.append(("simulation", case.name, run.elements, grading, run.pulls))
+        if (case.name, run.elements) in self.fail_simulation:
+            raise SimulationError(f"stand-in simulation at {run.elements}", "finger", "none")
+        force = 1.0 + (1000.0 / run.elements**2 if case.name in self.slow else 0.0)
+        return SimpleNamespace(settings=SimpleNamespace(elements=run.elements), normal_force_total=force), []
+
+    def compare(self, case, preload, study, an, conv, files, out_dir, wall_s, say=None):
+        return CaseResult(
+            case.name, preload, "x", shape=case.shape, object={"sims": [r.settings.elements for r in conv]}
+        )
+
+
+class Phase:
+    def __init__(self, grading):
+        self.grading = grading
+        self.shape = None
+
+
+def run(study):
+    runs = [(c, p) for c in study.cases for p in c.preloads]
+    return validate._in_tasks(runs, study, None, 1, None, None)
+
+
+def test_every_phase_of_every_run_is_a_task_and_the_runs_compare_them_in_order(study, monkeypatch):
+    rec = Record(monkeypatch)
+    results = run(study)
+    plan = [r.elements for r in study.simulation_runs(study.cases[0])]
+    assert plan == [40, 80, 160]
+    assert sorted(c for c in rec.calls if c[0] == "analytic") == sorted(("analytic", c.name) for c in study.cases)
+    assert len([c for c in rec.calls if c[0] == "simulation"]) == len(study.cases) * len(plan)
+    assert [r.object["sims"] for r in results] == [plan] * len(study.cases)
+    assert all(r.error is None for r in results)
+    assert [r.folder for r in results] == [validate.run_folder(c.name, c.preloads[0]) for c in study.cases]
+
+
+def test_a_failed_phase_fails_its_run_only_with_the_first_failure_a_run_meets(study, monkeypatch):
+    circle, triangle = (c.name for c in study.cases)
+    Record(monkeypatch, fail_analytic=[circle], fail_simulation=[(circle, 80), (triangle, 160), (triangle, 80)])
+    results = run(study)
+    assert results[0].error == "ConvergenceError: " + str(ConvergenceError("stand-in analytic", 1.0))
+    assert results[1].error.startswith("SimulationError: stand-in simulation at 80")  # before the 160's
+    assert all(r.folder == validate.run_folder(r.case, r.preload) for r in results)
+
+
+def test_graded_meshes_simulate_after_their_analytic_phase_with_its_densities(study, monkeypatch):
+    graded = replace(study, simulation=replace(study.simulation, mesh="graded"))
+    rec = Record(monkeypatch, fail_analytic=[study.cases[1].name])
+    results = run(graded)
+    sims = [c for c in rec.calls if c[0] == "simulation"]
+    assert sims and all(c[1] == study.cases[0].name and c[3] == f"grading of {c[1]}" for c in sims)
+    assert rec.calls.index(sims[0]) > max(i for i, c in enumerate(rec.calls) if c[0] == "analytic")
+    assert results[0].error is None and results[1].error.startswith("ConvergenceError")
+
+
+def test_a_run_not_converged_enough_simulates_once_more_at_twice_its_finest(study, monkeypatch):
+    """N_total 1 + 1000 / n^2: 3.9% above its limit at 160 elements, against refine_error 2%: one
+    more run at 320 with both pulls (then 1.0% off), and no further (max_elements 320); the
+    converged case none."""
+    slow = study.cases[1].name
+    rec = Record(monkeypatch, slow=[slow])
+    results = run(study)
+    assert (study.refine_error, study.max_elements) == (0.02, 320)
+    assert [r.object["sims"] for r in results] == [[40, 80, 160], [40, 80, 160, 320]]
+    assert [c for c in rec.calls if c[0] == "simulation" and c[2] == 320] == [
+        ("simulation", slow, 320, "grading of " + slow, True)
+    ]
+    one_by_one = phases.run_case(study.cases[1], study.cases[1].preloads[0], study, None)  # the same
+    assert one_by_one.object["sims"] == [40, 80, 160, 320]
+
+
+def test_makespan_hands_the_longest_out_first():
+    tasks = [3.0, 3.0, 2.0, 2.0, 2.0]
+    assert makespan(tasks, 1) == sum(tasks)
+    assert makespan(tasks, 10) == max(tasks)
+    assert makespan(tasks, 2) == 7.0  # longest first: 3+2+2 and 3+2 (the best split, 6, is not its)
+
+
+def test_the_phase_estimates_add_up_to_the_run_estimate(study):
+    for case in study.cases:
+        phases = study.phase_estimates(case)
+        assert len(phases) == 1 + len(study.simulation_runs(case))
+        assert sum(phases) == pytest.approx(study.run_estimate(case)) and min(phases) > 0
