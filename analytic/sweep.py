@@ -217,35 +217,41 @@ def _on_cores(fn, items, order, jobs: int, clock: _Clock, on_lost) -> list:
 
 
 def _pool_pass(executor, fn, items, indices, marks, results, clock: _Clock) -> bool:
-    """Submit ``indices`` to ``executor`` and collect their results into ``results`` as they come;
-    True when a worker was lost (the pass ends there, its unfinished tasks left out of ``results``).
-    A task's own exception stops the workers (the tasks still running with it) and is raised; so is
-    Ctrl-C."""
-    futures = {executor.submit(_marked_call, fn, items[i], str(Path(marks, f"{i}.started"))): i for i in indices}
+    """Hand ``indices`` to ``executor`` in order, one per free worker (none waits in its queue), and
+    collect their results into ``results`` as they come; True when a worker was lost (the pass ends
+    there, its unfinished tasks left out of ``results``). A task's own exception stops the workers
+    (the tasks still running with it) and is raised; so is Ctrl-C. (Tasks queued in the pool when it
+    shuts down made loky's manager thread fail on them, a traceback on stderr, and a cancelled one
+    left the workers running to the end of their tasks.)"""
     workers = executor._max_workers
-    clock.started(min(workers, len(futures)))
-    waiting = set(futures)
+    queue = list(indices)
+    futures: dict = {}
+
+    def hand_out():
+        while queue and len(futures) - len(done) < workers:
+            i = queue.pop(0)
+            futures[executor.submit(_marked_call, fn, items[i], str(Path(marks, f"{i}.started")))] = i
+
+    done: set = set()
+    hand_out()
+    clock.started(len(futures))
     try:
-        while waiting:
-            finished, waiting = wait(waiting, return_when=FIRST_COMPLETED)
+        while len(done) < len(futures):
+            finished, _ = wait(set(futures) - done, return_when=FIRST_COMPLETED)
             for future in finished:
+                done.add(future)
                 err = future.exception()
                 if err is not None:
                     if _broken(err):
-                        for other in waiting:
-                            other.cancel()
                         return True
-                    for other in waiting:
-                        other.cancel()
                     executor.shutdown(wait=True, kill_workers=True)  # the running ones stop too
                     raise err
                 i = futures[future]
                 results[i] = future.result()
-                clock.finished(i, running=min(workers, len(waiting)))
+                hand_out()
+                clock.finished(i, running=len(futures) - len(done))
     except KeyboardInterrupt:
-        for other in waiting:
-            other.cancel()
-        executor.shutdown(wait=False, kill_workers=True)
+        executor.shutdown(wait=True, kill_workers=True)
         raise
     return False
 

@@ -569,8 +569,9 @@ def _add_validate(sub) -> None:
         type=int,
         default=None,
         metavar="N",
-        help="runs at a time, each in a worker process of its own (default: this machine's cores; 1: one after "
-        "another in this process, each run's phases in the progress)",
+        help="tasks at a time (a run's analytic phase and each of its simulations), each in a worker process "
+        "of its own (default: this machine's cores; 1: the runs one after another in this process, each run's "
+        "phases in the progress)",
     )
     v.add_argument(
         "--scheduler",

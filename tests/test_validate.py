@@ -9,7 +9,7 @@ import pytest
 
 import leafgrip.validation.run as validate
 from leafgrip.cli import main
-from leafgrip.validation.metrics import extrapolate
+from leafgrip.validation.metrics import extrapolate, limit
 
 TINY = """
 [study]
@@ -85,7 +85,15 @@ def test_report_is_complete(report, capsys):
         "pullout_force_x",
     }
     assert data["versions"]["mujoco"] and data["study"]["cases"][0]["name"] == "tiny"
-    assert r["analytic"]["discrete"]["elements"] == [20, 40] and r["simulation"]["elements"] == [12, 16]
+    assert r["analytic"]["discrete"]["elements"] == [20, 40]
+    assert (data["study"]["refine_error"], data["study"]["max_elements"]) == (0.02, 32)
+    for run in data["results"]:  # refined once, to 32 (twice 16), where 16's N_total was not within 2%
+        sim = run["simulation"]
+        at_16 = limit(sim["normal_force_total"][:2], [12, 16])
+        off = (
+            abs(sim["normal_force_total"][1] - at_16[0]) if at_16[2] else abs(np.diff(sim["normal_force_total"][:2])[0])
+        )
+        assert sim["elements"] == ([12, 16, 32] if off > 0.02 * sim["normal_force_total"][1] else [12, 16])
     # the analytic side is the exact grip, the discrete one beside it; the metrics say which they used
     an = r["analytic"]
     assert an["method"] == "exact" and an["admissibility"]["newton_residual"] < 1e-9 and an["contacts"]
@@ -111,7 +119,7 @@ def test_report_is_complete(report, capsys):
     fz, fx = r["metrics"]["holding_force_z"], r["metrics"]["pullout_force_x"]
     # the z pull says how its force relates to mu N where it was read
     assert fz["coulomb_ratio"] == pytest.approx(fz["sliding_ratio"] / (1.0 + fz["normal_force_change"]))
-    assert "F_z: MuJoCo (16 elements)" in summary
+    assert f"F_z: MuJoCo ({r['simulation']['elements'][-1]} elements)" in summary
     assert set(fx["curves"]) == {"displacement", "sim", "analytic", "rel"}
     tri = data["results"][1]
     assert tri["pose"] == "held" and len(tri["object"]["vertices"]) == 3

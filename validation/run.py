@@ -100,6 +100,8 @@ def run_study(
                 "convergence_elements": list(study.convergence_elements),
                 "analytic_elements": list(study.analytic_elements),
                 "pullout_steps": study.pullout_steps,
+                "refine_error": study.refine_error,
+                "max_elements": study.max_elements,
                 "quick": study.quick_look,
                 "pulls": study.pulls,
                 "targets": dict(study.targets.__dict__),

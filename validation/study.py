@@ -32,17 +32,19 @@ MAX_NAME = 64
 """Longest case name: it names a folder of the report."""
 MAX_RUNS = 100
 """Most runs (cases x preloads) one study may have: about two hours here at the default resolutions."""
-ANALYTIC_SECONDS = (40.0, 0.04)
+ANALYTIC_SECONDS = (32.0, 0.04)
 """A run's analytic phase with the pulls (s): fixed (the exact grip, the exact pull-out and its
-discrete fallback, the out-of-plane z pull) and per element of the discrete cross-check, measured
-on this project's 2-core machine (`leafgrip validate --jobs 1`, the default study, each phase timed
-from the progress lines): 15 to 125 s a run (the element-D rectangle's discrete pull-out 100 s)."""
-PULLED_SIMULATION_SECONDS = (2.0, 0.33)
+discrete fallback, the out-of-plane z pull) and per element of the discrete cross-check. Measured
+on this project's 2-core machine (`leafgrip validate --jobs 1 --no-clips`, the default study, each
+phase timed from its progress lines, tests beside it part of the time): 8 to 119 s a run (the
+element-D rectangle's discrete pull-out 95 s), 43 s on average with the out-of-plane solve."""
+PULLED_SIMULATION_SECONDS = (6.3, 0.367)
 """A MuJoCo grip with both pulls (s): fixed and per element per finger, measured as ANALYTIC_SECONDS
-(7 to 19 s at 40 elements, 28 to 98 s at 160)."""
-GRIP_SIMULATION_SECONDS = (0.7, 0.075)
-"""A MuJoCo grip without pulls (s): fixed and per element per finger (4 to 6 s at 80 elements)."""
-QUICK_ANALYTIC_SECONDS = (4.0, 0.03)
+(9 to 33 s at 40 elements, 21 on average; 47 to 123 s at 160, 65 on average)."""
+GRIP_SIMULATION_SECONDS = (0.7, 0.096)
+"""A MuJoCo grip without pulls (s): fixed and per element per finger (6 to 15 s at 80 elements,
+8.4 on average)."""
+QUICK_ANALYTIC_SECONDS = (3.3, 0.03)
 """A run's analytic phase without pulls (s): the exact grip and the discrete cross-check, fitted
 with GRIP_SIMULATION_SECONDS to the quick look of the default study, 8 runs in 71 s one after
 another (`leafgrip validate --quick --jobs 1`, the start included, alone; 38 s with --jobs 2)."""
