@@ -23,6 +23,7 @@ import os
 import pickle
 import tempfile
 import time
+import warnings
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import FIRST_COMPLETED, wait
 from dataclasses import dataclass
@@ -33,6 +34,10 @@ from .errors import EnvironmentProblem, ParameterError
 
 SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
 """The environment variable that names a Dask scheduler when ``scheduler`` is not given."""
+IDLE_WORKER_SECONDS = 900
+"""How long a local worker process waits idle for the next task before it exits (loky's default,
+300 s, let a worker that had waited out a long task beside it exit mid-study, with loky's warning
+"A worker stopped while some jobs were given to the executor")."""
 
 
 class WorkerLost(RuntimeError):
@@ -142,7 +147,7 @@ class _Clock:
             return
         elapsed = time.perf_counter() - self.start
         total_weight = float(self.total) if self.weights is None else sum(self.weights)
-        left = elapsed * (total_weight - self.done_weight) / self.done_weight if self.done_weight else None
+        left = max(0.0, elapsed * (total_weight - self.done_weight) / self.done_weight) if self.done_weight else None
         self.progress(
             SweepState(self.done, self.running if self.done < self.total else 0, self.failed, self.total, elapsed, left)
         )
@@ -193,11 +198,15 @@ def _on_cores(fn, items, order, jobs: int, clock: _Clock, on_lost) -> list:
     at a time, after the others."""
     from joblib.externals.loky import get_reusable_executor
 
+    # loky restarts a worker whose memory grew by 300 MB over its tasks (its leak guard; a MuJoCo
+    # model and its plots do) and warns of it as of a lost one; no task is lost, so it is no news.
+    warnings.filterwarnings("ignore", message="A worker stopped while some jobs were given", category=UserWarning)
     results: dict[int, Any] = {}
     with tempfile.TemporaryDirectory(prefix="leafgrip-sweep-") as marks:
         pending, suspects = list(order), []
         while pending:
-            lost_worker = _pool_pass(get_reusable_executor(max_workers=jobs), fn, items, pending, marks, results, clock)
+            pool = get_reusable_executor(max_workers=jobs, timeout=IDLE_WORKER_SECONDS)
+            lost_worker = _pool_pass(pool, fn, items, pending, marks, results, clock)
             unfinished = [i for i in pending if i not in results]
             if not lost_worker:
                 break
@@ -207,7 +216,9 @@ def _on_cores(fn, items, order, jobs: int, clock: _Clock, on_lost) -> list:
             for i in running:
                 Path(marks, f"{i}.started").unlink()
         for i in suspects:  # each alone, so that the one that kills its worker again is known
-            if _pool_pass(get_reusable_executor(max_workers=1), fn, items, [i], marks, results, clock):
+            if _pool_pass(
+                get_reusable_executor(max_workers=1, timeout=IDLE_WORKER_SECONDS), fn, items, [i], marks, results, clock
+            ):
                 reason = "the worker process died running it, on its first run and on its retry"
                 if on_lost is None:
                     raise WorkerLost(i, reason)

@@ -48,9 +48,10 @@ class Record:
         force = 1.0 + (1000.0 / run.elements**2 if case.name in self.slow else 0.0)
         return SimpleNamespace(settings=SimpleNamespace(elements=run.elements), normal_force_total=force), []
 
-    def compare(self, case, preload, study, an, conv, files, out_dir, wall_s, say=None):
+    def compare(self, case, preload, study, an, conv, files, out_dir, wall_s, say=None, refinement_failure=""):
+        sims = [r.settings.elements for r in conv]
         return CaseResult(
-            case.name, preload, "x", shape=case.shape, object={"sims": [r.settings.elements for r in conv]}
+            case.name, preload, "x", shape=case.shape, object={"sims": sims, "failed": refinement_failure}
         )
 
 
@@ -110,6 +111,17 @@ def test_a_run_not_converged_enough_simulates_once_more_at_twice_its_finest(stud
     ]
     one_by_one = phases.run_case(study.cases[1], study.cases[1].preloads[0], study, None)  # the same
     assert one_by_one.object["sims"] == [40, 80, 160, 320]
+
+
+def test_a_failed_refinement_is_reported_and_the_run_compared_on_what_it_has(study, monkeypatch):
+    slow = study.cases[1].name
+    Record(monkeypatch, slow=[slow], fail_simulation=[(slow, 320)])
+    results = run(study)
+    one_by_one = phases.run_case(study.cases[1], study.cases[1].preloads[0], study, None)
+    for r in (results[1], one_by_one):
+        assert r.error is None and r.object["sims"] == [40, 80, 160]
+        assert r.object["failed"].startswith("at 320 elements: SimulationError: stand-in simulation at 320")
+    assert results[1].object == one_by_one.object
 
 
 def test_makespan_hands_the_longest_out_first():

@@ -25,6 +25,7 @@ from ..analytic.polygon_fit import fit_rectangle, fit_triangle
 from ..analytic.pullout import PulloutCurve, PulloutOutcome, pullout
 from ..analytic.rollover import ContactLoad, RolloverCheck, grip_rollover, triangle_rollover
 from ..analytic.strength import StrengthCheck, bend_line_strength, strength_check
+from ..sim.errors import SimulationError, with_settings_hint
 from ..sim.mesh import MeshGrading, grip_grading
 from ..sim.objects import GraspObject
 from ..sim.protocol import simulate_grip
@@ -245,10 +246,12 @@ def compare_phases(
     out_dir: Path | None,
     wall_s: float,
     say=None,
+    refinement_failure: str = "",
 ) -> CaseResult:
     """The comparison of a run's phases: ``conv`` the simulations in ``Study.simulation_runs``'
     order, any ``refinement`` after them; ``files`` those they wrote (the clip); the plots written
-    into ``out_dir`` (None: none); ``wall_s`` the run's seconds."""
+    into ``out_dir`` (None: none); ``wall_s`` the run's seconds; ``refinement_failure``: why a
+    refinement after them failed ("": none did)."""
     say = say or (lambda what: None)
     L = case.config.finger.length
     held = case.pose == "held"
@@ -334,6 +337,7 @@ def compare_phases(
         pull_x=finest.pull_x,
         pullout_force_x_reported=sim.pullout_force_x,
         diagnostics=sim.diagnostics,
+        refinement_failure=refinement_failure,
     )
     holder = None
     if held:
@@ -417,9 +421,28 @@ def run_case(case: Case, preload: float, study: Study, out_dir: Path | None, pro
         sim, written = simulation_phase(case, preload, study, run, an.shape, an.grading, out_dir, say, detail)
         conv.append(sim)
         files += written
+    failure = ""
     while (finer := refinement(study, conv)) is not None:
-        conv.append(simulation_phase(case, preload, study, finer, an.shape, an.grading, out_dir, say)[0])
-    return compare_phases(case, preload, study, an, conv, files, out_dir, time.perf_counter() - t0, say)
+        try:
+            conv.append(simulation_phase(case, preload, study, finer, an.shape, an.grading, out_dir, say)[0])
+        except (SimulationError, ConvergenceError, ParameterError) as err:
+            failure = refinement_failure(finer, failure_text(err))
+            break
+    wall_s = time.perf_counter() - t0
+    return compare_phases(case, preload, study, an, conv, files, out_dir, wall_s, say, failure)
+
+
+def refinement_failure(run: SimulationRun, error: str) -> str:
+    """How a failed refinement reads in the report."""
+    return f"at {run.elements} elements: {error}"
+
+
+def failure_text(err: Exception) -> str:
+    """A phase's failure as the report gives it: its type and message, a SimulationError's with the
+    hint of how a study sets the simulation's settings."""
+    if isinstance(err, SimulationError):
+        err = with_settings_hint(err, "validate")
+    return f"{type(err).__name__}: {err}"
 
 
 def yield_curvature(case: Case) -> float:
@@ -527,6 +550,8 @@ __all__ = [
     "compare_phases",
     "ideal_shape",
     "refinement",
+    "refinement_failure",
+    "failure_text",
     "run_case",
     "simulation_phase",
     "yield_curvature",

@@ -188,6 +188,10 @@ class SimulationSide(SolverSide):
     pull_x: PullTest | None
     diagnostics: Mapping[str, Any]
     pullout_force_x_reported: float | None = None
+    refinement_failure: str = ""
+    """Why the run's refinement (a finer simulation where the finest was not converged enough:
+    ``validation.phases.refinement``) failed, the run then compared on the resolutions before it;
+    "" where it did not fail or none was needed."""
 
     def __post_init__(self):
         object.__setattr__(self, "diagnostics", _frozen_map(self.diagnostics))
@@ -202,6 +206,7 @@ class SimulationSide(SolverSide):
             "pull_z": None if self.pull_z is None else self.pull_z.to_dict(),
             "pull_x": None if self.pull_x is None else self.pull_x.to_dict(),
             "diagnostics": dict(self.diagnostics),
+            "refinement_failure": self.refinement_failure,
         }
 
 
@@ -279,7 +284,8 @@ class CaseResult:
         """What the physics of this run asks a reader to know, one line each (the report's and the
         terminal's notices, never Python warnings): a strip bent past its yield strength, a pull
         that stuck and slipped, never slid or still held the object (its force a lower bound), an
-        analytic side that is not the exact grip, an analytic pull-out that stopped."""
+        analytic side that is not the exact grip, an analytic pull-out that stopped, a refinement
+        that failed."""
         if self.error is not None:
             return ()
         out = [
@@ -293,6 +299,10 @@ class CaseResult:
             for pull in (s.pull_z, s.pull_x):
                 if pull is not None and pull.outcome.value in ("stick-slip", "not slid", "jammed", "still held"):
                     out.append(f"MuJoCo's {pull.direction} pull: {pull.outcome.value} ({pull.criterion})")
+            if s.refinement_failure:
+                out.append(
+                    f"MuJoCo's refinement failed, compared on {list(s.elements)} elements: {s.refinement_failure}"
+                )
         if a is not None:
             if a.reference != "exact":
                 out.append("the analytic side is the discrete grip: the exact grip's equilibrium is unstable")

@@ -23,13 +23,15 @@ from threadpoolctl import threadpool_limits
 from ..analytic.errors import ConvergenceError, ParameterError
 from ..analytic.strength import YieldWarning
 from ..analytic.sweep import SweepState, scheduler_address, sweep
-from ..sim.errors import SimulationError, with_settings_hint
+from ..sim.errors import SimulationError
 from .phases import (
     AnalyticPhase,
     analytic_phase,
     compare_phases,
+    failure_text,
     ideal_shape,
     refinement,
+    refinement_failure,
     run_case,
     simulation_phase,
 )
@@ -172,14 +174,8 @@ def _recorded(call: Callable[[], Any]) -> Any:
         with warnings.catch_warnings(), threadpool_limits(limits=1):
             warnings.simplefilter("ignore", YieldWarning)
             return call()
-    except SimulationError as err:
-        return PhaseFailure(_error_text(with_settings_hint(err, "validate")))
-    except (ConvergenceError, ParameterError) as err:
-        return PhaseFailure(_error_text(err))
-
-
-def _error_text(err: Exception) -> str:
-    return f"{type(err).__name__}: {err}"
+    except (SimulationError, ConvergenceError, ParameterError) as err:
+        return PhaseFailure(failure_text(err))
 
 
 @dataclass(frozen=True)
@@ -240,7 +236,8 @@ def _in_tasks(runs, study: Study, folder, jobs, scheduler, progress) -> list[Cas
     """The runs' phases as independent tasks (``analytic.sweep``): per run its analytic phase and
     each of its simulations; a run on graded meshes simulates after its analytic phase (its
     densities come from the analytic grip), in a second sweep; a run whose finest simulation is not
-    converged enough (``refinement``) simulates once more, finer, in a further sweep. Each run is
+    converged enough (``refinement``) simulates once more, finer, in a further sweep (a failure of
+    that simulation is reported with the run, compared on the resolutions before it). Each run is
     compared here once its phases are back (the plots written into the report), and a run with a
     failed phase is recorded with the first failure in the order ``run_case`` meets them."""
     plans = [study.simulation_runs(case, folder is not None) for case, _ in runs]
@@ -266,20 +263,25 @@ def _in_tasks(runs, study: Study, folder, jobs, scheduler, progress) -> list[Cas
             owners += [r] * len(plan)
     for r, out in zip(owners, _sweep_phases(later, study, jobs, scheduler, progress, "graded-mesh simulations")):
         sims[r].append(out)
+    refinement_failed: dict[int, str] = {}
     while True:
         finer, owners = [], []
         for r, (case, preload) in enumerate(runs):
             outs = [analytic[r], *sims[r]]
             if any(isinstance(o.value, PhaseFailure) for o in outs) or len(sims[r]) < len(plans[r]):
                 continue
-            nxt = refinement(study, [o.value for o in sims[r]])
+            nxt = None if r in refinement_failed else refinement(study, [o.value for o in sims[r]])
             if nxt is not None:
                 finer.append(PhaseTask(case, preload, study, nxt, analytic[r].value.grading))
                 owners.append(r)
         if not finer:
             break
-        for r, out in zip(owners, _sweep_phases(finer, study, jobs, scheduler, progress, "finer simulations")):
-            sims[r].append(out)
+        done = _sweep_phases(finer, study, jobs, scheduler, progress, "finer simulations")
+        for r, task, out in zip(owners, finer, done):
+            if isinstance(out.value, PhaseFailure):  # the run is compared on what it has
+                refinement_failed[r] = refinement_failure(task.simulation, out.value.error)
+            else:
+                sims[r].append(out)
     results = []
     for r, (case, preload) in enumerate(runs):
         name = run_folder(case.name, preload)
@@ -300,7 +302,8 @@ def _in_tasks(runs, study: Study, folder, jobs, scheduler, progress) -> list[Cas
                     files.append(file)
         spent = sum(o.wall_s for o in mine)
         an, conv = analytic[r].value, [o.value for o in sims[r]]
-        r_out = _recorded(lambda: compare_phases(case, preload, study, an, conv, files, out_dir, spent))
+        failure = refinement_failed.get(r, "")
+        r_out = _recorded(lambda: compare_phases(case, preload, study, an, conv, files, out_dir, spent, None, failure))
         results.append(
             CaseResult(case.name, preload, name, error=r_out.error)
             if isinstance(r_out, PhaseFailure)
