@@ -86,6 +86,7 @@ def sweep(
     progress: Callable[[SweepState], None] | None = None,
     on_lost: Callable[[Any, str], Any] | None = None,
     weights: Sequence[float] | None = None,
+    then: Callable[[int, Any], Iterable[tuple[Any, float]]] | None = None,
 ) -> list:
     """``[fn(x) for x in inputs]``, the calls run in parallel: ``jobs`` worker processes on this
     machine (None: its cores, ``machine_cores``; 1: in this process, one after another), or the
@@ -93,7 +94,10 @@ def sweep(
     else this machine). ``fn`` and the inputs must pickle (a module-level function) when the calls
     leave this process. ``progress`` is called with a ``SweepState`` whenever a task finishes.
     ``weights``: each task's rough relative cost, for the estimate of the time left and to hand out
-    the longest first. Faults: see the module's docstring."""
+    the longest first. ``then(index, result)``, called here as each task finishes, gives the further
+    tasks its result makes possible, as (input, weight) pairs: they join the same sweep (handed out
+    as workers free up, longest first), and their results follow the inputs' in the order they were
+    made. Faults: see the module's docstring."""
     items = list(inputs)
     if weights is not None:
         weights = [float(w) for w in weights]
@@ -104,21 +108,54 @@ def sweep(
         raise ParameterError("jobs", jobs, "an integer >= 1 (None: the machine's cores)")
     if address is None and jobs is None:
         jobs = machine_cores()
-    clock = _Clock(len(items), weights, progress)
+    tasks = _Tasks(fn, items, weights, _Clock(len(items), weights, progress), then, address is not None or jobs != 1)
     if not items:
         return []
     if address is None and jobs == 1:
-        out = []
-        for i, x in enumerate(items):
-            clock.started(1)
-            out.append(_one_thread(fn, x))
-            clock.finished(i)
-        return out
+        i = 0
+        while i < len(tasks.items):  # the tasks ``then`` adds are in tasks.items by then
+            tasks.clock.started(1)
+            tasks.done(i, _one_thread(fn, tasks.items[i]))
+            i += 1
+        return tasks.in_order()
     _check_pickles(fn, items)
-    order = sorted(range(len(items)), key=lambda i: -weights[i]) if weights is not None else list(range(len(items)))
+    order = tasks.longest_first(range(len(items)))
     if address is not None:
-        return _on_cluster(fn, items, order, address, clock, on_lost)
-    return _on_cores(fn, items, order, min(jobs or machine_cores(), len(items)), clock, on_lost)
+        return _on_cluster(tasks, order, address, on_lost)
+    return _on_cores(tasks, order, min(jobs or machine_cores(), len(items)), on_lost)
+
+
+class _Tasks:
+    """A sweep's tasks (its inputs and those ``then`` adds), their weights and results."""
+
+    def __init__(self, fn, items, weights, clock, then, leave: bool):
+        self.fn, self.items, self.clock, self.then, self.leave = fn, items, clock, then, leave
+        self.weights = list(weights) if weights is not None else [1.0] * len(items)
+        clock.weights = self.weights
+        self.results: dict[int, Any] = {}
+
+    def longest_first(self, indices) -> list[int]:
+        return sorted(indices, key=lambda i: -self.weights[i])
+
+    def done(self, index: int, value, lost: bool = False, running: int | None = None) -> list[int]:
+        """Record task ``index``'s result; the indices of the tasks ``then`` adds for it."""
+        self.results[index] = value
+        new: list[int] = []
+        for k, (x, w) in enumerate(self.then(index, value) if self.then is not None else ()):
+            w = float(w)
+            if not w > 0:
+                raise ParameterError(f"then({index})[{k}] weight", w, "> 0")
+            if self.leave:
+                _check_pickles(self.fn, [x])
+            self.items.append(x)
+            self.weights.append(w)
+            new.append(len(self.items) - 1)
+        self.clock.total = len(self.items)
+        self.clock.finished(index, lost=lost, running=running)
+        return new
+
+    def in_order(self) -> list:
+        return [self.results[i] for i in range(len(self.items))]
 
 
 class _Clock:
@@ -146,7 +183,7 @@ class _Clock:
         if self.progress is None:
             return
         elapsed = time.perf_counter() - self.start
-        total_weight = float(self.total) if self.weights is None else sum(self.weights)
+        total_weight = float(self.total) if self.weights is None else sum(self.weights[: self.total])
         left = max(0.0, elapsed * (total_weight - self.done_weight) / self.done_weight) if self.done_weight else None
         self.progress(
             SweepState(self.done, self.running if self.done < self.total else 0, self.failed, self.total, elapsed, left)
@@ -193,7 +230,7 @@ def _broken(err: BaseException) -> bool:
     return isinstance(err, (TerminatedWorkerError, BrokenProcessPool))
 
 
-def _on_cores(fn, items, order, jobs: int, clock: _Clock, on_lost) -> list:
+def _on_cores(tasks: _Tasks, order, jobs: int, on_lost) -> list:
     """The tasks in a local loky pool of ``jobs`` workers; the suspects of a lost worker again, one
     at a time, after the others."""
     from joblib.externals.loky import get_reusable_executor
@@ -201,51 +238,58 @@ def _on_cores(fn, items, order, jobs: int, clock: _Clock, on_lost) -> list:
     # loky restarts a worker whose memory grew by 300 MB over its tasks (its leak guard; a MuJoCo
     # model and its plots do) and warns of it as of a lost one; no task is lost, so it is no news.
     warnings.filterwarnings("ignore", message="A worker stopped while some jobs were given", category=UserWarning)
-    results: dict[int, Any] = {}
     with tempfile.TemporaryDirectory(prefix="leafgrip-sweep-") as marks:
         pending, suspects = list(order), []
-        while pending:
-            pool = get_reusable_executor(max_workers=jobs, timeout=IDLE_WORKER_SECONDS)
-            lost_worker = _pool_pass(pool, fn, items, pending, marks, results, clock)
-            unfinished = [i for i in pending if i not in results]
-            if not lost_worker:
-                break
-            running = [i for i in unfinished if Path(marks, f"{i}.started").exists()]
-            suspects += running
-            pending = [i for i in unfinished if i not in running]
-            for i in running:
-                Path(marks, f"{i}.started").unlink()
-        for i in suspects:  # each alone, so that the one that kills its worker again is known
-            if _pool_pass(
-                get_reusable_executor(max_workers=1, timeout=IDLE_WORKER_SECONDS), fn, items, [i], marks, results, clock
-            ):
-                reason = "the worker process died running it, on its first run and on its retry"
-                if on_lost is None:
-                    raise WorkerLost(i, reason)
-                results[i] = on_lost(items[i], reason)
-                clock.finished(i, lost=True)
-    return [results[i] for i in range(len(items))]
+
+        def started(i):
+            return Path(marks, f"{i}.started").exists()
+
+        while pending or suspects:
+            if pending:
+                pool = get_reusable_executor(max_workers=jobs, timeout=IDLE_WORKER_SECONDS)
+                lost, unfinished = _pool_pass(pool, tasks, pending, marks)
+                running = [i for i in unfinished if started(i)]
+                suspects += running
+                pending = tasks.longest_first([i for i in unfinished if not started(i)] + pending)
+                for i in running:
+                    Path(marks, f"{i}.started").unlink()
+            while suspects:  # each alone, so that the one that kills its worker again is known
+                i = suspects.pop(0)
+                alone = [i]
+                pool = get_reusable_executor(max_workers=1, timeout=IDLE_WORKER_SECONDS)
+                lost, unfinished = _pool_pass(pool, tasks, alone, marks)
+                if lost and i in unfinished:
+                    reason = "the worker process died running it, on its first run and on its retry"
+                    if on_lost is None:
+                        raise WorkerLost(i, reason)
+                    alone += tasks.done(i, on_lost(tasks.items[i], reason), lost=True)
+                others = [j for j in unfinished if j != i]
+                suspects += [j for j in others if started(j)]
+                for j in others:
+                    Path(marks, f"{j}.started").unlink(missing_ok=True)
+                pending = tasks.longest_first(pending + alone + [j for j in others if not started(j)])
+    return tasks.in_order()
 
 
-def _pool_pass(executor, fn, items, indices, marks, results, clock: _Clock) -> bool:
-    """Hand ``indices`` to ``executor`` in order, one per free worker (none waits in its queue), and
-    collect their results into ``results`` as they come; True when a worker was lost (the pass ends
-    there, its unfinished tasks left out of ``results``). A task's own exception stops the workers
-    (the tasks still running with it) and is raised; so is Ctrl-C. (Tasks queued in the pool when it
-    shuts down made loky's manager thread fail on them, a traceback on stderr, and a cancelled one
-    left the workers running to the end of their tasks.)"""
+def _pool_pass(executor, tasks: _Tasks, queue: list[int], marks) -> tuple[bool, list[int]]:
+    """Hand the tasks of ``queue`` (longest first; those ``then`` adds join it) to ``executor``, one
+    per free worker (none waits in its queue), and record their results as they come. Returns
+    (lost, unfinished): whether a worker was lost (the pass ends there) and the tasks handed out
+    and not finished; what was not handed out stays in ``queue``. A task's own exception (or one of
+    ``then``) stops the workers (the tasks still running with it) and is raised; so is Ctrl-C. (Tasks queued in the
+    pool when it shuts down made loky's manager thread fail on them, a traceback on stderr, and a
+    cancelled one left the workers running to the end of their tasks.)"""
     workers = executor._max_workers
-    queue = list(indices)
     futures: dict = {}
+    done: set = set()
 
     def hand_out():
         while queue and len(futures) - len(done) < workers:
             i = queue.pop(0)
-            futures[executor.submit(_marked_call, fn, items[i], str(Path(marks, f"{i}.started")))] = i
+            futures[executor.submit(_marked_call, tasks.fn, tasks.items[i], str(Path(marks, f"{i}.started")))] = i
 
-    done: set = set()
     hand_out()
-    clock.started(len(futures))
+    tasks.clock.started(len(futures))
     try:
         while len(done) < len(futures):
             finished, _ = wait(set(futures) - done, return_when=FIRST_COMPLETED)
@@ -254,21 +298,19 @@ def _pool_pass(executor, fn, items, indices, marks, results, clock: _Clock) -> b
                 err = future.exception()
                 if err is not None:
                     if _broken(err):
-                        return True
-                    executor.shutdown(wait=True, kill_workers=True)  # the running ones stop too
+                        return True, [i for f, i in futures.items() if f not in done or f is future]
                     raise err
-                i = futures[future]
-                results[i] = future.result()
+                new = tasks.done(futures[future], future.result(), running=len(futures) - len(done))
+                queue[:] = tasks.longest_first(queue + new)
                 hand_out()
-                clock.finished(i, running=len(futures) - len(done))
-    except KeyboardInterrupt:
+    except BaseException:  # a task's exception, one of ``then``'s, Ctrl-C: the running tasks stop too
         executor.shutdown(wait=True, kill_workers=True)
         raise
-    return False
+    return False, []
 
 
-def _on_cluster(fn, items, order, address: str, clock: _Clock, on_lost) -> list:
-    """The tasks on the Dask cluster at ``address`` (``leafgrip[dask]``), handed out in ``order``."""
+def _on_cluster(tasks: _Tasks, order, address: str, on_lost) -> list:
+    """The tasks on the Dask cluster at ``address`` (``leafgrip[dask]``), the longest first."""
     try:
         from distributed import Client, as_completed
         from distributed.scheduler import KilledWorker
@@ -282,31 +324,35 @@ def _on_cluster(fn, items, order, address: str, clock: _Clock, on_lost) -> list:
         raise EnvironmentProblem(
             f"scheduler {address}", f"cannot connect: {err}", "is dask-scheduler running there?"
         ) from None
-    results: dict[int, Any] = {}
     futures: dict = {}
+
+    def submit(i):
+        future = client.submit(_one_thread, tasks.fn, tasks.items[i], pure=False, priority=tasks.weights[i])
+        futures[future] = i
+        return future
+
     try:
         workers = max(1, sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()))
-        for k, i in enumerate(order):
-            futures[client.submit(_one_thread, fn, items[i], pure=False, priority=len(order) - k)] = i
-        clock.started(min(workers, len(futures)))
-        for future in as_completed(list(futures)):
+        running = as_completed([submit(i) for i in order])
+        tasks.clock.started(min(workers, len(futures)))
+        for future in running:
             i = futures[future]
-            left = len(futures) - len(results) - 1
+            left = len(futures) - len(tasks.results) - 1
             try:
-                results[i] = future.result()
-                clock.finished(i, running=min(workers, left))
+                value, lost = future.result(), False
             except KilledWorker as err:
                 reason = f"Dask's scheduler lost the workers running it ({err})"
                 if on_lost is None:
                     raise WorkerLost(i, reason) from None
-                results[i] = on_lost(items[i], reason)
-                clock.finished(i, lost=True, running=min(workers, left))
+                value, lost = on_lost(tasks.items[i], reason), True
+            for j in tasks.done(i, value, lost=lost, running=min(workers, left)):
+                running.add(submit(j))
     except BaseException:
         client.cancel(list(futures))
         raise
     finally:
         client.close()
-    return [results[i] for i in range(len(items))]
+    return tasks.in_order()
 
 
 __all__ = ["SweepState", "WorkerLost", "machine_cores", "sweep"]

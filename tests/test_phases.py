@@ -106,9 +106,7 @@ def test_a_run_not_converged_enough_simulates_once_more_at_twice_its_finest(stud
     results = run(study)
     assert (study.refine_error, study.max_elements) == (0.02, 320)
     assert [r.object["sims"] for r in results] == [[40, 80, 160], [40, 80, 160, 320]]
-    assert [c for c in rec.calls if c[0] == "simulation" and c[2] == 320] == [
-        ("simulation", slow, 320, "grading of " + slow, True)
-    ]
+    assert [c for c in rec.calls if c[0] == "simulation" and c[2] == 320] == [("simulation", slow, 320, None, True)]
     one_by_one = phases.run_case(study.cases[1], study.cases[1].preloads[0], study, None)  # the same
     assert one_by_one.object["sims"] == [40, 80, 160, 320]
 

@@ -53,6 +53,22 @@ def test_results_come_back_in_input_order_with_progress(jobs):
     assert sweep(square, [], jobs=jobs) == []
 
 
+def more_of_small(index, result):
+    """``then`` for ``square``: a task's square below 10 makes one more task, its square + 100."""
+    return [(result + 100, 2.0)] if result < 10 else []
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_tasks_a_result_makes_possible_join_the_sweep(jobs):
+    states = []
+    out = sweep(square, range(5), jobs=jobs, progress=states.append, then=more_of_small)
+    assert out[:5] == [0, 1, 4, 9, 16]
+    assert sorted(out[5:]) == sorted((k * k + 100) ** 2 for k in range(4))  # in the order they were made
+    assert states[-1].done == states[-1].total == 9 and states[-1].left == 0.0
+    with pytest.raises(ParameterError, match="weight"):
+        sweep(square, [1], jobs=jobs, then=lambda i, r: [(r, 0.0)] if i == 0 else [])
+
+
 def test_a_task_s_exception_stops_the_sweep():
     with pytest.raises(ValueError, match="three"):
         sweep(fails_on_three, range(6), jobs=2)
@@ -94,5 +110,7 @@ def test_a_dask_cluster_gives_the_same_results(monkeypatch):
         states = []
         assert sweep(square, range(9), progress=states.append) == [k * k for k in range(9)]
         assert states[-1].done == 9 and states[-1].failed == 0
+        out = sweep(square, range(5), then=more_of_small)
+        assert out[:5] == [0, 1, 4, 9, 16] and sorted(out[5:]) == sorted((k * k + 100) ** 2 for k in range(4))
         with pytest.raises(ValueError, match="three"):
             sweep(fails_on_three, range(6))

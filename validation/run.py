@@ -67,12 +67,14 @@ def run_study(
 ) -> StudyReport:
     """Run every case and preload of ``study``; write the report folder ``out`` (None: no files).
 
-    The runs are independent tasks (``analytic.sweep``): ``jobs`` worker processes on this machine
-    (None: its cores; 1, the default: one after another in this process, with each run's phases
-    in the progress), or the Dask cluster at ``scheduler`` (or $DASK_SCHEDULER_ADDRESS). Each task
-    builds its own models and returns its result and its files, which are written here; the
-    numbers do not depend on where a run ran. A run that fails (``run_one``) is recorded as failed,
-    one whose worker died twice as lost; any other exception stops the study.
+    The runs' phases (``validation.phases``: the analytic phase and each simulation) are
+    independent tasks (``analytic.sweep``, ``_in_tasks``): ``jobs`` worker processes on this
+    machine (None: its cores; 1, the default: the runs one after another in this process, with each
+    run's phases in the progress), or the Dask cluster at ``scheduler`` (or
+    $DASK_SCHEDULER_ADDRESS). Each task builds its own models and returns its result and its files,
+    which are written here; the numbers do not depend on where a phase ran. A run that fails
+    (``run_one``) is recorded as failed, one whose worker died twice as lost; any other exception
+    stops the study.
 
     Nothing is lost (``ReportFolder``): ``out`` must be new, empty or an earlier report
     (``force``: any folder or file but the current folder and those above it), checked and locked
@@ -233,55 +235,18 @@ def _lost(task: PhaseTask, reason: str) -> PhaseOutput:
 
 
 def _in_tasks(runs, study: Study, folder, jobs, scheduler, progress) -> list[CaseResult]:
-    """The runs' phases as independent tasks (``analytic.sweep``): per run its analytic phase and
-    each of its simulations; a run on graded meshes simulates after its analytic phase (its
-    densities come from the analytic grip), in a second sweep; a run whose finest simulation is not
-    converged enough (``refinement``) simulates once more, finer, in a further sweep (a failure of
+    """The runs' phases as tasks of one sweep (``analytic.sweep``): per run its analytic phase and
+    each of its simulations; a run on graded meshes simulates once its analytic phase is back (its
+    densities come from the analytic grip), and a run whose finest simulation is not converged
+    enough (``refinement``) simulates once more, finer, once its simulations are back (a failure of
     that simulation is reported with the run, compared on the resolutions before it). Each run is
     compared here once its phases are back (the plots written into the report), and a run with a
     failed phase is recorded with the first failure in the order ``run_case`` meets them."""
-    plans = [study.simulation_runs(case, folder is not None) for case, _ in runs]
-    graded = [study.simulation_of(case).mesh == "graded" for case, _ in runs]
-    analytic: dict[int, PhaseOutput] = {}
-    sims: dict[int, list[PhaseOutput]] = {r: [] for r in range(len(runs))}
-    first = [PhaseTask(case, preload, study) for case, preload in runs]
-    owners: list[int] = list(range(len(runs)))
-    for r, ((case, preload), plan) in enumerate(zip(runs, plans)):
-        if not graded[r]:
-            first += [PhaseTask(case, preload, study, sim, files=sim.clip) for sim in plan]
-            owners += [r] * len(plan)
-    for r, out in zip(owners, _sweep_phases(first, study, jobs, scheduler, progress, "tasks")):
-        if r not in analytic:
-            analytic[r] = out
-        else:
-            sims[r].append(out)
-    later, owners = [], []
-    for r, ((case, preload), plan) in enumerate(zip(runs, plans)):
-        an = analytic[r].value
-        if graded[r] and isinstance(an, AnalyticPhase):
-            later += [PhaseTask(case, preload, study, sim, an.grading, files=sim.clip) for sim in plan]
-            owners += [r] * len(plan)
-    for r, out in zip(owners, _sweep_phases(later, study, jobs, scheduler, progress, "graded-mesh simulations")):
-        sims[r].append(out)
-    refinement_failed: dict[int, str] = {}
-    while True:
-        finer, owners = [], []
-        for r, (case, preload) in enumerate(runs):
-            outs = [analytic[r], *sims[r]]
-            if any(isinstance(o.value, PhaseFailure) for o in outs) or len(sims[r]) < len(plans[r]):
-                continue
-            nxt = None if r in refinement_failed else refinement(study, [o.value for o in sims[r]])
-            if nxt is not None:
-                finer.append(PhaseTask(case, preload, study, nxt, analytic[r].value.grading))
-                owners.append(r)
-        if not finer:
-            break
-        done = _sweep_phases(finer, study, jobs, scheduler, progress, "finer simulations")
-        for r, task, out in zip(owners, finer, done):
-            if isinstance(out.value, PhaseFailure):  # the run is compared on what it has
-                refinement_failed[r] = refinement_failure(task.simulation, out.value.error)
-            else:
-                sims[r].append(out)
+    book = _RunBook(runs, study, folder is not None)
+    say = None if progress is None else (lambda s: progress(sweep_text(s, "tasks")))
+    first = book.first_tasks()
+    weights = [book.weight(t) for t in first]
+    sweep(_phase_task, first, jobs, scheduler, progress=say, on_lost=_lost, weights=weights, then=book.then)
     results = []
     for r, (case, preload) in enumerate(runs):
         name = run_folder(case.name, preload)
@@ -289,20 +254,21 @@ def _in_tasks(runs, study: Study, folder, jobs, scheduler, progress) -> list[Cas
         if folder is not None:  # a failed run's folder too, as run_one's
             out_dir = folder.build / name
             out_dir.mkdir(parents=True)
-        mine = [analytic[r], *sims[r]]
+        sims = [book.sims[r][j] for j in sorted(book.sims[r])]
+        mine = [book.analytic[r], *sims]
         failed = next((o.value for o in mine if isinstance(o.value, PhaseFailure)), None)
         if failed is not None:
             results.append(CaseResult(case.name, preload, name, error=failed.error))
             continue
         files: list[str] = []
-        for o in sims[r]:
+        for o in sims:
             for file, data in o.files.items():
                 if out_dir is not None:
                     (out_dir / file).write_bytes(data)
                     files.append(file)
         spent = sum(o.wall_s for o in mine)
-        an, conv = analytic[r].value, [o.value for o in sims[r]]
-        failure = refinement_failed.get(r, "")
+        an, conv = book.analytic[r].value, [o.value for o in sims]
+        failure = book.refinement_failed.get(r, "")
         r_out = _recorded(lambda: compare_phases(case, preload, study, an, conv, files, out_dir, spent, None, failure))
         results.append(
             CaseResult(case.name, preload, name, error=r_out.error)
@@ -312,18 +278,73 @@ def _in_tasks(runs, study: Study, folder, jobs, scheduler, progress) -> list[Cas
     return results
 
 
-def _sweep_phases(tasks, study: Study, jobs, scheduler, progress, what: str) -> list[PhaseOutput]:
-    """``tasks`` through ``sweep``: their outputs in order."""
-    if not tasks:
-        return []
-    weights = [
-        phase_seconds(study.analytic_elements, () if t.simulation is None else (t.simulation,), study.pulls)[
-            0 if t.simulation is None else 1
-        ]
-        for t in tasks
-    ]
-    say = None if progress is None else (lambda s: progress(sweep_text(s, what)))
-    return sweep(_phase_task, tasks, jobs=jobs, scheduler=scheduler, progress=say, on_lost=_lost, weights=weights)
+class _RunBook:
+    """Which task of a study's sweep is which phase of which run, what has come back, and the tasks
+    each result makes possible (``then``, called by ``sweep`` as each task finishes)."""
+
+    def __init__(self, runs, study: Study, files: bool):
+        self.runs, self.study = runs, study
+        self.plans = [study.simulation_runs(case, files) for case, _ in runs]
+        self.graded = [study.simulation_of(case).mesh == "graded" for case, _ in runs]
+        self.tasks: list[PhaseTask] = []
+        self.owners: list[tuple[int, int | None]] = []  # by task: (run, simulation slot; None: analytic)
+        self.analytic: dict[int, PhaseOutput] = {}
+        self.sims: dict[int, dict[int, PhaseOutput]] = {r: {} for r in range(len(runs))}
+        self.expected = [0] * len(runs)  # simulations handed out, per run
+        self.received = [0] * len(runs)  # simulations back (a failed refinement too)
+        self.refinement_failed: dict[int, str] = {}
+
+    def weight(self, task: PhaseTask) -> float:
+        """The task's estimated seconds (``phase_seconds``)."""
+        sims = () if task.simulation is None else (task.simulation,)
+        return phase_seconds(self.study.analytic_elements, sims, self.study.pulls)[0 if task.simulation is None else 1]
+
+    def _simulate(self, r: int, sim: SimulationRun, grading=None) -> PhaseTask:
+        case, preload = self.runs[r]
+        task = PhaseTask(case, preload, self.study, sim, grading, files=sim.clip)
+        self.tasks.append(task)
+        self.owners.append((r, self.expected[r]))
+        self.expected[r] += 1
+        return task
+
+    def first_tasks(self) -> list[PhaseTask]:
+        """Every run's analytic phase, and the simulations of the runs on uniform meshes."""
+        out = []
+        for r, (case, preload) in enumerate(self.runs):
+            out.append(PhaseTask(case, preload, self.study))
+            self.tasks.append(out[-1])
+            self.owners.append((r, None))
+        for r, plan in enumerate(self.plans):
+            if not self.graded[r]:
+                out += [self._simulate(r, sim) for sim in plan]
+        return out
+
+    def then(self, index: int, out: PhaseOutput) -> list[tuple[PhaseTask, float]]:
+        """Record task ``index``'s output; the tasks it makes possible, with their weights: a graded
+        run's simulations after its analytic phase, a refinement once a run's simulations are back
+        (a graded run's: and its analytic phase)."""
+        r, slot = self.owners[index]
+        new = []
+        if slot is None:
+            self.analytic[r] = out
+            if self.graded[r] and isinstance(out.value, AnalyticPhase):
+                new = [self._simulate(r, sim, out.value.grading) for sim in self.plans[r]]
+        else:
+            self.received[r] += 1
+            if slot >= len(self.plans[r]) and isinstance(out.value, PhaseFailure):  # the run keeps what it has
+                self.refinement_failed[r] = refinement_failure(self.tasks[index].simulation, out.value.error)
+            else:
+                self.sims[r][slot] = out
+        # a uniform run's refinement needs its simulations only, a graded one's the densities too
+        back = self.received[r] == self.expected[r] and not new and (r in self.analytic or not self.graded[r])
+        if back and r not in self.refinement_failed:
+            outs = [*([self.analytic[r]] if r in self.analytic else []), *self.sims[r].values()]
+            if not any(isinstance(o.value, PhaseFailure) for o in outs):
+                finer = refinement(self.study, [self.sims[r][j].value for j in sorted(self.sims[r])])
+                if finer is not None:
+                    grading = self.analytic[r].value.grading if self.graded[r] else None
+                    new = [self._simulate(r, finer, grading)]
+        return [(t, self.weight(t)) for t in new]
 
 
 def sweep_text(state: SweepState, what: str) -> str:
