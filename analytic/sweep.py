@@ -239,7 +239,8 @@ def _on_cores(tasks: _Tasks, order, jobs: int, on_lost) -> list:
     # model and its plots do) and warns of it as of a lost one; no task is lost, so it is no news.
     warnings.filterwarnings("ignore", message="A worker stopped while some jobs were given", category=UserWarning)
     with tempfile.TemporaryDirectory(prefix="leafgrip-sweep-") as marks:
-        pending, suspects = list(order), []
+        pending: list[int] = list(order)
+        suspects: list[int] = []
 
         def started(i):
             return Path(marks, f"{i}.started").exists()

@@ -21,6 +21,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from ..analytic.errors import ConvergenceError, ParameterError
+from ..analytic.gripper import bend_lines
 from ..analytic.strength import YieldWarning
 from ..analytic.sweep import SweepState, scheduler_address, sweep
 from ..sim.errors import SimulationError
@@ -206,8 +207,8 @@ class PhaseOutput:
 
 def _phase_task(task: PhaseTask) -> PhaseOutput:
     """A phase in a worker: the analytic phase, or a simulation of the object the analytic phase
-    grips (its ideal object, found again here from the bend lines: a millisecond's work, the same
-    numbers) whose files are made in a temporary folder of the worker's own (a worker on another
+    grips (its ideal object, found again here from the bend lines and the fit: well under a second,
+    the same numbers) whose files are made in a temporary folder of the worker's own (a worker on another
     host cannot write the report) and returned."""
     t0 = time.perf_counter()
     case, preload, study = task.case, task.preload, task.study
@@ -217,8 +218,6 @@ def _phase_task(task: PhaseTask) -> PhaseOutput:
         out_dir = Path(tmp) if task.files else None
 
         def simulate():
-            from ..analytic.gripper import bend_lines
-
             _, shape = ideal_shape(case, *bend_lines(case.config))
             return simulation_phase(case, preload, study, task.simulation, shape, task.grading, out_dir)
 
