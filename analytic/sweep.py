@@ -34,10 +34,6 @@ from .errors import EnvironmentProblem, ParameterError
 
 SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
 """The environment variable that names a Dask scheduler when ``scheduler`` is not given."""
-IDLE_WORKER_SECONDS = 900
-"""How long a local worker process waits idle for the next task before it exits (loky's default,
-300 s, let a worker that had waited out a long task beside it exit mid-study, with loky's warning
-"A worker stopped while some jobs were given to the executor")."""
 
 
 class WorkerLost(RuntimeError):
@@ -108,7 +104,7 @@ def sweep(
         raise ParameterError("jobs", jobs, "an integer >= 1 (None: the machine's cores)")
     if address is None and jobs is None:
         jobs = machine_cores()
-    tasks = _Tasks(fn, items, weights, _Clock(len(items), weights, progress), then, address is not None or jobs != 1)
+    tasks = _Tasks(fn, items, weights, progress, then, address is not None or jobs != 1)
     if not items:
         return []
     if address is None and jobs == 1:
@@ -128,10 +124,10 @@ def sweep(
 class _Tasks:
     """A sweep's tasks (its inputs and those ``then`` adds), their weights and results."""
 
-    def __init__(self, fn, items, weights, clock, then, leave: bool):
-        self.fn, self.items, self.clock, self.then, self.leave = fn, items, clock, then, leave
+    def __init__(self, fn, items, weights, progress, then, leave: bool):
+        self.fn, self.items, self.then, self.leave = fn, items, then, leave
         self.weights = list(weights) if weights is not None else [1.0] * len(items)
-        clock.weights = self.weights
+        self.clock = _Clock(len(items), self.weights, progress)
         self.results: dict[int, Any] = {}
 
     def longest_first(self, indices) -> list[int]:
@@ -159,9 +155,10 @@ class _Tasks:
 
 
 class _Clock:
-    """Counts and times a sweep's tasks for its progress callback."""
+    """Counts and times a sweep's tasks for its progress callback; ``weights``: every task's, the
+    list growing as tasks join."""
 
-    def __init__(self, total: int, weights, progress):
+    def __init__(self, total: int, weights: list[float], progress):
         self.total, self.weights, self.progress = total, weights, progress
         self.start = time.perf_counter()
         self.done_weight = 0.0
@@ -177,13 +174,13 @@ class _Clock:
     def finished(self, index: int, lost: bool = False, running: int | None = None) -> None:
         self.done += 1
         self.failed += int(lost)
-        self.done_weight += 1.0 if self.weights is None else self.weights[index]
+        self.done_weight += self.weights[index]
         if running is not None:
             self.running = running
         if self.progress is None:
             return
         elapsed = time.perf_counter() - self.start
-        total_weight = float(self.total) if self.weights is None else sum(self.weights[: self.total])
+        total_weight = sum(self.weights[: self.total])
         left = max(0.0, elapsed * (total_weight - self.done_weight) / self.done_weight) if self.done_weight else None
         self.progress(
             SweepState(self.done, self.running if self.done < self.total else 0, self.failed, self.total, elapsed, left)
@@ -247,7 +244,7 @@ def _on_cores(tasks: _Tasks, order, jobs: int, on_lost) -> list:
 
         while pending or suspects:
             if pending:
-                pool = get_reusable_executor(max_workers=jobs, timeout=IDLE_WORKER_SECONDS)
+                pool = get_reusable_executor(max_workers=jobs)
                 lost, unfinished = _pool_pass(pool, tasks, pending, marks)
                 running = [i for i in unfinished if started(i)]
                 suspects += running
@@ -257,7 +254,7 @@ def _on_cores(tasks: _Tasks, order, jobs: int, on_lost) -> list:
             while suspects:  # each alone, so that the one that kills its worker again is known
                 i = suspects.pop(0)
                 alone = [i]
-                pool = get_reusable_executor(max_workers=1, timeout=IDLE_WORKER_SECONDS)
+                pool = get_reusable_executor(max_workers=1)
                 lost, unfinished = _pool_pass(pool, tasks, alone, marks)
                 if lost and i in unfinished:
                     reason = "the worker process died running it, on its first run and on its retry"

@@ -190,9 +190,9 @@ def test_run_estimates_count_the_elements_simulated_and_solved():
     assert study.estimated_seconds() == pytest.approx(sum(study.run_estimate(c) * len(c.preloads) for c in study.cases))
     finer = [run_seconds(40, (80, 160, n), (40, 80, 160)) for n in (160, 320)]
     assert ANALYTIC_SECONDS[0] < run_seconds(40, (), (40,)) < finer[0] < finer[1]  # more elements, longer
-    # the fits against what they were fitted to (docs/performance.md): the whole default study one
-    # run after another in 1263 s, its quick look in 71 s
-    assert study.estimated_seconds() == pytest.approx(1263.0, rel=0.15)
+    # the fits against the measured (docs/performance.md): the whole default study one run after
+    # another in 1108 s (scripts/benchmark_jobs.py --full), its quick look in 71 s
+    assert study.estimated_seconds() == pytest.approx(1108.0, rel=0.15)
     assert study.quick().estimated_seconds() == pytest.approx(71.0, rel=0.15)
 
 

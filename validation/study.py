@@ -48,7 +48,6 @@ QUICK_ANALYTIC_SECONDS = (3.3, 0.03)
 """A run's analytic phase without pulls (s): the exact grip and the discrete cross-check, fitted
 with GRIP_SIMULATION_SECONDS to the quick look of the default study, 8 runs in 71 s one after
 another (`leafgrip validate --quick --jobs 1`, the start included, alone; 38 s with --jobs 2)."""
-DEFAULT_RESOLUTION = (40 + 80 + 160, 40 + 80 + 160)
 QUICK_ELEMENTS = 40
 """Elements per finger of ``Study.quick`` (simulation and the discrete cross-check)."""
 
@@ -187,11 +186,7 @@ class Study:
         """A run's simulations in the order of its convergence study: the reported resolution
         (``elements``, with the study's pulls, and the clip where ``case`` has one and ``files``
         are made), then ``convergence_elements``, the finest with both pulls."""
-        last = len(self.convergence_elements) - 1
-        return (
-            SimulationRun(self.elements, self.pulls, files and self.clips_of(case)),
-            *(SimulationRun(n, i == last, False) for i, n in enumerate(self.convergence_elements)),
-        )
+        return simulation_plan(self.elements, self.convergence_elements, self.pulls, files and self.clips_of(case))
 
     def phase_estimates(self, case: Case) -> tuple[float, ...]:
         """Rough wall times (s) of a run's phases: its analytic phase, then each of its
@@ -202,6 +197,16 @@ class Study:
         """A rough wall time (s) of one run of ``case``, its phases one after another (the default
         study's runs took from 0.4 to 1.6 times the mean, with no simple rule by case)."""
         return sum(self.phase_estimates(case))
+
+
+def simulation_plan(elements: int, convergence_elements, pulls: bool, clip: bool) -> tuple[SimulationRun, ...]:
+    """A run's simulations (``Study.simulation_runs``): ``elements`` with ``pulls`` and ``clip``,
+    then each of ``convergence_elements`` without pulls, the finest with both."""
+    last = len(convergence_elements) - 1
+    return (
+        SimulationRun(elements, pulls, clip),
+        *(SimulationRun(n, i == last, False) for i, n in enumerate(convergence_elements)),
+    )
 
 
 def phase_seconds(analytic_elements, simulations, pulls: bool = True) -> tuple[float, ...]:
@@ -220,8 +225,7 @@ def phase_seconds(analytic_elements, simulations, pulls: bool = True) -> tuple[f
 
 def run_seconds(elements: int, convergence_elements, analytic_elements, pulls: bool = True) -> float:
     """Rough wall time (s) of one run, its phases (``phase_seconds``) one after another."""
-    study = Study(cases=(), elements=elements, convergence_elements=tuple(convergence_elements), pulls=pulls)
-    return sum(phase_seconds(analytic_elements, study.simulation_runs(None), pulls))
+    return sum(phase_seconds(analytic_elements, simulation_plan(elements, convergence_elements, pulls, False), pulls))
 
 
 def makespan(durations, workers: int) -> float:
