@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .compiled import ellipse_distance
 from .errors import ParameterError
 from .frozen import ReadOnlyArrays, freeze_arrays
 from .gripper import check_fingers_apart, close_zone, contact_surface
@@ -293,6 +294,8 @@ class Ellipse:
     def signed_distance(self, points) -> np.ndarray:
         """True orthogonal distance to the boundary, positive outside, negative inside."""
         uv = self.local(points)
+        if self.kind == "circle":
+            return np.hypot(uv[:, 0], uv[:, 1]) - float(self.semi_axes[0])
         return ellipse_signed_distance(uv[:, 0], uv[:, 1], *self.semi_axes)
 
     @property
@@ -333,6 +336,10 @@ def ellipse_signed_distance(u, v, a, b, iterations: int = 56) -> np.ndarray:
     (a^2 u / (t + a^2), b^2 v / (t + b^2)) with t the root of a monotone function, found by bisection
     on a bracket that always contains it.
     """
+    if np.ndim(a) == 0 and np.ndim(b) == 0:
+        uu, vv = np.broadcast_arrays(np.asarray(u, dtype=float), np.asarray(v, dtype=float))
+        d = ellipse_distance(np.ravel(uu).copy(), np.ravel(vv).copy(), float(a), float(b), iterations)
+        return d.reshape(uu.shape)
     u, v = np.abs(np.asarray(u, dtype=float)), np.abs(np.asarray(v, dtype=float))
     a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
     swap = a < b
@@ -345,16 +352,17 @@ def ellipse_signed_distance(u, v, a, b, iterations: int = 56) -> np.ndarray:
     s0 = z1 - 1.0
     s1 = np.where(g < 0.0, 0.0, np.hypot(n0, z1) - 1.0)
     lo, hi = np.minimum(s0, s1), np.maximum(s0, s1)
-    for _ in range(iterations):
-        mid = 0.5 * (lo + hi)
-        ratio0 = n0 / (mid + r0)
-        ratio1 = z1 / (mid + 1.0)
-        f = ratio0 * ratio0 + ratio1 * ratio1 - 1.0
-        lo = np.where(f > 0.0, mid, lo)
-        hi = np.where(f > 0.0, hi, mid)
-    sbar = 0.5 * (lo + hi)
-    x0 = r0 * u / (sbar + r0)
-    x1 = v / (sbar + 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):  # 0/0 only on the major axis inside: replaced below
+        for _ in range(iterations):
+            mid = 0.5 * (lo + hi)
+            ratio0 = n0 / (mid + r0)
+            ratio1 = z1 / (mid + 1.0)
+            f = ratio0 * ratio0 + ratio1 * ratio1 - 1.0
+            lo = np.where(f > 0.0, mid, lo)
+            hi = np.where(f > 0.0, hi, mid)
+        sbar = 0.5 * (lo + hi)
+        x0 = r0 * u / (sbar + r0)
+        x1 = v / (sbar + 1.0)
     # On the major axis inside the ellipse (v = 0), the closest point may be off the axis.
     focal = a * a - b * b
     on_axis = (v == 0.0) & (u * a < focal)

@@ -48,6 +48,7 @@ from functools import lru_cache
 import numpy as np
 
 from .chebyshev import antiderivative_matrix, lobatto
+from .compiled import integrate_free, integrate_parts
 from .contact import ContactMeasure, Ellipse, HasContact, Polygon, Surface, measure_contact, signed_area
 from .errors import ConvergenceError, ParameterError
 from .frozen import ReadOnlyArrays, freeze_arrays
@@ -173,43 +174,33 @@ def _integrate(X, Q, EI, length, record=0, start=None, natural=None):
         return nan, (np.full((record + 1, 5, B), np.nan) if record else None)
     m = max(1, math.ceil(float(np.max(turn)) / SPECTRAL_REACH))
     part = length / m
-    eye = np.eye(n)
-    qx, qy = Q[0][:, None], Q[1][:, None]
-    lin, quad = (part / EI)[:, None], (part * part / EI)[:, None]
-    state, nodes, ok = X.copy(), [], np.ones(B, dtype=bool)
-    for j in range(m):
-        th0, M0 = state[2][:, None], state[3][:, None]
-        a = lin * M0 * tau
-        e = 1.0  # the in-plane projection's stretch 1 + eps0 at the nodes
-        if natural is not None:  # its integral exactly (a series' antiderivative), not by the nodes
-            s0 = start + part * j
-            at = s0[:, None] + part[:, None] * tau[None, :]
-            a = a + (natural.integral(at) - natural.integral(s0)[:, None]) / EI
-            if natural.strained:
-                e = natural.stretch(at)
-        sn0, cs0 = np.sin(th0), np.cos(th0)  # the Taylor series to tau^3 as the first iterate
-        th = (
-            th0 + a + quad * ((qx * sn0 - qy * cs0) * (0.5 * tau * tau) + (qx * cs0 + qy * sn0) * a * (tau * tau / 6.0))
-        )
-        converged = np.zeros(B, dtype=bool)
-        for _ in range(SPECTRAL_NEWTON_MAX):
-            sn, cs = np.sin(th), np.cos(th)
-            G = th - th0 - a - quad * ((e * (qx * sn - qy * cs)) @ P.T)
-            J = eye - quad[:, :, None] * P[None] * (e * (qx * cs + qy * sn))[:, None, :]
-            step = np.linalg.solve(J, G[..., None])[..., 0]
-            th = th - step
-            converged = np.max(np.abs(step), axis=1) <= SPECTRAL_TOL * (1.0 + np.max(np.abs(th), axis=1))
-            if np.all(converged):
-                break
-        ok &= converged
-        sn, cs = np.sin(th), np.cos(th)
-        M = M0 + part[:, None] * ((e * (qx * sn - qy * cs)) @ S.T)
-        x = state[0][:, None] + part[:, None] * ((e * cs) @ S.T)
-        y = state[1][:, None] + part[:, None] * ((e * sn) @ S.T)
-        E = state[4][:, None] + (0.5 * part / EI)[:, None] * ((M * M) @ S.T)
-        values = np.stack([x, y, th, M, E])  # (5, B, n)
-        nodes.append(values)
-        state = values[..., -1].copy()
+    at = None
+    if natural is None:
+        known, stretch = np.zeros((m, B, n)), np.ones((m, B, n))
+    else:  # its integral exactly (a series' antiderivative), not by the nodes
+        s0 = start[None, :] + part[None, :] * np.arange(m)[:, None]  # (m, B)
+        at = s0[..., None] + part[None, :, None] * tau  # (m, B, n)
+        known = (natural.integral(at) - natural.integral(s0)[..., None]) / EI
+        stretch = natural.stretch(at) if natural.strained else np.ones((m, B, n))
+    state = np.array(X, dtype=float)
+    nodes = np.empty((m, 5, B, n))
+    ok = integrate_parts(
+        state,
+        np.ascontiguousarray(Q[0], dtype=float),
+        np.ascontiguousarray(Q[1], dtype=float),
+        float(EI),
+        np.ascontiguousarray(part),
+        m,
+        tau,
+        S,
+        P,
+        False,
+        np.ascontiguousarray(known),
+        np.ascontiguousarray(stretch),
+        SPECTRAL_TOL,
+        SPECTRAL_NEWTON_MAX,
+        nodes,
+    )
     state[:, ~ok] = np.nan
     if not record:
         return state, None
@@ -217,7 +208,7 @@ def _integrate(X, Q, EI, length, record=0, start=None, natural=None):
     which = np.minimum(r.astype(int), m - 1)
     xi = 2.0 * (r - which) - 1.0
     T = np.polynomial.chebyshev.chebvander(xi, n - 1)  # (R, n)
-    coeffs = np.stack(nodes) @ V_inv.T  # (m, 5, B, n)
+    coeffs = nodes @ V_inv.T  # (m, 5, B, n)
     states = np.einsum("rn,r...n->r...", T, coeffs[which])
     states[:, :, ~ok] = np.nan
     return state, states
@@ -418,12 +409,26 @@ class _Outline:
         integral of k^2 over it (B,)."""
         if self.kind == "polygon":
             return s1 - s0, np.zeros_like(s0)
+        if self.circle:  # speed a + h, curvature 1 / (a + h)
+            turn = s1 - s0
+            return (self.a + h) * turn, turn / (self.a + h)
         mid, half = 0.5 * (s0 + s1), 0.5 * (s1 - s0)
         sig = mid[None, :] + half[None, :] * _GL_X[:, None]
         zero = np.zeros((3, sig.size))
         _, _, k, _, speed, _ = self.curve(feature, sig.ravel(), zero, h)
         k, speed = k.reshape(sig.shape), speed.reshape(sig.shape)
         return half * (_GL_W @ speed), half * (_GL_W @ (k * k * speed))
+
+    def length_along(self, feature, sig, h):
+        """Length of the offset curve from sig[0] to each of the increasing or decreasing sig (M,)
+        (signed, + counter-clockwise): 4-node Gauss-Legendre between neighbours, summed."""
+        if self.kind == "polygon" or self.circle:
+            return self.length(feature, np.full_like(sig, sig[0]), sig, h)[0]
+        x, w = np.polynomial.legendre.leggauss(4)
+        mid, half = 0.5 * (sig[1:] + sig[:-1]), 0.5 * np.diff(sig)
+        at = (mid[:, None] + half[:, None] * x[None, :]).ravel()
+        speed = self.curve(feature, at, np.zeros((3, at.size)), h)[4].reshape(-1, 4)
+        return np.concatenate([[0.0], np.cumsum(half * (speed @ w))])
 
     def nearest(self, points, pose):
         """For surface points (2, M): the nearest feature and its parameter (for contact seeds)."""
@@ -487,6 +492,7 @@ class _FingerModel:
         self.bend = bend
         self.length = f.length / L
         self.pieces = [(a * self.length, b * self.length, z * f.EI / EI) for a, b, z in f.pieces()]
+        self.piece_arrays = tuple(np.array(c, dtype=float) for c in zip(*self.pieces))
         self.h = 0.5 * f.thickness / L
         self.base = np.array([bend.base.x / L, bend.base.y / L])
         self.base_angle = bend.base.angle
@@ -533,6 +539,25 @@ class _FingerModel:
 
     def free(self, X, Q, s0, s1, record=False):
         """Integrate the free piece [s0, s1] (B,) through the stiffness pieces."""
+        if not record and self.natural is None:
+            tau, S, P, _ = _spectral_tools(SPECTRAL_NODES)
+            state = np.array(X, dtype=float)
+            integrate_free(
+                state,
+                np.ascontiguousarray(Q[0], dtype=float),
+                np.ascontiguousarray(Q[1], dtype=float),
+                np.ascontiguousarray(np.broadcast_to(s0, state.shape[1]), dtype=float),
+                np.ascontiguousarray(np.broadcast_to(s1, state.shape[1]), dtype=float),
+                *self.piece_arrays,
+                SPECTRAL_REACH,
+                SPECTRAL_PARTS_MAX,
+                tau,
+                S,
+                P,
+                SPECTRAL_TOL,
+                SPECTRAL_NEWTON_MAX,
+            )
+            return state, []
         recs = []
         for a, b, z in self.pieces:
             lo, hi = np.clip(a, s0, s1), np.clip(b, s0, s1)
@@ -715,7 +740,7 @@ class _System:
         sig = np.linspace(v[1], v[2], m)
         poses = np.repeat(pose[:, None], m, axis=1)
         c, tau, kc, dkc, speed, n = self.outline.curve(it.feature, sig, poses, h)
-        ccw, _ = self.outline.length(it.feature, np.full(m, v[1]), sig, h)
+        ccw = self.outline.length_along(it.feature, sig, h)
         s = s_a - side * ccw
         if fm.natural is not None and fm.natural.strained and ccw[-1] != 0.0:  # material length: ell
             s = s_a + (s - s_a) * ell / (-side * ccw[-1])
@@ -839,12 +864,14 @@ class _System:
             except np.linalg.LinAlgError:
                 du = np.linalg.lstsq(J, -R, rcond=None)[0]
             alpha = 1.0
-            while True:
+            while True:  # the line search by residuals alone; the Jacobian only where a step is taken
                 trial = u + alpha * du
-                Rt, Jt = self._finite_jacobian(items, trial)
-                nt = float(np.linalg.norm(Rt))
-                if np.isfinite(nt) and np.all(np.isfinite(Jt)) and nt < NEWTON_GROWTH * norm:
-                    break
+                with np.errstate(over="ignore", invalid="ignore"):
+                    nt = float(np.linalg.norm(self.residual(items, trial[:, None])[:, 0]))
+                if np.isfinite(nt) and nt < NEWTON_GROWTH * norm:
+                    Rt, Jt = self._finite_jacobian(items, trial)
+                    if np.all(np.isfinite(Jt)):
+                        break
                 alpha *= 0.5
                 if alpha < 1.0 / 64:
                     raise ConvergenceError(f"Newton's steps stopped lowering the residual {norm:.3g}", norm)
@@ -995,6 +1022,11 @@ class _Solved:
 
 def _feature_text(feature) -> str:
     return "ellipse" if feature[0] == "ellipse" else f"{feature[0]} {feature[1]}"
+
+
+def _signature(items) -> tuple:
+    """A contact set's kinds and features, finger by finger."""
+    return tuple(tuple((it.kind, it.feature) for it in its) for its in items)
 
 
 def _seed(outline: _Outline, s: float, point: np.ndarray, theta: float, pose: np.ndarray) -> _Item:
@@ -1175,13 +1207,14 @@ class _Grip:
         bases: list | None = None
         offsets = np.zeros(len(self.free_pose))
         done, depth = 0.0, 0
+        solved_at: list = []  # (lam, contact set, unknowns) of the last two strokes solved
         while lams:
             lam = lams[0]
             self.at(start + lam * (self.preload - start))
             if bases is None:
                 bases = [list(fm.base_guess) for fm in self.system.fingers]
             try:
-                solved, items_new, bases_new, offsets_new = self._active_set(items, bases, offsets)
+                solved, items_new, bases_new, offsets_new = self._predicted(solved_at, lam, items, bases, offsets)
             except ConvergenceError:
                 if depth >= CONTINUATION_HALVINGS:
                     raise
@@ -1189,6 +1222,7 @@ class _Grip:
                 lams.insert(0, 0.5 * (done + lam))
                 continue
             items, bases, offsets, done = items_new, bases_new, offsets_new, lam
+            solved_at = [*solved_at[-1:], (lam, _signature(items), solved.u)]
             lams.pop(0)
         if self.free_pose:  # release the object from its spring: at once, or else in steps
             self.spring = self.system.spring = 0.0
@@ -1217,6 +1251,21 @@ class _Grip:
             solved, items, self.pose_stiffness = first
         self.items = items
         return solved
+
+    def _predicted(self, solved_at: list, lam: float, items, bases, offsets):
+        """``_active_set`` at continuation parameter lam, from the secant through the last two
+        strokes solved where both had this contact set (its error is second order in the step, so
+        Newton starts close instead of wandering off the last stroke's solution); from the last
+        stroke's solution where there is no secant or Newton fails from it."""
+        if len(solved_at) == 2 and solved_at[0][1] == solved_at[1][1] == _signature(items):
+            (lam0, _, u0), (lam1, _, u1) = solved_at
+            guess = [[_Item(it.kind, it.feature, list(it.values), it.merged) for it in its] for its in items]
+            guess_bases, guess_offsets = self.unpack(guess, u1 + (lam - lam1) / (lam1 - lam0) * (u1 - u0))
+            try:
+                return self._active_set(guess, guess_bases, np.asarray(guess_offsets))
+            except ConvergenceError:
+                pass
+        return self._active_set(items, bases, offsets)
 
     def bend_naturally(self, solved: _Solved, fields) -> _Solved:
         """After ``solve``: the same grip with the fingers' natural moments ``fields`` (two
@@ -1337,7 +1386,7 @@ class _Grip:
         onset = None  # the last solved set and its seed's index, while its mending seeded an arc at a point
         for attempt in range(ACTIVE_SET_MAX):
             self.tried += 1
-            signature = tuple(tuple((it.kind, it.feature) for it in its) for its in items)
+            signature = _signature(items)
             if signature in seen:
                 raise ConvergenceError(f"the contact sets cycle at {self._describe(items)} ({last})", float("nan"))
             seen.add(signature)

@@ -258,6 +258,69 @@ def test_a_wild_free_piece_comes_back_nan_not_wrong():
     assert np.all(np.isnan(end))
 
 
+def test_the_compiled_free_piece_is_the_piecewise_integration():
+    """``integrate_free`` (a finger's free piece through its stiffness pieces in one compiled call,
+    the path of every Newton residual and Jacobian) ends where ``_integrate`` piece by piece does
+    (the recorded path), through a reinforced middle and with pieces starting and ending inside it;
+    a wild iterate comes back NaN there too."""
+    from leafgrip.analytic.compiled import integrate_free
+
+    X, Q, _ = _pieces()
+    B = X.shape[1]
+    rng = np.random.default_rng(3)
+    s0, s1 = rng.uniform(0.0, 0.5, B), rng.uniform(0.5, 1.0, B)
+    edges = np.array([0.0, 0.3, 0.6, 1.0])
+    stiff = np.array([1.0, 20.0, 1.5])
+    tau, S, P, _ = exact._spectral_tools(exact.SPECTRAL_NODES)
+
+    def compiled(X, Q):
+        state = X.copy()
+        integrate_free(
+            state,
+            Q[0].copy(),
+            Q[1].copy(),
+            s0,
+            s1,
+            edges[:-1],
+            edges[1:],
+            stiff,
+            exact.SPECTRAL_REACH,
+            exact.SPECTRAL_PARTS_MAX,
+            tau,
+            S,
+            P,
+            exact.SPECTRAL_TOL,
+            exact.SPECTRAL_NEWTON_MAX,
+        )
+        return state
+
+    want = X.copy()
+    for a, b, z in zip(edges[:-1], edges[1:], stiff):
+        lo, hi = np.clip(a, s0, s1), np.clip(b, s0, s1)
+        if np.max(hi - lo) > 0.0:
+            want = exact._integrate(want, Q, z, hi - lo)[0]
+    np.testing.assert_allclose(compiled(X, Q), want, rtol=0.0, atol=tol.EXACT_PIECE_ABS)
+    Q[:, 1] = 1e9
+    assert np.all(np.isnan(compiled(X, Q)))
+
+
+def test_the_compiled_ellipse_distance_is_the_vectorised_one():
+    """Scalar semi-axes take the compiled loop, arrays of them numpy's: the same distances
+    (points on and off the axes, inside and out, both orientations); a circle's is |p| - r."""
+    from leafgrip.analytic.contact import ellipse_signed_distance
+
+    rng = np.random.default_rng(1)
+    u, v = 2.0 * rng.normal(size=4000), 2.0 * rng.normal(size=4000)
+    v[:40], u[40:60] = 0.0, 0.0
+    u[:20] = rng.uniform(-0.5, 0.5, 20)
+    for a, b in ((1.5, 0.7), (0.6, 1.3)):
+        got = ellipse_signed_distance(u, v, a, b)
+        want = ellipse_signed_distance(u, v, np.full_like(u, a), np.full_like(u, b))
+        assert np.all(np.isfinite(got))
+        np.testing.assert_allclose(got, want, rtol=0.0, atol=tol.DISTANCE)
+    np.testing.assert_allclose(ellipse_signed_distance(u, v, 1.2, 1.2), np.hypot(u, v) - 1.2, atol=tol.DISTANCE)
+
+
 @pytest.fixture(scope="module")
 def default_circle():
     """The default gripper (SI) and its ideal circle, gripped at the return stroke 0.005 L."""
