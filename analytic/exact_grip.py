@@ -48,7 +48,7 @@ from functools import lru_cache
 import numpy as np
 
 from .chebyshev import antiderivative_matrix, lobatto
-from .compiled import integrate_free, integrate_parts
+from .compiled import ARC, CORNER, POINT, finger_chain, integrate_free, integrate_parts, sample_parts
 from .contact import ContactMeasure, Ellipse, HasContact, Polygon, Surface, measure_contact, signed_area
 from .errors import ConvergenceError, ParameterError
 from .frozen import ReadOnlyArrays, freeze_arrays
@@ -75,10 +75,16 @@ NEWTON_FLOOR = 1e-9
 """Below this largest residual (times the largest unknown where that exceeds 1: round-off grows
 with the forces), a Newton step that no longer halves the residual has reached the integration's
 round-off floor and ends the iteration (the answer then carries that residual)."""
+NEWTON_FLOOR_MAX = 1e-6
+"""The round-off floor's bound whatever the unknowns (a wild iterate's huge ones must not make a
+large residual look like round-off)."""
 NEWTON_MAX = 30
 """Newton iterations per contact set."""
 NEWTON_GROWTH = 4.0
 """A full Newton step is taken while it leaves the residual's 2-norm below this factor times the last."""
+MONOTONE_GROWTH = 100.0
+"""A step that raises the residual's 2-norm by more than NEWTON_GROWTH (but less than this) is
+still taken where it passes the natural monotonicity test (``_System._monotone``)."""
 FD_STEP = 1e-7
 """Relative finite-difference step of the Jacobian."""
 ACTIVE_SET_MAX = 24
@@ -139,6 +145,7 @@ QUADRATURE_NODES = 48
 """Gauss-Legendre nodes of an ellipse arc's length and energy."""
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(QUADRATURE_NODES)
+_KIND_CODES = {"point": POINT, "arc": ARC, "corner": CORNER}
 
 
 def _cross(a, b):
@@ -204,12 +211,7 @@ def _integrate(X, Q, EI, length, record=0, start=None, natural=None):
     state[:, ~ok] = np.nan
     if not record:
         return state, None
-    r = np.linspace(0.0, 1.0, record + 1) * m
-    which = np.minimum(r.astype(int), m - 1)
-    xi = 2.0 * (r - which) - 1.0
-    T = np.polynomial.chebyshev.chebvander(xi, n - 1)  # (R, n)
-    coeffs = nodes @ V_inv.T  # (m, 5, B, n)
-    states = np.einsum("rn,r...n->r...", T, coeffs[which])
+    states = sample_parts(nodes, V_inv, record)
     states[:, :, ~ok] = np.nan
     return state, states
 
@@ -349,6 +351,7 @@ class _Outline:
             self.a, self.b = (float(v) / scale for v in shape.semi_axes)
             self.phi0 = float(shape.angle)
             self.circle = shape.kind == "circle"
+            self.local_vertices, self.side_lengths = np.zeros((1, 2)), np.ones(1)  # (none: for the compiled chain)
         else:
             self.kind = "polygon"
             v = np.asarray(shape.vertices, dtype=float) / scale
@@ -357,6 +360,7 @@ class _Outline:
             self.c0 = shape.centroid / scale
             self.local_vertices = v - self.c0
             self.circle = False
+            self.a = self.b = self.phi0 = 0.0
             e = np.roll(v, -1, axis=0) - v
             self.side_lengths = np.hypot(*e.T)
 
@@ -596,9 +600,62 @@ class _System:
         sizes = [3 + sum(it.size for it in its) for its in items]
         return sizes, sum(sizes) + len(self.free_pose)
 
-    def chain(self, k, items, u, pose, record=False):
+    def chain(self, k, items, u, pose, record=False, near_first=False):
         """Finger k's residuals (n_k, B), the force (2, B) and moment (B,) of the finger on the
-        object, and (record) the solved finger's samples and contact data (column 0)."""
+        object, and (record) the solved finger's samples and contact data (column 0): compiled
+        (``compiled.finger_chain``) where nothing is recorded, nothing slides and the finger has no
+        natural moment (near_first: the columns are finite-difference neighbours of column 0, whose
+        solution starts theirs); ``chain_numpy`` otherwise."""
+        fm = self.fingers[k]
+        if record or (self.mu and self.slip) or fm.natural is not None:
+            return self.chain_numpy(k, items, u, pose, record)
+        B = u.shape[1]
+        rows = 3 + sum(it.size for it in items)
+        res, force, moment = np.empty((rows, B)), np.empty((2, B)), np.empty(B)
+        kinds = np.array([_KIND_CODES[it.kind] for it in items], dtype=np.int64)
+        features = np.array([it.feature[1] if len(it.feature) > 1 else 0 for it in items], dtype=np.int64)
+        tau, S, P, _ = _spectral_tools(SPECTRAL_NODES)
+        o = self.outline
+        finger_chain(
+            np.ascontiguousarray(u, dtype=float),
+            np.ascontiguousarray(pose, dtype=float),
+            kinds,
+            features,
+            fm.base,
+            fm.base_angle is not None,
+            0.0 if fm.base_angle is None else float(fm.base_angle),
+            fm.drive,
+            float(fm.side),
+            float(fm.h),
+            float(fm.length),
+            *fm.piece_arrays,
+            o.kind == "polygon",
+            bool(o.circle),
+            o.c0,
+            o.a,
+            o.b,
+            o.phi0,
+            o.local_vertices,
+            o.side_lengths,
+            _GL_X,
+            _GL_W,
+            SPECTRAL_REACH,
+            SPECTRAL_PARTS_MAX,
+            tau,
+            S,
+            P,
+            SPECTRAL_TOL,
+            SPECTRAL_NEWTON_MAX,
+            res,
+            force,
+            moment,
+            near_first,
+        )
+        return res, force, moment, None
+
+    def chain_numpy(self, k, items, u, pose, record=False):
+        """``chain`` in numpy: the reference of the compiled chain and the path of recording,
+        sliding friction and natural moments."""
         fm = self.fingers[k]
         B = u.shape[1]
         side, h = fm.side, fm.h
@@ -826,7 +883,7 @@ class _System:
             pose = np.repeat(base_pose[:, None], len(cols) + 1, axis=1)
             for j, d in enumerate(self.free_pose):
                 pose[d] = base_pose[d] + (U[pose_at + j] - u[pose_at + j])
-            r, f, m, _ = self.chain(k, items[k], U[own], pose)
+            r, f, m, _ = self.chain(k, items[k], U[own], pose, near_first=True)
             R[own] = r[:, 0]
             J[np.ix_(own, cols)] = (r[:, 1:] - r[:, :1]) / steps
             bal = np.stack([f[0], f[1], m])
@@ -848,10 +905,24 @@ class _System:
             R, J = self.jacobian(items, u)
         return R, J
 
-    def newton(self, items, u):
+    @staticmethod
+    def _monotone(J, r_trial, du, alpha) -> bool:
+        """Deuflhard's natural monotonicity test: the simplified Newton correction at the trial
+        point, J^-1 R(trial) with the last Jacobian, shorter than (1 - alpha / 4) times the step.
+        It accepts the full steps of a stiff shooting problem (a loaded free piece turns a small
+        change of its base force into a large miss at its end) whose residual norm first grows."""
+        try:
+            simplified = np.linalg.solve(J, r_trial)
+        except np.linalg.LinAlgError:
+            return False
+        return bool(np.linalg.norm(simplified) <= (1.0 - 0.25 * alpha) * np.linalg.norm(du))
+
+    def newton(self, items, u, monotone=False):
         """Newton's method from u: full steps while the residual stays within NEWTON_GROWTH of the
         last (the first steps after a change of stroke or contact set may raise it), halved steps
-        otherwise."""
+        otherwise. monotone: u solves the same contact set at a nearby stroke, and a step that
+        raises the residual up to MONOTONE_GROWTH is taken where it passes the natural
+        monotonicity test (after a change of contact set it led the default ellipse astray)."""
         R, J = self._finite_jacobian(items, u)
         norm = float(np.linalg.norm(R))
         if not (np.isfinite(norm) and np.all(np.isfinite(J))):
@@ -867,16 +938,21 @@ class _System:
             while True:  # the line search by residuals alone; the Jacobian only where a step is taken
                 trial = u + alpha * du
                 with np.errstate(over="ignore", invalid="ignore"):
-                    nt = float(np.linalg.norm(self.residual(items, trial[:, None])[:, 0]))
-                if np.isfinite(nt) and nt < NEWTON_GROWTH * norm:
+                    r_trial = self.residual(items, trial[:, None])[:, 0]
+                nt = float(np.linalg.norm(r_trial))
+                if np.isfinite(nt) and (
+                    nt < NEWTON_GROWTH * norm
+                    or (monotone and nt < MONOTONE_GROWTH * norm and self._monotone(J, r_trial, du, alpha))
+                ):
                     Rt, Jt = self._finite_jacobian(items, trial)
                     if np.all(np.isfinite(Jt)):
                         break
                 alpha *= 0.5
                 if alpha < 1.0 / 64:
                     raise ConvergenceError(f"Newton's steps stopped lowering the residual {norm:.3g}", norm)
-            stalled = nt > 0.5 * norm and float(np.max(np.abs(Rt))) < NEWTON_FLOOR * max(
-                1.0, float(np.max(np.abs(trial)))
+            floor = min(NEWTON_FLOOR * max(1.0, float(np.max(np.abs(trial)))), NEWTON_FLOOR_MAX)
+            stalled = (  # a step of round-off size that no longer halves a residual of round-off size
+                nt > 0.5 * norm and float(np.max(np.abs(Rt))) < floor and float(np.max(np.abs(alpha * du))) < floor
             )
             u, R, J, norm = trial, Rt, Jt, nt
             if stalled:  # the integration's round-off floor, above NEWTON_TOL
@@ -1072,13 +1148,23 @@ class _Grip:
         self.tried = 0
         self.spring = 0.0
         self.pose_stiffness = np.zeros(0)
+        self._bend_lines: dict = {}
+        """The free bend lines solved so far, by stroke."""
+        self._last_lines = None
+        self._samples: dict = {}
+        """``_free_samples`` of those bend lines."""
         self.at(preload)
 
     def at(self, preload: float) -> None:
         """Set the system up at the stroke d + preload (the fingers' supports and free bend lines)."""
         L, EI = self.L, self.EI
         self.stroke_now = self.config.stroke + preload
-        upper, lower = bend_lines(self.config.with_stroke(self.stroke_now))
+        lines = self._bend_lines.get(self.stroke_now)
+        if lines is None:  # warm-started from the last stroke's (the same bend lines to their tolerance)
+            lines = bend_lines(self.config.with_stroke(self.stroke_now), guess=self._last_lines)
+            self._bend_lines[self.stroke_now] = lines
+        self._last_lines = lines
+        upper, lower = lines
         center = self.outline.c0
         fingers = []
         for bend in (upper, lower):
@@ -1155,9 +1241,14 @@ class _Grip:
         return solved, [items, bases, offsets]
 
     def _free_samples(self, bend: BendLine):
+        """Arc lengths and (x, y, theta) (in L) of the free bend line at GAP_SAMPLES_PER_L."""
+        if id(bend) in self._samples:
+            return self._samples[id(bend)][1]
         s = np.linspace(0.0, bend.finger.length, int(GAP_SAMPLES_PER_L * bend.finger.length / self.L) + 1)
         st = bend.at(s)
-        return s / self.L, np.stack([st.x / self.L, st.y / self.L, st.theta])
+        out = s / self.L, np.stack([st.x / self.L, st.y / self.L, st.theta])
+        self._samples[id(bend)] = (bend, out)  # (the bend line kept: its id stays its own)
+        return out
 
     def _surface(self, fm, X):
         nl = np.stack([-np.sin(X[2]), np.cos(X[2])])
@@ -1380,7 +1471,9 @@ class _Grip:
 
     def _active_set(self, items, bases, offsets):
         items = [[_Item(it.kind, it.feature, list(it.values), it.merged) for it in its] for its in items]
-        items = [sorted(its + self._new_seeds(k, its), key=lambda it: it.values[0]) for k, its in enumerate(items)]
+        seeds = [self._new_seeds(k, its) for k, its in enumerate(items)]
+        continued = any(items) and not any(seeds)  # a solved contact set, at a nearby stroke or pose
+        items = [sorted(its + new, key=lambda it: it.values[0]) for its, new in zip(items, seeds)]
         seen = set()
         last = "no contact set tried"
         onset = None  # the last solved set and its seed's index, while its mending seeded an arc at a point
@@ -1392,7 +1485,7 @@ class _Grip:
             seen.add(signature)
             u0 = self.pack(items, bases, offsets)
             try:
-                u, norm = self.system.newton(items, u0)
+                u, norm = self.system.newton(items, u0, monotone=continued and attempt == 0)
             except ConvergenceError as err:
                 if onset is None or onset[-1] + 1 >= len(ONSET_SEEDS):
                     raise ConvergenceError(f"{self._describe(items)}: {err.message}", err.residual) from None
