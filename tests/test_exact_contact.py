@@ -533,3 +533,51 @@ def test_the_frictionless_exact_pullout_is_reversible(default_circle):
     c = pullout(cfg, circle, preload, 0.0, steps=4, path=0.004, back=True, method="exact")
     assert c.outcome.value == "path end" and len(c.displacement) == 9
     np.testing.assert_allclose(c.force[:5], c.force[::-1][:5], rtol=tol.EXACT_CONTACT_TOL_REL, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    "case_name",
+    ["model1-y0.1-circle", "model2-y0.1-ellipse", "model2-y0-elementD-rectangle", "fig5.8-triangle"],
+)
+def test_the_compiled_chain_is_the_numpy_chain(case_name, monkeypatch):
+    """Every contact set the default study's grips solve (arcs on a circle, points on a turned
+    ellipse, a reinforced finger's corners, a point on a triangle's side) and iterates around each
+    solution (random perturbations, 8 columns): the compiled finger chain's residuals, force and
+    moment are the numpy chain's."""
+    from leafgrip.analytic import bend_lines
+    from leafgrip.validation.phases import ideal_shape
+    from leafgrip.validation.study import load_study
+
+    case = next(c for c in load_study("default").cases if c.name == case_name)
+    _, shape = ideal_shape(case, *bend_lines(case.config))
+    seen = []
+    newton = exact._System.newton
+
+    def recording(self, items, u, monotone=False):
+        out = newton(self, items, u, monotone)
+        seen.append((self, [list(its) for its in items], out[0].copy()))
+        return out
+
+    monkeypatch.setattr(exact._System, "newton", recording)
+    solve_exact_grip(case.config, shape, case.preloads[0], hold_pose=case.pose == "held")
+    assert seen
+    rng = np.random.default_rng(7)
+    kinds = set()
+    for system, items, u in seen:
+        sizes, _ = system.layout(items)
+        start = 0
+        for k in range(2):
+            u_k = u[start : start + sizes[k]]
+            start += sizes[k]
+            U = u_k[:, None] * (1.0 + 1e-3 * rng.standard_normal((u_k.size, 8))) + 1e-4 * rng.standard_normal(
+                (u_k.size, 8)
+            )
+            U[:, 0] = u_k
+            pose = np.repeat(system.pose0[:, None], 8, axis=1) + 1e-4 * rng.standard_normal((3, 8))
+            got = system.chain(k, items[k], U, pose)
+            want = system.chain_numpy(k, items[k], U, pose)
+            for g, w in zip(got[:3], want[:3]):
+                scale = 1.0 + np.max(np.abs(w))
+                np.testing.assert_allclose(g / scale, w / scale, rtol=0.0, atol=tol.EXACT_PIECE_ABS)
+            kinds |= {it.kind for it in items[k]}
+    assert kinds
