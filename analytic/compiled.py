@@ -534,3 +534,180 @@ def sample_parts(nodes, V_inv, record):
                     b1, b2 = 2.0 * x * b1 - b2 + coef[which, q, b, k], b1
                 out[i, q, b] = x * b1 - b2 + coef[which, q, b, 0]
     return out
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _chain(
+    u,
+    pose,
+    kinds,
+    features,
+    finger,
+    pieces,
+    outline,
+    verts,
+    side_lengths,
+    gl_x,
+    gl_w,
+    tau,
+    S,
+    P,
+    settings,
+    res,
+    force,
+    moment,
+    near_first,
+):
+    """``finger_chain`` with its finger packed as ``finger`` (base x, y, clamped, base angle, drive x,
+    y, angle, side, h, length), ``pieces`` (K, 3: start, end, EI), the outline as ``outline``
+    (polygon, circle, centre x, y, a, b, phi0) and ``settings`` (reach, parts max, tol, Newton max)."""
+    finger_chain(
+        u,
+        pose,
+        kinds,
+        features,
+        finger[0:2],
+        finger[2] != 0.0,
+        finger[3],
+        finger[4:7],
+        finger[7],
+        finger[8],
+        finger[9],
+        pieces[:, 0].copy(),
+        pieces[:, 1].copy(),
+        pieces[:, 2].copy(),
+        outline[0] != 0.0,
+        outline[1] != 0.0,
+        outline[2:4],
+        outline[4],
+        outline[5],
+        outline[6],
+        verts,
+        side_lengths,
+        gl_x,
+        gl_w,
+        settings[0],
+        int(settings[1]),
+        tau,
+        S,
+        P,
+        settings[2],
+        int(settings[3]),
+        res,
+        force,
+        moment,
+        near_first,
+    )
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def system_residual_jacobian(
+    u,
+    pose0,
+    free_pose,
+    spring,
+    anchor,
+    kinds0,
+    features0,
+    finger0,
+    pieces0,
+    kinds1,
+    features1,
+    finger1,
+    pieces1,
+    outline,
+    verts,
+    side_lengths,
+    gl_x,
+    gl_w,
+    tau,
+    S,
+    P,
+    settings,
+    fd_step,
+    size0,
+    size1,
+    jacobian,
+    R,
+    J,
+):
+    """Both fingers' chains and the object's balance as one system, compiled: the residual R (n,)
+    at u (n,) and (jacobian) its forward-difference Jacobian J (n, n), one batch per finger (its
+    own unknowns and the free pose's), as ``exact_grip._System.residual`` and ``jacobian``. Fingers
+    as ``_chain``; free_pose: the pose coordinates (0 x, 1 y, 2 angle) that are unknowns, after
+    both fingers' (size0 + size1) in u; the spring (stiffness, anchor) pulls them back."""
+    npose = free_pose.shape[0]
+    pose_at = size0 + size1
+    base_pose = pose0.copy()
+    for j in range(npose):
+        base_pose[free_pose[j]] += u[pose_at + j]
+    balance = np.zeros(3)
+    dbal = np.zeros((3, u.shape[0]))
+    for k in range(2):
+        start, size = (0, size0) if k == 0 else (size0, size1)
+        kinds, features, finger, pieces = (
+            (kinds0, features0, finger0, pieces0) if k == 0 else (kinds1, features1, finger1, pieces1)
+        )
+        ncols = (size + npose) if jacobian else 0
+        cols = np.empty(ncols, dtype=np.int64)
+        for c in range(size if jacobian else 0):
+            cols[c] = start + c
+        for j in range(npose if jacobian else 0):
+            cols[size + j] = pose_at + j
+        B = ncols + 1
+        U = np.empty((size, B))
+        pose = np.empty((3, B))
+        steps = np.empty(ncols)
+        for b in range(B):
+            for r in range(size):
+                U[r, b] = u[start + r]
+            for d in range(3):
+                pose[d, b] = base_pose[d]
+        for c in range(ncols):
+            steps[c] = fd_step * (1.0 + abs(u[cols[c]]))
+            if c < size:
+                U[c, c + 1] += steps[c]
+            else:
+                pose[free_pose[c - size], c + 1] += steps[c]
+        res = np.empty((size, B))
+        force = np.empty((2, B))
+        moment = np.empty(B)
+        _chain(
+            U,
+            pose,
+            kinds,
+            features,
+            finger,
+            pieces,
+            outline,
+            verts,
+            side_lengths,
+            gl_x,
+            gl_w,
+            tau,
+            S,
+            P,
+            settings,
+            res,
+            force,
+            moment,
+            jacobian,
+        )
+        for r in range(size):
+            R[start + r] = res[r, 0]
+        balance[0] += force[0, 0]
+        balance[1] += force[1, 0]
+        balance[2] += moment[0]
+        for c in range(ncols):
+            for r in range(size):
+                J[start + r, cols[c]] = (res[r, c + 1] - res[r, 0]) / steps[c]
+            dbal[0, cols[c]] += (force[0, c + 1] - force[0, 0]) / steps[c]
+            dbal[1, cols[c]] += (force[1, c + 1] - force[1, 0]) / steps[c]
+            dbal[2, cols[c]] += (moment[c + 1] - moment[0]) / steps[c]
+    for j in range(npose):
+        d = free_pose[j]
+        R[pose_at + j] = balance[d] - spring * (u[pose_at + j] - anchor[j])
+        if jacobian:
+            for c in range(u.shape[0]):
+                J[pose_at + j, c] = dbal[d, c]
+            J[pose_at + j, pose_at + j] -= spring

@@ -48,7 +48,16 @@ from functools import lru_cache
 import numpy as np
 
 from .chebyshev import antiderivative_matrix, lobatto
-from .compiled import ARC, CORNER, POINT, finger_chain, integrate_free, integrate_parts, sample_parts
+from .compiled import (
+    ARC,
+    CORNER,
+    POINT,
+    finger_chain,
+    integrate_free,
+    integrate_parts,
+    sample_parts,
+    system_residual_jacobian,
+)
 from .contact import ContactMeasure, Ellipse, HasContact, Polygon, Surface, measure_contact, signed_area
 from .errors import ConvergenceError, ParameterError
 from .frozen import ReadOnlyArrays, freeze_arrays
@@ -97,6 +106,12 @@ CURVATURE_TOL = 1e-9
 """A point contact is admissible while side * M / EI + k_c > -CURVATURE_TOL (in 1 / L)."""
 GAP_SAMPLES_PER_L = 4000
 """Samples per finger length of the free pieces' surfaces for the gap check and the contact measure."""
+LEAST_GAP_REFINE = 65
+"""Samples between the neighbours of the least gap's coarse sample, where it is refined."""
+COARSE_GAP_SAMPLES_PER_L = 1000
+"""The same on the continuation's strokes before the grip stroke: their contact sets only lead the
+way (a penetration too shallow to show at this density is found at the grip stroke, whose check
+and contact measure take GAP_SAMPLES_PER_L)."""
 CONTINUATION_STEPS = 4
 """Strokes from where the object is first touched to the grip stroke; each solve starts from the last."""
 RELEASE_SPRINGS = (100.0, 10.0, 1.0, 0.1, 0.0)
@@ -364,6 +379,11 @@ class _Outline:
             e = np.roll(v, -1, axis=0) - v
             self.side_lengths = np.hypot(*e.T)
 
+    @property
+    def packed(self) -> np.ndarray:
+        """(polygon, circle, centre x, y, a, b, phi0) for ``compiled.system_residual_jacobian``."""
+        return np.array([self.kind == "polygon", self.circle, *self.c0, self.a, self.b, self.phi0], dtype=float)
+
     def center(self, pose):
         return self.c0[:, None] + pose[:2]
 
@@ -497,11 +517,17 @@ class _FingerModel:
         self.length = f.length / L
         self.pieces = [(a * self.length, b * self.length, z * f.EI / EI) for a, b, z in f.pieces()]
         self.piece_arrays = tuple(np.array(c, dtype=float) for c in zip(*self.pieces))
+        self.packed_pieces = np.array(self.pieces, dtype=float)
         self.h = 0.5 * f.thickness / L
         self.base = np.array([bend.base.x / L, bend.base.y / L])
         self.base_angle = bend.base.angle
         self.drive = np.array([bend.drive.x / L, bend.drive.y / L, bend.drive.angle])
         self.side = side
+        self.packed = np.array(
+            [*self.base, self.base_angle is not None, self.base_angle or 0.0, *self.drive, side, self.h, self.length],
+            dtype=float,
+        )
+        """The supports, side, h and length packed for ``compiled.system_residual_jacobian``."""
         st = bend.at(np.array([0.0]))
         q = bend.Q / (EI / L**2)
         first = float(st.theta[0]) if self.base_angle is None else float(st.M[0]) / (EI / L)
@@ -541,8 +567,9 @@ class _FingerModel:
         lo, hi = min(s0, s1), max(s0, s1)
         return any(lo < e < hi for a, b, _ in self.pieces for e in (a, b) if 0.0 < e < self.length)
 
-    def free(self, X, Q, s0, s1, record=False):
-        """Integrate the free piece [s0, s1] (B,) through the stiffness pieces."""
+    def free(self, X, Q, s0, s1, record=0):
+        """Integrate the free piece [s0, s1] (B,) through the stiffness pieces (record: and sample
+        it at that many points per L)."""
         if not record and self.natural is None:
             tau, S, P, _ = _spectral_tools(SPECTRAL_NODES)
             state = np.array(X, dtype=float)
@@ -569,7 +596,7 @@ class _FingerModel:
             longest = float(np.max(np.abs(seg)))
             if longest <= 0.0:
                 continue
-            n = max(2, math.ceil(longest * GAP_SAMPLES_PER_L)) if record else 0
+            n = max(2, math.ceil(longest * record)) if record else 0
             X, rec = _integrate(X, Q, z, seg, n, lo, self.natural)
             if record:
                 recs.append((lo[0] + np.arange(n + 1) * seg[0] / n, rec[:, :, 0].T))
@@ -595,6 +622,8 @@ class _System:
         self.spring = 0.0
         """Stiffness of a spring that pulls the object back to its placed pose (nondimensional, per
         L and per rad): the homotopy that leads a free object from held (large) to free (0)."""
+        self.record_density = GAP_SAMPLES_PER_L
+        """Samples per L of a recorded chain's free pieces and arcs."""
 
     def layout(self, items):
         sizes = [3 + sum(it.size for it in its) for its in items]
@@ -612,8 +641,7 @@ class _System:
         B = u.shape[1]
         rows = 3 + sum(it.size for it in items)
         res, force, moment = np.empty((rows, B)), np.empty((2, B)), np.empty(B)
-        kinds = np.array([_KIND_CODES[it.kind] for it in items], dtype=np.int64)
-        features = np.array([it.feature[1] if len(it.feature) > 1 else 0 for it in items], dtype=np.int64)
+        kinds, features = _codes(items)
         tau, S, P, _ = _spectral_tools(SPECTRAL_NODES)
         o = self.outline
         finger_chain(
@@ -674,7 +702,7 @@ class _System:
         for it in items:
             v = u[idx : idx + it.size]
             idx += it.size
-            X, rec = fm.free(X, Q, s, v[0], record)
+            X, rec = fm.free(X, Q, s, v[0], record and self.record_density)
             pieces += rec
             s = v[0]
             r, th, M = X[:2], X[2], X[3]
@@ -774,7 +802,7 @@ class _System:
             r2, M2 = X[:2], X[3]
             force += Q - Q_before
             moment += M2 + _cross(r2 - center, Q) - before
-        X, rec = fm.free(X, Q, s, np.full(B, fm.length), record)
+        X, rec = fm.free(X, Q, s, np.full(B, fm.length), record and self.record_density)
         pieces += rec
         res += [X[0] - fm.drive[0], X[1] - fm.drive[1], _wrap(X[2] - fm.drive[2])]
         extra = None
@@ -793,7 +821,7 @@ class _System:
         """The arc's samples (s, centreline, angle, curvature, shear, speed, sigma), its tension T
         there, its friction force on the finger and (with friction) its normal load (column 0)."""
         side, h = fm.side, fm.h
-        m = max(9, int(ell * GAP_SAMPLES_PER_L) + 1)
+        m = max(9, int(ell * self.record_density) + 1)
         sig = np.linspace(v[1], v[2], m)
         poses = np.repeat(pose[:, None], m, axis=1)
         c, tau, kc, dkc, speed, n = self.outline.curve(it.feature, sig, poses, h)
@@ -842,8 +870,54 @@ class _System:
             load=load,
         )
 
+    def _compiled(self) -> bool:
+        """Whether the compiled system applies: nothing slides and no finger has a natural moment."""
+        return not (self.mu and self.slip) and all(fm.natural is None for fm in self.fingers)
+
+    def _compiled_system(self, items, u, jacobian: bool):
+        """``compiled.system_residual_jacobian`` at u (n,): R and (jacobian) J, else None."""
+        sizes, n = self.layout(items)
+        (k0, f0), (k1, f1) = _codes(items[0]), _codes(items[1])
+        tau, S, P, _ = _spectral_tools(SPECTRAL_NODES)
+        o, (a, b) = self.outline, self.fingers
+        R = np.empty(n)
+        J = np.zeros((n, n)) if jacobian else np.zeros((1, 1))
+        system_residual_jacobian(
+            np.ascontiguousarray(u, dtype=float),
+            self.pose0.astype(float),
+            np.array(self.free_pose, dtype=np.int64),
+            float(self.spring),
+            np.asarray(self.anchor, dtype=float),
+            k0,
+            f0,
+            a.packed,
+            a.packed_pieces,
+            k1,
+            f1,
+            b.packed,
+            b.packed_pieces,
+            o.packed,
+            o.local_vertices,
+            o.side_lengths,
+            _GL_X,
+            _GL_W,
+            tau,
+            S,
+            P,
+            np.array([SPECTRAL_REACH, SPECTRAL_PARTS_MAX, SPECTRAL_TOL, SPECTRAL_NEWTON_MAX], dtype=float),
+            FD_STEP,
+            sizes[0],
+            sizes[1],
+            jacobian,
+            R,
+            J,
+        )
+        return R, (J if jacobian else None)
+
     def residual(self, items, u_all):
         """All residuals for the unknown vectors u_all (n, B)."""
+        if u_all.shape[1] == 1 and self._compiled():
+            return self._compiled_system(items, u_all[:, 0], False)[0][:, None]
         sizes, n = self.layout(items)
         B = u_all.shape[1]
         pose = np.repeat(self.pose0[:, None], B, axis=1).astype(float)
@@ -863,6 +937,8 @@ class _System:
 
     def jacobian(self, items, u):
         """Residual at u (n,) and its finite-difference Jacobian, one batch per finger."""
+        if self._compiled():
+            return self._compiled_system(items, u, True)
         sizes, n = self.layout(items)
         npose = len(self.free_pose)
         offsets = [0, sizes[0]]
@@ -1100,6 +1176,14 @@ def _feature_text(feature) -> str:
     return "ellipse" if feature[0] == "ellipse" else f"{feature[0]} {feature[1]}"
 
 
+def _codes(items) -> tuple[np.ndarray, np.ndarray]:
+    """A finger's contacts for the compiled chain: their kinds (compiled.POINT, ARC, CORNER) and
+    features (a polygon's side or corner index; 0 on an ellipse)."""
+    kinds = np.array([_KIND_CODES[it.kind] for it in items], dtype=np.int64)
+    features = np.array([it.feature[1] if len(it.feature) > 1 else 0 for it in items], dtype=np.int64)
+    return kinds, features
+
+
 def _signature(items) -> tuple:
     """A contact set's kinds and features, finger by finger."""
     return tuple(tuple((it.kind, it.feature) for it in its) for its in items)
@@ -1148,6 +1232,8 @@ class _Grip:
         self.tried = 0
         self.spring = 0.0
         self.pose_stiffness = np.zeros(0)
+        self.record_density = GAP_SAMPLES_PER_L
+        """Samples per L of the recorded chains (``_System.record_density``)."""
         self._bend_lines: dict = {}
         """The free bend lines solved so far, by stroke."""
         self._last_lines = None
@@ -1177,15 +1263,22 @@ class _Grip:
         self.system = _System(fingers, self.outline, list(self.free_pose), np.zeros(3))
         self.system.spring = self.spring
         self.system.anchor = np.zeros(len(self.free_pose))
+        self.system.record_density = self.record_density
 
     def least_gap(self, preload: float) -> float:
         """Least gap (in L) between the object at its placed pose and the free fingers at d + preload."""
         self.at(preload)
         out = math.inf
+        held = self.outline.held(np.zeros(3))
         for fm in self.system.fingers:
             s, X = self._free_samples(fm.bend)
-            gap = self.outline.held(np.zeros(3)).signed_distance(self._surface(fm, X).T * self.L) / self.L
-            out = min(out, float(np.min(gap)))
+            gap = held.signed_distance(self._surface(fm, X).T * self.L) / self.L
+            i = int(np.argmin(gap))  # refined between its neighbours
+            fine = np.linspace(s[max(i - 1, 0)], s[min(i + 1, len(s) - 1)], LEAST_GAP_REFINE) * self.L
+            st = fm.bend.at(fine)
+            X_fine = np.stack([st.x / self.L, st.y / self.L, st.theta])
+            fine_gap = held.signed_distance(self._surface(fm, X_fine).T * self.L) / self.L
+            out = min(out, float(np.min(gap)), float(np.min(fine_gap)))
         return out
 
     # the unknown vector <-> items
@@ -1241,10 +1334,11 @@ class _Grip:
         return solved, [items, bases, offsets]
 
     def _free_samples(self, bend: BendLine):
-        """Arc lengths and (x, y, theta) (in L) of the free bend line at GAP_SAMPLES_PER_L."""
+        """Arc lengths and (x, y, theta) (in L) of the free bend line at COARSE_GAP_SAMPLES_PER_L
+        (for contact seeds and the least gap, which refines its minimum)."""
         if id(bend) in self._samples:
             return self._samples[id(bend)][1]
-        s = np.linspace(0.0, bend.finger.length, int(GAP_SAMPLES_PER_L * bend.finger.length / self.L) + 1)
+        s = np.linspace(0.0, bend.finger.length, int(COARSE_GAP_SAMPLES_PER_L * bend.finger.length / self.L) + 1)
         st = bend.at(s)
         out = s / self.L, np.stack([st.x / self.L, st.y / self.L, st.theta])
         self._samples[id(bend)] = (bend, out)  # (the bend line kept: its id stays its own)
@@ -1301,6 +1395,7 @@ class _Grip:
         solved_at: list = []  # (lam, contact set, unknowns) of the last two strokes solved
         while lams:
             lam = lams[0]
+            self.record_density = GAP_SAMPLES_PER_L if lam == 1.0 else COARSE_GAP_SAMPLES_PER_L
             self.at(start + lam * (self.preload - start))
             if bases is None:
                 bases = [list(fm.base_guess) for fm in self.system.fingers]

@@ -281,12 +281,21 @@ def _pool_pass(executor, tasks: _Tasks, queue: list[int], marks) -> tuple[bool, 
     futures: dict = {}
     done: set = set()
 
-    def hand_out():
+    def hand_out() -> bool:
+        """False where the pool broke (a worker died since the last wait): the task stays queued."""
         while queue and len(futures) - len(done) < workers:
-            i = queue.pop(0)
-            futures[executor.submit(_marked_call, tasks.fn, tasks.items[i], str(Path(marks, f"{i}.started")))] = i
+            i = queue[0]
+            try:
+                future = executor.submit(_marked_call, tasks.fn, tasks.items[i], str(Path(marks, f"{i}.started")))
+            except Exception as err:
+                if _broken(err):
+                    return False
+                raise
+            futures[future] = queue.pop(0)
+        return True
 
-    hand_out()
+    if not hand_out():
+        return True, []
     tasks.clock.started(len(futures))
     try:
         while len(done) < len(futures):
@@ -300,7 +309,8 @@ def _pool_pass(executor, tasks: _Tasks, queue: list[int], marks) -> tuple[bool, 
                     raise err
                 new = tasks.done(futures[future], future.result(), running=len(futures) - len(done))
                 queue[:] = tasks.longest_first(queue + new)
-                hand_out()
+                if not hand_out():
+                    return True, [i for f, i in futures.items() if f not in done]
     except BaseException:  # a task's exception, one of ``then``'s, Ctrl-C: the running tasks stop too
         executor.shutdown(wait=True, kill_workers=True)
         raise

@@ -535,6 +535,22 @@ def test_the_frictionless_exact_pullout_is_reversible(default_circle):
     np.testing.assert_allclose(c.force[:5], c.force[::-1][:5], rtol=tol.EXACT_CONTACT_TOL_REL, atol=1e-9)
 
 
+class _NumpyOnly:
+    """A ``_System`` seen through the numpy path (its compiled system switched off)."""
+
+    def __init__(self, system):
+        self._system = system
+
+    def __getattr__(self, name):
+        return getattr(self._system, name)
+
+    def _compiled(self):
+        return False
+
+    def chain(self, k, items, u, pose, record=False, near_first=False):
+        return self._system.chain_numpy(k, items, u, pose, record)
+
+
 @pytest.mark.parametrize(
     "case_name",
     ["model1-y0.1-circle", "model2-y0.1-ellipse", "model2-y0-elementD-rectangle", "fig5.8-triangle"],
@@ -543,7 +559,8 @@ def test_the_compiled_chain_is_the_numpy_chain(case_name, monkeypatch):
     """Every contact set the default study's grips solve (arcs on a circle, points on a turned
     ellipse, a reinforced finger's corners, a point on a triangle's side) and iterates around each
     solution (random perturbations, 8 columns): the compiled finger chain's residuals, force and
-    moment are the numpy chain's."""
+    moment are the numpy chain's, and the compiled system's residual and finite-difference Jacobian
+    the numpy system's (the Jacobian to its differencing's round-off)."""
     from leafgrip.analytic import bend_lines
     from leafgrip.validation.phases import ideal_shape
     from leafgrip.validation.study import load_study
@@ -580,4 +597,11 @@ def test_the_compiled_chain_is_the_numpy_chain(case_name, monkeypatch):
                 scale = 1.0 + np.max(np.abs(w))
                 np.testing.assert_allclose(g / scale, w / scale, rtol=0.0, atol=tol.EXACT_PIECE_ABS)
             kinds |= {it.kind for it in items[k]}
+        R, J = system.jacobian(items, u)
+        R_numpy, J_numpy = exact._System.jacobian(_NumpyOnly(system), items, u)
+        np.testing.assert_allclose(R, R_numpy, rtol=0.0, atol=tol.EXACT_PIECE_ABS * (1.0 + np.max(np.abs(R_numpy))))
+        scale = 1.0 + np.max(np.abs(J_numpy))
+        np.testing.assert_allclose(J / scale, J_numpy / scale, rtol=0.0, atol=tol.EXACT_JACOBIAN_REL)
+        r1 = system.residual(items, u[:, None])
+        np.testing.assert_allclose(r1[:, 0], R, rtol=0.0, atol=tol.EXACT_PIECE_ABS * (1.0 + np.max(np.abs(R))))
     assert kinds

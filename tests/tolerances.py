@@ -158,6 +158,10 @@ EXACT_PIECE_ABS = 1e-12
 """A spectral free piece's end state (x, y in L, theta, M in EI / L, energy in EI / L) against the
 circle of Q = 0, its first integral and a reference at twice the nodes and 32 times the parts
 (measured: 1.4e-14 over ten random sets)."""
+EXACT_JACOBIAN_REL = 1e-6
+"""The compiled system's forward-difference Jacobian against the numpy system's, relative to its
+largest entry: both difference residuals that agree to round-off (1e-14 of values up to ~100) over
+steps of FD_STEP = 1e-7 (measured: 4.8e-9 on the default study's contact sets)."""
 EXACT_CONTACT_ENERGY_REL = 1e-7
 """dU/dd against its drive force, the object held (issue 12's 1e-7)."""
 EXACT_CONTACT_DISCRETE_REL = 0.005
