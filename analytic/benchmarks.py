@@ -166,11 +166,12 @@ def fit_benchmark(repeats: int = 5) -> dict:
     return out
 
 
-def exact_grip_benchmark(repeats: int = 3) -> dict:
+def exact_grip_benchmark(repeats: int = 10) -> dict:
     """Issue 12's centred circle (unit rod, d = 0.15, y0 = 0, the largest centred circle, return
-    stroke 0.01 L): the general exact grip (object held and free; median of ``repeats``), the
-    centred closed construction, and the 160-element discrete grip as the baseline (one run), each
-    with N_total and its error against the construction."""
+    stroke 0.01 L): the general exact grip (object held and free; median of ``repeats`` cold
+    solves, after one untimed solve that loads its compiled kernels, whose time is reported as
+    ``first_solve_s``), the centred closed construction, and the 160-element discrete grip as the
+    baseline (one run), each with N_total and its error against the construction."""
     from .centred_circle import centred_circle_grip, largest_centred_radius
     from .contact import Ellipse
     from .exact_grip import solve_exact_grip
@@ -180,10 +181,15 @@ def exact_grip_benchmark(repeats: int = 3) -> dict:
     preload = -0.01
     radius = largest_centred_radius(config)
     circle = Ellipse((0.5 * (config.span - preload), 0.0), (radius, radius))
+    first = time.perf_counter()
+    solve_exact_grip(config, circle, preload, hold_pose=True)
+    first = time.perf_counter() - first
     t_ref, ref = _median_time(lambda: centred_circle_grip(config, radius, preload, contact="arc"), repeats)
     out = {
         "problem": "centred circle, unit rod, d = 0.15, y0 = 0, return stroke 0.01 L",
         "N_reference": ref.normal_force_total,
+        "repeats": repeats,
+        "first_solve_s": first,
     }
     rows = [("construction (arc)", t_ref, ref)]
     for name, held in (("exact, object held", True), ("exact, object free", False)):

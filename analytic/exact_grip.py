@@ -1212,7 +1212,7 @@ class _Grip:
     """The active-set loop around ``_System``, continued in the stroke from where the object is
     first touched to the grip stroke."""
 
-    def __init__(self, config, shape, preload, hold_pose, hold_angle, hold_x=False):
+    def __init__(self, config, shape, preload, hold_pose, hold_angle, hold_x=False, lines_of=None):
         self.config, self.shape, self.preload = config, shape, preload
         self.hold = (bool(hold_pose), bool(hold_angle))
         self.natural_moment = None
@@ -1234,10 +1234,11 @@ class _Grip:
         self.pose_stiffness = np.zeros(0)
         self.record_density = GAP_SAMPLES_PER_L
         """Samples per L of the recorded chains (``_System.record_density``)."""
-        self._bend_lines: dict = {}
-        """The free bend lines solved so far, by stroke."""
+        self._bend_lines: dict = {} if lines_of is None else lines_of._bend_lines
+        """The free bend lines solved so far, by stroke (lines_of: shared with that grip of the
+        same gripper)."""
         self._last_lines = None
-        self._samples: dict = {}
+        self._samples: dict = {} if lines_of is None else lines_of._samples
         """``_free_samples`` of those bend lines."""
         self.at(preload)
 
@@ -1548,14 +1549,15 @@ class _Grip:
         converge."""
         pose = self.pose_of(offsets)
         moved = self.outline.held(pose)
-        other = _Grip(self.config, moved, self.preload, True, True)
+        other = _Grip(self.config, moved, self.preload, True, True, lines_of=self)
+        other.system.record_density = COARSE_GAP_SAMPLES_PER_L  # a step of the search, not its answer
         try:
             solved, other.items, _, _ = other._active_set(*start, np.zeros(0))
         except ConvergenceError:
             other.items = [[], []]
         if not any(other.items):
             try:
-                other = _Grip(self.config, moved, self.preload, True, True)
+                other = _Grip(self.config, moved, self.preload, True, True, lines_of=self)
                 solved = other.solve()
             except ConvergenceError:
                 return None

@@ -33,7 +33,8 @@ def main() -> int:
             f"  {name:32s} {f['cases']} cases: median {f['median_s'] * 1e3:7.1f} ms, slowest {f['max_s'] * 1e3:7.1f} ms"
         )
     e = r["exact_grip"]
-    print(f"\nexact grip, {e['problem']} (median of 3; the discrete baseline one run)")
+    print(f"\nexact grip, {e['problem']} (median of {e['repeats']}; the discrete baseline one run)")
+    print(f"  first exact grip in this process       {e['first_solve_s'] * 1e3:9.1f} ms   (loads the compiled kernels)")
     for row in e["rows"]:
         print(
             f"  {row['method']:34s} {row['seconds'] * 1e3:9.1f} ms   N_total {row['N_total']:.8f}  "
