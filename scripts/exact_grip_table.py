@@ -17,7 +17,7 @@ def main() -> int:
     print(f"median of {repeats} cold solves per grip")
     print(
         "| case | preload | contacts per finger | N_total (N) | contact up/low (mm) | drive (N) "
-        "| object x (mm), angle | s |"
+        "| object x (mm), angle | ms |"
     )
     print("|---|---|---|---|---|---|---|---|")
     for r in exact_grip_cases(repeats):
@@ -28,7 +28,7 @@ def main() -> int:
         unstable = " (unstable)" if not r["stable"] else ""
         print(
             f"| {r['case']} ({r['pose']}) | {1e3 * r['preload_m']:+.2f} mm | {kinds} | {r['N_total']:.6g}{unstable} | "
-            f"{up:.6g} / {low:.6g} | {r['drive_force']:.6g} | {1e3 * x:.6g}{turned} | {r['seconds']:.2f} |"
+            f"{up:.6g} / {low:.6g} | {r['drive_force']:.6g} | {1e3 * x:.6g}{turned} | {1e3 * r['seconds']:.0f} |"
         )
     return 0
 
