@@ -1385,7 +1385,7 @@ class _Grip:
             solved, self.items, _, _ = self._active_set([[], []], free_bases, np.zeros(0))
             return solved
         start = 0.0
-        if self.least_gap(0.0) > 0.0:
+        if self.least_gap(0.0) > GAP_TOL:  # (an object placed touching the unloaded fingers is touched at once)
             start = float(brentq(self.least_gap, 0.0, self.preload, xtol=1e-12 * self.L))
         lams = list(np.linspace(0.0, 1.0, CONTINUATION_STEPS + 1)[1:])
         self.spring = RELEASE_SPRINGS[0] * 10.0 if self.free_pose else 0.0
