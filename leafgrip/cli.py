@@ -771,22 +771,82 @@ def _simulate(args) -> None:
             print(f"{key:<34} {value}")
 
 
+def _add_design(sub) -> None:
+    d = sub.add_parser(
+        "design",
+        parents=[every_command()],
+        help="a gripper for a given object (object 2): search, MuJoCo check, report",
+        description="Find the gripper geometry that holds a given object with the most contact "
+        "(the exact grip at the grip stroke) within the requirements of a [design] TOML file "
+        "(default: the shipped circle-60mm): differential evolution, then a local polish; the best "
+        "design is checked in MuJoCo and written with plots and a study file that leafgrip validate "
+        "runs. Exit status 1 when no design within the bounds meets the requirements or the MuJoCo "
+        "check misses.",
+    )
+    d.add_argument("file", nargs="?", default=None, help="a design TOML file, or the name of a shipped design")
+    d.add_argument("--out", default="design-report", help="report folder (replaced whole once the new one is complete)")
+    d.add_argument("--force", action="store_true", help="let --out replace a folder that is not a leafgrip report")
+    d.add_argument("--seed", type=int, default=None, help="the search's seed (default: the file's)")
+    d.add_argument("--jobs", type=int, default=None, help="worker processes (default: the file's, else one per core)")
+    d.add_argument("--no-sim", action="store_true", help="skip the MuJoCo check of the best design")
+    d.add_argument("--pareto", action="store_true", help="print the Pareto front of contact, F_z and stress")
+    d.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def _design(args) -> int:
+    from .design.run import run_design, shipped_design
+
+    problem = shipped_design(args.file)
+    changes = {}
+    if args.seed is not None:
+        if args.seed < 0:
+            raise ParameterError("--seed", args.seed, ">= 0")
+        changes["seed"] = args.seed
+    if args.jobs is not None:
+        if args.jobs < 1:
+            raise ParameterError("--jobs", args.jobs, ">= 1")
+        changes["jobs"] = args.jobs
+    problem = problem.with_search(**changes) if changes else problem
+    if not args.no_sim:
+        from .sim import load_mujoco
+
+        load_mujoco()
+    say = None if args.quiet else _progress_line()
+    result, check, folder = run_design(problem, args.out, simulate=not args.no_sim, progress=say, force=args.force)
+    if not args.quiet and sys.stderr.isatty():
+        sys.stderr.write("\n")
+    from .design.report import summary_text
+
+    print(summary_text(result, check).rstrip())
+    if args.pareto:
+        print("\nPareto front (contact mm, F_z N, peak stress MPa, model, y0_L, phi0_deg, stroke_L, preload_L, L mm):")
+        for e in result.front:
+            d = e.design
+            print(
+                f"  {1e3 * e.contact_length:8.3f} {e.holding_force_z:8.3f} {e.peak_stress / 1e6:8.1f}  "
+                f"{d.model} {d.y0_L:.4f} {d.phi0_deg:7.3f} {d.stroke_L:.4f} {d.preload_L:+.5f} {1e3 * d.length:7.2f}"
+            )
+    print(f"report: {folder}/summary.md, {folder}/design.json")
+    return 0 if result.feasible and (check is None or check.passed) else 1
+
+
 def parser() -> argparse.ArgumentParser:
-    """The whole ``leafgrip`` parser: bend, fit, simulate, validate."""
+    """The whole ``leafgrip`` parser: bend, fit, simulate, validate, design."""
     p, sub = build_parser()
     _add_simulate(sub)
     _add_validate(sub)
+    _add_design(sub)
     return p
 
 
 def main(argv=None) -> int:
     """The ``leafgrip`` console script; returns the exit status (EXIT_CODES)."""
     args = parser().parse_args(argv)
-    if args.command in ("simulate", "validate"):
+    if args.command in ("simulate", "validate", "design"):
         from .sim.errors import SimulationError
 
         errors = ((SimulationError, 4, "simulation failed"),) + ERRORS
-        action = _simulate if args.command == "simulate" else _validate
+        action = {"simulate": _simulate, "validate": _validate, "design": _design}[args.command]
         return guarded(lambda: action(args), errors, debug=args.debug)
     return run(args)
 

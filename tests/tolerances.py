@@ -221,3 +221,9 @@ RENDER_SCALE_REL = 0.04
 """The clip camera's scale (``sim.render.metres_per_pixel``) against the fingers' span in the
 picture at 320 x 180 pixels (0.74 mm a pixel): a pixel at each end and the rod's drawn end caps
 (measured +2.3%)."""
+DESIGN_PLACEMENT_L = 1e-4
+"""Object 2 placed by the design search against the fit of the same ideal object (centre, in L):
+both maximise the contact of a circle that touches the unloaded fingers (measured: 2.2e-5 L)."""
+DESIGN_KNOWN_ANSWER_REL = 0.01
+"""A known answer of the design search: the design found holds a default gripper's ideal object
+with at least the original's contact length less this (issue 16)."""

@@ -44,8 +44,11 @@ symmetric pose that is an unstable equilibrium (the ideal ellipse of a preloaded
 
 def ideal_shape(case: Case, upper, lower):
     """The case's ideal object (the fit of its shape family) and the shape both solvers grip: a free
-    ellipse starts TILT turned. A case with ``circle_at`` grips the circle on the axis there
+    ellipse starts TILT turned. A case with ``given`` grips that object as placed, its "fit" the
+    object's contact measure at the load condition; one with ``circle_at`` the circle on the axis there
     (``analytic.axis_circle``) and its "fit" is that circle's contact measure at the load condition."""
+    if case.given is not None:
+        return measure_contact(case.given, upper, lower), case.given
     if case.circle_at is not None:
         circle = axis_circle(upper, lower, case.circle_at)
         return measure_contact(circle, upper, lower), circle

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from ..analytic.contact import Ellipse
 from ..analytic.errors import ConvergenceError, ParameterError
 from ..analytic.gripper import bend_lines
 from ..analytic.strength import YieldWarning
@@ -392,8 +393,16 @@ def _case_inputs(c: Case, clip: bool) -> dict:
         "clip": clip,
         "circle_at": c.circle_at,
         "circle_at_L": None if c.circle_at is None else c.circle_at / L,
+        "object": None if c.given is None else _given_dict(c.given),
         "settings": None if c.simulation is None else dict(c.simulation.__dict__),
     }
+
+
+def _given_dict(shape) -> dict:
+    """A case's given object (m, rad) for report.json."""
+    if isinstance(shape, Ellipse):
+        return {"center_m": list(shape.center), "semi_axes_m": list(shape.semi_axes), "angle": shape.angle}
+    return {"vertices_m": np.asarray(shape.vertices).tolist()}
 
 
 __all__ = ["ideal_shape", "run_case", "run_study"]

@@ -10,7 +10,10 @@ import tomllib
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
+import numpy as np
+
 from ..analytic.catalogue import ELEMENTS, Strip
+from ..analytic.contact import Ellipse, Polygon
 from ..analytic.errors import ParameterError, show
 from ..analytic.finger import Reinforcement
 from ..analytic.fit import axis_circle
@@ -87,6 +90,9 @@ class Case:
     simulation: SimSettings | None = None
     """The SimSettings of this case's runs (the study's with the case's [cases.simulation] table
     applied); None: the study's."""
+    given: Ellipse | Polygon | None = None
+    """Instead of the ideal object, this object as it is placed (m; the TOML's [cases.object]: a
+    design's object 2, ``leafgrip design``); None: the ideal object of ``shape``."""
 
 
 def run_folder(case_name: str, preload: float) -> str:
@@ -276,6 +282,7 @@ _CASE_KEYS = {
     "lower",
     "circle_at_L",
     "simulation",
+    "object",
 }
 _LOWER_KEYS = {"model", "y0_L", "phi0_deg", "element", "reinforcements", "branch", "base_side"}
 _REQUIRED_CASE = {"name", "model", "y0_L", "stroke_L", "shape", "preloads_L", "strip"}
@@ -457,6 +464,9 @@ def parse_study(data: dict, source: str = "") -> Study:
                 raise ParameterError(f"{where}.circle_at_L", c["circle_at_L"], 'absent unless shape = "circle"')
             circle_at = _number(c, "circle_at_L", where, 0.0, 1.0, lo_open=True) * strip.length
         case_sim = _simulation(c["simulation"], simulation, f"{where}.simulation") if "simulation" in c else None
+        given = _given_object(c["object"], shape, f"{where}.object") if "object" in c else None
+        if given is not None and circle_at is not None:
+            raise ParameterError(f"{where}.circle_at_L", c["circle_at_L"], "absent when [cases.object] is given")
         if "rectangle_grip" in c and shape != "rectangle":
             raise ParameterError(f"{where}.rectangle_grip", rect_grip, 'absent unless shape = "rectangle"')
         L = strip.length
@@ -517,6 +527,7 @@ def parse_study(data: dict, source: str = "") -> Study:
                 clip,
                 circle_at,
                 case_sim,
+                given,
             )
         )
     study = Study(
@@ -541,6 +552,42 @@ def parse_study(data: dict, source: str = "") -> Study:
             "split it into several studies",
         )
     return study
+
+
+def _pair(value, where: str) -> tuple[float, float]:
+    if (
+        not isinstance(value, list)
+        or len(value) != 2
+        or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)
+    ):
+        raise ParameterError(where, value, "[x, y] in m")
+    return float(value[0]), float(value[1])
+
+
+def _given_object(value, shape: str, where: str) -> Ellipse | Polygon:
+    """A case's [cases.object]: center_m, semi_axes_m and angle_deg for a circle or an ellipse,
+    vertices_m (m, counter-clockwise or clockwise) for a rectangle or a triangle."""
+    o = _table(value, where, "the object as placed")
+    if shape in ("circle", "ellipse"):
+        _unknown(o, {"center_m", "semi_axes_m", "angle_deg"}, where)
+        for key in ("center_m", "semi_axes_m"):
+            if key not in o:
+                raise ParameterError(f"{where}.{key}", None, "given", "missing value")
+        a, b = _pair(o["semi_axes_m"], f"{where}.semi_axes_m")
+        if not (a > 0 and b > 0) or (shape == "circle" and abs(a - b) > 1e-12 * max(a, b)):
+            raise ParameterError(
+                f"{where}.semi_axes_m",
+                o["semi_axes_m"],
+                "two equal values > 0 for a circle" if shape == "circle" else "[a, b] > 0",
+            )
+        angle = math.radians(_number(o, "angle_deg", where, -360.0, 360.0)) if "angle_deg" in o else 0.0
+        return Ellipse(_pair(o["center_m"], f"{where}.center_m"), (a, b), angle)
+    _unknown(o, {"vertices_m"}, where)
+    v = o.get("vertices_m")
+    want = 4 if shape == "rectangle" else 3
+    if not isinstance(v, list) or len(v) != want:
+        raise ParameterError(f"{where}.vertices_m", v, f"{want} vertices [x, y] in m for a {shape}")
+    return Polygon(np.array([_pair(p, f"{where}.vertices_m[{i}]") for i, p in enumerate(v)]))
 
 
 def _case_name(name, where: str) -> str:
