@@ -202,19 +202,24 @@ def place_object(config: GripperConfig, target: TargetObject, delta_c: float):
     allowed = DELTA_P * L
 
     radius = 0.5 * target.dimensions[0] if target.shape == "circle" else None
+    polygon = target.shape in ("rectangle", "triangle")
+
+    def clearances(xs, angle, points):
+        """The least signed distance of ``points`` from object 2 centred at (x, 0) for each x."""
+        xs = np.atleast_1d(xs)
+        if radius is not None:  # a circle's in closed form
+            return np.min(np.hypot(points[None, :, 0] - xs[:, None], points[None, :, 1]), axis=1) - radius
+        if polygon:
+            return _convex_clearances(np.asarray(target.placed((0.0, 0.0), angle).vertices), points, xs)
+        return np.array([float(np.min(target.placed((x, 0.0), angle).signed_distance(points))) for x in xs])
 
     def clearance(x, angle, points=pts):
-        if radius is not None:  # (a circle's in closed form)
-            return float(np.min(np.hypot(points[:, 0] - x, points[:, 1]))) - radius
-        return float(np.min(target.placed((x, 0.0), angle).signed_distance(points)))
+        return float(clearances(x, angle, points)[0])
 
     best, least_overlap = None, math.inf
     xs = np.linspace(x_lo, x_hi, PLACEMENT_SAMPLES + 2)[1:-1]
     for angle in _angles(target):
-        if radius is not None:
-            gaps = np.min(np.hypot(coarse[None, :, 0] - xs[:, None], coarse[None, :, 1]), axis=1) - radius
-        else:
-            gaps = np.array([clearance(x, angle, coarse) for x in xs])
+        gaps = clearances(xs, angle, coarse)
         i = int(np.argmax(gaps))
         lo, hi = xs[max(i - 1, 0)], xs[min(i + 1, len(xs) - 1)]
         top = minimize_scalar(
@@ -245,6 +250,33 @@ def place_object(config: GripperConfig, target: TargetObject, delta_c: float):
     if best is None:
         return None, 0.0, (least_overlap if math.isfinite(least_overlap) else target.size), (upper, lower)
     return best[0], best[1], 0.0, (upper, lower)
+
+
+def _convex_clearances(vertices, points, xs) -> np.ndarray:
+    """For the convex polygon ``vertices`` (K, 2) moved by (x, 0), each x of ``xs``: the least
+    signed distance of ``points`` (M, 2) from it (positive outside), as ``Polygon.signed_distance``
+    gives it for a convex polygon, for all the positions at once."""
+    v = np.asarray(vertices, dtype=float)
+    if _signed_area(v) < 0:
+        v = v[::-1]
+    e = np.roll(v, -1, axis=0) - v  # (K, 2) counter-clockwise edges
+    length = np.hypot(e[:, 0], e[:, 1])
+    n = np.stack([e[:, 1], -e[:, 0]], axis=1) / length[:, None]  # outward normals
+    out = np.empty(len(xs))
+    for j, x in enumerate(xs):
+        d = points - np.array([x, 0.0])  # (M, 2) relative to the polygon at the origin
+        rel = d[:, None, :] - v[None, :, :]  # (M, K, 2)
+        side = np.einsum("mkc,kc->mk", rel, n)
+        t = np.clip(np.einsum("mkc,kc->mk", rel, e) / length**2, 0.0, 1.0)
+        seg = np.hypot(rel[..., 0] - t * e[:, 0], rel[..., 1] - t * e[:, 1])
+        inside = np.all(side <= 0.0, axis=1)
+        dist = np.where(inside, np.max(side, axis=1), np.min(seg, axis=1))
+        out[j] = float(np.min(dist))
+    return out
+
+
+def _signed_area(v) -> float:
+    return 0.5 * float(np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1]))
 
 
 def peak_stress(grip, finger: Finger, youngs_modulus: float) -> float:

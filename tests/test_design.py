@@ -280,3 +280,9 @@ def test_the_shipped_60mm_circle_design_holds_in_mujoco_as_predicted(tmp_path):
     assert load_study(folder / "study.toml").cases[0].given is not None
     data = json.loads((folder / "design.json").read_text())
     assert data["simulation_check"]["passed"]
+    from leafgrip.cli import main  # the study file runs as it is (a quick look: 0 or 1, not an error)
+
+    out = tmp_path / "validation"
+    assert main(["validate", "--config", str(folder / "study.toml"), "--quick", "--out", str(out), "--quiet"]) in (0, 1)
+    runs = json.loads((out / "report.json").read_text())["results"]
+    assert len(runs) == 1 and runs[0].get("error") is None

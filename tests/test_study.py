@@ -204,3 +204,32 @@ def test_a_study_may_grade_its_meshes():
     with pytest.raises(ParameterError) as err:
         parse_study(data)
     assert "mesh" in str(err.value) and "graded" in str(err.value)
+
+
+def test_a_case_may_grip_a_given_object_as_placed():
+    """[cases.object]: a circle or an ellipse by centre, semi-axes and angle, a polygon by its
+    vertices (m); the case grips it instead of its ideal object; bad tables named."""
+    from leafgrip.analytic.contact import Ellipse, Polygon
+
+    data = _default()
+    data["cases"][0]["object"] = {"center_m": [0.035, 0.0], "semi_axes_m": [0.02, 0.02]}
+    data["cases"][2]["object"] = {"center_m": [0.035, 0.0], "semi_axes_m": [0.02, 0.015], "angle_deg": 10.0}
+    rect = next(i for i, c in enumerate(data["cases"]) if c["shape"] == "rectangle")
+    data["cases"][rect]["object"] = {"vertices_m": [[0.03, -0.01], [0.05, -0.01], [0.05, 0.01], [0.03, 0.01]]}
+    study = parse_study(data)
+    assert study.cases[0].given == Ellipse((0.035, 0.0), (0.02, 0.02), 0.0)
+    assert study.cases[2].given.angle == pytest.approx(0.17453292519943295)
+    assert isinstance(study.cases[rect].given, Polygon) and study.cases[1].given is None
+    for i, obj, key in [
+        (0, {"center_m": [0.035, 0.0], "semi_axes_m": [0.02, 0.01]}, "cases[0].object.semi_axes_m"),
+        (0, {"center_m": [0.035], "semi_axes_m": [0.02, 0.02]}, "cases[0].object.center_m"),
+        (0, {"semi_axes_m": [0.02, 0.02]}, "cases[0].object.center_m"),
+        (0, {"center_m": [0.035, 0.0], "semi_axes_m": [0.02, 0.02], "colour": 1}, "cases[0].object.colour"),
+        (rect, {"vertices_m": [[0.0, 0.0], [0.01, 0.0], [0.0, 0.01]]}, f"cases[{rect}].object.vertices_m"),
+        (rect, "square", f"cases[{rect}].object"),
+    ]:
+        bad = _default()
+        bad["cases"][i]["object"] = obj
+        with pytest.raises(ParameterError) as err:
+            parse_study(bad)
+        assert err.value.parameter == key
