@@ -286,3 +286,21 @@ def test_the_shipped_60mm_circle_design_holds_in_mujoco_as_predicted(tmp_path):
     assert main(["validate", "--config", str(folder / "study.toml"), "--quick", "--out", str(out), "--quiet"]) in (0, 1)
     runs = json.loads((out / "report.json").read_text())["results"]
     assert len(runs) == 1 and runs[0].get("error") is None
+
+
+def test_the_placement_clearances_are_the_shapes_signed_distances():
+    """The placement's clearances of a convex polygon at many positions at once (and a circle's in
+    closed form) equal Polygon.signed_distance (Ellipse's) at each position."""
+    from leafgrip.analytic.contact import Polygon
+    from leafgrip.design.evaluate import _convex_clearances
+
+    rng = np.random.default_rng(0)
+    pts = 0.03 * rng.normal(size=(500, 2))
+    xs = np.array([0.0, 0.01, -0.02])
+    for v in (
+        TargetObject("rectangle", (0.03, 0.02)),
+        TargetObject("triangle", vertices=((0, 0), (0.03, 0), (0.01, 0.025))),
+    ):
+        local = np.asarray(v.placed((0.0, 0.0), 0.3).vertices)
+        want = [np.min(Polygon(local + [x, 0.0]).signed_distance(pts)) for x in xs]
+        np.testing.assert_allclose(_convex_clearances(local, pts, xs), want, rtol=0.0, atol=tol.DISTANCE)
