@@ -47,7 +47,8 @@ class TargetObject:
             v = np.asarray(self.vertices, dtype=float)
             if v.shape != (3, 2) or not np.all(np.isfinite(v)):
                 raise ParameterError("object.vertices", self.vertices, "three (x, y) vertices in m")
-            area = 0.5 * abs(np.cross(v[1] - v[0], v[2] - v[0]))
+            a, b = v[1] - v[0], v[2] - v[0]
+            area = 0.5 * abs(a[0] * b[1] - a[1] * b[0])
             if not area > 1e-6 * np.max(np.ptp(v, axis=0)) ** 2:
                 raise ParameterError("object.vertices", self.vertices, "a triangle of non-zero area")
             object.__setattr__(self, "vertices", tuple(tuple(float(c) for c in p) for p in v))
