@@ -1,4 +1,5 @@
-"""The layers, read from the source: analytic (numpy, scipy) <- sim (mujoco) <- validation <- cli.
+"""The layers, read from the source: analytic (numpy, scipy, numba) <- sim (mujoco) <- validation <-
+design <- cli.
 No module imports a layer above its own, and analytic never imports mujoco."""
 
 import ast
@@ -7,8 +8,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-LAYERS = {"analytic": 0, "sim": 1, "validation": 2, "cli": 3}
-FOLDERS = {"analytic": "analytic", "sim": "sim", "validation": "validation"}
+LAYERS = {"analytic": 0, "sim": 1, "validation": 2, "design": 3, "cli": 4}
+FOLDERS = {"analytic": "analytic", "sim": "sim", "validation": "validation", "design": "design"}
 
 
 def _imports(path: Path, package: str):
@@ -47,7 +48,7 @@ def test_no_module_imports_a_layer_above_its_own(package, path):
     for line, name in _imports(path, package if package != "cli" else ""):
         layer = _layer(name)
         assert layer is None or layer <= own, f"{path.relative_to(ROOT)}:{line} imports {name}"
-        assert not name.startswith(("analytic", "sim", "validation")), (
+        assert not name.startswith(("analytic", "sim", "validation", "design")), (
             f"{path.relative_to(ROOT)}:{line} imports {name}: use the leafgrip namespace (or a relative import)"
         )
         if package == "analytic":
