@@ -31,6 +31,13 @@ PLACEMENT_SAMPLES = 64
 """Object positions along the gripper axis scanned for where object 2 fits between the fingers."""
 SCAN_STRIDE = 4
 """Every this many surface samples in the scan (its best and touching positions are refined on all)."""
+HELD_FORCE = 1e-6
+"""Object 2 counts as held where N_total exceeds this many EI / L^2 (round-off leaves a free
+object that slips out with N_total of 1e-15 N)."""
+PLACEMENT_ROWS = 15
+"""Rows of object positions across the lens of a transposed gripper (its object sits off the axis)."""
+RAY_DIRECTIONS = 16
+"""Directions in which object 2 is moved from where it has the most room until it touches (transposed)."""
 
 
 @dataclass(frozen=True)
@@ -179,14 +186,16 @@ def _angles(target: TargetObject) -> tuple[float, ...]:
 
 
 def place_object(config: GripperConfig, target: TargetObject, delta_c: float):
-    """Where object 2 goes between the unloaded fingers of ``config`` (at its stroke): its centre
-    on the gripper axis, in each of its orientations, where it fits best (the largest clearance
-    along the axis, refined) and, where it has room to spare, at both ends of that room, where it
-    just touches the fingers; each inside the gripping zone and overlapping the fingers by at most
-    MODEL.md's penetration tolerance; the one with the most contact (MODEL.md's measure within
-    ``delta_c``, m). Returns (shape or None, its contact length, the least overlap found where it
-    fits nowhere (m; 0 where it fits), bend lines)."""
-    from scipy.optimize import minimize_scalar
+    """Where object 2 goes between the unloaded fingers of ``config`` (at its stroke), in each of
+    its orientations: where it has the most room (the largest clearance to both finger surfaces:
+    scanned, then refined; its centre on the gripper axis for the symmetric arrangement, anywhere in
+    the lens for the transposed one, whose lens is only point-symmetric) and, where it has room to
+    spare, where it just touches the fingers moved from there along the axis (symmetric) or in
+    RAY_DIRECTIONS directions (transposed); each inside the gripping zone and overlapping the
+    fingers by at most MODEL.md's penetration tolerance; the one with the most contact (MODEL.md's
+    measure within ``delta_c``, m). Returns (shape or None, its contact length, the least overlap
+    found where it fits nowhere (m; 0 where it fits), bend lines)."""
+    from scipy.optimize import minimize, minimize_scalar
 
     from ..analytic.contact import DELTA_P
 
@@ -198,48 +207,73 @@ def place_object(config: GripperConfig, target: TargetObject, delta_c: float):
     pts = np.vstack([su.points, sl.points])
     coarse = pts[::SCAN_STRIDE]
     x_lo, x_hi = float(np.min(zone[:, 0])), float(np.max(zone[:, 0]))
-    tol_x = 1e-9 * L
+    y_lo, y_hi = float(np.min(zone[:, 1])), float(np.max(zone[:, 1]))
+    tol = 1e-9 * L
     allowed = DELTA_P * L
-
+    on_axis = config.arrangement.value == "symmetric"
     radius = 0.5 * target.dimensions[0] if target.shape == "circle" else None
     polygon = target.shape in ("rectangle", "triangle")
 
-    def clearances(xs, angle, points):
-        """The least signed distance of ``points`` from object 2 centred at (x, 0) for each x."""
-        xs = np.atleast_1d(xs)
+    def clearances(centers, angle, points):
+        """The least signed distance of ``points`` from object 2 centred at each of ``centers`` (P, 2)."""
+        c = np.atleast_2d(centers)
         if radius is not None:  # a circle's in closed form
-            return np.min(np.hypot(points[None, :, 0] - xs[:, None], points[None, :, 1]), axis=1) - radius
+            return np.min(np.hypot(points[None, :, 0] - c[:, :1], points[None, :, 1] - c[:, 1:]), axis=1) - radius
         if polygon:
-            return _convex_clearances(np.asarray(target.placed((0.0, 0.0), angle).vertices), points, xs)
-        return np.array([float(np.min(target.placed((x, 0.0), angle).signed_distance(points))) for x in xs])
+            return _convex_clearances(np.asarray(target.placed((0.0, 0.0), angle).vertices), points, c)
+        return np.array([float(np.min(target.placed(p, angle).signed_distance(points))) for p in c])
 
-    def clearance(x, angle, points=pts):
-        return float(clearances(x, angle, points)[0])
+    def clearance(center, angle):
+        return float(clearances(np.asarray(center, dtype=float), angle, pts)[0])
 
-    best, least_overlap = None, math.inf
     xs = np.linspace(x_lo, x_hi, PLACEMENT_SAMPLES + 2)[1:-1]
+    ys = np.zeros(1) if on_axis else np.linspace(y_lo, y_hi, PLACEMENT_ROWS + 2)[1:-1]
+    grid = np.array([(x, y) for y in ys for x in xs])
+    grid = grid[inside_polygon(grid, zone)] if not on_axis else grid
+    directions = (
+        [(-1.0, 0.0), (1.0, 0.0)]
+        if on_axis
+        else [(math.cos(a), math.sin(a)) for a in np.linspace(0.0, 2 * math.pi, RAY_DIRECTIONS, endpoint=False)]
+    )
+    step = target.size / 8.0
+    reach = math.hypot(x_hi - x_lo, y_hi - y_lo)
+    best, least_overlap = None, math.inf
     for angle in _angles(target):
-        gaps = clearances(xs, angle, coarse)
+        if not len(grid):
+            break
+        gaps = clearances(grid, angle, coarse)
         i = int(np.argmax(gaps))
-        lo, hi = xs[max(i - 1, 0)], xs[min(i + 1, len(xs) - 1)]
-        top = minimize_scalar(
-            lambda x: -clearance(x, angle), bounds=(lo, hi), method="bounded", options={"xatol": tol_x}
-        )
-        x_best, room = float(top.x), -float(top.fun)
+        if on_axis:
+            dx = xs[1] - xs[0]
+            top = minimize_scalar(
+                lambda x: -clearance((x, 0.0), angle),
+                bounds=(grid[i, 0] - dx, grid[i, 0] + dx),
+                method="bounded",
+                options={"xatol": tol},
+            )
+            c_best, room = np.array([float(top.x), 0.0]), -float(top.fun)
+        else:
+            top = minimize(
+                lambda c: -clearance(c, angle),
+                grid[i],
+                method="Nelder-Mead",
+                options={"xatol": tol, "fatol": 1e-3 * allowed, "maxfev": 400},
+            )
+            c_best, room = np.asarray(top.x, dtype=float), -float(top.fun)
         if room < -allowed:
             least_overlap = min(least_overlap, -room)
             continue
-        candidates = [x_best]
-        if room > 0.0:  # room to spare: where it touches on either side
-            for side in (-1, 1):
-                j = i
-                while 0 <= j + side < len(xs) and gaps[j + side] >= 0.0:
-                    j += side
-                end = xs[j + side] if 0 <= j + side < len(xs) else (x_lo if side < 0 else x_hi)
-                if clearance(end, angle) < 0.0:
-                    candidates.append(brentq(lambda x: clearance(x, angle), x_best, end, xtol=tol_x))
-        for x in candidates:
-            shape = target.placed((x, 0.0), angle)
+        candidates = [c_best]
+        if room > 0.0:  # room to spare: where it touches, moved from there
+            for u in np.asarray(directions):
+                t0, t1 = 0.0, step
+                while t1 < reach and clearance(c_best + t1 * u, angle) >= 0.0:
+                    t0, t1 = t1, t1 + step
+                if t1 < reach:
+                    t = brentq(lambda t: clearance(c_best + t * u, angle), t0, t1, xtol=tol)
+                    candidates.append(c_best + t * u)
+        for c in candidates:
+            shape = target.placed((float(c[0]), float(c[1])), angle)
             # inside the gripping zone: its centre, and it does not cross the segments that close
             # the zone at the base opening and the drive end (it clears the fingers already)
             if not inside_polygon(shape.centroid[None, :], zone)[0] or np.min(shape.signed_distance(ends)) < -allowed:
@@ -252,8 +286,8 @@ def place_object(config: GripperConfig, target: TargetObject, delta_c: float):
     return best[0], best[1], 0.0, (upper, lower)
 
 
-def _convex_clearances(vertices, points, xs) -> np.ndarray:
-    """For the convex polygon ``vertices`` (K, 2) moved by (x, 0), each x of ``xs``: the least
+def _convex_clearances(vertices, points, centers) -> np.ndarray:
+    """For the convex polygon ``vertices`` (K, 2) moved to each of ``centers`` (P, 2): the least
     signed distance of ``points`` (M, 2) from it (positive outside), as ``Polygon.signed_distance``
     gives it for a convex polygon, for all the positions at once."""
     v = np.asarray(vertices, dtype=float)
@@ -262,9 +296,10 @@ def _convex_clearances(vertices, points, xs) -> np.ndarray:
     e = np.roll(v, -1, axis=0) - v  # (K, 2) counter-clockwise edges
     length = np.hypot(e[:, 0], e[:, 1])
     n = np.stack([e[:, 1], -e[:, 0]], axis=1) / length[:, None]  # outward normals
-    out = np.empty(len(xs))
-    for j, x in enumerate(xs):
-        d = points - np.array([x, 0.0])  # (M, 2) relative to the polygon at the origin
+    centers = np.atleast_2d(centers)
+    out = np.empty(len(centers))
+    for j, c in enumerate(centers):
+        d = points - c  # (M, 2) relative to the polygon at the origin
         rel = d[:, None, :] - v[None, :, :]  # (M, K, 2)
         side = np.einsum("mkc,kc->mk", rel, n)
         t = np.clip(np.einsum("mkc,kc->mk", rel, e) / length**2, 0.0, 1.0)
@@ -333,7 +368,7 @@ def evaluate(problem: DesignProblem, design: Design, keep_grip: bool = False) ->
     turn = float(g.object_pose[2])
     stable = bool(g.admissibility.stable)
     violations = {}
-    if not N > 0.0:
+    if not N > HELD_FORCE * config.finger.EI / L**2:
         violations["held"] = 1.0
     if sigma > allowed:
         violations["stress"] = sigma / allowed - 1.0

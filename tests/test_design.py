@@ -296,11 +296,45 @@ def test_the_placement_clearances_are_the_shapes_signed_distances():
 
     rng = np.random.default_rng(0)
     pts = 0.03 * rng.normal(size=(500, 2))
-    xs = np.array([0.0, 0.01, -0.02])
+    xs = np.array([[0.0, 0.0], [0.01, 0.002], [-0.02, 0.0]])
     for v in (
         TargetObject("rectangle", (0.03, 0.02)),
         TargetObject("triangle", vertices=((0, 0), (0.03, 0), (0.01, 0.025))),
     ):
         local = np.asarray(v.placed((0.0, 0.0), 0.3).vertices)
-        want = [np.min(Polygon(local + [x, 0.0]).signed_distance(pts)) for x in xs]
+        want = [np.min(Polygon(local + c).signed_distance(pts)) for c in xs]
         np.testing.assert_allclose(_convex_clearances(local, pts, xs), want, rtol=0.0, atol=tol.DISTANCE)
+
+
+def test_a_transposed_gripper_and_a_reinforced_one_are_evaluated_alike():
+    """The transposed arrangement and reinforced segments go through the same path. The element-B
+    gripper's ideal circle is placed at its fit's centre and its N_total is solve_grip's there. The
+    transposed gripper's sits off the axis (its lens is only point-symmetric): placed within 1 mm of
+    the fit's centre, touching; and a free circle there is pushed out of the point-symmetric lens
+    by the return stroke (N_total of order 1e-14 N, for the fit's own circle too): not held."""
+    from leafgrip.analytic.catalogue import default_gripper, element
+    from leafgrip.analytic.gripper import GripperConfig
+
+    base = default_gripper()
+    L = base.finger.length
+    segments = tuple((r.start, r.end, r.factor) for r in element("B"))
+    for cfg, arrangement, segs in (
+        (default_gripper(element("B")), "symmetric", segments),
+        (GripperConfig(base.model, base.y0, base.stroke, base.finger, base.phi0, "transposed"), "transposed", ()),
+    ):
+        fit = fit_ellipse(*bend_lines(cfg), shape="circle")
+        problem = DesignProblem(
+            TargetObject("circle", (2 * fit.semi_axes[0],)), _steel(), Requirements(max_turn_deg=5.0)
+        )
+        d = Design(2, arrangement, cfg.y0 / L, math.degrees(cfg.phi0), cfg.stroke / L, -0.005, 0.3e-3, 0.01, L, segs)
+        assert d.config(problem) == cfg
+        e = evaluate(problem, d)
+        g = solve_grip(cfg, e.placed, d.preload)
+        assert e.normal_force_total == pytest.approx(g.normal_force_total, rel=1e-12, abs=1e-12)
+        if arrangement == "symmetric":
+            assert abs(e.placed.center[0] - fit.center[0]) < tol.DESIGN_PLACEMENT_L * L and e.placed.center[1] == 0.0
+            assert e.normal_force_total > 1.0 and set(e.violations) <= {"stress"}  # (element B bends it past yield)
+        else:
+            assert np.hypot(*(np.asarray(e.placed.center) - fit.center)) < 0.01 * L and e.placed.center[1] > 0.0
+            assert e.placed_contact > 0.0 and e.binding == "held"
+            assert solve_grip(cfg, Ellipse(fit.center, fit.semi_axes), d.preload).normal_force_total < 1e-9
