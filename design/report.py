@@ -23,7 +23,7 @@ CHECK_ELEMENTS = 80
 """Elements per finger of the MuJoCo check (a graded mesh from the exact grip)."""
 CHECK_SETTLE_TIME = 40.0
 """s simulated per settle before the check gives up: long, soft fingers at a small stroke settle
-slowly (the circle-60mm design's 137 mm Model 1 fingers at 0.072 L did not within the default
+slowly (an earlier circle-60mm design's 137 mm Model 1 fingers at 0.072 L did not within the default
 10 s; they did within 40 s, in 18 s of wall time)."""
 CHECK_TOLERANCE = 0.05
 """The MuJoCo check passes where its contact length and N_total are within this of the prediction."""
