@@ -106,7 +106,7 @@ class Evaluation:
     """What a design reaches for object 2 (SI): ``feasible`` (every requirement met); ``fitness``
     (what the search minimises: minus the contact length over object 2's size where feasible,
     else 1 plus the sum of the violations); the contact length of the exact grip (both fingers,
-    MODEL.md's geometric definition, m) and per finger, N_total (N), the holding force
+    docs/model.md's geometric definition, m) and per finger, N_total (N), the holding force
     F_z = mu N_total (N), the gripped fingers' peak bending stress (Pa) and the stress allowed,
     the object's turn from its placed pose (rad) and whether its equilibrium is stable, object 2
     as placed (``placed``) and its contact with the unloaded fingers there (``placed_contact``,
@@ -192,7 +192,7 @@ def place_object(config: GripperConfig, target: TargetObject, delta_c: float):
     the lens for the transposed one, whose lens is only point-symmetric) and, where it has room to
     spare, where it just touches the fingers moved from there along the axis (symmetric) or in
     RAY_DIRECTIONS directions (transposed); each inside the gripping zone and overlapping the
-    fingers by at most MODEL.md's penetration tolerance; the one with the most contact (MODEL.md's
+    fingers by at most docs/model.md's penetration tolerance; the one with the most contact (docs/model.md's
     measure within ``delta_c``, m). Returns (shape or None, its contact length, the least overlap
     found where it fits nowhere (m; 0 where it fits), bend lines)."""
     from scipy.optimize import minimize, minimize_scalar

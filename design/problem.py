@@ -140,11 +140,11 @@ class StripSpec:
 
 @dataclass(frozen=True)
 class Requirements:
-    """What the grip must reach: Coulomb friction ``friction`` (MODEL.md's F_z = mu N_total), the
+    """What the grip must reach: Coulomb friction ``friction`` (docs/model.md's F_z = mu N_total), the
     least holding force ``holding_force_z`` (N; None: any), the safety factor on the strip's yield
     strength (the peak bending stress of the gripped fingers at most yield / factor), how far a
     free object may turn from its placed pose (``max_turn_deg``: one that turns away is not held
-    as designed) and the contact tolerance ``delta_c_L`` (MODEL.md's contact length; a fraction
+    as designed) and the contact tolerance ``delta_c_L`` (docs/model.md's contact length; a fraction
     of L)."""
 
     friction: float = 0.5

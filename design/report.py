@@ -141,7 +141,7 @@ def _case_name(name: str) -> str:
 def plot_design(best: Evaluation, path: Path, title: str) -> Path:
     """Object 2 in the gripped lens: both fingers (centrelines, surfaces) at the grip stroke, their
     unloaded bend lines dashed, the object where the grip leaves it and the surface in contact
-    (MODEL.md's measure) highlighted."""
+    (docs/model.md's measure) highlighted."""
     g = best.grip
     fig, ax = figure(figsize=(7.5, 5.0))
     held = g.held_shape if g.held_shape is not None else g.shape
