@@ -379,33 +379,17 @@ def finger_chain(
     pose,
     kinds,
     features,
-    base,
-    clamped,
-    base_angle,
-    drive,
-    side,
-    h,
-    length,
-    piece_start,
-    piece_end,
-    piece_EI,
-    polygon,
-    circle,
-    c0,
-    a,
-    b,
-    phi0,
+    finger,
+    pieces,
+    outline,
     verts,
     side_lengths,
     gl_x,
     gl_w,
-    reach,
-    parts_max,
     tau,
     S,
     P,
-    tol,
-    newton_max,
+    settings,
     res,
     force,
     moment,
@@ -413,10 +397,19 @@ def finger_chain(
 ):
     """One finger's chain for the columns of u (n_k, B) at object poses (3, B), frictionless and
     without a natural moment: its residuals into res (rows, B), the force (2, B) and moment (B,) of
-    the finger on the object into force and moment (near_first: the columns are finite-difference
-    neighbours of column 0, as in ``integrate_parts``). The arithmetic of
-    ``exact_grip._System.chain_numpy``, which stays the reference (tests) and the path of recording,
-    friction and natural moments."""
+    the finger on the object into force and moment. The finger is packed as ``finger`` (base x, y,
+    clamped, base angle, drive x, y, angle, side, h, length) and ``pieces`` (K, 3: start, end, EI),
+    the outline as ``outline`` (polygon, circle, centre x, y, a, b, phi0; a polygon's ``verts``
+    about its centre and ``side_lengths``), the spectral settings as ``settings`` (reach, parts
+    max, tol, Newton max); near_first: the columns are finite-difference neighbours of column 0, as
+    in ``integrate_parts``. The arithmetic of ``exact_grip._System.chain_numpy``, which stays the
+    reference (tests) and the path of recording, friction and natural moments."""
+    base, clamped, base_angle, drive = finger[0:2], finger[2] != 0.0, finger[3], finger[4:7]
+    side, h, length = finger[7], finger[8], finger[9]
+    piece_start, piece_end, piece_EI = pieces[:, 0].copy(), pieces[:, 1].copy(), pieces[:, 2].copy()
+    polygon, circle, c0 = outline[0] != 0.0, outline[1] != 0.0, outline[2:4]
+    a, b, phi0 = outline[4], outline[5], outline[6]
+    reach, parts_max, tol, newton_max = settings[0], int(settings[1]), settings[2], int(settings[3])
     B = u.shape[1]
     X = np.zeros((5, B))
     Qx, Qy = u[1].copy(), u[2].copy()
@@ -537,70 +530,6 @@ def sample_parts(nodes, V_inv, record):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _chain(
-    u,
-    pose,
-    kinds,
-    features,
-    finger,
-    pieces,
-    outline,
-    verts,
-    side_lengths,
-    gl_x,
-    gl_w,
-    tau,
-    S,
-    P,
-    settings,
-    res,
-    force,
-    moment,
-    near_first,
-):
-    """``finger_chain`` with its finger packed as ``finger`` (base x, y, clamped, base angle, drive x,
-    y, angle, side, h, length), ``pieces`` (K, 3: start, end, EI), the outline as ``outline``
-    (polygon, circle, centre x, y, a, b, phi0) and ``settings`` (reach, parts max, tol, Newton max)."""
-    finger_chain(
-        u,
-        pose,
-        kinds,
-        features,
-        finger[0:2],
-        finger[2] != 0.0,
-        finger[3],
-        finger[4:7],
-        finger[7],
-        finger[8],
-        finger[9],
-        pieces[:, 0].copy(),
-        pieces[:, 1].copy(),
-        pieces[:, 2].copy(),
-        outline[0] != 0.0,
-        outline[1] != 0.0,
-        outline[2:4],
-        outline[4],
-        outline[5],
-        outline[6],
-        verts,
-        side_lengths,
-        gl_x,
-        gl_w,
-        settings[0],
-        int(settings[1]),
-        tau,
-        S,
-        P,
-        settings[2],
-        int(settings[3]),
-        res,
-        force,
-        moment,
-        near_first,
-    )
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
 def system_residual_jacobian(
     u,
     pose0,
@@ -634,7 +563,7 @@ def system_residual_jacobian(
     """Both fingers' chains and the object's balance as one system, compiled: the residual R (n,)
     at u (n,) and (jacobian) its forward-difference Jacobian J (n, n), one batch per finger (its
     own unknowns and the free pose's), as ``exact_grip._System.residual`` and ``jacobian``. Fingers
-    as ``_chain``; free_pose: the pose coordinates (0 x, 1 y, 2 angle) that are unknowns, after
+    as ``finger_chain``; free_pose: the pose coordinates (0 x, 1 y, 2 angle) that are unknowns, after
     both fingers' (size0 + size1) in u; the spring (stiffness, anchor) pulls them back."""
     npose = free_pose.shape[0]
     pose_at = size0 + size1
@@ -672,7 +601,7 @@ def system_residual_jacobian(
         res = np.empty((size, B))
         force = np.empty((2, B))
         moment = np.empty(B)
-        _chain(
+        finger_chain(
             U,
             pose,
             kinds,

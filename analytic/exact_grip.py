@@ -196,7 +196,6 @@ def _integrate(X, Q, EI, length, record=0, start=None, natural=None):
         return nan, (np.full((record + 1, 5, B), np.nan) if record else None)
     m = max(1, math.ceil(float(np.max(turn)) / SPECTRAL_REACH))
     part = length / m
-    at = None
     if natural is None:
         known, stretch = np.zeros((m, B, n)), np.ones((m, B, n))
     else:  # its integral exactly (a series' antiderivative), not by the nodes
@@ -649,31 +648,17 @@ class _System:
             np.ascontiguousarray(pose, dtype=float),
             kinds,
             features,
-            fm.base,
-            fm.base_angle is not None,
-            0.0 if fm.base_angle is None else float(fm.base_angle),
-            fm.drive,
-            float(fm.side),
-            float(fm.h),
-            float(fm.length),
-            *fm.piece_arrays,
-            o.kind == "polygon",
-            bool(o.circle),
-            o.c0,
-            o.a,
-            o.b,
-            o.phi0,
+            fm.packed,
+            fm.packed_pieces,
+            o.packed,
             o.local_vertices,
             o.side_lengths,
             _GL_X,
             _GL_W,
-            SPECTRAL_REACH,
-            SPECTRAL_PARTS_MAX,
             tau,
             S,
             P,
-            SPECTRAL_TOL,
-            SPECTRAL_NEWTON_MAX,
+            _spectral_settings(),
             res,
             force,
             moment,
@@ -904,7 +889,7 @@ class _System:
             tau,
             S,
             P,
-            np.array([SPECTRAL_REACH, SPECTRAL_PARTS_MAX, SPECTRAL_TOL, SPECTRAL_NEWTON_MAX], dtype=float),
+            _spectral_settings(),
             FD_STEP,
             sizes[0],
             sizes[1],
@@ -959,7 +944,7 @@ class _System:
             pose = np.repeat(base_pose[:, None], len(cols) + 1, axis=1)
             for j, d in enumerate(self.free_pose):
                 pose[d] = base_pose[d] + (U[pose_at + j] - u[pose_at + j])
-            r, f, m, _ = self.chain(k, items[k], U[own], pose, near_first=True)
+            r, f, m, _ = self.chain(k, items[k], U[own], pose)
             R[own] = r[:, 0]
             J[np.ix_(own, cols)] = (r[:, 1:] - r[:, :1]) / steps
             bal = np.stack([f[0], f[1], m])
@@ -1174,6 +1159,12 @@ class _Solved:
 
 def _feature_text(feature) -> str:
     return "ellipse" if feature[0] == "ellipse" else f"{feature[0]} {feature[1]}"
+
+
+def _spectral_settings() -> np.ndarray:
+    """(SPECTRAL_REACH, SPECTRAL_PARTS_MAX, SPECTRAL_TOL, SPECTRAL_NEWTON_MAX) for the compiled
+    chain, read when called (tests change them)."""
+    return np.array([SPECTRAL_REACH, SPECTRAL_PARTS_MAX, SPECTRAL_TOL, SPECTRAL_NEWTON_MAX], dtype=float)
 
 
 def _codes(items) -> tuple[np.ndarray, np.ndarray]:
