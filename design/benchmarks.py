@@ -8,7 +8,7 @@ import numpy as np
 
 from ..analytic.errors import BranchError, ConvergenceError, ParameterError
 from ..analytic.grip import solve_grip
-from .evaluate import evaluate, place_object
+from .evaluate import evaluate
 from .run import shipped_design
 from .search import Variables, search
 
@@ -29,10 +29,9 @@ def evaluation_benchmark(samples: int = 40, seed: int = 0) -> dict:
         feasible += e.feasible
         if e.placed is not None and "grip" not in e.violations:
             config = design.config(problem)
-            shape, *_ = place_object(config, problem.target, problem.requirements.delta_c_L * design.length)
             try:
                 t = time.perf_counter()
-                solve_grip(config, shape, design.preload, problem.requirements.friction, method="exact")
+                solve_grip(config, e.placed, design.preload, problem.requirements.friction, method="exact")
                 grips.append(time.perf_counter() - t)
                 graded += 1
             except (ConvergenceError, BranchError, ParameterError):

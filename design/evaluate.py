@@ -73,13 +73,18 @@ class Design:
         """The gripper at its stroke (SI)."""
         L = self.length
         return GripperConfig(
-            model=Model.CLAMPED_PINNED if self.model == 1 else Model.CLAMPED_CLAMPED,
+            model=self.model_name,
             y0=self.y0_L * L,
             stroke=self.stroke_L * L,
             finger=self.finger(problem),
             phi0=math.radians(self.phi0_deg) if self.model == 2 else None,
             arrangement=self.arrangement,
         )
+
+    @property
+    def model_name(self) -> str:
+        """ "clamped-pinned" (Model 1) or "clamped-clamped" (Model 2)."""
+        return (Model.CLAMPED_PINNED if self.model == 1 else Model.CLAMPED_CLAMPED).value
 
     @property
     def preload(self) -> float:
@@ -194,7 +199,7 @@ def place_object(config: GripperConfig, target: TargetObject, delta_c: float):
     RAY_DIRECTIONS directions (transposed); each inside the gripping zone and overlapping the
     fingers by at most docs/model.md's penetration tolerance; the one with the most contact (docs/model.md's
     measure within ``delta_c``, m). Returns (shape or None, its contact length, the least overlap
-    found where it fits nowhere (m; 0 where it fits), bend lines)."""
+    found where it fits nowhere (m; 0 where it fits))."""
     from scipy.optimize import minimize, minimize_scalar
 
     from ..analytic.contact import DELTA_P
@@ -282,8 +287,8 @@ def place_object(config: GripperConfig, target: TargetObject, delta_c: float):
             if best is None or cm.contact_length > best[1]:
                 best = (shape, cm.contact_length)
     if best is None:
-        return None, 0.0, (least_overlap if math.isfinite(least_overlap) else target.size), (upper, lower)
-    return best[0], best[1], 0.0, (upper, lower)
+        return None, 0.0, (least_overlap if math.isfinite(least_overlap) else target.size)
+    return best[0], best[1], 0.0
 
 
 def _convex_clearances(vertices, points, centers) -> np.ndarray:
@@ -347,7 +352,7 @@ def evaluate(problem: DesignProblem, design: Design, keep_grip: bool = False) ->
     L = config.finger.length
     size = problem.target.size
     try:
-        shape, placed_contact, overlap, _ = place_object(config, problem.target, req.delta_c_L * L)
+        shape, placed_contact, overlap = place_object(config, problem.target, req.delta_c_L * L)
     except (ConvergenceError, BranchError, ParameterError) as err:
         return _failed(design, problem, "load condition", 2.0, f"the unloaded fingers: {err}")
     if shape is None:

@@ -105,7 +105,7 @@ def study_toml(result: DesignResult) -> str:
         "",
         "[[cases]]",
         f'name = "{_case_name(problem.name)}"',
-        f'model = "{"clamped-pinned" if d.model == 1 else "clamped-clamped"}"',
+        f'model = "{d.model_name}"',
         f"y0_L = {d.y0_L!r}",
     ]
     if d.model == 2:
@@ -233,7 +233,7 @@ def summary_text(result: DesignResult, check: SimulationCheck | None) -> str:
     lines += [
         "| | |",
         "|---|---|",
-        f"| model | {d.model} ({'clamped-pinned' if d.model == 1 else 'clamped-clamped'}), {d.arrangement} |",
+        f"| model | {d.model} ({d.model_name}), {d.arrangement} |",
         f"| y0 | {d.y0_L:.4f} L = {1e3 * d.y0_L * d.length:.3f} mm |",
     ]
     if d.model == 2:

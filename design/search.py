@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..analytic.errors import ParameterError
-from ..analytic.sweep import sweep
+from ..analytic.sweep import machine_cores, sweep
 from .evaluate import Design, Evaluation, evaluate
 from .problem import Bounds, DesignProblem
 
@@ -115,8 +115,6 @@ class DesignResult:
     evaluations: int
     seconds: float
     jobs: int
-    history: tuple[float, ...] = field(default=(), repr=False)
-    """The best fitness after each generation, over all layouts in turn."""
 
     @property
     def feasible(self) -> bool:
@@ -156,13 +154,10 @@ def search(problem: DesignProblem, progress=None) -> DesignResult:
         raise ParameterError("problem", problem, "a DesignProblem")
     settings = problem.search
     jobs = settings.jobs
-    from ..analytic.sweep import machine_cores
-
     workers_n = jobs or machine_cores()
     say = progress or (lambda text: None)
     t0 = time.perf_counter()
     seen: list[Evaluation] = []
-    history: list[float] = []
 
     def run(designs: list[Design]) -> list[Evaluation]:
         if workers_n > 1 and len(designs) > 1:  # two chunks per worker, one task each, back in order
@@ -191,7 +186,7 @@ def search(problem: DesignProblem, progress=None) -> DesignResult:
         def batch(func, xs, var=var):
             return [e.fitness for e in run([var.design(x) for x in xs])]
 
-        tell = _teller(var, generation, seen, history, settings.generations, say)
+        tell = _teller(var, generation, seen, settings.generations, say)
         differential_evolution(
             lambda x: 0.0,  # (the workers' map, ``batch``, evaluates)
             bounds,
@@ -248,18 +243,16 @@ def search(problem: DesignProblem, progress=None) -> DesignResult:
         len(seen),
         time.perf_counter() - t0,
         workers_n,
-        tuple(history),
     )
 
 
-def _teller(var: Variables, generation: list, seen: list, history: list, generations: int, say):
+def _teller(var: Variables, generation: list, seen: list, generations: int, say):
     """differential_evolution's callback for one layout: tells ``say`` the best so far."""
 
     def tell(intermediate_result):
         generation[0] += 1
         mine = [e for e in seen if e.design.model == var.model and e.design.arrangement == var.arrangement]
         best_now = min(mine, key=lambda e: e.fitness)
-        history.append(best_now.fitness)
         say(
             f"model {var.model} {var.arrangement}: generation {generation[0]} of {generations}, "
             f"best {_describe(best_now)}"
