@@ -44,7 +44,10 @@ class TargetObject:
             raise ParameterError("object.dimensions", self.dimensions, "absent for a triangle (give vertices)")
         object.__setattr__(self, "dimensions", dims)
         if self.shape == "triangle":
-            v = np.asarray(self.vertices, dtype=float)
+            try:
+                v = np.asarray(self.vertices, dtype=float)
+            except (TypeError, ValueError):
+                v = np.zeros(0)
             if v.shape != (3, 2) or not np.all(np.isfinite(v)):
                 raise ParameterError("object.vertices", self.vertices, "three (x, y) vertices in m")
             a, b = v[1] - v[0], v[2] - v[0]
@@ -278,7 +281,17 @@ def _table(data: dict, key: str, where: str) -> dict:
 
 
 def problem_from_dict(data: dict, name: str = "design") -> DesignProblem:
-    """The ``[design]`` table of a design file (``load_design``)."""
+    """The ``[design]`` table of a design file (``load_design``); an error names the file's key
+    (``design.space.models``, not the dataclass's ``space.models``)."""
+    try:
+        return _problem_from_dict(data, name)
+    except ParameterError as err:
+        if err.parameter.startswith("design"):
+            raise
+        raise ParameterError(f"design.{err.parameter}", err.value, err.bound) from None
+
+
+def _problem_from_dict(data: dict, name: str) -> DesignProblem:
     d = data.get("design")
     if not isinstance(d, dict):
         raise ParameterError("design", d, "a [design] table")
@@ -315,6 +328,8 @@ def problem_from_dict(data: dict, name: str = "design") -> DesignProblem:
         v = s.get(key, default)
         if material == "custom" and key not in s:
             raise ParameterError(f"design.strip.{key}", None, "given for a custom material")
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise ParameterError(f"design.strip.{key}", v, "a number")
         return float(v)
 
     strip = StripSpec(

@@ -19,6 +19,7 @@ from leafgrip.design import (
     Design,
     DesignProblem,
     DesignSpace,
+    Evaluation,
     Requirements,
     SearchSettings,
     StripSpec,
@@ -115,6 +116,12 @@ def test_bad_input_is_named():
         problem_from_dict({"design": {**base["design"], "strip": {"length": [0.2, 0.1]}}})
     with pytest.raises(ParameterError, match="search.population"):
         SearchSettings(population=2)
+    with pytest.raises(ParameterError, match="design.strip.youngs_modulus"):
+        problem_from_dict({"design": {**base["design"], "strip": {"youngs_modulus": "200e9"}}})
+    with pytest.raises(ParameterError, match="object.vertices"):
+        problem_from_dict({"design": {"object": {"shape": "triangle", "vertices": [["a", 0], [1, 0], [0, 1]]}}})
+    with pytest.raises(ParameterError, match="^design.search.jobs"):
+        problem_from_dict({"design": {**base["design"], "search": {"jobs": 0}}})
     with pytest.raises(ParameterError, match="design file"):
         shipped_design("no-such-design")
     p = problem_from_dict(base)
@@ -124,9 +131,8 @@ def test_bad_input_is_named():
 def test_the_pareto_front_keeps_exactly_the_undominated():
     d = _original(default_gripper())
     pts = [(3.0, 1.0, 5.0), (2.0, 2.0, 5.0), (1.0, 1.0, 1.0), (1.0, 1.0, 6.0), (2.0, 0.5, 5.0)]
-    evals = [evaluate.__globals__["Evaluation"](d, True, -c, c, (c / 2, c / 2), f / 0.5, f, s) for c, f, s in pts] + [
-        evaluate.__globals__["Evaluation"](d, False, 2.0, 9.0, (4.5, 4.5), 9.0, 9.0, 0.1)
-    ]
+    evals = [Evaluation(d, True, -c, c, (c / 2, c / 2), f / 0.5, f, s) for c, f, s in pts]
+    evals.append(Evaluation(d, False, 2.0, 9.0, (4.5, 4.5), 9.0, 9.0, 0.1))  # infeasible: never on it
     front = pareto_front(evals)
     assert [(e.contact_length, e.holding_force_z, e.peak_stress) for e in front] == [pts[0], pts[1], pts[2]]
 
