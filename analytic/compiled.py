@@ -530,6 +530,20 @@ def sample_parts(nodes, V_inv, record):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
+def chebyshev_series(coef, t, out):
+    """out[:, i] <- the Chebyshev series coef (r, n) at t[i] (clipped to [-1, 1]), by Clenshaw's
+    recurrence (a bend line's piece evaluated at arc lengths: ``BendLine.at``)."""
+    r, n = coef.shape
+    for i in range(t.size):
+        x = min(1.0, max(-1.0, t[i]))
+        for q in range(r):
+            b1, b2 = 0.0, 0.0
+            for k in range(n - 1, 0, -1):
+                b1, b2 = 2.0 * x * b1 - b2 + coef[q, k], b1
+            out[q, i] = x * b1 - b2 + coef[q, 0]
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
 def system_residual_jacobian(
     u,
     pose0,

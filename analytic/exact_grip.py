@@ -89,6 +89,10 @@ NEWTON_FLOOR_MAX = 1e-6
 large residual look like round-off)."""
 NEWTON_MAX = 30
 """Newton iterations per contact set."""
+NEWTON_STALL = 6
+"""Newton gives up on a contact set whose residual's 2-norm has not fallen below half its least
+value before the last this many iterations (a set with no solution near the start oscillates
+there until NEWTON_MAX; the continuation then halves its step, or the active set changes)."""
 NEWTON_GROWTH = 4.0
 """A full Newton step is taken while it leaves the residual's 2-norm below this factor times the last."""
 MONOTONE_GROWTH = 100.0
@@ -114,6 +118,7 @@ way (a penetration too shallow to show at this density is found at the grip stro
 and contact measure take GAP_SAMPLES_PER_L)."""
 CONTINUATION_STEPS = 4
 """Strokes from where the object is first touched to the grip stroke; each solve starts from the last."""
+CONTINUATION_STROKES = tuple(np.linspace(0.0, 1.0, CONTINUATION_STEPS + 1)[1:])
 RELEASE_SPRINGS = (100.0, 10.0, 1.0, 0.1, 0.0)
 """A free object is led along the stroke on a spring of 10 x the first of these to its placed pose
 (EI / L^3 per L, EI / L^2 per rad), then released through these at the grip stroke: the path stays
@@ -988,9 +993,16 @@ class _System:
         norm = float(np.linalg.norm(R))
         if not (np.isfinite(norm) and np.all(np.isfinite(J))):
             raise ConvergenceError("the residual or its Jacobian is not finite at the start", norm)
+        norms = [norm]
         for _ in range(NEWTON_MAX):
             if np.max(np.abs(R)) < NEWTON_TOL:
                 return u, float(np.max(np.abs(R)))
+            if len(norms) > NEWTON_STALL + 2 and min(norms[-NEWTON_STALL:]) > 0.5 * min(norms[:-NEWTON_STALL]):
+                raise ConvergenceError(
+                    f"Newton stalled at residual {float(np.max(np.abs(R))):.3g} "
+                    f"({NEWTON_STALL} steps without halving it)",
+                    norm,
+                )
             try:
                 du = np.linalg.solve(J, -R)
             except np.linalg.LinAlgError:
@@ -1001,6 +1013,8 @@ class _System:
                 with np.errstate(over="ignore", invalid="ignore"):
                     r_trial = self.residual(items, trial[:, None])[:, 0]
                 nt = float(np.linalg.norm(r_trial))
+                if np.isfinite(nt) and float(np.max(np.abs(r_trial))) < NEWTON_TOL:
+                    return trial, float(np.max(np.abs(r_trial)))  # (no Jacobian at the answer)
                 if np.isfinite(nt) and (
                     nt < NEWTON_GROWTH * norm
                     or (monotone and nt < MONOTONE_GROWTH * norm and self._monotone(J, r_trial, du, alpha))
@@ -1016,6 +1030,7 @@ class _System:
                 nt > 0.5 * norm and float(np.max(np.abs(Rt))) < floor and float(np.max(np.abs(alpha * du))) < floor
             )
             u, R, J, norm = trial, Rt, Jt, nt
+            norms.append(norm)
             if stalled:  # the integration's round-off floor, above NEWTON_TOL
                 return u, float(np.max(np.abs(R)))
         if np.max(np.abs(R)) < NEWTON_TOL:
@@ -1378,7 +1393,7 @@ class _Grip:
         start = 0.0
         if self.least_gap(0.0) > GAP_TOL:  # (an object placed touching the unloaded fingers is touched at once)
             start = float(brentq(self.least_gap, 0.0, self.preload, xtol=1e-12 * self.L))
-        lams = list(np.linspace(0.0, 1.0, CONTINUATION_STEPS + 1)[1:])
+        lams = list(CONTINUATION_STROKES)
         self.spring = RELEASE_SPRINGS[0] * 10.0 if self.free_pose else 0.0
         items: list[list[_Item]] = [[], []]
         bases: list | None = None

@@ -26,6 +26,7 @@ import numpy as np
 from numpy.polynomial import chebyshev as C
 
 from . import chebyshev as cheb
+from .compiled import chebyshev_series
 from .errors import BranchError, ConvergenceError, ParameterError, require_finite
 from .finger import Finger, Support
 
@@ -157,7 +158,9 @@ class BendLine:
             mask = (~assigned) & (s_arr <= p.s1 + 1e-14 * L)
             if not mask.any():
                 continue
-            out[:, mask] = p.coef @ _chebyshev_matrix(p.local(s_arr[mask]), p.coef.shape[1]).T
+            values = np.empty((p.coef.shape[0], int(np.count_nonzero(mask))))
+            chebyshev_series(p.coef, np.ascontiguousarray(p.local(s_arr[mask])), values)
+            out[:, mask] = values
             assigned |= mask
         if np.ndim(s) == 0:
             return RodState(*(float(v[0]) for v in out))  # type: ignore[arg-type]  # a point: floats
