@@ -22,6 +22,7 @@ from .analytic.errors import ConvergenceError, EnvironmentProblem, ParameterErro
 from .analytic.finger import Finger, Reinforcement
 from .analytic.gripper import ARRANGEMENTS, MODELS, GripperConfig
 from .analytic.sweep import SCHEDULER_ENV
+from .sim.settings import FINGERS
 
 
 def _reinforcement(text: str) -> Reinforcement:
@@ -37,6 +38,10 @@ def _reinforcement(text: str) -> Reinforcement:
 
 ELEMENT_HELP = "the thesis's finger element A-D (the catalogue's segments, as a study's element); not with --reinforce"
 
+FINGERS_HELP = (
+    "finger model: flex (1D flex rods, mujoco >= 4) or cable (the cable plugin, mujoco 3.17 in an "
+    "environment of its own: docs/cable.md)"
+)
 UNITS = (
     "units: SI (m, N, Pa, kg/m^3) unless an option's name says otherwise: -L, a fraction of the finger "
     "length L (--y0-L, --stroke-L, --preload-L); -deg, degrees (--phi0-deg); --reinforce's START and END "
@@ -489,6 +494,7 @@ def _add_simulate(sub) -> None:
     )
     s.add_argument("--density", type=float, default=catalogue.DENSITY, help="strip density (kg/m^3)")
     s.add_argument("--elements", type=int, default=40, help="bending cells per finger")
+    s.add_argument("--fingers", choices=FINGERS, default="flex", help=FINGERS_HELP)
     s.add_argument(
         "--object",
         choices=("none", "circle", "ellipse", "rectangle", "triangle"),
@@ -558,6 +564,20 @@ def _add_validate(sub) -> None:
     )
     v.add_argument("--no-clips", action="store_true", help="render no clips (each takes a minute or more)")
     v.add_argument(
+        "--fingers",
+        choices=FINGERS,
+        default=None,
+        help=FINGERS_HELP + "; default: the study's. Cable runs take about 7 times as long as flex runs "
+        "(40 elements) and are not refined past the study's finest resolution",
+    )
+    v.add_argument(
+        "--beside",
+        default=None,
+        metavar="REPORT",
+        help="another report (its folder or report.json; e.g. the same study on the other finger model) whose "
+        "runs are set beside this one's, in the terminal and in summary.md",
+    )
+    v.add_argument(
         "--quick",
         action="store_true",
         help="a first look at the grips in about a minute (Study.quick): 40 elements, no convergence runs, "
@@ -602,7 +622,7 @@ def _sim_settings(args):
             ) from None
         values[name] = tuple(value) if isinstance(value, list) else value
     try:
-        return replace(SimSettings(elements=args.elements), **values)
+        return replace(SimSettings(elements=args.elements, fingers=args.fingers), **values)
     except ParameterError as err:
         option = "--elements" if err.parameter == "elements" else f"--sim-setting {err.parameter}"
         raise ParameterError(option, err.value, err.bound) from None
@@ -618,6 +638,13 @@ def _validate(args) -> int:
             study = study.only(args.case)
         except ParameterError as err:
             raise ParameterError("--case", err.value, err.bound) from None
+    if args.fingers is not None:
+        study = study.with_fingers(args.fingers)
+    beside = None
+    if args.beside is not None:
+        from .validation.views import load_beside
+
+        beside = load_beside(args.beside)
     if args.quick:
         study = study.quick()
     elif args.no_clips:
@@ -634,17 +661,27 @@ def _validate(args) -> int:
     from .sim.errors import SimulationError, with_settings_hint
 
     load_mujoco()
+    from .sim.cable import check_backend
+
+    for fingers in sorted({study.simulation_of(c).fingers for c in study.cases}):
+        check_backend(fingers)  # before anything runs: this MuJoCo builds that finger model
     from .validation.run import run_study
     from .validation.views import notice_lines, table
 
     say = None if args.quiet else _progress_line()
     try:
-        report = run_study(study, args.out, progress=say, force=args.force, jobs=args.jobs, scheduler=args.scheduler)
+        report = run_study(
+            study, args.out, progress=say, force=args.force, jobs=args.jobs, scheduler=args.scheduler, beside=beside
+        )
     except SimulationError as err:
         raise with_settings_hint(err, "validate") from None
     if not args.quiet and sys.stderr.isatty():
         sys.stderr.write("\n")
     print("\n".join(table(report.results) + notice_lines(report.results)))
+    if beside is not None:
+        from .validation.views import side_by_side
+
+        print("\n".join(side_by_side(report, beside)))
     if study.quick_look:
         print("a quick look (--quick): coarse and not converged; run without --quick for the comparison")
     print(f"report: {args.out}/summary.md, {args.out}/summary.json, {args.out}/report.json")

@@ -163,7 +163,8 @@ class GripperModel:
     settings: SimSettings
     spec: mujoco.MjSpec
     model: mujoco.MjModel
-    fingers: tuple[FingerRod, FingerRod]
+    fingers: tuple
+    """The two fingers (upper, lower): ``FingerRod`` (flex) or ``sim.cable.CableRod``."""
     object_body: str | None = None
     object_geom: str | None = None
 
@@ -188,6 +189,42 @@ def _joint_equality(spec, name, joint, settings):
     return eq
 
 
+def add_base_support(spec: mujoco.MjSpec, p: Placement, h: float, pin_mass: float):
+    """A finger's base support on its carriage: a mount sliding along y (``<side>_base_y``) and on
+    it the support body turning about z (``<side>_base_angle``) that carries the clamped end edge
+    (length h). A pin (Model 1) weighs ``pin_mass`` (kg, that of the edge it holds); a clamp,
+    turned to phi0 by its equality (``add_base_equalities``), is heavy so that the equality is stiff."""
+    f, name = p.finger, p.side
+    mount = spec.body(p.base_carriage).add_body(name=f"{name}_base_mount")
+    mount.explicitinertial = True
+    mount.mass = SUPPORT_MASS
+    mount.inertia = [1.0, 1.0, 1.0]
+    _slide(mount, f"{name}_base_y", [0, 1, 0])
+    support = mount.add_body(name=f"{name}_base")
+    support.explicitinertial = True
+    if p.base_angle is None:
+        support.mass = pin_mass
+        support.inertia = [pin_mass * h * h] * 3
+    else:
+        support.mass = SUPPORT_MASS
+        support.inertia = [SUPPORT_INERTIA] * 3
+    support.add_joint(name=f"{name}_base_angle", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
+    size = [0.5 * h, 2.0 * f.thickness, 0.6 * f.width]
+    support.add_geom(default=spec.find_default("support"), name=f"{name}_base_clamp", size=size)
+    return support
+
+
+def add_base_equalities(spec: mujoco.MjSpec, p: Placement, settings: SimSettings) -> str | None:
+    """The joint equalities that hold a base support at y0 (``<side>_base_y``) and, clamped, at
+    phi0 (``<side>_base_angle``, whose name is returned; None for a pin)."""
+    name = p.side
+    _joint_equality(spec, f"{name}_base_y", f"{name}_base_y", settings)
+    if p.base_angle is None:
+        return None
+    _joint_equality(spec, f"{name}_base_angle", f"{name}_base_angle", settings)
+    return f"{name}_base_angle"
+
+
 def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings, s: np.ndarray) -> FingerRod:
     """The flex of one finger with its vertices at the reference arc lengths ``s`` (m, n + 2 of
     them, ``sim.mesh``): each bending vertex has the mass of its cell (between its edges'
@@ -200,24 +237,7 @@ def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings, s: np.
     dual = np.concatenate([[0.5 * edge[0]], 0.5 * (edge[:-1] + edge[1:]), [0.5 * edge[-1]]])
     mass = f.density * w * t * dual * settings.mass_scale
     name = p.side
-    carriage = spec.body(p.base_carriage)
-    mount = carriage.add_body(name=f"{name}_base_mount")
-    mount.explicitinertial = True
-    mount.mass = SUPPORT_MASS
-    mount.inertia = [1.0, 1.0, 1.0]
-    _slide(mount, f"{name}_base_y", [0, 1, 0])
-    support = mount.add_body(name=f"{name}_base")
-    support.explicitinertial = True
-    if p.base_angle is None:
-        # A pin: the hinge carries the clamped end edge, inertia like the vertices it holds.
-        support.mass = float(mass[0] + mass[1])
-        support.inertia = [float((mass[0] + mass[1]) * h * h)] * 3
-    else:
-        # A clamp turned to phi0 by its equality, heavy so that the equality is stiff.
-        support.mass = SUPPORT_MASS
-        support.inertia = [SUPPORT_INERTIA] * 3
-    support.add_joint(name=f"{name}_base_angle", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
-    support.add_geom(default=spec.find_default("support"), name=f"{name}_base_clamp", size=[0.5 * h, 2.0 * t, 0.6 * w])
+    support = add_base_support(spec, p, h, float(mass[0] + mass[1]))
     drive_body = spec.body(p.drive_carriage)
     drive_origin = L if p.drive_carriage == "drive" else 0.0
     bodies, verts = [], []
@@ -270,11 +290,7 @@ def _add_finger(spec: mujoco.MjSpec, p: Placement, settings: SimSettings, s: np.
     edges = spec.add_equality(type=mujoco.mjtEq.mjEQ_FLEX, name=f"{name}_edges", name1=name)
     edges.solref = [settings.constraint_timeconst, 1.0]
     edges.solimp = settings.solimp
-    _joint_equality(spec, f"{name}_base_y", f"{name}_base_y", settings)
-    angle_eq = None
-    if p.base_angle is not None:
-        angle_eq = f"{name}_base_angle"
-        _joint_equality(spec, angle_eq, f"{name}_base_angle", settings)
+    angle_eq = add_base_equalities(spec, p, settings)
     return FingerRod(
         p, s, bodies, dual, support.name, f"{name}_base_y", f"{name}_base_angle", f"{name}_base_y", angle_eq, twist
     )
@@ -483,12 +499,24 @@ def build_model(
             lower_p.finger.length,
             f"= finger.length {upper_p.finger.length:g} (both fingers span the same supports)",
         )
+    from .cable import add_cable_finger, apply_armature, check_backend, check_plugin
+
+    check_backend(settings.fingers)
     spec = mujoco.MjSpec.from_file(str(scene_path()))
     spec.option.timestep = settings.timestep
     L = config.finger.length
     _scale_static_parts(spec, L)
-    vertices = finger_vertices(config, settings, grading)
-    rods = tuple(_add_finger(spec, p, settings, v) for p, v in zip((upper_p, lower_p), vertices))
+    rods: tuple
+    if settings.fingers == "cable":
+        if grading is not None:
+            raise ParameterError("grading", "given", "None for cable fingers (their bodies are equal)")
+        # Euler: the plugin's torques are explicit under every integrator, and Euler lets the
+        # cable's drag use the mass matrix of the step it acts in (mj_step1 / mj_step2, sim.runtime).
+        spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
+        rods = tuple(add_cable_finger(spec, p, settings) for p in (upper_p, lower_p))
+    else:
+        vertices = finger_vertices(config, settings, grading)
+        rods = tuple(_add_finger(spec, p, settings, v) for p, v in zip((upper_p, lower_p), vertices))
     body = geom = None
     if obj is not None:
         body, geom = _add_object(spec, obj, obj.depth or config.finger.width, settings)
@@ -496,15 +524,20 @@ def build_model(
         model = spec.compile()
     except ValueError as exc:
         raise SimulationError("the generated model does not compile", "MjSpec.compile", str(exc)) from None
-    for rod in rods:
-        apply_reinforcements(model, rod)
+    if settings.fingers == "cable":
+        check_plugin(model, rods)
+        apply_armature(model, rods, settings)
+        mujoco.mj_setConst(model, mujoco.MjData(model))
+    else:
+        for rod in rods:
+            apply_reinforcements(model, rod)
     if body is not None:
         start = int(model.jnt_dofadr[model.joint("object_x").id])
         model.dof_armature[start : start + 4] = object_armature(model, body, settings.object_mass_scale)
         # Recompute the constraint weights (dof_invweight0 and friends) for the heavier object.
         bending = model.flex_bending.copy()
         mujoco.mj_setConst(model, mujoco.MjData(model))
-        if not np.array_equal(bending, model.flex_bending):
+        if settings.fingers == "flex" and not np.array_equal(bending, model.flex_bending):
             raise SimulationError(
                 "mj_setConst changed the rod bending records",
                 "mjModel.flex_bending",

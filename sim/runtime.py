@@ -14,6 +14,7 @@ import numpy as np
 
 from ..analytic.contact import Surface, trim_at_crossings
 from ..analytic.gripper import GripperConfig, bend_lines
+from .cable import CableRod
 from .errors import SimulationError
 from .model import HELD_JOINTS, FingerRod, GripperModel, inertia_about_z
 from .named import Named, flex_id
@@ -56,6 +57,16 @@ class GripperSim:
         self.progress = progress
         self.steps = 0
         self.wall = 0.0
+        self.cable = any(isinstance(rod, CableRod) for rod in gm.fingers)
+        """Cable fingers: the drag acts as -g M qvel (a chain's joint rates move every body outboard of
+        them, so a drag on each joint's own rate alone leaves the finger's slow modes undamped)."""
+        self.surface_geoms = {
+            self.m.geom(g).id: (k, j)
+            for k, rod in enumerate(gm.fingers)
+            if isinstance(rod, CableRod)
+            for j, g in enumerate(rod.surfaces)
+        }
+        """A cable finger's capsule geoms: geom id -> (finger, body index)."""
         self._build_drag()
         self.frames = None
 
@@ -63,12 +74,18 @@ class GripperSim:
         m, g = self.m, self.settings.drag
         mass = np.zeros(m.nv)
         for rod in self.gm.fingers:
-            for i in rod.free_vertices:
-                dofs = self.named.body_dofs(f"{rod.name}_{i}")
-                mass[dofs] = m.body_mass[m.body(f"{rod.name}_{i}").id]
-            for j in rod.twist_joints:
-                b = m.jnt_bodyid[m.joint(j).id]
-                mass[self.named.dof_adr(j)] = m.body_inertia[b][0]
+            if isinstance(rod, CableRod):  # each ball joint: its body's inertia about the joint
+                for j in rod.joints:
+                    b = m.jnt_bodyid[m.joint(j).id]
+                    about = float(np.max(m.body_inertia[b]) + m.body_mass[b] * np.sum(m.body_ipos[b] ** 2))
+                    mass[self.named.dof_adr(j) + np.arange(3)] = about
+            else:
+                for i in rod.free_vertices:
+                    dofs = self.named.body_dofs(f"{rod.name}_{i}")
+                    mass[dofs] = m.body_mass[m.body(f"{rod.name}_{i}").id]
+                for j in rod.twist_joints:
+                    b = m.jnt_bodyid[m.joint(j).id]
+                    mass[self.named.dof_adr(j)] = m.body_inertia[b][0]
             if rod.base_angle_eq is None:
                 b = m.body(rod.base_support).id
                 mass[self.named.dof_adr(rod.base_angle_joint)] = m.body_inertia[b][2]
@@ -92,17 +109,22 @@ class GripperSim:
         mujoco.mj_resetData(self.m, self.d)
         for rod, bend in zip(self.gm.fingers, (upper, lower)):
             p = rod.placement
-            ref = rod.reference_xy()
-            st = bend.at(np.clip(rod.s, 0.0, self.L))
-            for i in rod.free_vertices:
-                dofs = nm.body_dofs(f"{rod.name}_{i}")
-                q0 = self.m.jnt_qposadr[self.m.dof_jntid[dofs[0]]]
-                self.d.qpos[q0 : q0 + 3] = [st.x[i] - ref[i, 0], st.y[i] - ref[i, 1], 0.0]
+            if isinstance(rod, CableRod):
+                self._pose_cable(rod, bend)
+            else:
+                ref = rod.reference_xy()
+                st = bend.at(np.clip(rod.s, 0.0, self.L))
+                for i in rod.free_vertices:
+                    dofs = nm.body_dofs(f"{rod.name}_{i}")
+                    q0 = self.m.jnt_qposadr[self.m.dof_jntid[dofs[0]]]
+                    self.d.qpos[q0 : q0 + 3] = [st.x[i] - ref[i, 0], st.y[i] - ref[i, 1], 0.0]
             nm.set_qpos(rod.base_mount_joint, p.y0)
             nm.set_target(rod.base_y_eq, p.y0)
             if rod.base_angle_eq is not None:
                 nm.set_qpos(rod.base_angle_joint, p.base_angle)
                 nm.set_target(rod.base_angle_eq, p.base_angle)
+            elif isinstance(rod, CableRod):
+                nm.set_qpos(rod.base_angle_joint, self._cable_angles(rod, bend)[0])
             else:
                 turn = 0.0 if p.direction > 0 else math.pi
                 nm.set_qpos(rod.base_angle_joint, _wrap(float(bend.at(0.0).theta) - turn))
@@ -113,6 +135,24 @@ class GripperSim:
             for j in ("object_x", "object_y", "object_z", "object_yaw"):
                 nm.set_qpos(j, 0.0)
         mujoco.mj_forward(self.m, self.d)
+
+    def _cable_angles(self, rod: CableRod, bend) -> np.ndarray:
+        """Each cable body's angle from its straight reference (rad) on the bend line: the first
+        body's the base clamp's (or, pinned, its chord's from s = 0 to the first joint), every
+        other's that of the chord between its joint and the next (the last: to s = L)."""
+        p = rod.placement
+        turn = 0.0 if p.direction > 0 else math.pi
+        st = bend.at(rod.node_s())
+        chords = np.arctan2(np.diff(st.y), np.diff(st.x)) - turn
+        first = p.base_angle if p.base_angle is not None else chords[0]
+        return np.unwrap(np.concatenate([[first], chords[1:]]))
+
+    def _pose_cable(self, rod: CableRod, bend) -> None:
+        """Ball joints turned so that the cable follows the bend line ``bend`` (each joint turns by
+        the difference of its bodies' chord angles, about z)."""
+        angles = self._cable_angles(rod, bend)
+        for joint, turn in zip(rod.joints, np.diff(angles)):
+            self.named.set_qpos(joint, [math.cos(0.5 * turn), 0.0, 0.0, math.sin(0.5 * turn)])
 
     def hold_object(self, on: bool) -> None:
         """Lock (or free) the object's x, y and yaw at their current values."""
@@ -130,7 +170,11 @@ class GripperSim:
         mu = self.gm.obj.friction if on else 0.0
         self.m.geom_friction[self.m.geom(self.gm.object_geom).id, 0] = mu
         for rod in self.gm.fingers:
-            self.m.flex_friction[flex_id(self.m, rod.name), 0] = mu
+            if isinstance(rod, CableRod):
+                for g in rod.surfaces:
+                    self.m.geom_friction[self.m.geom(g).id, 0] = mu
+            else:
+                self.m.flex_friction[flex_id(self.m, rod.name), 0] = mu
 
     def set_object_armature(self, armature) -> None:
         """The object's dof armature (kg, kg m^2 for yaw; 0: its own inertia only), with the model's
@@ -166,7 +210,16 @@ class GripperSim:
     def step(self, n: int = 1) -> None:
         t0 = time.perf_counter()
         d = self.d
-        for _ in range(n):
+        if self.cable:  # mass-proportional in world space: -g M(q) qvel on the dragged dofs, with M
+            # at this step's q (mj_step1 computes it; mj_step2 takes the force and integrates)
+            rate = self.settings.drag * (self.drag > 0.0)
+            Mv = np.empty(self.m.nv)
+            for _ in range(n):
+                mujoco.mj_step1(self.m, d)
+                mujoco.mj_mulM(self.m, d, Mv, d.qvel)
+                d.qfrc_applied[:] = -rate * Mv
+                mujoco.mj_step2(self.m, d)
+        for _ in range(0 if self.cable else n):
             d.qfrc_applied[:] = -self.drag * d.qvel
             mujoco.mj_step(self.m, d)
         self.steps += n
@@ -204,17 +257,32 @@ class GripperSim:
                 self.report(phase, k / steps)
         self.check_warnings(phase)
 
+    def nodes(self, rod) -> np.ndarray:
+        """World positions (N, 3) of a finger's nodes (m): a flex finger's vertices; a cable's
+        base support point, joints and drive support point (``CableRod.node_s``)."""
+        if not isinstance(rod, CableRod):
+            return self.named.flex_vertices(rod.name)
+        m, d = self.m, self.d
+        ids = [m.body(b).id for b in rod.bodies]
+        half = 0.5 * rod.segment
+        ends = [d.xpos[i] + half * d.xmat[i].reshape(3, 3)[:, 0] for i in (ids[0], ids[-1])]
+        return np.vstack([ends[0], d.xpos[ids[1:]], ends[1]])
+
+    def node_s(self, rod) -> np.ndarray:
+        """Reference arc lengths of the rows of ``nodes`` (m)."""
+        return rod.node_s() if isinstance(rod, CableRod) else rod.s
+
     def finger_heights(self) -> np.ndarray:
-        """Each finger's (upper, lower) vertex z (2, vertices; m)."""
-        return np.stack([self.named.flex_vertices(rod.name)[:, 2] for rod in self.gm.fingers])
+        """Each finger's (upper, lower) node z (2, nodes; m)."""
+        return np.stack([self.nodes(rod)[:, 2] for rod in self.gm.fingers])
 
     def finger_arc_lengths(self) -> np.ndarray:
-        """Each finger's vertex reference arc lengths (2, vertices; m from its base)."""
-        return np.stack([rod.s for rod in self.gm.fingers])
+        """Each finger's node reference arc lengths (2, nodes; m from its base)."""
+        return np.stack([self.node_s(rod) for rod in self.gm.fingers])
 
     def positions(self) -> np.ndarray:
-        """World positions of every finger vertex and of the object's centre (m), stacked."""
-        p = self.d.flexvert_xpos
+        """World positions of every finger node and of the object's centre (m), stacked."""
+        p = np.vstack([self.nodes(rod) for rod in self.gm.fingers])
         if self.gm.object_body is not None:
             p = np.vstack([p, self.d.xpos[self.m.body(self.gm.object_body).id]])
         return p.copy()
@@ -255,12 +323,13 @@ class GripperSim:
         )
 
     def _point_name(self, index: int) -> str:
-        """The finger vertex or the object that row ``index`` of ``positions`` belongs to."""
+        """The finger node or the object that row ``index`` of ``positions`` belongs to."""
+        adr = 0
         for rod in self.gm.fingers:
-            fid = flex_id(self.m, rod.name)
-            adr, num = int(self.m.flex_vertadr[fid]), int(self.m.flex_vertnum[fid])
-            if adr <= index < adr + num:
-                return f"{rod.name} finger vertex {index - adr} (s = {rod.s[index - adr]:.4g} m)"
+            s = self.node_s(rod)
+            if adr <= index < adr + len(s):
+                return f"{rod.name} finger node {index - adr} (s = {s[index - adr]:.4g} m)"
+            adr += len(s)
         return f"body '{self.gm.object_body}'"
 
     def timing(self) -> dict:
@@ -283,7 +352,19 @@ class GripperSim:
         s, nm = self.settings, self.named
         out = {}
         for rod in self.gm.fingers:
-            strain = nm.flex_edge_strain(rod.name)
+            if isinstance(rod, CableRod):  # inextensible: the weld to the drive is what can give
+                drive_end = self.nodes(rod)[-1]
+                carriage = self.named.xpos(rod.placement.drive_carriage)
+                err = float(np.hypot(*(drive_end[:2] - carriage[:2]))) / self.L
+                out[f"{rod.name}_drive_weld_error"] = err
+                if err > s.max_support_error_L:
+                    raise SimulationError(
+                        f"the {rod.name} cable's end is off the drive by {err:.2e} L during {phase}",
+                        f"equality '{rod.drive_weld}'",
+                        "raise mass_scale or lower constraint_timeconst",
+                        err,
+                    )
+            strain = np.zeros(1) if isinstance(rod, CableRod) else nm.flex_edge_strain(rod.name)
             k = int(np.argmax(np.abs(strain)))
             out[f"{rod.name}_edge_strain"] = float(abs(strain[k]))
             if abs(strain[k]) > s.max_edge_strain:
@@ -333,7 +414,10 @@ class GripperSim:
                 )
 
     def centerline(self, rod: FingerRod) -> tuple[np.ndarray, np.ndarray]:
-        """(N, 2) centreline from the support point at s = 0 through the bending vertices to s = L."""
+        """(N, 2) centreline from the support point at s = 0 through the bending vertices (a cable's
+        joints) to s = L."""
+        if isinstance(rod, CableRod):
+            return self.nodes(rod)[:, :2], rod.node_s()
         v = self.named.flex_vertices(rod.name)[:, :2]
         pts = np.vstack([0.5 * (v[0] + v[1]), v[1:-1], 0.5 * (v[-2] + v[-1])])
         s = np.concatenate([[0.0], rod.s[1:-1], [self.L]])
@@ -361,7 +445,11 @@ class GripperSim:
         og = self.m.geom(self.gm.object_geom).id
         c = self.d.contact
         f6, total = np.zeros(6), 0.0
-        for i in np.flatnonzero(((c.geom[:, 0] == og) | (c.geom[:, 1] == og)) & (np.max(c.flex, axis=1) >= 0)):
+        if self.cable:
+            finger = np.isin(c.geom[:, 0], list(self.surface_geoms)) | np.isin(c.geom[:, 1], list(self.surface_geoms))
+        else:
+            finger = np.max(c.flex, axis=1) >= 0
+        for i in np.flatnonzero(((c.geom[:, 0] == og) | (c.geom[:, 1] == og)) & finger):
             mujoco.mj_contactForce(self.m, self.d, int(i), f6)
             total += f6[0]
         return float(total)
@@ -371,12 +459,26 @@ class GripperSim:
         if self.gm.object_geom is None:
             return Contacts.empty()
         og = m.geom(self.gm.object_geom).id
-        flex_ids = {flex_id(m, rod.name): k for k, rod in enumerate(self.gm.fingers)}
+        flex_ids = {} if self.cable else {flex_id(m, rod.name): k for k, rod in enumerate(self.gm.fingers)}
         rows = []
         f6 = np.zeros(6)
         for i in range(d.ncon):
             c = d.contact[i]
             if og not in (c.geom[0], c.geom[1]):
+                continue
+            if self.cable:
+                side = 0 if int(c.geom[0]) in self.surface_geoms else 1
+                hit = self.surface_geoms.get(int(c.geom[side]))
+                if hit is None:
+                    continue
+                k, j = hit
+                rod = self.gm.fingers[k]
+                mujoco.mj_contactForce(m, d, i, f6)
+                normal = np.array(c.frame[:3]) * (1.0 if side == 0 else -1.0)
+                b = m.body(rod.bodies[j]).id
+                along = float(np.dot(c.pos - d.xpos[b], d.xmat[b].reshape(3, 3)[:, 0]))
+                s = float(np.clip((j - 0.5) * rod.segment + along, 0.0, self.L))
+                rows.append((k, s, np.array(c.pos), normal, f6[0], math.hypot(f6[1], f6[2]), max(-c.dist, 0.0)))
                 continue
             side = 0 if c.flex[0] >= 0 else 1
             fid = int(c.flex[side])

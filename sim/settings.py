@@ -15,6 +15,7 @@ from ..analytic.errors import ParameterError, require_finite, require_positive
 MIN_ELEMENTS = 4
 MAX_ELEMENTS = 400
 MESHES = ("uniform", "graded")
+FINGERS = ("flex", "cable")
 
 
 def _positive(name, value):
@@ -25,6 +26,8 @@ def _positive(name, value):
 class SimSettings:
     """How the gripper is simulated and measured.
 
+    fingers: "flex" (1D flex rods with box-section elasticity, mujoco >= 4) or "cable" (rigid bodies
+    on ball joints with the mujoco.elasticity.cable plugin, mujoco 3.17: ``sim.cable``).
     elements: bending cells per finger over its free length L (the clamped edges are extra).
     mesh: "uniform" (cells of L / elements) or "graded" (cells sized by the analytic prediction of
     the same grip: small on the contact arcs and where the finger bends most; ``sim.mesh``).
@@ -59,6 +62,7 @@ class SimSettings:
 
     elements: int = 40
     mesh: str = "uniform"
+    fingers: str = "flex"
     timestep: float = 1e-3
     mass_scale: float = 1e5
     object_mass_scale: float = 1e3
@@ -91,6 +95,10 @@ class SimSettings:
             raise ParameterError("elements", self.elements, f"between {MIN_ELEMENTS} and {MAX_ELEMENTS}")
         if self.mesh not in MESHES:
             raise ParameterError("mesh", self.mesh, " or ".join(f'"{m}"' for m in MESHES))
+        if self.fingers not in FINGERS:
+            raise ParameterError("fingers", self.fingers, " or ".join(f'"{m}"' for m in FINGERS))
+        if self.fingers == "cable" and self.mesh != "uniform":
+            raise ParameterError("mesh", self.mesh, '"uniform" for cable fingers (their bodies are equal)')
         for name in (
             "timestep",
             "mass_scale",

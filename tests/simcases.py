@@ -2,6 +2,9 @@
 
 import math
 
+import mujoco
+import pytest
+
 from leafgrip.analytic import GripperConfig, LowerFinger
 from leafgrip.analytic.catalogue import LENGTH, default_finger, element
 
@@ -25,3 +28,13 @@ def custom_config():
     """Fig. 5.8's kind of pair: a plain Model 2 upper finger and a reinforced Model 1 lower one."""
     lower = LowerFinger(default_finger(REINFORCED), "clamped-pinned", 0.08 * L)
     return config("clamped-clamped", 0.1, 0.15, 10.0, arrangement="custom", lower=lower)
+
+
+CABLE_MUJOCO = int(mujoco.__version__.split(".")[0]) < 4
+"""This environment's MuJoCo builds the cable fingers (3.17), not the flex ones (>= 4.0)."""
+flex_only = pytest.mark.skipif(CABLE_MUJOCO, reason="flex fingers need mujoco >= 4.0")
+cable_only = pytest.mark.skipif(
+    not CABLE_MUJOCO, reason='cable fingers need mujoco 3.17: pip install ".[test]" "mujoco==3.17.0"'
+)
+FINGERS = [pytest.param("flex", marks=flex_only), pytest.param("cable", marks=cable_only)]
+"""Both finger models as a parameter, each skipped where this MuJoCo cannot build it."""

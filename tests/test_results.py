@@ -38,7 +38,7 @@ from leafgrip.validation.results import (
     SimulationSide,
     StudyReport,
 )
-from leafgrip.validation.views import markdown, report_json, table
+from leafgrip.validation.views import load_beside, markdown, report_json, side_by_side, table
 
 SCHEMA_DOC = (Path(__file__).resolve().parents[1] / "docs" / "report-schema.md").read_text()
 
@@ -197,6 +197,29 @@ def test_table_summary_and_json_are_views_of_the_same_result():
         "analytic": 0.99,
     }
     assert data["simulation"]["pull_x"]["outcome"] == "still held" and data["analytic"]["pullout"]["outcome"] == "base"
+
+
+def test_another_finger_model_s_report_is_set_beside_this_one(tmp_path):
+    """``--beside``: the runs of both reports at their finest common resolution, this / other - 1."""
+    r = _case_result()
+    failed = CaseResult("only-here", -5e-4, "x", error="e")
+    cable = StudyReport({"source": "synthetic"}, {}, {"fingers": "cable"}, (r, failed))
+    flex = json.loads(report_json(StudyReport({"source": "flex study"}, {}, {"fingers": "flex"}, (r,))))
+    sim = flex["results"][0]["simulation"]
+    sim["normal_force_total"] = [v / 1.02 for v in sim["normal_force_total"]]  # so cable reads +2.00%
+    sim["contact_lengths"][1] = [v / 0.99 for v in sim["contact_lengths"][1]]
+    (tmp_path / "report.json").write_text(json.dumps(flex))
+    rows = side_by_side(cable, load_beside(tmp_path))
+    assert rows[0] == "cable fingers (this report) beside flex fingers (flex study)"
+    row = next(line for line in rows if line.startswith(r.case))
+    assert row.split()[2:9] == ["80", "4.1", "4.02", "+2.00%", "-1.00%", "-1.00%", "+0.00%"]
+    assert any(line.startswith("only-here") and "not in both" in line for line in rows)
+    assert "## Finger models side by side" in markdown(cable, load_beside(tmp_path / "report.json"))
+    for bad, match in ((tmp_path / "none", "report folder"), (tmp_path / "report.json", "schema")):
+        if bad.name == "report.json":
+            bad.write_text(json.dumps({"schema": "other/0"}))
+        with pytest.raises(ParameterError, match=f"--beside.*{match}"):
+            load_beside(bad)
 
 
 def test_results_are_frozen_and_their_arrays_read_only():

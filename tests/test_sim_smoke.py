@@ -7,7 +7,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
-from simcases import L, config, custom_config
+from simcases import FINGERS, L, cable_only, config, custom_config, flex_only
 
 from leafgrip.analytic import Ellipse, Polygon
 from leafgrip.sim import GraspObject, SimSettings
@@ -55,12 +55,13 @@ CONFIGS = {
 }
 
 
+@pytest.mark.parametrize("fingers", FINGERS)
 @pytest.mark.parametrize("shape", list(_objects()))
 @pytest.mark.parametrize("name", list(CONFIGS))
-def test_generated_model_compiles_and_steps(name, shape):
+def test_generated_model_compiles_and_steps(name, shape, fingers):
     cfg = CONFIGS[name]
     obj = _objects()[shape]
-    gm = build_model(cfg, obj, SimSettings(elements=20))
+    gm = build_model(cfg, obj, SimSettings(elements=20, fingers=fingers))
     sim = GripperSim(gm)
     sim.start_from(cfg, 0.5 * cfg.stroke)
     if obj is not None:
@@ -73,6 +74,7 @@ def test_generated_model_compiles_and_steps(name, shape):
     assert ("object" in names) == (obj is not None)
 
 
+@flex_only
 def test_clamped_edges_are_centred_on_the_supports():
     cfg = config("clamped-clamped", 0.1, 0.15, 23.0)
     gm = build_model(cfg, None, SimSettings(elements=20))
@@ -84,6 +86,7 @@ def test_clamped_edges_are_centred_on_the_supports():
         assert rod.vertex_bodies[-1] == rod.vertex_bodies[-2] == "drive"
 
 
+@flex_only
 def test_reinforced_cells_are_stiffer_by_the_harmonic_factor():
     from leafgrip.sim.model import RECORD
     from leafgrip.sim.named import flex_id
@@ -102,7 +105,8 @@ def test_reinforced_cells_are_stiffer_by_the_harmonic_factor():
     assert math.isclose(k_plain[0], 200e9 * 0.01 * 0.3e-3**3 / 12 / (2 * L / 20), rel_tol=1e-9)
 
 
-def test_restore_puts_back_every_model_field_the_protocol_changes():
+@pytest.mark.parametrize("fingers", FINGERS)
+def test_restore_puts_back_every_model_field_the_protocol_changes(fingers):
     """snapshot/restore cover the state and the model fields the protocol changes (equality targets,
     contact affinity, friction, armature and the constants derived from it): stepping on from a
     restored snapshot repeats the first continuation exactly."""
@@ -110,7 +114,7 @@ def test_restore_puts_back_every_model_field_the_protocol_changes():
 
     cfg = config("clamped-clamped", 0.1, math.radians(23.0))
     obj = GraspObject(Ellipse((0.4 * L, 0.0), (0.05 * L, 0.05 * L)))
-    sim = GripperSim(build_model(cfg, obj, SimSettings(elements=12)))
+    sim = GripperSim(build_model(cfg, obj, SimSettings(elements=12, fingers=fingers)))
     sim.start_from(cfg, 0.5 * cfg.stroke)
     sim.set_object_contact(True)
     sim.step(STEPS)
@@ -133,3 +137,39 @@ def test_restore_puts_back_every_model_field_the_protocol_changes():
     assert np.array_equal(sim.m.body_invweight0, invweight) and not sim.held
     sim.step(STEPS)
     assert np.array_equal(sim.d.qpos, after)
+
+
+@cable_only
+def test_cable_end_bodies_are_centred_on_the_supports():
+    """The first cable body spans -h/2..h/2 about the base support, the last L - h/2..L + h/2 about
+    the drive: the nodes read at s = 0 and L are the support points, the joints at (j - 1/2) h."""
+    cfg = config("clamped-clamped", 0.1, 0.15, 23.0)
+    sim = GripperSim(build_model(cfg, None, SimSettings(elements=20, fingers="cable")))
+    mujoco.mj_forward(sim.m, sim.d)  # the straight reference: base at x = 0, drive at x = L
+    for rod in sim.gm.fingers:
+        h = L / 20
+        np.testing.assert_allclose(rod.s, (np.arange(1, 21) - 0.5) * h)
+        nodes = sim.nodes(rod)
+        x = nodes[:, 0] if rod.placement.direction > 0 else L - nodes[:, 0]
+        np.testing.assert_allclose(x, rod.node_s(), atol=1e-12)
+
+
+@cable_only
+def test_reinforced_cable_bodies_are_stiffer_by_the_harmonic_factor():
+    """The plugin's stiffnesses of each body (from its stiffness box: G J, E I_y, E I_z) scale by the
+    reinforcement factor over the body's cell; a plain body's E I_z is E w t^3 / 12, E I_y E t w^3 / 12."""
+    from leafgrip.sim.cable import POISSON, plugin_stiffness
+
+    def stiffness(element):
+        cfg = config("clamped-clamped", 0.1, 0.15, element=element)
+        gm = build_model(cfg, None, SimSettings(elements=20, fingers="cable"))
+        G = 200e9 / (2 * (1 + POISSON))
+        return np.array([plugin_stiffness(gm.model, gm.model.body(b).id, 200e9, G) for b in gm.fingers[0].bodies])
+
+    plain, stiff = stiffness("A"), stiffness("B")
+    assert math.isclose(plain[0, 2], 200e9 * 0.01 * 0.3e-3**3 / 12, rel_tol=1e-12)
+    assert math.isclose(plain[0, 1], 200e9 * 0.3e-3 * 0.01**3 / 12, rel_tol=1e-12)
+    # body j (1..20) owns the cell [(j - 1) h, j h]; cells 7..12 lie inside the factor-10 segment:
+    # both bending stiffnesses and the twist scale by it, as the flex rod's records do
+    expected = np.where((np.arange(21) > 6) & (np.arange(21) <= 12), 10.0, 1.0)
+    np.testing.assert_allclose(stiff / plain, np.repeat(expected[:, None], 3, axis=1), rtol=1e-12)

@@ -227,3 +227,23 @@ both maximise the contact of a circle that touches the unloaded fingers (measure
 DESIGN_KNOWN_ANSWER_REL = 0.01
 """A known answer of the design search: the design found holds a default gripper's ideal object
 with at least the original's contact length less this (issue 16)."""
+
+# Cable fingers (issue 17): the second discretisation, on mujoco 3.17's cable plugin.
+CABLE_SHAPE_L = 5e-3
+"""The cable load condition against the analytic bend line at 40 segments, in L (measured 4.18e-4 L
+on the Model 2 gripper of tests/test_cable.py; the issue's bound)."""
+CABLE_CONVERGENCE_ORDER = 1.9
+"""Least observed order of the cable load condition's centreline error between successive
+resolutions over 10-160 segments (measured 1.994-2.005: a chain of straight bodies with joints at
+the cell centres is second order, like the flex rod)."""
+CABLE_FLEX_FORCE_REL = 0.01
+"""The cable fingers' N_total against the flex fingers' at the same resolution, relative (measured
+-0.50% at 40, -0.15% at 80 on the default circle: two discretisations of the same rod that share
+their cell layout, their differences falling with h)."""
+CABLE_FLEX_CONTACT_REL = 0.005
+"""The same for the contact length (measured -0.36%, -0.07%)."""
+CABLE_EXACT_FORCE_REL = 0.05
+"""The cable fingers' N_total at 80 segments against the exact grip (measured +3.90%: the
+discretisation error that the flex fingers share, +4.05%)."""
+CABLE_EXACT_CONTACT_REL = 0.01
+"""The same for the contact length (measured +0.56%)."""

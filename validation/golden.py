@@ -53,6 +53,32 @@ def golden_numbers() -> dict:
     return out
 
 
+FLEX_REFERENCE_ELEMENTS = (40, 80)
+"""Resolutions of the flex fingers' grip that the cable fingers are compared with (``flex_reference``)."""
+
+
+def flex_reference() -> dict:
+    """The flex fingers' grip of the default gripper's ideal circle at preload -0.005 L (pulls off)
+    at each of FLEX_REFERENCE_ELEMENTS: N_total (N) and the contact length of each finger (m). The
+    cable fingers run in another environment (mujoco 3.17, where the flex rods cannot be built), so
+    their tests compare with these numbers (tests/data/flex_reference.json, written by
+    ``python scripts/regenerate_golden.py`` under mujoco >= 4)."""
+    from ..analytic.catalogue import default_gripper
+    from ..sim.report import ideal_object
+
+    cfg = default_gripper()
+    obj, _ = ideal_object(cfg, "circle")
+    out = {}
+    for n in FLEX_REFERENCE_ELEMENTS:
+        r = simulate_grip(cfg, obj, SimSettings(elements=n), preload=-0.005 * cfg.finger.length, pulls=False)
+        out[f"default-circle-{n}"] = {
+            "normal_force_total": r.normal_force_total,
+            "contact_length_upper": float(r.contact_lengths[0]),
+            "contact_length_lower": float(r.contact_lengths[1]),
+        }
+    return out
+
+
 def compare(new: dict, old: dict, rel: float) -> list[str]:
     """Lines describing every number that moved by more than ``rel`` (relative), or appeared/vanished."""
     lines = []

@@ -66,8 +66,11 @@ def run_study(
     force: bool = False,
     jobs: int | None = 1,
     scheduler: str | None = None,
+    beside: dict | None = None,
 ) -> StudyReport:
-    """Run every case and preload of ``study``; write the report folder ``out`` (None: no files).
+    """Run every case and preload of ``study``; write the report folder ``out`` (None: no files);
+    ``beside``: another report's report.json (``views.load_beside``; another finger model's) whose
+    runs summary.md sets beside these (``views.side_by_side``).
 
     The runs' phases (``validation.phases``: the analytic phase and each simulation) are
     independent tasks (``analytic.sweep``, ``_in_tasks``): ``jobs`` worker processes on this
@@ -119,7 +122,7 @@ def run_study(
         )
         if folder is not None:
             (folder.build / "report.json").write_text(report_json(report))
-            (folder.build / "summary.md").write_text(markdown(report))
+            (folder.build / "summary.md").write_text(markdown(report, beside))
             (folder.build / "summary.json").write_text(summary_json(report))
             build = folder.build
             (build / "report.html").write_text(
@@ -297,7 +300,10 @@ class _RunBook:
     def weight(self, task: PhaseTask) -> float:
         """The task's estimated seconds (``phase_seconds``)."""
         sims = () if task.simulation is None else (task.simulation,)
-        return phase_seconds(self.study.analytic_elements, sims, self.study.pulls)[0 if task.simulation is None else 1]
+        fingers = self.study.simulation_of(task.case).fingers
+        return phase_seconds(self.study.analytic_elements, sims, self.study.pulls, fingers)[
+            0 if task.simulation is None else 1
+        ]
 
     def _simulate(self, r: int, sim: SimulationRun, grading=None) -> PhaseTask:
         case, preload = self.runs[r]

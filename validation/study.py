@@ -47,6 +47,10 @@ PULLED_SIMULATION_SECONDS = (6.3, 0.367)
 GRIP_SIMULATION_SECONDS = (0.7, 0.096)
 """A MuJoCo grip without pulls (s): fixed and per element per finger (6 to 15 s at 80 elements,
 8.4 on average)."""
+CABLE_SIMULATION_SECONDS = (90.0, 18.0, 2.5)
+"""A MuJoCo grip on cable fingers (s): with both pulls and without, at 40 elements, and the power of
+elements / 40 it grows with (the chain's dense mass matrix; measured on the default circle: 18 s
+at 40, 107 s at 80 without pulls, 90 s at 40 with them)."""
 QUICK_ANALYTIC_SECONDS = (3.3, 0.03)
 """A run's analytic phase without pulls (s): the exact grip and the discrete cross-check, fitted
 with GRIP_SIMULATION_SECONDS to the quick look of the default study, 8 runs in 71 s one after
@@ -157,6 +161,23 @@ class Study:
         """The same study rendering no clips (``--no-clips``: a clip takes a minute or more)."""
         return replace(self, clips=False, cases=tuple(replace(c, clip=False) for c in self.cases))
 
+    def with_fingers(self, fingers: str) -> "Study":
+        """The same study on the finger model ``fingers`` (``SimSettings.fingers``: the study's and
+        every case's own settings). A cable study is not refined past its finest resolution: a
+        cable's bodies couple through its joints into a dense mass matrix, so 160 segments take
+        minutes a grip and 320 would take hours (docs/cable.md)."""
+        cases = tuple(
+            c if c.simulation is None else replace(c, simulation=replace(c.simulation, fingers=fingers))
+            for c in self.cases
+        )
+        finest = max((self.elements, *self.convergence_elements))
+        return replace(
+            self,
+            simulation=replace(self.simulation, fingers=fingers),
+            cases=cases,
+            max_elements=min(self.max_elements, finest) if fingers == "cable" else self.max_elements,
+        )
+
     def quick(self) -> "Study":
         """A first look (``--quick``): the grip only (no pulls: the z and x pulls and the analytic
         pull-out are three quarters of a run), QUICK_ELEMENTS simulated and solved once (no
@@ -197,7 +218,9 @@ class Study:
     def phase_estimates(self, case: Case) -> tuple[float, ...]:
         """Rough wall times (s) of a run's phases: its analytic phase, then each of its
         ``simulation_runs`` (``phase_seconds``; the same for every case)."""
-        return phase_seconds(self.analytic_elements, self.simulation_runs(case), self.pulls)
+        return phase_seconds(
+            self.analytic_elements, self.simulation_runs(case), self.pulls, self.simulation_of(case).fingers
+        )
 
     def run_estimate(self, case: Case) -> float:
         """A rough wall time (s) of one run of ``case``, its phases one after another (the default
@@ -215,15 +238,19 @@ def simulation_plan(elements: int, convergence_elements, pulls: bool, clip: bool
     )
 
 
-def phase_seconds(analytic_elements, simulations, pulls: bool = True) -> tuple[float, ...]:
+def phase_seconds(analytic_elements, simulations, pulls: bool = True, fingers: str = "flex") -> tuple[float, ...]:
     """Rough wall times (s) of a run's phases on this project's 2-core machine, one after another:
     the analytic phase (ANALYTIC_SECONDS with the pulls, QUICK_ANALYTIC_SECONDS without, each
     fixed part plus seconds per element of the discrete cross-check) and each ``SimulationRun`` of
     ``simulations`` (PULLED_SIMULATION_SECONDS with both pulls, GRIP_SIMULATION_SECONDS without:
-    fixed plus seconds per element)."""
+    fixed plus seconds per element; on cable fingers CABLE_SIMULATION_SECONDS)."""
     fixed, per_element = ANALYTIC_SECONDS if pulls else QUICK_ANALYTIC_SECONDS
     out = [fixed + per_element * sum(analytic_elements)]
     for sim in simulations:
+        if fingers == "cable":
+            pulled, grip, power = CABLE_SIMULATION_SECONDS
+            out.append((pulled if sim.pulls else grip) * (sim.elements / 40.0) ** power)
+            continue
         fixed, per_element = PULLED_SIMULATION_SECONDS if sim.pulls else GRIP_SIMULATION_SECONDS
         out.append(fixed + per_element * sim.elements)
     return tuple(out)

@@ -164,8 +164,10 @@ READING_GUIDE = (
 )
 
 
-def markdown(report: StudyReport) -> str:
-    """summary.md: the table, then per case its metrics, the numbers behind them and its plots."""
+def markdown(report: StudyReport, beside: dict | None = None) -> str:
+    """summary.md: the table, then per case its metrics, the numbers behind them and its plots
+    (``beside``: another finger model's report.json, whose runs are set beside these first:
+    ``side_by_side``)."""
     lines = [
         "# leafgrip validation report",
         "",
@@ -180,6 +182,8 @@ def markdown(report: StudyReport) -> str:
         "```",
         "",
     ]
+    if beside is not None:
+        lines += ["## Finger models side by side", "", "```", *side_by_side(report, beside), "```", ""]
     for r in report.results:
         title = f"## {r.case}, preload {1e3 * r.preload:+.3f} mm"
         if r.error is not None:
@@ -200,6 +204,68 @@ def markdown(report: StudyReport) -> str:
             "",
         ]
     return "\n".join(lines)
+
+
+def load_beside(path) -> dict:
+    """The report.json of another report (its folder or the file) to set beside this one's runs;
+    ParameterError naming ``--beside`` for one that is missing, not a leafgrip report or of another
+    schema."""
+    from pathlib import Path
+
+    from ..analytic.errors import ParameterError
+    from .results import REPORT_SCHEMA
+
+    p = Path(path)
+    p = p / "report.json" if p.is_dir() else p
+    try:
+        other = json.loads(p.read_text())
+    except (OSError, ValueError) as err:
+        raise ParameterError("--beside", str(path), "a validation report folder or its report.json", str(err)) from None
+    if not isinstance(other, dict) or other.get("schema") != REPORT_SCHEMA:
+        got = other.get("schema") if isinstance(other, dict) else type(other).__name__
+        raise ParameterError("--beside", str(path), f"a report of schema {REPORT_SCHEMA} (it has {got!r})")
+    return other
+
+
+def side_by_side(report: StudyReport, other: dict) -> list[str]:
+    """This report's simulated runs beside another's of the same case and preload (another finger
+    model, ``SimSettings.fingers``), at the finest resolution both ran: N_total, each contact
+    length, and F_z and F_x where both pulled; the difference relative to the other's."""
+    mine = report.settings.get("fingers", "flex")
+    theirs = other.get("settings", {}).get("fingers", "flex")
+    head = (
+        f"{'case':32s} {'preload':>8s} {'el.':>4s} {'N ' + mine:>10s} {'N ' + theirs:>10s} {'diff':>8s} "
+        f"{'contact up':>10s} {'contact lo':>10s} {'F_z':>8s} {'F_x':>8s}"
+    )
+    rows = [f"{mine} fingers (this report) beside {theirs} fingers ({other.get('study', {}).get('source', '?')})"]
+    rows += [head, "-" * len(head)]
+    runs = {(o["case"], round(o["preload"], 12)): o for o in other.get("results", []) if "simulation" in o}
+    for r in report.results:
+        o = runs.get((r.case, round(r.preload, 12)))
+        if r.error is not None or r.simulation is None or o is None:
+            rows.append(f"{r.case:32s} {1e3 * r.preload:+8.2f}  not in both")
+            continue
+        sim, osim = r.simulation, o["simulation"]
+        common = sorted(set(sim.elements) & set(osim["elements"]))
+        if not common:
+            rows.append(f"{r.case:32s} {1e3 * r.preload:+8.2f}  no resolution in both")
+            continue
+        n = common[-1]
+        i, j = sim.elements.index(n), osim["elements"].index(n)
+        a, b = sim.normal_force_total[i], osim["normal_force_total"][j]
+        contact = [_ratio(x, y) for x, y in zip(sim.contact_lengths[i], osim["contact_lengths"][j])]
+        fz = _ratio(sim.holding_force_z_reported, osim.get("holding_force_z_reported"))
+        fx = _ratio(sim.pullout_force_x_reported, osim.get("pullout_force_x_reported"))
+        rows.append(
+            f"{r.case:32s} {1e3 * r.preload:+8.2f} {n:4d} {a:10.4g} {b:10.4g} {_pct(_ratio(a, b)):>8s} "
+            f"{_pct(contact[0]):>10s} {_pct(contact[1]):>10s} {_pct(fz):>8s} {_pct(fx):>8s}"
+        )
+    rows.append(f"(preload in mm, N in N, el.: elements per finger; diff, contacts, F_z, F_x: {mine} / {theirs} - 1)")
+    return rows
+
+
+def _ratio(a, b) -> float | None:
+    return None if a is None or b is None or b == 0 else a / b - 1.0
 
 
 def quick_text(report: StudyReport) -> str:
