@@ -74,7 +74,7 @@ class GripperSim:
         m, g = self.m, self.settings.drag
         mass = np.zeros(m.nv)
         for rod in self.gm.fingers:
-            if isinstance(rod, CableRod):  # each ball joint: its body's inertia about the joint
+            if isinstance(rod, CableRod):  # (``step`` drags these dofs by -g M qvel: only which matters)
                 for j in rod.joints:
                     b = m.jnt_bodyid[m.joint(j).id]
                     about = float(np.max(m.body_inertia[b]) + m.body_mass[b] * np.sum(m.body_ipos[b] ** 2))
@@ -219,9 +219,10 @@ class GripperSim:
                 mujoco.mj_mulM(self.m, d, Mv, d.qvel)
                 d.qfrc_applied[:] = -rate * Mv
                 mujoco.mj_step2(self.m, d)
-        for _ in range(0 if self.cable else n):
-            d.qfrc_applied[:] = -self.drag * d.qvel
-            mujoco.mj_step(self.m, d)
+        else:
+            for _ in range(n):
+                d.qfrc_applied[:] = -self.drag * d.qvel
+                mujoco.mj_step(self.m, d)
         self.steps += n
         self.wall += time.perf_counter() - t0
         if self.frames is not None:
@@ -328,7 +329,8 @@ class GripperSim:
         for rod in self.gm.fingers:
             s = self.node_s(rod)
             if adr <= index < adr + len(s):
-                return f"{rod.name} finger node {index - adr} (s = {s[index - adr]:.4g} m)"
+                kind = "node" if isinstance(rod, CableRod) else "vertex"
+                return f"{rod.name} finger {kind} {index - adr} (s = {s[index - adr]:.4g} m)"
             adr += len(s)
         return f"body '{self.gm.object_body}'"
 
