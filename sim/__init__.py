@@ -1,5 +1,6 @@
-"""leafgrip.sim: the gripper simulated in MuJoCo (>= 4.0) with elastic rod fingers and the object,
-built on the types of ``analytic`` (GripperConfig, Finger, Ellipse, Polygon).
+"""leafgrip.sim: the gripper simulated in MuJoCo with elastic rod fingers and the object, built on
+the types of ``analytic`` (GripperConfig, Finger, Ellipse, Polygon): flex rods under mujoco >= 4.0,
+or cable fingers under mujoco 3.17 (``SimSettings(fingers="cable")``, ``sim.cable``).
 
 Rendering is headless: each renderer (``sim.render.OffscreenRenderer``) chooses its OpenGL
 backend when it is made: the one asked for, else MUJOCO_GL, else EGL when libEGL is found, else

@@ -145,6 +145,8 @@ def simulate_report(
         "files": files,
     }
     rows = [("stroke (mm)", f"{1e3 * result.stroke:.4f}"), ("elements per finger", f"{settings.elements}")]
+    if settings.fingers != "flex":  # the default goes unsaid, as in the README's output
+        rows.append(("finger model", f"{settings.fingers} (docs/cable.md)"))
     if shape is None:
         summary["comparison"] = {
             "centerline_error_upper": err_u,
