@@ -119,6 +119,8 @@ and contact measure take GAP_SAMPLES_PER_L)."""
 CONTINUATION_STEPS = 4
 """Strokes from where the object is first touched to the grip stroke; each solve starts from the last."""
 CONTINUATION_STROKES = tuple(np.linspace(0.0, 1.0, CONTINUATION_STEPS + 1)[1:])
+"""Those strokes, as fractions of the way from first touch to the grip stroke (each halved towards
+the last one solved where its contact sets fail, CONTINUATION_HALVINGS times in all)."""
 RELEASE_SPRINGS = (100.0, 10.0, 1.0, 0.1, 0.0)
 """A free object is led along the stroke on a spring of 10 x the first of these to its placed pose
 (EI / L^3 per L, EI / L^2 per rad), then released through these at the grip stroke: the path stays

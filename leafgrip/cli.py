@@ -567,8 +567,8 @@ def _add_validate(sub) -> None:
         "--fingers",
         choices=FINGERS,
         default=None,
-        help=FINGERS_HELP + "; default: the study's. Cable runs take about 7 times as long as flex runs "
-        "(40 elements) and are not refined past the study's finest resolution",
+        help=FINGERS_HELP + "; default: the study's. Cable runs take about 5 times as long as flex runs at 40 "
+        "elements, 17 times at 80, and are not refined past the study's finest resolution",
     )
     v.add_argument(
         "--beside",
