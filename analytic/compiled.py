@@ -262,6 +262,88 @@ def integrate_free(
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
+def sample_free(
+    state,
+    qx,
+    qy,
+    s0,
+    s1,
+    piece_start,
+    piece_end,
+    piece_EI,
+    reach,
+    parts_max,
+    tau,
+    S,
+    P,
+    V_inv,
+    tol,
+    newton_max,
+    density,
+):
+    """``integrate_free`` of one column (state (5,) updated in place; qx, qy its force) that also
+    samples the solved rod: each stiffness piece that the free piece [s0, s1] crosses at
+    max(2, ceil(its length x density)) + 1 equal steps, both ends included. Returns the samples' arc
+    lengths (N,), states (5, N) and the count per crossed piece (as the numpy path,
+    ``exact_grip._FingerModel.free``, records them piece by piece); NaN states where the
+    integration fails (the whole rest of the rod)."""
+    n = tau.shape[0]
+    K = piece_start.shape[0]
+    counts = np.zeros(K, dtype=np.int64)
+    los, segs = np.empty(K), np.empty(K)
+    total = 0
+    for p in range(K):
+        lo = min(max(piece_start[p], s0), s1)
+        seg = min(max(piece_end[p], s0), s1) - lo
+        los[p], segs[p] = lo, seg
+        if abs(seg) > 0.0:
+            counts[p] = max(2, int(np.ceil(abs(seg) * density))) + 1
+            total += counts[p]
+    s_out = np.empty(total)
+    X_out = np.empty((5, total))
+    col = np.empty((5, 1))
+    for r in range(5):
+        col[r, 0] = state[r]
+    qx1, qy1 = np.full(1, qx), np.full(1, qy)
+    at, failed = 0, False
+    for p in range(K):
+        c = counts[p]
+        if c == 0:
+            continue
+        seg = segs[p]
+        for i in range(c):
+            s_out[at + i] = los[p] + i * seg / (c - 1)
+        EI = piece_EI[p]
+        finite = True
+        for r in range(5):
+            finite = finite and np.isfinite(col[r, 0])
+        q = np.hypot(qx, qy)
+        turn = abs(seg) * (np.sqrt(q / EI) + (abs(col[3, 0]) + q * abs(seg)) / EI)
+        if failed or not finite or not turn <= reach * parts_max:
+            failed = True
+        else:
+            m = max(1, int(np.ceil(turn / reach)))
+            nodes = np.empty((m, 5, 1, n))
+            part = np.full(1, seg / m)
+            dummy = np.empty((1, 1, 1))
+            ok = integrate_parts(col, qx1, qy1, EI, part, m, tau, S, P, True, dummy, dummy, tol, newton_max, nodes)
+            if ok[0]:
+                states = sample_parts(nodes, V_inv, c - 1)
+                for i in range(c):
+                    for r in range(5):
+                        X_out[r, at + i] = states[i, r, 0]
+            else:
+                failed = True
+        if failed:
+            X_out[:, at : at + c] = np.nan
+            col[:, 0] = np.nan
+        at += c
+    for r in range(5):
+        state[r] = col[r, 0]
+    return s_out, X_out, counts
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
 def ellipse_distance(u, v, a, b, iterations):
     """Signed distance (M,) from points (u, v) (M,) in the ellipse frame to x^2/a^2 + y^2/b^2 = 1,
     positive outside: Eberly's root of a monotone function, point by point as

@@ -55,6 +55,7 @@ from .compiled import (
     finger_chain,
     integrate_free,
     integrate_parts,
+    sample_free,
     sample_parts,
     system_residual_jacobian,
 )
@@ -595,6 +596,28 @@ class _FingerModel:
                 SPECTRAL_NEWTON_MAX,
             )
             return state, []
+        if self.natural is None and np.shape(X)[1] == 1:
+            tau, S, P, V_inv = _spectral_tools(SPECTRAL_NODES)
+            state = np.array(X[:, 0], dtype=float)
+            s_all, X_all, counts = sample_free(
+                state,
+                float(Q[0, 0]),
+                float(Q[1, 0]),
+                float(np.ravel(s0)[0]),
+                float(np.ravel(s1)[0]),
+                *self.piece_arrays,
+                SPECTRAL_REACH,
+                SPECTRAL_PARTS_MAX,
+                tau,
+                S,
+                P,
+                V_inv,
+                SPECTRAL_TOL,
+                SPECTRAL_NEWTON_MAX,
+                float(record),
+            )
+            cuts = np.cumsum(counts[counts > 0])[:-1]
+            return state[:, None], list(zip(np.split(s_all, cuts), np.split(X_all, cuts, axis=1)))
         recs = []
         for a, b, z in self.pieces:
             lo, hi = np.clip(a, s0, s1), np.clip(b, s0, s1)

@@ -8,7 +8,16 @@ import pytest
 import tolerances as tol
 
 import leafgrip.analytic.exact_grip as exact
-from leafgrip.analytic import ConvergenceError, Ellipse, Finger, GripperConfig, ParameterError, Polygon
+from leafgrip.analytic import (
+    ConvergenceError,
+    Ellipse,
+    Finger,
+    GripperConfig,
+    ParameterError,
+    Polygon,
+    Reinforcement,
+    bend_lines,
+)
 from leafgrip.analytic.centred_circle import centred_circle_grip, largest_centred_radius
 from leafgrip.analytic.exact_grip import NaturalMoment, solve_exact_grip
 
@@ -302,6 +311,30 @@ def test_the_compiled_free_piece_is_the_piecewise_integration():
     np.testing.assert_allclose(compiled(X, Q), want, rtol=0.0, atol=tol.EXACT_PIECE_ABS)
     Q[:, 1] = 1e9
     assert np.all(np.isnan(compiled(X, Q)))
+
+
+def test_the_compiled_samples_are_the_piecewise_recording():
+    """``compiled.sample_free`` (one column's free piece sampled through its stiffness pieces, the
+    path of every recorded chain) gives the samples, piece by piece, and the end state of
+    ``_integrate`` with ``record`` piece by piece (the numpy path, which a batch of two columns
+    takes), through a reinforced middle, starting and ending inside pieces; a wild iterate's samples
+    and end come back NaN."""
+    X, Q, _ = _pieces(columns=2)
+    X[:, 1], Q[:, 1] = X[:, 0], Q[:, 0]
+    finger = Finger(1.0, 1.0, reinforcements=(Reinforcement(0.3, 0.6, 20.0),))
+    bend = bend_lines(GripperConfig("clamped-clamped", 0.1, 0.15, finger, phi0=0.3))[0]
+    fm = exact._FingerModel(bend, 1.0, 1.0, 1.0)
+    s0, s1 = np.full(2, 0.17), np.full(2, 0.83)
+    end, pieces = fm.free(X[:, :1], Q[:, :1], s0[:1], s1[:1], record=1000)
+    want_end, want = fm.free(X, Q, s0, s1, record=1000)
+    assert len(pieces) == len(want) == 3
+    np.testing.assert_allclose(end[:, 0], want_end[:, 0], rtol=0.0, atol=tol.EXACT_PIECE_ABS)
+    for (s, x), (s_want, x_want) in zip(pieces, want):
+        np.testing.assert_allclose(s, s_want, rtol=0.0, atol=1e-15)
+        np.testing.assert_allclose(x, x_want, rtol=0.0, atol=tol.EXACT_PIECE_ABS)
+    Q[:, 0] = 1e9
+    end, pieces = fm.free(X[:, :1], Q[:, :1], s0[:1], s1[:1], record=1000)
+    assert np.all(np.isnan(end)) and all(np.all(np.isnan(x)) for _, x in pieces)
 
 
 def test_the_compiled_ellipse_distance_is_the_vectorised_one():
