@@ -114,20 +114,21 @@ GAP_SAMPLES_PER_L = 4000
 LEAST_GAP_REFINE = 65
 """Samples between the neighbours of the least gap's coarse sample, where it is refined."""
 COARSE_GAP_SAMPLES_PER_L = 1000
-"""The same on the continuation's strokes before the grip stroke: their contact sets only lead the
-way (a penetration too shallow to show at this density is found at the grip stroke, whose check
-and contact measure take GAP_SAMPLES_PER_L)."""
-CONTINUATION_STEPS = 4
-"""Strokes from where the object is first touched to the grip stroke; each solve starts from the last."""
-CONTINUATION_STROKES = tuple(np.linspace(0.0, 1.0, CONTINUATION_STEPS + 1)[1:])
-"""Those strokes, as fractions of the way from first touch to the grip stroke (each halved towards
-the last one solved where its contact sets fail, CONTINUATION_HALVINGS times in all)."""
+"""The same on the continuation's strokes before the answer (the grip stroke's, or a free object's
+release from its spring there): their contact sets only lead the way (a penetration too shallow to
+show at this density is found by the answer's check, whose contact measure takes
+GAP_SAMPLES_PER_L too)."""
 RELEASE_SPRINGS = (100.0, 10.0, 1.0, 0.1, 0.0)
 """A free object is led along the stroke on a spring of 10 x the first of these to its placed pose
 (EI / L^3 per L, EI / L^2 per rad), then released through these at the grip stroke: the path stays
 well posed where a frictionless object touched at one point per finger would slide."""
+CONTINUATION_STROKES = (0.25, 0.5, 0.75, 1.0)
+"""The continuation from where the object is first touched to the grip stroke first tries the
+whole way at once, with halved steps where that fails (the steps after keep the halved length);
+where that fails too, these strokes (fractions of the way; each solve starts from the last)."""
 CONTINUATION_HALVINGS = 4
-"""Times a continuation step is halved when its contact sets fail before the solver gives up."""
+"""Times a continuation's stroke is halved towards the last one solved when its contact sets fail,
+before the continuation gives up."""
 DESCENT_SPRING = 4.0
 """The spring that lets an unstable free object settle into a stable state is this many times as
 stiff as its unstable mode."""
@@ -1418,31 +1419,13 @@ class _Grip:
         start = 0.0
         if self.least_gap(0.0) > GAP_TOL:  # (an object placed touching the unloaded fingers is touched at once)
             start = float(brentq(self.least_gap, 0.0, self.preload, xtol=1e-12 * self.L))
-        lams = list(CONTINUATION_STROKES)
         self.spring = RELEASE_SPRINGS[0] * 10.0 if self.free_pose else 0.0
-        items: list[list[_Item]] = [[], []]
-        bases: list | None = None
-        offsets = np.zeros(len(self.free_pose))
-        done, depth = 0.0, 0
-        solved_at: list = []  # (lam, contact set, unknowns) of the last two strokes solved
-        while lams:
-            lam = lams[0]
-            self.record_density = GAP_SAMPLES_PER_L if lam == 1.0 else COARSE_GAP_SAMPLES_PER_L
-            self.at(start + lam * (self.preload - start))
-            if bases is None:
-                bases = [list(fm.base_guess) for fm in self.system.fingers]
-            try:
-                solved, items_new, bases_new, offsets_new = self._predicted(solved_at, lam, items, bases, offsets)
-            except ConvergenceError:
-                if depth >= CONTINUATION_HALVINGS:
-                    raise
-                depth += 1
-                lams.insert(0, 0.5 * (done + lam))
-                continue
-            items, bases, offsets, done = items_new, bases_new, offsets_new, lam
-            solved_at = [*solved_at[-1:], (lam, _signature(items), solved.u)]
-            lams.pop(0)
+        try:  # the whole way at once where it converges (most grips), else halved steps
+            solved, items, bases, offsets = self._continuation(start, [1.0], keep_halved=True)
+        except ConvergenceError:  # the fixed strokes, each halved where it fails
+            solved, items, bases, offsets = self._continuation(start, list(CONTINUATION_STROKES), keep_halved=False)
         if self.free_pose:  # release the object from its spring: at once, or else in steps
+            self.record_density = self.system.record_density = GAP_SAMPLES_PER_L
             self.spring = self.system.spring = 0.0
             try:
                 solved, items, bases, offsets = self._active_set(items, bases, offsets)
@@ -1469,6 +1452,41 @@ class _Grip:
             solved, items, self.pose_stiffness = first
         self.items = items
         return solved
+
+    def _continuation(self, start: float, lams: list, keep_halved: bool):
+        """The grip continued from first touch (the stroke d + ``start``) through the strokes
+        ``lams`` (fractions of the way to the grip stroke), each solve from the last one solved. A
+        stroke whose contact sets fail is halved towards the last one solved, CONTINUATION_HALVINGS
+        times in all; keep_halved: the strokes after it keep the halved step (else the list goes
+        on). Returns the last stroke's solution, contact set, base unknowns and pose offsets."""
+        items: list[list[_Item]] = [[], []]
+        bases: list | None = None
+        offsets = np.zeros(len(self.free_pose))
+        done, failures = 0.0, 0
+        solved_at: list = []  # (lam, contact set, unknowns) of the last two strokes solved
+        while lams:
+            lam = lams[0]
+            last = lam == 1.0 and not self.free_pose  # (a free object's answer is its release's)
+            self.record_density = GAP_SAMPLES_PER_L if last else COARSE_GAP_SAMPLES_PER_L
+            self.at(start + lam * (self.preload - start))
+            if bases is None:
+                bases = [list(fm.base_guess) for fm in self.system.fingers]
+            try:
+                solved, items_new, bases_new, offsets_new = self._predicted(solved_at, lam, items, bases, offsets)
+            except ConvergenceError:
+                if failures >= CONTINUATION_HALVINGS:
+                    raise
+                failures += 1
+                half = 0.5 * (lam - done)
+                if keep_halved:
+                    lams = [min(done + half * j, 1.0) for j in range(1, math.ceil((1.0 - done) / half - 1e-9) + 1)]
+                else:
+                    lams.insert(0, done + half)
+                continue
+            items, bases, offsets, done = items_new, bases_new, offsets_new, lam
+            solved_at = [*solved_at[-1:], (lam, _signature(items), solved.u)]
+            lams.pop(0)
+        return solved, items, bases, offsets
 
     def _predicted(self, solved_at: list, lam: float, items, bases, offsets):
         """``_active_set`` at continuation parameter lam, from the secant through the last two
@@ -1561,9 +1579,15 @@ class _Grip:
             self.system.anchor = at
             solved, items, bases, offsets = self._active_set(h_items, h_bases, at)
             self.system.anchor = np.asarray(offsets, dtype=float).copy()
-            for k in RELEASE_SPRINGS:
-                self.spring = self.system.spring = min(k, spring)
+            settled = (solved, items, bases, offsets)
+            try:  # released at once, or else in steps
+                self.spring = self.system.spring = 0.0
                 solved, items, bases, offsets = self._active_set(items, bases, offsets)
+            except ConvergenceError:
+                solved, items, bases, offsets = settled
+                for k in RELEASE_SPRINGS:
+                    self.spring = self.system.spring = min(k, spring)
+                    solved, items, bases, offsets = self._active_set(items, bases, offsets)
         except ConvergenceError:
             solved = None
         if solved is not None and self.system.spring == 0.0:
