@@ -134,3 +134,37 @@ def test_the_phase_estimates_add_up_to_the_run_estimate(study):
         phases = study.phase_estimates(case)
         assert len(phases) == 1 + len(study.simulation_runs(case))
         assert sum(phases) == pytest.approx(study.run_estimate(case)) and min(phases) > 0
+
+
+@pytest.mark.parametrize("discrete_fails", [False, True])
+def test_the_discrete_pull_out_replaces_a_failed_exact_one_only_where_it_is_followed_further(
+    study, monkeypatch, discrete_fails
+):
+    """The real analytic phase (the default circle, the discrete cross-check at 20 elements) with
+    the pull-outs replaced: the exact one's solver gives up, so the discrete one is tried; where
+    that fails too, the exact curve (the more accurate) is the one compared and the phase says
+    where and why the discrete one stopped."""
+    import numpy as np
+
+    from leafgrip.analytic.pullout import PulloutCurve, PulloutOutcome
+
+    def curve(method, outcome, reason):
+        steps = np.array([0.0, 1e-3])
+        return PulloutCurve(steps, steps + 1.0, steps, steps + 9.0, 0.5, outcome, reason, method, None)
+
+    def pullout(*args, method="discrete", **kwargs):
+        if method == "exact":
+            return curve("exact", PulloutOutcome.SOLVER, "the exact one stalls")
+        if discrete_fails:
+            return curve("discrete", PulloutOutcome.SOLVER, "the discrete one stalls")
+        return curve("discrete", PulloutOutcome.PATH_END, "")
+
+    monkeypatch.setattr(phases, "pullout", pullout)
+    case = study.cases[0]
+    an = phases.analytic_phase(case, case.preloads[0], replace(study, analytic_elements=(20,)))
+    assert an.pull_exact.method == "exact"
+    if discrete_fails:
+        assert an.pullout is an.pull_exact
+        assert an.pull_discrete_failure == "after 1 mm: the discrete one stalls"
+    else:
+        assert an.pullout.method == "discrete" and an.pull_discrete_failure == ""

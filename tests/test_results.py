@@ -199,6 +199,14 @@ def test_table_summary_and_json_are_views_of_the_same_result():
     assert data["simulation"]["pull_x"]["outcome"] == "still held" and data["analytic"]["pullout"]["outcome"] == "base"
 
 
+def test_a_pull_out_compared_after_both_analytic_pull_outs_stopped_says_so():
+    r = _case_result()
+    analytic = dataclasses.replace(r.analytic, pullout_discrete_failure="after 3 mm: the LSQ subproblem")
+    notices = dataclasses.replace(r, analytic=analytic).notices
+    assert any("could not be followed either" in n and "after 3 mm: the LSQ subproblem" in n for n in notices)
+    assert not any("could not be followed either" in n for n in r.notices)
+
+
 def test_another_finger_model_s_report_is_set_beside_this_one(tmp_path):
     """``--beside``: the runs of both reports at their finest common resolution, this / other - 1."""
     r = _case_result()

@@ -70,7 +70,8 @@ class AnalyticPhase:
     solvers grip, the exact grip, the discrete grips at ``study.analytic_elements`` and their
     extrapolation (``discrete_limit``: N, order, monotone; ``discrete_contact_lengths``), the yield
     checks, the pull-outs (``pull_exact``; ``pullout`` the one compared, the discrete fallback
-    where the exact one could not be followed), the out-of-plane z pull, the triangle's rollover
+    where the exact one could not be followed, unless it fails too: ``pull_discrete_failure``
+    says where and why), the out-of-plane z pull, the triangle's rollover
     check (eq. 33), the graded meshes' densities (None: uniform) and the phase's wall seconds."""
 
     fit: Any
@@ -83,6 +84,7 @@ class AnalyticPhase:
     grip_yields: bool
     pull_exact: PulloutCurve | None
     pullout: PulloutCurve | None
+    pull_discrete_failure: str
     out_of_plane: dict
     rollover: RolloverCheck | None
     grading: tuple[MeshGrading, MeshGrading] | None
@@ -139,6 +141,7 @@ def analytic_phase(case: Case, preload: float, study: Study, say=None) -> Analyt
         )
         pull_an = pull_exact
     reached = None if pull_exact is None else pull_exact.yield_index(yield_curvature(case))
+    pull_discrete_failure = ""
     if pull_exact is not None and pull_exact.outcome is PulloutOutcome.SOLVER and (reached is None or grip_yields):
         say("analytic pull-out (discrete grip: the exact one could not be followed)")
         pull_an = pullout(
@@ -151,6 +154,9 @@ def analytic_phase(case: Case, preload: float, study: Study, say=None) -> Analyt
             grip=grips[0],
             hold_pose=held,
         )
+        if pull_an.outcome is PulloutOutcome.SOLVER:  # no further: the exact path, the more accurate, is compared
+            pull_discrete_failure = f"after {1e3 * float(pull_an.displacement[-1]):.3g} mm: {pull_an.reason}"
+            pull_an = pull_exact
     out_of_plane = _out_of_plane(exact, case.friction) if study.pulls else {}
     rollover = None
     if case.shape == "triangle":
@@ -181,6 +187,7 @@ def analytic_phase(case: Case, preload: float, study: Study, say=None) -> Analyt
         grip_yields=grip_yields,
         pull_exact=pull_exact,
         pullout=pull_an,
+        pull_discrete_failure=pull_discrete_failure,
         out_of_plane=out_of_plane,
         rollover=rollover,
         grading=grading,
@@ -327,6 +334,7 @@ def compare_phases(
         pullout_exact_failure=an.pull_exact.reason
         if an.pull_exact is not None and pull_an is not an.pull_exact
         else "",
+        pullout_discrete_failure=an.pull_discrete_failure,
         out_of_plane=an.out_of_plane,
     )
     simulation = SimulationSide(

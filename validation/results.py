@@ -132,7 +132,8 @@ class AnalyticSide:
     MuJoCo follow it to another state); ``pullout``: the pull-out curve compared (on the exact
     grip, or, where that could not be followed as far as the strip's yield strength, on the
     discrete grip at its coarsest resolution, ``pullout.method`` says which,
-    ``pullout_exact_failure`` why); ``out_of_plane``: the exact grip
+    ``pullout_exact_failure`` why; where that fails too, the exact one, and
+    ``pullout_discrete_failure`` says where the discrete one stopped and why); ``out_of_plane``: the exact grip
     pulled along z with the fingers' out-of-plane response (``analytic.holding_force_z``, first
     order: force_z, planar_force_z, z_slip (m), stiffness_z (N/m), max_twist (rad, per finger),
     slips in order (finger, s (m), normal_force (N), z (m), force_z (N)), torsion, poisson; or
@@ -151,6 +152,7 @@ class AnalyticSide:
     method: str = "exact"
     out_of_plane: Mapping[str, Any] = field(default_factory=dict)
     pullout_exact_failure: str = ""
+    pullout_discrete_failure: str = ""
 
     def __post_init__(self):
         object.__setattr__(self, "admissibility", _frozen_map(self.admissibility))
@@ -171,6 +173,7 @@ class AnalyticSide:
             "discrete": self.discrete.to_json(),
             "pullout": None if self.pullout is None else self.pullout.to_dict(),
             "pullout_exact_failure": self.pullout_exact_failure,
+            "pullout_discrete_failure": self.pullout_discrete_failure,
             "out_of_plane": dict(self.out_of_plane),
         }
 
@@ -308,6 +311,11 @@ class CaseResult:
                 out.append("the analytic side is the discrete grip: the exact grip's equilibrium is unstable")
             if a.pullout_exact_failure:
                 out.append(f"the exact pull-out could not be followed: {a.pullout_exact_failure}")
+            if a.pullout_discrete_failure:
+                out.append(
+                    "the discrete pull-out tried in its place could not be followed either, so the exact one "
+                    f"is compared: {a.pullout_discrete_failure}"
+                )
             if a.pullout is not None and a.pullout.outcome.value not in ("path end", "released"):
                 out.append(f"the analytic pull-out ({a.pullout.method} grip) ended: {a.pullout.outcome.value}")
         return tuple(out)
