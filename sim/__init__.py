@@ -33,7 +33,7 @@ def load_mujoco():
     try:
         import mujoco
     except ImportError as err:
-        raise EnvironmentProblem("mujoco", f"cannot be imported ({err})", 'pip install "mujoco>=4.0,<5"') from None
+        raise EnvironmentProblem("mujoco", f"cannot be imported ({err})", 'pip install "mujoco>=4.0,<4.2"') from None
     except RuntimeError as err:  # MuJoCo checks MUJOCO_GL when it is imported
         raise EnvironmentProblem(
             f"MUJOCO_GL={_os.environ.get('MUJOCO_GL', '')!r}",
