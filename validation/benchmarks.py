@@ -129,6 +129,91 @@ def exact_grip_cases(repeats: int = 3, studies=("default", "model2-y0-circle")) 
     return rows
 
 
+DISCRETE_ELEMENTS = (80, 160, 320)
+"""Resolutions of ``discrete_convergence_cases`` (SLSQP's default 500 iterations stop short at 320)."""
+DISCRETE_MAX_ITER = 3000
+"""SLSQP iterations allowed there (the Model 1 circle at 320 elements converges within them, 151 s)."""
+
+
+def _discrete_runs(task) -> dict:
+    """One grip of ``discrete_convergence_cases``: (study name, case name, elements) -> its numbers."""
+    from ..analytic.grip import GripSettings, solve_grip
+    from .run import ideal_shape
+    from .study import load_study
+
+    name, case_name, n = task
+    case = next(c for c in load_study(name).cases if c.name == case_name)
+    _, shape = ideal_shape(case, *bend_lines(case.config))
+    t = time.perf_counter()
+    try:
+        g = solve_grip(
+            case.config,
+            shape,
+            case.preloads[0],
+            case.friction,
+            GripSettings(elements=n, max_iter=DISCRETE_MAX_ITER),
+            hold_pose=case.pose == "held",
+            method="discrete",
+        )
+    except ConvergenceError as err:
+        return {"error": err.message, "seconds": time.perf_counter() - t}
+    return {
+        "N_total": g.normal_force_total,
+        "contact_lengths_m": tuple(g.contact_lengths),
+        "drive_force": g.drive_force,
+        "kkt_residual": g.kkt_residual,
+        "seconds": time.perf_counter() - t,
+    }
+
+
+def discrete_convergence_cases(
+    studies=("default", "model2-y0-circle"), elements=DISCRETE_ELEMENTS, jobs: int | None = None
+) -> list[dict]:
+    """Every case of the shipped ``studies`` at its first preload: the discrete grip at ``elements``
+    (SLSQP up to DISCRETE_MAX_ITER iterations; on ``jobs`` workers), extrapolated at its observed
+    order where it converges monotonically (``metrics.limit``), beside the exact grip: N_total (N),
+    contact lengths (m), drive force (N) each, and the discrete solves' errors and seconds. Issue
+    12's cross-check, printed by scripts/discrete_vs_exact.py."""
+    from ..analytic.grip import solve_grip
+    from ..analytic.sweep import sweep
+    from .metrics import limit
+    from .run import ideal_shape
+    from .study import load_study
+
+    cases = [(name, case) for name in studies for case in load_study(name).cases]
+    tasks = [(name, case.name, n) for name, case in cases for n in elements]
+    runs = sweep(_discrete_runs, tasks, jobs=jobs)
+    rows = []
+    for i, (name, case) in enumerate(cases):
+        _, shape = ideal_shape(case, *bend_lines(case.config))
+        exact = solve_grip(
+            case.config, shape, case.preloads[0], case.friction, hold_pose=case.pose == "held", method="exact"
+        )
+        mine = runs[i * len(elements) : (i + 1) * len(elements)]
+        row = {
+            "case": case.name,
+            "preload_m": case.preloads[0],
+            "elements": tuple(elements),
+            "runs": mine,
+            "exact": {
+                "N_total": exact.normal_force_total,
+                "contact_lengths_m": tuple(exact.contact_lengths),
+                "drive_force": exact.drive_force,
+            },
+        }
+        if all("error" not in r for r in mine):
+            for key, values in (
+                ("N_total", [r["N_total"] for r in mine]),
+                ("contact_upper_m", [r["contact_lengths_m"][0] for r in mine]),
+                ("contact_lower_m", [r["contact_lengths_m"][1] for r in mine]),
+                ("drive_force", [r["drive_force"] for r in mine]),
+            ):
+                value, order, steady = limit(values, list(elements))
+                row[key] = {"limit": value, "order": order, "monotone": steady}
+        rows.append(row)
+    return rows
+
+
 def out_of_plane_cases(studies=("default", "model2-y0-circle")) -> list[dict]:
     """The exact grip of every case of the shipped ``studies`` (its first preload) pulled along z
     (``analytic.holding_force_z`` with its feedback): the planar mu N and, with the twist's moment
