@@ -1,7 +1,9 @@
 """Print issue 12's cross-check: the discrete grip of every shipped case at 80, 160 and 320 elements
 (SLSQP allowed 3000 iterations), extrapolated at its observed order where it converges monotonically,
 against the exact grip: N_total, contact lengths and drive force, limit / exact - 1 (the table of
-docs/validation.md). --jobs N: grips at a time (default: the machine's cores)."""
+docs/validation.md); "order" is the one the extrapolation used (``metrics.extrapolate``: observed on
+the three resolutions where it lies in [0.5, 4], else 2). --jobs N: grips at a time (default: the
+machine's cores)."""
 
 import argparse
 import sys
