@@ -165,6 +165,13 @@ ONSET_SEEDS = (1.5e-4, ARC_SEED)
 object, each tried where Newton fails from the shorter: an arc that has only just begun (its point's
 curvature only just past the object's, as along a pull-out) is far shorter than ARC_SEED, and on an
 ellipse whose curvature matches the finger's it then grows fast."""
+LONG_PENETRATION = 4.0 * ARC_SEED
+"""A stretch (in L) of the load condition's bend line inside a curved outline at least this long seeds,
+on the second try of the direct step from first touch, an arc instead of a point (see ARC_SEED_SHARE)."""
+ARC_SEED_SHARE = 0.5
+"""Length of such an arc seed as a share of its stretch, centred on the stretch's deepest point: a rod
+pressed onto an object it matches (the ideal circle) lies on it along most of the stretch, which a
+point at the deepest place cannot reach in one Newton solve."""
 QUADRATURE_NODES = 48
 """Gauss-Legendre nodes of an ellipse arc's length and energy."""
 
@@ -1262,6 +1269,8 @@ class _Grip:
         self.natural = (None, None)
         """The fingers' natural moments (``_NaturalMoment`` or None each)."""
         self.tried = 0
+        self.arc_seeds = False
+        """Whether contact sets started afresh seed arcs on long penetrations (``_penetrations``)."""
         self.spring = 0.0
         self.pose_stiffness = np.zeros(0)
         self.record_density = GAP_SAMPLES_PER_L
@@ -1381,12 +1390,13 @@ class _Grip:
         nl = np.stack([-np.sin(X[2]), np.cos(X[2])])
         return X[:2] - fm.side * fm.h * nl
 
-    def _penetrations(self, fm, samples, pose, corners=None):
+    def _penetrations(self, fm, samples, pose, corners=None, arcs=False):
         """Seeds for the stretches of the finger's surface samples that lie inside the object: a
         polygon's vertices past the surface within a stretch give corner contacts there (a rod
         lying over a side's end touches the corner, not the side), otherwise one contact at the
-        stretch's deepest point. ``corners``: those vertices as ``_vertices_past`` gives them (None:
-        found here, none in contact yet)."""
+        stretch's deepest point (arcs: on a curved outline, a stretch at least LONG_PENETRATION long
+        seeds an arc ARC_SEED_SHARE of its length about that point instead). ``corners``: those
+        vertices as ``_vertices_past`` gives them (None: found here, none in contact yet)."""
         s, X = samples
         surf = self._surface(fm, X)
         held = self.outline.held(pose)
@@ -1404,7 +1414,14 @@ class _Grip:
                 out += here
                 continue
             i = a + int(np.argmin(gap[a:b]))
-            out.append(_seed(self.outline, float(s[i]), surf[:, i], float(X[2, i]), pose))
+            seed = _seed(self.outline, float(s[i]), surf[:, i], float(X[2, i]), pose)
+            if arcs and seed.kind == "point" and seed.feature[0] == "ellipse" and s[b - 1] - s[a] >= LONG_PENETRATION:
+                half = 0.5 * ARC_SEED_SHARE * (s[b - 1] - s[a])
+                sig = seed.values[1]
+                speed = self.outline.curve(seed.feature, np.array([sig]), np.zeros((3, 1)), fm.h)[4][0]
+                dsig = half * fm.side / speed  # sigma decreases along s when the object is on the right
+                seed = _Item("arc", seed.feature, [seed.values[0] - half, sig + dsig, sig - dsig, 0.0])
+            out.append(seed)
         return out
 
     def solve(self) -> _Solved:
@@ -1416,14 +1433,19 @@ class _Grip:
             free_bases = [list(fm.base_guess) for fm in self.system.fingers]
             solved, self.items, _, _ = self._active_set([[], []], free_bases, np.zeros(0))
             return solved
-        start = 0.0
-        if self.least_gap(0.0) > GAP_TOL:  # (an object placed touching the unloaded fingers is touched at once)
-            start = float(brentq(self.least_gap, 0.0, self.preload, xtol=1e-12 * self.L))
         self.spring = RELEASE_SPRINGS[0] * 10.0 if self.free_pose else 0.0
-        try:  # the whole way at once where it converges (most grips), else halved steps
-            solved, items, bases, offsets = self._continuation(start, [1.0], keep_halved=True)
-        except ConvergenceError:  # the fixed strokes, each halved where it fails
-            solved, items, bases, offsets = self._continuation(start, list(CONTINUATION_STROKES), keep_halved=False)
+        try:  # the whole way at once where it converges (most grips)
+            solved, items, bases, offsets = self._direct()
+        except ConvergenceError:
+            start = 0.0  # the stroke of first touch, d + start (needed only here)
+            if self.least_gap(0.0) > GAP_TOL:  # (an object placed touching the unloaded fingers is touched at once)
+                start = float(brentq(self.least_gap, 0.0, self.preload, xtol=1e-12 * self.L))
+            try:  # halved steps (the whole way, tried above, counts as the first halving)
+                solved, items, bases, offsets = self._continuation(
+                    start, [0.5, 1.0], keep_halved=True, halvings=CONTINUATION_HALVINGS - 1
+                )
+            except ConvergenceError:  # the fixed strokes, each halved where it fails
+                solved, items, bases, offsets = self._continuation(start, list(CONTINUATION_STROKES), keep_halved=False)
         if self.free_pose:  # release the object from its spring: at once, or else in steps
             self.record_density = self.system.record_density = GAP_SAMPLES_PER_L
             self.spring = self.system.spring = 0.0
@@ -1453,11 +1475,34 @@ class _Grip:
         self.items = items
         return solved
 
-    def _continuation(self, start: float, lams: list, keep_halved: bool):
+    def _direct(self):
+        """The grip stroke solved at once from the load condition's bend line there (as
+        ``_continuation`` returns it): from point seeds, then, where the load condition lies inside
+        a curved outline along a stretch LONG_PENETRATION long, from arc seeds on those stretches."""
+        try:
+            return self._continuation(self.preload, [1.0], keep_halved=False, halvings=0)
+        except ConvergenceError:
+            if not self._long_penetration():
+                raise
+        self.arc_seeds = True
+        try:
+            return self._continuation(self.preload, [1.0], keep_halved=False, halvings=0)
+        finally:
+            self.arc_seeds = False
+
+    def _long_penetration(self) -> bool:
+        """Whether a finger's load-condition bend line at the present stroke would seed an arc."""
+        for fm in self.system.fingers:
+            seeds = self._penetrations(fm, self._free_samples(fm.bend), np.zeros(3), arcs=True)
+            if any(it.kind == "arc" for it in seeds):
+                return True
+        return False
+
+    def _continuation(self, start: float, lams: list, keep_halved: bool, halvings: int = CONTINUATION_HALVINGS):
         """The grip continued from first touch (the stroke d + ``start``) through the strokes
         ``lams`` (fractions of the way to the grip stroke), each solve from the last one solved. A
-        stroke whose contact sets fail is halved towards the last one solved, CONTINUATION_HALVINGS
-        times in all; keep_halved: the strokes after it keep the halved step (else the list goes
+        stroke whose contact sets fail is halved towards the last one solved, ``halvings`` times in
+        all; keep_halved: the strokes after it keep the halved step (else the list goes
         on). Returns the last stroke's solution, contact set, base unknowns and pose offsets."""
         items: list[list[_Item]] = [[], []]
         bases: list | None = None
@@ -1474,7 +1519,7 @@ class _Grip:
             try:
                 solved, items_new, bases_new, offsets_new = self._predicted(solved_at, lam, items, bases, offsets)
             except ConvergenceError:
-                if failures >= CONTINUATION_HALVINGS:
+                if failures >= halvings:
                     raise
                 failures += 1
                 half = 0.5 * (lam - done)
@@ -1664,11 +1709,12 @@ class _Grip:
 
     def _new_seeds(self, k, its):
         """Seeds for the stretches of finger k's load-condition bend line (at this stroke) that
-        penetrate the object, away from its present contacts."""
+        penetrate the object, away from its present contacts (arcs on long stretches while
+        ``arc_seeds``)."""
         if its:
             return []
         fm = self.system.fingers[k]
-        return self._penetrations(fm, self._free_samples(fm.bend), np.zeros(3))
+        return self._penetrations(fm, self._free_samples(fm.bend), np.zeros(3), arcs=self.arc_seeds)
 
     def _split(self, items, u):
         sizes, _ = self.system.layout(items)
