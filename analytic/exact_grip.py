@@ -165,13 +165,6 @@ ONSET_SEEDS = (1.5e-4, ARC_SEED)
 object, each tried where Newton fails from the shorter: an arc that has only just begun (its point's
 curvature only just past the object's, as along a pull-out) is far shorter than ARC_SEED, and on an
 ellipse whose curvature matches the finger's it then grows fast."""
-LONG_PENETRATION = 4.0 * ARC_SEED
-"""A stretch (in L) of the load condition's bend line inside a curved outline at least this long seeds,
-on the second try of the direct step from first touch, an arc instead of a point (see ARC_SEED_SHARE)."""
-ARC_SEED_SHARE = 0.5
-"""Length of such an arc seed as a share of its stretch, centred on the stretch's deepest point: a rod
-pressed onto an object it matches (the ideal circle) lies on it along most of the stretch, which a
-point at the deepest place cannot reach in one Newton solve."""
 QUADRATURE_NODES = 48
 """Gauss-Legendre nodes of an ellipse arc's length and energy."""
 
@@ -1269,8 +1262,6 @@ class _Grip:
         self.natural = (None, None)
         """The fingers' natural moments (``_NaturalMoment`` or None each)."""
         self.tried = 0
-        self.arc_seeds = False
-        """Whether contact sets started afresh seed arcs on long penetrations (``_penetrations``)."""
         self.spring = 0.0
         self.pose_stiffness = np.zeros(0)
         self.record_density = GAP_SAMPLES_PER_L
@@ -1390,13 +1381,12 @@ class _Grip:
         nl = np.stack([-np.sin(X[2]), np.cos(X[2])])
         return X[:2] - fm.side * fm.h * nl
 
-    def _penetrations(self, fm, samples, pose, corners=None, arcs=False):
+    def _penetrations(self, fm, samples, pose, corners=None):
         """Seeds for the stretches of the finger's surface samples that lie inside the object: a
         polygon's vertices past the surface within a stretch give corner contacts there (a rod
         lying over a side's end touches the corner, not the side), otherwise one contact at the
-        stretch's deepest point (arcs: on a curved outline, a stretch at least LONG_PENETRATION long
-        seeds an arc ARC_SEED_SHARE of its length about that point instead). ``corners``: those
-        vertices as ``_vertices_past`` gives them (None: found here, none in contact yet)."""
+        stretch's deepest point. ``corners``: those vertices as ``_vertices_past`` gives them (None:
+        found here, none in contact yet)."""
         s, X = samples
         surf = self._surface(fm, X)
         held = self.outline.held(pose)
@@ -1414,14 +1404,7 @@ class _Grip:
                 out += here
                 continue
             i = a + int(np.argmin(gap[a:b]))
-            seed = _seed(self.outline, float(s[i]), surf[:, i], float(X[2, i]), pose)
-            if arcs and seed.kind == "point" and seed.feature[0] == "ellipse" and s[b - 1] - s[a] >= LONG_PENETRATION:
-                half = 0.5 * ARC_SEED_SHARE * (s[b - 1] - s[a])
-                sig = seed.values[1]
-                speed = self.outline.curve(seed.feature, np.array([sig]), np.zeros((3, 1)), fm.h)[4][0]
-                dsig = half * fm.side / speed  # sigma decreases along s when the object is on the right
-                seed = _Item("arc", seed.feature, [seed.values[0] - half, sig + dsig, sig - dsig, 0.0])
-            out.append(seed)
+            out.append(_seed(self.outline, float(s[i]), surf[:, i], float(X[2, i]), pose))
         return out
 
     def solve(self) -> _Solved:
@@ -1476,27 +1459,9 @@ class _Grip:
         return solved
 
     def _direct(self):
-        """The grip stroke solved at once from the load condition's bend line there (as
-        ``_continuation`` returns it): from point seeds, then, where the load condition lies inside
-        a curved outline along a stretch LONG_PENETRATION long, from arc seeds on those stretches."""
-        try:
-            return self._continuation(self.preload, [1.0], keep_halved=False, halvings=0)
-        except ConvergenceError:
-            if not self._long_penetration():
-                raise
-        self.arc_seeds = True
-        try:
-            return self._continuation(self.preload, [1.0], keep_halved=False, halvings=0)
-        finally:
-            self.arc_seeds = False
-
-    def _long_penetration(self) -> bool:
-        """Whether a finger's load-condition bend line at the present stroke would seed an arc."""
-        for fm in self.system.fingers:
-            seeds = self._penetrations(fm, self._free_samples(fm.bend), np.zeros(3), arcs=True)
-            if any(it.kind == "arc" for it in seeds):
-                return True
-        return False
+        """The grip stroke solved at once from the load condition's bend line there, from its
+        point seeds (as ``_continuation`` returns it)."""
+        return self._continuation(self.preload, [1.0], keep_halved=False, halvings=0)
 
     def _continuation(self, start: float, lams: list, keep_halved: bool, halvings: int = CONTINUATION_HALVINGS):
         """The grip continued from first touch (the stroke d + ``start``) through the strokes
@@ -1709,12 +1674,11 @@ class _Grip:
 
     def _new_seeds(self, k, its):
         """Seeds for the stretches of finger k's load-condition bend line (at this stroke) that
-        penetrate the object, away from its present contacts (arcs on long stretches while
-        ``arc_seeds``)."""
+        penetrate the object, away from its present contacts."""
         if its:
             return []
         fm = self.system.fingers[k]
-        return self._penetrations(fm, self._free_samples(fm.bend), np.zeros(3), arcs=self.arc_seeds)
+        return self._penetrations(fm, self._free_samples(fm.bend), np.zeros(3))
 
     def _split(self, items, u):
         sizes, _ = self.system.layout(items)
