@@ -2129,7 +2129,7 @@ class NaturalMomentGrips:
         return _result(grip, self._solved, self.mu)
 
 
-def exact_slides(config, shape, preload, mu, shifts, motions, hold_pose=False):
+def exact_slides(config, shape, preload, mu, shifts, motions, hold_pose=False, jam_force=math.inf):
     """The exact grip of ``shape`` (as ``solve_exact_grip``), then the object moved to each x shift
     of ``shifts`` (length, from its gripped x) while it slides along ``motions`` (-1: -x, +1: +x)
     against Coulomb friction ``mu`` (mu F along the tangent at points and corners, mu p on arcs,
@@ -2137,7 +2137,9 @@ def exact_slides(config, shape, preload, mu, shifts, motions, hold_pose=False):
     ``hold_pose``: yields (``ExactGrip``, restarted) per shift, each solved from the last; where a
     step cannot be followed from the last (a fold of the path: the fingers snap, or contact sets it
     cannot follow) it is solved afresh at that shift from first touch and ``restarted`` is True;
-    when that fails too, ConvergenceError."""
+    when that fails too, ConvergenceError. jam_force: a step stops at the substep whose x force on
+    the object (caller's units) passes it (the jam of ``pullout``), and that substep's grip is the
+    one yielded."""
     from .grip import check_grip_input
 
     preload, mu, _ = check_grip_input(config, shape, preload, mu)
@@ -2147,11 +2149,16 @@ def exact_slides(config, shape, preload, mu, shifts, motions, hold_pose=False):
     if len(motions) and mu:
         _, state = _friction_on(grip, state, x, mu, float(motions[0]))
     origin, L = 0.0, grip.L  # origin: where the present grip's placed x lies in the first one's offsets
+    jam = float(jam_force) * L**2 / grip.EI  # nondimensional
+
+    def passed(solved: _Solved) -> bool:
+        return float(_object_load(grip, solved)[0][0]) > jam
+
     for shift, motion in zip(shifts, motions):
         target = x0 + float(shift) / L - origin
         restarted = False
         try:
-            solved, state, x = _slide(grip, state, x, target, mu, float(motion))
+            solved, state, x = _slide(grip, state, x, target, mu, float(motion), passed)
         except ConvergenceError as err:  # a fold of the path, or contact sets it cannot follow: afresh
             pose = grip.pose_of(state[2])
             pose[0] = target
@@ -2167,13 +2174,13 @@ def exact_slides(config, shape, preload, mu, shifts, motions, hold_pose=False):
         yield _result(grip, solved, mu), restarted
 
 
-def _continued(solve, state: list, a: float, b: float, parts: int = 1, pose=None):
+def _continued(solve, state: list, a: float, b: float, parts: int = 1, pose=None, stop=None):
     """``solve(state, value)`` (-> solved, state) followed from value a (where the object's pose is
     ``pose``, None: not known) to b in ``parts`` or as many more equal substeps as it takes: the
     rest of the way halved, up to SLIDE_HALVINGS times, where a substep's contact sets fail or its
     object pose jumps (moves more than JUMP_RATE times faster per unit of the value than in any
     substep before, and by more than JUMP_FLOOR: Newton found another equilibrium, not the next one
-    along the path)."""
+    along the path). stop: a test of each substep's solution that ends the way there."""
     done, fastest = 0, 0.0
     while True:
         try:
@@ -2191,6 +2198,8 @@ def _continued(solve, state: list, a: float, b: float, parts: int = 1, pose=None
                         )
                     fastest = max(fastest, rate)
                 state, pose, done = new, solved.pose.copy(), j
+                if stop is not None and stop(solved):
+                    return solved, state
             return solved, state
         except ConvergenceError:
             if parts >= 2**SLIDE_HALVINGS:
@@ -2199,10 +2208,19 @@ def _continued(solve, state: list, a: float, b: float, parts: int = 1, pose=None
             parts, done = 2 * (parts - done), 0
 
 
-def _slide(grip: _Grip, state: list, x: float, target: float, mu: float, motion: float):
-    """``grip.slide_to`` from x to ``target`` with friction ``mu`` (``_continued`` in x)."""
-    solved, state = _continued(lambda st, at: grip.slide_to(st, at, mu, motion), state, x, target)
-    return solved, state, target
+def _slide(grip: _Grip, state: list, x: float, target: float, mu: float, motion: float, stop=None):
+    """``grip.slide_to`` from x to ``target`` with friction ``mu`` (``_continued`` in x, ended early
+    where ``stop``): the solution, its state and the x it reached."""
+    reached: list[float] = []
+
+    def halt(solved: _Solved) -> bool:
+        if stop is not None and stop(solved):
+            reached.append(float(grip.system.pose0[0]))
+            return True
+        return False
+
+    solved, state = _continued(lambda st, at: grip.slide_to(st, at, mu, motion), state, x, target, stop=halt)
+    return solved, state, reached[0] if reached else target
 
 
 def _friction_on(grip: _Grip, state: list, x: float, mu: float, motion: float):

@@ -30,6 +30,9 @@ class PulloutOutcome(TextEnum):
     JUMP = "jump"
     """All contact lost at once under load while the fingers moved more: they snapped to another
     equilibrium, which a quasi-static pull cannot follow."""
+    JAMMED = "jammed"
+    """The pull force passed JAM_FORCE times the grip's N_total, the object still held: pushing its
+    prescribed x on only builds force (the simulation's held pull stops alike); a lower bound on F_x."""
     SOLVER = "solver"
     """The grip could not be followed (``reason`` says why): a failure, never a result."""
 
@@ -41,9 +44,13 @@ class PulloutOutcome(TextEnum):
     @property
     def jammed(self) -> bool:
         """The object cannot be pulled out (the curve ends at the base or in a jump)."""
-        return self in (PulloutOutcome.BASE, PulloutOutcome.JUMP)
+        return self in (PulloutOutcome.BASE, PulloutOutcome.JUMP, PulloutOutcome.JAMMED)
 
 
+JAM_FORCE = 10.0
+"""A pull whose force passes this many times the grip's N_total (the grip before the pull, without
+its sliding friction) is jammed: the object is wedged and pushing its x on only builds force. The
+analytic pull-out and the simulation's held x pull (``sim.pulls``) stop at it alike."""
 RELEASE_LOAD_FRACTION = 0.05
 """A step that loses all contact after N_total above this fraction of the path's largest is a jump
 (when the fingers moved more than two steps), not a release."""
@@ -257,7 +264,9 @@ def pullout(
     (an object held by a fixture). method: "discrete" (``solve_grip(method="discrete")`` at
     ``settings``, the friction fed back as surface loads until it settles; ``grip`` a discrete grip
     to start from) or "exact" (``exact_grip.exact_slides``: the friction inside the exact grip's
-    Newton system, each step solved from the last; ``settings`` and ``grip`` unused)."""
+    Newton system, each step solved from the last; ``settings`` and ``grip`` unused). The path stops
+    as ``jammed`` where its force passes JAM_FORCE times the grip's N_total (the exact path at the
+    substep that passes it, the discrete one at the step)."""
     from .grip import GRIP_METHODS
 
     if not isinstance(steps, int) or steps < 1:
@@ -288,13 +297,18 @@ def pullout(
     if method == "exact":
         from .exact_grip import exact_slides
 
-        slides = exact_slides(config, shape, preload, mu, -us, motions, hold_pose=hold_pose)
         try:
+            grip_n = solve_grip(config, shape, preload, mu, hold_pose=hold_pose, method="exact").normal_force_total
+            slides = exact_slides(
+                config, shape, preload, mu, -us, motions, hold_pose=hold_pose, jam_force=JAM_FORCE * grip_n
+            )
             pending = next(slides)  # the first step (u = 0) is the grip pulled from
         except ConvergenceError as err:
             empty = np.zeros(0)
             return PulloutCurve(empty, empty, empty, empty, mu, PulloutOutcome.SOLVER, str(err), method, empty)
         start = pending[0]
+    else:
+        grip_n = start.normal_force_total
     shift0 = start.object_pose[0] - shape.centroid[0]
     disp: list[float] = []
     forms: list[float] = []
@@ -324,11 +338,21 @@ def pullout(
                 outcome, reason = PulloutOutcome.SOLVER, str(err)
                 break
         form, friction = _pull_forces(prev)
+        jammed = form + friction > JAM_FORCE * grip_n
+        if jammed and slides is not None:  # the exact path stops at the substep that passed it
+            u = float(start.object_pose[0] - prev.object_pose[0])
         disp.append(u)
         forms.append(form)
         frictions.append(friction)
         normals.append(prev.normal_force_total)
         curvatures.append(_max_curvature(config, prev))
+        if jammed:
+            outcome = PulloutOutcome.JAMMED
+            reason = (
+                f"the pull force passed {JAM_FORCE:g} times the grip's N_total ({form + friction:.4g} > "
+                f"{JAM_FORCE * grip_n:.4g}) at a displacement of {u:.4g}, the object still held; a lower bound"
+            )
+            break
         if len(disp) > 1 and not prev.loaded:
             if normals[-2] > RELEASE_LOAD_FRACTION * max(normals) and _shape_change(last, prev) > 2.0 * (us[1] - us[0]):
                 outcome = PulloutOutcome.JUMP

@@ -8,6 +8,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from ..analytic.pullout import JAM_FORCE  # a held object's x pull stops there, as the analytic pull-out
 from .results import GripResult, PullOutcome, PullTest
 from .runtime import GripperSim
 from .settings import SimSettings
@@ -18,10 +19,6 @@ CHECK_EVERY = 200
 """A pull checks MuJoCo's warnings and reports progress every this many steps."""
 RELEASE_STEPS = 50
 """Steps without any finger-object contact after which a pulled object counts as released."""
-JAM_FORCE = 10.0
-"""A held object's x pull stops once its force passes this many times the grip's N_total: the
-object is jammed (pushing a prescribed pose on into the fingers only builds force until they
-buckle away, which the quasi-static comparison cannot follow)."""
 JUMP_SPEED = 10.0
 """A z-pulled object moving faster than this many times the pull spring's end has slipped at once
 (stick-slip), not slid steadily (steady slides of the study circles peaked at 2.1-3.4 times it)."""

@@ -136,35 +136,40 @@ def test_the_phase_estimates_add_up_to_the_run_estimate(study):
         assert sum(phases) == pytest.approx(study.run_estimate(case)) and min(phases) > 0
 
 
-@pytest.mark.parametrize("discrete_fails", [False, True])
+@pytest.mark.parametrize("discrete", ["followed", "fails", "strays"])
 def test_the_discrete_pull_out_replaces_a_failed_exact_one_only_where_it_is_followed_further(
-    study, monkeypatch, discrete_fails
+    study, monkeypatch, discrete
 ):
     """The real analytic phase (the default circle, the discrete cross-check at 20 elements) with
     the pull-outs replaced: the exact one's solver gives up, so the discrete one is tried; where
-    that fails too, the exact curve (the more accurate) is the one compared and the phase says
-    where and why the discrete one stopped."""
+    that fails too, or where its force strays from the exact path's by more than the F_x target
+    where both were followed (a coarse grip's path), the exact curve (the more accurate) is the one
+    compared and the phase says where and why the discrete one was not used."""
     import numpy as np
 
     from leafgrip.analytic.pullout import PulloutCurve, PulloutOutcome
 
-    def curve(method, outcome, reason):
-        steps = np.array([0.0, 1e-3])
-        return PulloutCurve(steps, steps + 1.0, steps, steps + 9.0, 0.5, outcome, reason, method, None)
+    def curve(method, outcome, reason, scale=1.0):
+        steps = np.array([0.0, 1e-3, 2e-3])
+        return PulloutCurve(steps, scale * (steps + 1.0), steps, steps + 9.0, 0.5, outcome, reason, method, None)
 
     def pullout(*args, method="discrete", **kwargs):
         if method == "exact":
             return curve("exact", PulloutOutcome.SOLVER, "the exact one stalls")
-        if discrete_fails:
+        if discrete == "fails":
             return curve("discrete", PulloutOutcome.SOLVER, "the discrete one stalls")
-        return curve("discrete", PulloutOutcome.PATH_END, "")
+        return curve("discrete", PulloutOutcome.JAMMED, "", 1.2 if discrete == "strays" else 1.0)
 
     monkeypatch.setattr(phases, "pullout", pullout)
     case = study.cases[0]
     an = phases.analytic_phase(case, case.preloads[0], replace(study, analytic_elements=(20,)))
     assert an.pull_exact.method == "exact"
-    if discrete_fails:
+    if discrete == "fails":
         assert an.pullout is an.pull_exact
-        assert an.pull_discrete_failure == "after 1 mm: the discrete one stalls"
+        assert an.pull_discrete_failure == "after 2 mm: the discrete one stalls"
+    elif discrete == "strays":
+        assert an.pullout is an.pull_exact
+        assert an.pull_discrete_failure.startswith("its force is +20% off the exact path's at 1 mm")
+        assert "not trusted" in an.pull_discrete_failure
     else:
         assert an.pullout.method == "discrete" and an.pull_discrete_failure == ""

@@ -1,7 +1,7 @@
 """The analytic pull-out (the discrete grip's in the slow tier; its own file so that the slow tier's
 two workers, a file each, share the load): reversible without friction, Coulomb sliding friction fed
 back into the grip, a circle wider than the base opening jamming; and, on the exact grip in the fast
-tier, a small circle released under load."""
+tier, a small circle released under load and the shipped circle wedged until it jams."""
 
 import numpy as np
 import pytest
@@ -67,14 +67,16 @@ def test_pullout_friction_is_coulomb_sliding_and_fed_back(circle):
 @pytest.mark.slow
 def test_pullout_of_a_circle_wider_than_the_opening_says_it_jams(circle):
     """The ideal circle (diameter 53 mm) cannot leave through the 20 mm base opening: the force
-    climbs steeply and the curve ends with the reason instead of extrapolating. Ten steps over the
-    path at 20 elements (40 elements took 154-404 s for 20 steps, 200 s for 10, and end the same way:
-    measured a jump after the force rose 478-fold at 20 elements in 62 s, 481-fold at 40 in 6 steps)."""
-    from leafgrip.analytic.pullout import pullout
+    climbs steeply and the curve ends as jammed, with the reason, once it passes JAM_FORCE times the
+    grip's N_total (at 5 mm, in 6 s at 20 elements), instead of extrapolating. Ten steps over the path
+    at 20 elements (before the jam force stopped it, the path went on to a jump after the force rose
+    478-fold, in 62 s; 481-fold at 40 elements in 6 steps)."""
+    from leafgrip.analytic.pullout import JAM_FORCE, pullout
 
     curve = pullout(CFG, circle, PRELOAD, mu=0.5, settings=GripSettings(elements=20), steps=10, path=0.1 * L)
-    assert curve.outcome in ("solver", "base", "jump") and curve.reason
-    assert curve.peak > 10 * curve.force[0] and curve.peak == curve.force.max()
+    assert curve.outcome.jammed and curve.reason
+    assert curve.peak == curve.force[-1] > JAM_FORCE * curve.normal_force[0]
+    assert np.all(curve.force[:-1] <= JAM_FORCE * curve.normal_force[0])
     assert np.all(curve.friction_force > 0)
 
 
@@ -99,6 +101,27 @@ def test_a_small_circle_near_the_drive_end_is_released_under_load():
     assert free.max_curvature[0] == pytest.approx(kappa, rel=tol.PULLOUT_CURVATURE_REL)
     assert free.force[0] == pytest.approx(grip.object_resultant()[0][0], rel=tol.PULLOUT_CURVATURE_REL)
     assert free.yield_index(kappa * (1 - 1e-6)) == 0 and free.yield_index(np.inf) is None
+
+
+def test_an_exact_pull_out_that_wedges_the_object_stops_as_jammed():
+    """The shipped model2-y0-circle (free, mu = 0.5) pulled along -x wedges towards the base: the
+    force needed doubles every 2.3 mm step, and the path stops inside its fourth step, at the
+    substep whose force first passes JAM_FORCE times the grip's N_total (the simulation's held pull
+    stops alike), as a jam with its reason, not as a solver failure (its Newton stalls a few
+    hundredths of a millimetre further on)."""
+    from leafgrip.analytic.pullout import JAM_FORCE, PulloutOutcome, pullout
+    from leafgrip.validation.run import ideal_shape
+    from leafgrip.validation.study import load_study
+
+    study = load_study("model2-y0-circle")
+    (case,) = study.cases
+    _, shape = ideal_shape(case, *bend_lines(case.config))
+    curve = pullout(case.config, shape, case.preloads[0], case.friction, steps=study.pullout_steps, method="exact")
+    assert curve.outcome is PulloutOutcome.JAMMED and curve.outcome.jammed and "passed" in curve.reason
+    jam = JAM_FORCE * curve.normal_force[0]
+    assert curve.force[-1] > jam and np.all(curve.force[:-1] <= jam)
+    step = curve.displacement[1] - curve.displacement[0]
+    assert curve.displacement[-2] < curve.displacement[-1] < curve.displacement[-2] + step
 
 
 def test_an_arc_that_pulls_all_along_splits_into_its_ends():

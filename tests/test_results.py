@@ -203,8 +203,8 @@ def test_a_pull_out_compared_after_both_analytic_pull_outs_stopped_says_so():
     r = _case_result()
     analytic = dataclasses.replace(r.analytic, pullout_discrete_failure="after 3 mm: the LSQ subproblem")
     notices = dataclasses.replace(r, analytic=analytic).notices
-    assert any("could not be followed either" in n and "after 3 mm: the LSQ subproblem" in n for n in notices)
-    assert not any("could not be followed either" in n for n in r.notices)
+    assert any("was not used" in n and "after 3 mm: the LSQ subproblem" in n for n in notices)
+    assert not any("was not used" in n for n in r.notices)
 
 
 def test_another_finger_model_s_report_is_set_beside_this_one(tmp_path):
@@ -302,7 +302,7 @@ def test_outcomes_say_whether_the_object_left():
         PullOutcome.RELEASED,
     }
     assert {o for o in PulloutOutcome if o.came_out} == {PulloutOutcome.PATH_END, PulloutOutcome.RELEASED}
-    assert {o for o in PulloutOutcome if o.jammed} == {PulloutOutcome.BASE, PulloutOutcome.JUMP}
+    assert {o for o in PulloutOutcome if o.jammed} == {PulloutOutcome.BASE, PulloutOutcome.JUMP, PulloutOutcome.JAMMED}
     with pytest.raises(ValueError):
         PulloutCurve(np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1), 0.5, "gave up")
 
@@ -339,6 +339,42 @@ def test_pull_out_peaks_are_compared_before_the_strip_yields():
     assert m.details["curves"]["displacement"] == [1e-4]
     whole = pullout_metric(sim, curve, 5.0, Targets(), "sim vs exact")  # no yield: the whole path
     assert whole.value == pytest.approx(9.0 / 5.0 - 1.0) and not whole.passed
+
+
+def test_an_analytic_jam_agrees_with_a_simulation_that_keeps_the_object():
+    """An analytic pull-out that jammed (its force passed JAM_FORCE N_total) agrees in kind with a
+    simulated pull that still holds the object at its end, with no F_x to compare and the curves
+    at equal displacement in the note; it disagrees with one that lets the object out."""
+    from types import SimpleNamespace
+
+    from leafgrip.analytic.pullout import PulloutCurve, PulloutOutcome
+    from leafgrip.sim.results import PullOutcome
+    from leafgrip.validation.metrics import pullout_metric
+    from leafgrip.validation.study import Targets
+
+    u = np.array([0.0, 1e-3, 2e-3, 2.5e-3])
+    curve = PulloutCurve(
+        u, np.array([1.0, 2.0, 5.0, 10.5]), np.zeros(4), np.full(4, 1.0), 0.5, PulloutOutcome.JAMMED, "jammed",
+    )  # fmt: skip
+
+    def simulated(outcome):
+        return SimpleNamespace(
+            pull_x=SimpleNamespace(
+                left_grip=outcome.left_grip,
+                criterion=str(outcome),
+                outcome=outcome,
+                displacement=np.linspace(0.0, 3e-3, 7),
+                force=np.linspace(0.0, 12.0, 7),
+            ),
+            pullout_force_x=12.0,
+        )
+
+    held = pullout_metric(simulated(PullOutcome.STILL_HELD), curve, 1.0, Targets(), "x")
+    assert held.passed and held.value is None and "the analytic pull jams" in held.note
+    assert held.details["curves"]["displacement"] == [1e-3, 2e-3, 2.5e-3]
+    assert held.details["curves"]["rel"][-1] == pytest.approx(10.0 / 10.5 - 1.0)
+    out = pullout_metric(simulated(PullOutcome.RELEASED), curve, 1.0, Targets(), "x")
+    assert not out.passed and "one solver lets the object out" in out.note
 
 
 def test_a_solver_failure_past_the_yield_step_is_outside_the_compared_range():

@@ -142,6 +142,20 @@ def pull_curves(sim: GripResult, pull_an: PulloutCurve, upto: float = math.inf) 
     return out
 
 
+def curve_disagreement(curve: PulloutCurve, reference: PulloutCurve) -> tuple[float, float] | None:
+    """The largest relative difference curve / reference - 1 of two analytic pull-out curves, at the
+    reference's displacements past its start that both reached (``curve``'s force interpolated),
+    and where it is; None where they share no such displacement."""
+    reach = float(np.max(curve.displacement)) if len(curve.displacement) else -math.inf
+    worst: tuple[float, float] | None = None
+    for u, fr in zip(reference.displacement, reference.force):
+        if 0.0 < u <= reach and fr > 0.0:
+            d = float(np.interp(u, curve.displacement, curve.force)) / float(fr) - 1.0
+            if worst is None or abs(d) > abs(worst[0]):
+                worst = (d, float(u))
+    return worst
+
+
 def _peaks_before(sim: GripResult, pull_an: PulloutCurve, upto: float) -> tuple[float, float]:
     """(simulated, analytic) peak pull force over the displacements below ``upto``."""
     p = sim.pull_x
@@ -263,9 +277,10 @@ def pullout_metric(
         ok = value is not None and abs(value) <= target
     else:
         value, ok = None, sim_out_before == an_out
-        note += "; not compared: " + (
-            "both keep the object (it cannot leave through the base opening)"
-            if ok
-            else "one solver lets the object out, the other does not"
+        kept = (
+            "both keep the object (the analytic pull jams: its force passes the jam force, the object wedged)"
+            if pull_an.outcome is PulloutOutcome.JAMMED
+            else "both keep the object (it cannot leave through the base opening)"
         )
+        note += "; not compared: " + (kept if ok else "one solver lets the object out, the other does not")
     return Metric(value, target, bool(ok), at, note + curve_note, details)

@@ -30,7 +30,15 @@ from ..sim.mesh import MeshGrading, grip_grading
 from ..sim.objects import GraspObject
 from ..sim.protocol import simulate_grip
 from ..sim.results import GripResult
-from .metrics import centerline_distance, compare, holding_force_metric, limit, pullout_metric, rel
+from .metrics import (
+    centerline_distance,
+    compare,
+    curve_disagreement,
+    holding_force_metric,
+    limit,
+    pullout_metric,
+    rel,
+)
 from .plots import case_plots
 from .results import AnalyticSide, CaseResult, DiscreteSide, HolderForce, SimulationSide
 from .study import Case, SimulationRun, Study, run_folder
@@ -70,7 +78,8 @@ class AnalyticPhase:
     solvers grip, the exact grip, the discrete grips at ``study.analytic_elements`` and their
     extrapolation (``discrete_limit``: N, order, monotone; ``discrete_contact_lengths``), the yield
     checks, the pull-outs (``pull_exact``; ``pullout`` the one compared, the discrete fallback
-    where the exact one could not be followed, unless it fails too: ``pull_discrete_failure``
+    where the exact one could not be followed, unless it fails too or its force strays from the
+    exact path's by more than the F_x target where both were followed: ``pull_discrete_failure``
     says where and why), the out-of-plane z pull, the triangle's rollover
     check (eq. 33), the graded meshes' densities (None: uniform) and the phase's wall seconds."""
 
@@ -154,8 +163,15 @@ def analytic_phase(case: Case, preload: float, study: Study, say=None) -> Analyt
             grip=grips[0],
             hold_pose=held,
         )
+        off = curve_disagreement(pull_an, pull_exact)
         if pull_an.outcome is PulloutOutcome.SOLVER:  # no further: the exact path, the more accurate, is compared
             pull_discrete_failure = f"after {1e3 * float(pull_an.displacement[-1]):.3g} mm: {pull_an.reason}"
+            pull_an = pull_exact
+        elif off is not None and abs(off[0]) > study.targets.pullout_force_rel:  # a coarse grip's path
+            pull_discrete_failure = (
+                f"its force is {off[0]:+.0%} off the exact path's at {1e3 * off[1]:.3g} mm, where both were "
+                f"followed (more than the F_x target, {study.targets.pullout_force_rel:.0%}): not trusted"
+            )
             pull_an = pull_exact
     out_of_plane = _out_of_plane(exact, case.friction) if study.pulls else {}
     rollover = None

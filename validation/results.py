@@ -132,8 +132,10 @@ class AnalyticSide:
     MuJoCo follow it to another state); ``pullout``: the pull-out curve compared (on the exact
     grip, or, where that could not be followed as far as the strip's yield strength, on the
     discrete grip at its coarsest resolution, ``pullout.method`` says which,
-    ``pullout_exact_failure`` why; where that fails too, the exact one, and
-    ``pullout_discrete_failure`` says where the discrete one stopped and why); ``out_of_plane``: the exact grip
+    ``pullout_exact_failure`` why; where that fails too, or its force strays from the exact path's
+    by more than the F_x target where both were followed, the exact one, and
+    ``pullout_discrete_failure`` says where the discrete one stopped and why, or by how much it
+    strays); ``out_of_plane``: the exact grip
     pulled along z with the fingers' out-of-plane response (``analytic.holding_force_z``, first
     order: force_z, planar_force_z, z_slip (m), stiffness_z (N/m), max_twist (rad, per finger),
     slips in order (finger, s (m), normal_force (N), z (m), force_z (N)), torsion, poisson; or
@@ -313,8 +315,8 @@ class CaseResult:
                 out.append(f"the exact pull-out could not be followed: {a.pullout_exact_failure}")
             if a.pullout_discrete_failure:
                 out.append(
-                    "the discrete pull-out tried in its place could not be followed either, so the exact one "
-                    f"is compared: {a.pullout_discrete_failure}"
+                    "the discrete pull-out tried in its place was not used (not followed either, or not "
+                    f"trusted), so the exact one is compared: {a.pullout_discrete_failure}"
                 )
             if a.pullout is not None and a.pullout.outcome.value not in ("path end", "released"):
                 out.append(f"the analytic pull-out ({a.pullout.method} grip) ended: {a.pullout.outcome.value}")
