@@ -124,6 +124,15 @@ def test_an_exact_pull_out_that_wedges_the_object_stops_as_jammed():
     assert curve.displacement[-2] < curve.displacement[-1] < curve.displacement[-2] + step
 
 
+@pytest.mark.parametrize("jam_force", [0.0, -1.0, float("nan")])
+def test_exact_slides_refuses_a_jam_force_that_is_not_positive(circle, jam_force):
+    from leafgrip.analytic.errors import ParameterError
+    from leafgrip.analytic.exact_grip import exact_slides
+
+    with pytest.raises(ParameterError, match="jam_force"):
+        next(exact_slides(CFG, circle, PRELOAD, 0.5, [0.0], [-1.0], jam_force=jam_force))
+
+
 def test_an_arc_that_pulls_all_along_splits_into_its_ends():
     """The default study's polyester circle (Model 1, y0 = 0, 1 mm strip, mu = 0.4) pulled 2.2 mm
     along -x: the strip wraps the circle; a short arc seeded where the rod curved into the object
