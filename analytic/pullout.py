@@ -43,7 +43,7 @@ class PulloutOutcome(TextEnum):
 
     @property
     def jammed(self) -> bool:
-        """The object cannot be pulled out (the curve ends at the base or in a jump)."""
+        """The object cannot be pulled out (the curve ends at the base, in a jump or jammed by force)."""
         return self in (PulloutOutcome.BASE, PulloutOutcome.JUMP, PulloutOutcome.JAMMED)
 
 
