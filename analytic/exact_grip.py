@@ -2143,8 +2143,8 @@ def exact_slides(config, shape, preload, mu, shifts, motions, hold_pose=False, j
     from .grip import check_grip_input
 
     preload, mu, _ = check_grip_input(config, shape, preload, mu)
-    if not float(jam_force) > 0.0:
-        raise ParameterError("jam_force", jam_force, "> 0 (inf: no jam)")
+    if not isinstance(jam_force, (int, float)) or not jam_force > 0.0:
+        raise ParameterError("jam_force", jam_force, "a number > 0 (inf: no jam)")
     grip = _Grip(config, shape, preload, bool(hold_pose), False)
     state = grip.start_slide(grip.solve())
     x = x0 = float(grip.system.pose0[0])

@@ -124,7 +124,7 @@ def test_an_exact_pull_out_that_wedges_the_object_stops_as_jammed():
     assert curve.displacement[-2] < curve.displacement[-1] < curve.displacement[-2] + step
 
 
-@pytest.mark.parametrize("jam_force", [0.0, -1.0, float("nan")])
+@pytest.mark.parametrize("jam_force", [0.0, -1.0, float("nan"), "10"])
 def test_exact_slides_refuses_a_jam_force_that_is_not_positive(circle, jam_force):
     from leafgrip.analytic.errors import ParameterError
     from leafgrip.analytic.exact_grip import exact_slides
