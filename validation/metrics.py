@@ -122,6 +122,21 @@ def holding_force_metric(
     )
 
 
+def _at_equal_displacement(displacement, force, ref_displacement, ref_force, upto: float = math.inf) -> list:
+    """(u, force interpolated at u, reference force) at each reference displacement u past the
+    start and before ``upto`` that the curve (``displacement``, ``force``) reached, where the
+    reference force is positive."""
+    if not len(displacement):
+        return []
+    reach = float(np.max(displacement))
+    order = np.argsort(displacement, kind="stable")
+    return [
+        (float(u), float(np.interp(u, displacement[order], force[order])), float(fr))
+        for u, fr in zip(ref_displacement, ref_force)
+        if 0.0 < u <= reach and u < upto and fr > 0.0
+    ]
+
+
 def pull_curves(sim: GripResult, pull_an: PulloutCurve, upto: float = math.inf) -> dict:
     """Both pull-out curves at the analytic steps past the start, before displacement ``upto``, that
     the simulated pull reached (the simulated force interpolated at the analytic displacement):
@@ -130,15 +145,11 @@ def pull_curves(sim: GripResult, pull_an: PulloutCurve, upto: float = math.inf) 
     p = sim.pull_x
     if p is None or len(p.displacement) < 2:
         return out
-    reach = float(np.max(p.displacement))
-    order = np.argsort(p.displacement, kind="stable")
-    for u, fa in zip(pull_an.displacement, pull_an.force):
-        if 0.0 < u <= reach and u < upto and fa > 0.0:
-            fs = float(np.interp(u, p.displacement[order], p.force[order]))
-            out["displacement"].append(float(u))
-            out["sim"].append(fs)
-            out["analytic"].append(float(fa))
-            out["rel"].append(fs / float(fa) - 1.0)
+    for u, fs, fa in _at_equal_displacement(p.displacement, p.force, pull_an.displacement, pull_an.force, upto):
+        out["displacement"].append(u)
+        out["sim"].append(fs)
+        out["analytic"].append(fa)
+        out["rel"].append(fs / fa - 1.0)
     return out
 
 
@@ -146,14 +157,9 @@ def curve_disagreement(curve: PulloutCurve, reference: PulloutCurve) -> tuple[fl
     """The largest relative difference curve / reference - 1 of two analytic pull-out curves, at the
     reference's displacements past its start that both reached (``curve``'s force interpolated),
     and where it is; None where they share no such displacement."""
-    reach = float(np.max(curve.displacement)) if len(curve.displacement) else -math.inf
-    worst: tuple[float, float] | None = None
-    for u, fr in zip(reference.displacement, reference.force):
-        if 0.0 < u <= reach and fr > 0.0:
-            d = float(np.interp(u, curve.displacement, curve.force)) / float(fr) - 1.0
-            if worst is None or abs(d) > abs(worst[0]):
-                worst = (d, float(u))
-    return worst
+    pairs = _at_equal_displacement(curve.displacement, curve.force, reference.displacement, reference.force)
+    rels = [(f / fr - 1.0, u) for u, f, fr in pairs]
+    return max(rels, key=lambda d: abs(d[0])) if rels else None
 
 
 def _peaks_before(sim: GripResult, pull_an: PulloutCurve, upto: float) -> tuple[float, float]:

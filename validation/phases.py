@@ -163,11 +163,10 @@ def analytic_phase(case: Case, preload: float, study: Study, say=None) -> Analyt
             grip=grips[0],
             hold_pose=held,
         )
-        off = curve_disagreement(pull_an, pull_exact)
         if pull_an.outcome is PulloutOutcome.SOLVER:  # no further: the exact path, the more accurate, is compared
             pull_discrete_failure = f"after {1e3 * float(pull_an.displacement[-1]):.3g} mm: {pull_an.reason}"
             pull_an = pull_exact
-        elif off is not None and abs(off[0]) > study.targets.pullout_force_rel:  # a coarse grip's path
+        elif (off := curve_disagreement(pull_an, pull_exact)) and abs(off[0]) > study.targets.pullout_force_rel:
             pull_discrete_failure = (
                 f"its force is {off[0]:+.0%} off the exact path's at {1e3 * off[1]:.3g} mm, where both were "
                 f"followed (more than the F_x target, {study.targets.pullout_force_rel:.0%}): not trusted"
