@@ -3,12 +3,14 @@
 against the exact grip: N_total, contact lengths and drive force, limit / exact - 1 (the table of
 docs/validation.md); "order" is the one the extrapolation used (``metrics.extrapolate``: observed on
 the three resolutions where it lies in [0.5, 4], else 2). --jobs N: grips at a time (default: the
-machine's cores)."""
+machine's cores); --elements N N N: the resolutions (default 80 160 320); --case NAME: that case only
+(repeatable)."""
 
 import argparse
 import sys
 
-from leafgrip.validation.benchmarks import discrete_convergence_cases
+from leafgrip.analytic.errors import ParameterError
+from leafgrip.validation.benchmarks import DISCRETE_ELEMENTS, discrete_convergence_cases
 
 
 def _cell(d: dict | None, exact: float, scale: float = 1.0) -> str:
@@ -22,11 +24,20 @@ def _cell(d: dict | None, exact: float, scale: float = 1.0) -> str:
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--jobs", type=int, default=None)
-    jobs = p.parse_args().jobs
-    if jobs is not None and jobs < 1:
-        p.error(f"--jobs must be >= 1, got {jobs}")
-    rows = discrete_convergence_cases(jobs=jobs)
-    print("| case | N at 80/160/320 (N) | N limit (N) | contact up / low limit (mm) | drive limit (N) | s at 320 |")
+    p.add_argument("--elements", type=int, nargs="+", default=list(DISCRETE_ELEMENTS))
+    p.add_argument("--case", action="append", default=None)
+    args = p.parse_args()
+    if args.jobs is not None and args.jobs < 1:
+        p.error(f"--jobs must be >= 1, got {args.jobs}")
+    try:
+        rows = discrete_convergence_cases(elements=args.elements, jobs=args.jobs, cases=args.case)
+    except ParameterError as err:
+        p.error(str(err))
+    levels = "/".join(str(n) for n in args.elements)
+    print(
+        f"| case | N at {levels} (N) | N limit (N) | contact up / low limit (mm) | drive limit (N) "
+        f"| s at {args.elements[-1]} |"
+    )
     print("|---|---|---|---|---|---|")
     for r in rows:
         e = r["exact"]

@@ -167,20 +167,36 @@ def _discrete_runs(task) -> dict:
 
 
 def discrete_convergence_cases(
-    studies=("default", "model2-y0-circle"), elements=DISCRETE_ELEMENTS, jobs: int | None = None
+    studies=("default", "model2-y0-circle"),
+    elements=DISCRETE_ELEMENTS,
+    jobs: int | None = None,
+    cases: tuple | None = None,
 ) -> list[dict]:
-    """Every case of the shipped ``studies`` at its first preload: the discrete grip at ``elements``
-    (SLSQP up to DISCRETE_MAX_ITER iterations; on ``jobs`` workers), extrapolated at its observed
-    order where it converges monotonically (``metrics.limit``), beside the exact grip: N_total (N),
-    contact lengths (m), drive force (N) each, and the discrete solves' errors and seconds. Issue
-    12's cross-check, printed by scripts/discrete_vs_exact.py."""
-    from ..analytic.grip import solve_grip
+    """Every case of the shipped ``studies`` (or those named in ``cases``) at its first preload: the
+    discrete grip at ``elements`` (increasing; SLSQP up to DISCRETE_MAX_ITER iterations; on
+    ``jobs`` workers), extrapolated at its observed order where it converges monotonically
+    (``metrics.limit``), beside the exact grip: N_total (N), contact lengths (m), drive force (N)
+    each, and the discrete solves' errors and seconds. Issue 12's cross-check, printed by
+    scripts/discrete_vs_exact.py."""
+    from ..analytic.grip import GripSettings, solve_grip
     from ..analytic.sweep import sweep
     from .metrics import limit
     from .run import ideal_shape
     from .study import load_study
 
-    cases = [(name, case) for name in studies for case in load_study(name).cases]
+    elements = tuple(elements)
+    if not elements:
+        raise ParameterError("elements", elements, "at least one resolution")
+    for n in elements:
+        GripSettings(elements=n)  # (its own bounds, named)
+    if any(b <= a for a, b in zip(elements, elements[1:])):
+        raise ParameterError("elements", elements, "increasing resolutions (the extrapolation refines them)")
+    every = [(name, case) for name in studies for case in load_study(name).cases]
+    if cases is not None:
+        known = {case.name for _, case in every}
+        if unknown := [c for c in cases if c not in known]:
+            raise ParameterError("cases", unknown, f"cases of the studies {tuple(studies)}: {sorted(known)}")
+    cases = [(name, case) for name, case in every if cases is None or case.name in cases]
     tasks = [(name, case.name, n) for name, case in cases for n in elements]
     runs = sweep(_discrete_runs, tasks, jobs=jobs)
     rows = []

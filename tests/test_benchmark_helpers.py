@@ -1,0 +1,41 @@
+"""The helpers behind the documented cross-check tables (``validation.benchmarks``): their input
+checks and, on one case at coarse resolutions, that the discrete grip's extrapolation is the one
+``metrics.limit`` gives and lands nearer the exact grip than its finest resolution."""
+
+import pytest
+
+from leafgrip.analytic.errors import ParameterError
+from leafgrip.validation.benchmarks import discrete_convergence_cases
+from leafgrip.validation.metrics import limit
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(elements=()), "elements"),
+        (dict(elements=(80, 40)), "elements"),
+        (dict(elements=(40, 40)), "elements"),
+        (dict(elements=(4, 40)), "elements"),
+        (dict(elements=(40, 80.5)), "elements"),
+        (dict(cases=("no-such-case",)), "cases"),
+    ],
+)
+def test_discrete_convergence_cases_refuses_bad_input(kwargs, name):
+    with pytest.raises(ParameterError) as err:
+        discrete_convergence_cases(**kwargs)
+    assert err.value.parameter == name
+
+
+def test_discrete_convergence_extrapolates_towards_the_exact_grip():
+    """The Model 1 circle at 20, 40, 80 elements (measured: N 24.48, 34.59, 37.43 N; limit 38.54 N
+    at order 1.83 against the exact 38.44 N)."""
+    (row,) = discrete_convergence_cases(
+        studies=("default",), elements=(20, 40, 80), jobs=1, cases=("model1-y0.1-circle",)
+    )
+    assert row["case"] == "model1-y0.1-circle" and row["elements"] == (20, 40, 80)
+    ns = [r["N_total"] for r in row["runs"]]
+    exact = row["exact"]["N_total"]
+    assert ns[0] < ns[1] < ns[2] < exact  # straight elements miss contact: N rises towards the exact one
+    value, order, steady = limit(ns, [20, 40, 80])
+    assert row["N_total"] == {"limit": value, "order": order, "monotone": steady}
+    assert abs(value - exact) < abs(ns[-1] - exact) / 5
