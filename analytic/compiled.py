@@ -262,6 +262,143 @@ def integrate_free(
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
+def free_tangent(
+    state,
+    dstate,
+    qx,
+    qy,
+    dq,
+    s0,
+    ds0,
+    s1,
+    ds1,
+    piece_start,
+    piece_end,
+    piece_EI,
+    reach,
+    parts_max,
+    tau,
+    S,
+    P,
+    tol,
+    newton_max,
+):
+    """``integrate_free`` of one column without a natural moment (state (5,): x, y, theta, M,
+    energy, updated in place; force (qx, qy)) with its tangents: ``dstate`` (4, D) holds the
+    derivatives of x, y, theta, M at s0 along D directions, in which the force moves by dq (2, D)
+    and the ends by ds0, ds1 (D,); on return, those at s1 (the energy's are not carried). Each
+    part's theta at the nodes solves G(theta) = 0 (``integrate_parts``); its tangent solves the
+    linearisation at the converged theta, dG/dtheta dtheta = -dG/d(inputs) d(inputs), with the
+    same collocation matrix, so that the derivatives are those of the discretised integration to
+    round-off (no difference quotient's truncation error). The parts are cut as the column's own
+    integration cuts them. False (state NaN) where the integration fails."""
+    n = tau.shape[0]
+    D = dstate.shape[1]
+    th = np.empty(n)
+    f = np.empty(n)
+    d = np.empty(n)
+    G = np.empty(n)
+    a = np.empty(n)
+    J = np.empty((n, n))
+    piv = np.empty(n, dtype=np.int64)
+    rhs = np.empty(n)
+    dth = np.empty(n)
+    e = np.ones(n)  # (no stretch)
+    for p in range(piece_start.shape[0]):
+        v = max(piece_start[p], s0)
+        lo = min(v, s1)
+        w = max(piece_end[p], s0)
+        hi = min(w, s1)
+        seg = hi - lo
+        if not abs(seg) > 0.0:
+            continue
+        EI = piece_EI[p]
+        finite = True
+        for r in range(5):
+            finite = finite and np.isfinite(state[r])
+        q = np.hypot(qx, qy)
+        turn = abs(seg) * (np.sqrt(q / EI) + (abs(state[3]) + q * abs(seg)) / EI)
+        if not finite or not turn <= reach * parts_max:
+            state[:] = np.nan
+            return False
+        m = max(1, int(np.ceil(turn / reach)))
+        part = seg / m
+        lin, quad = part / EI, part * part / EI
+        dpart = np.empty(D)  # d(part) along each direction: the clipped ends' derivatives
+        for c in range(D):
+            dv = ds0[c] if s0 > piece_start[p] else 0.0
+            dlo = ds1[c] if s1 < v else dv
+            dw = ds0[c] if s0 > piece_end[p] else 0.0
+            dhi = ds1[c] if s1 < w else dw
+            dpart[c] = (dhi - dlo) / m
+        for _ in range(m):
+            th0, M0 = state[2], state[3]
+            sn0, cs0 = np.sin(th0), np.cos(th0)
+            for i in range(n):
+                a[i] = lin * M0 * tau[i]
+                t2 = tau[i] * tau[i]
+                th[i] = th0 + a[i] + quad * ((qx * sn0 - qy * cs0) * 0.5 * t2 + (qx * cs0 + qy * sn0) * a[i] * t2 / 6.0)
+            if not _part_newton(th, th0, a, e, quad, qx, qy, P, tol, newton_max, f, d, G, J, piv, False):
+                state[:] = np.nan
+                return False
+            sn, cs = np.sin(th), np.cos(th)
+            for i in range(n):
+                f[i] = qx * sn[i] - qy * cs[i]
+                d[i] = qx * cs[i] + qy * sn[i]
+            for i in range(n):  # the collocation matrix at the converged theta
+                for k in range(n):
+                    J[i, k] = -quad * P[i, k] * d[k]
+                J[i, i] += 1.0
+            if not _lu_factor(J, piv):
+                state[:] = np.nan
+                return False
+            Pf = np.zeros(n)
+            for i in range(n):
+                for k in range(n):
+                    Pf[i] += P[i, k] * f[k]
+            last = n - 1
+            Sc, Ss, Sf = 0.0, 0.0, 0.0
+            for k in range(n):
+                Sc += S[last, k] * cs[k]
+                Ss += S[last, k] * sn[k]
+                Sf += S[last, k] * f[k]
+            for c in range(D):
+                dth0, dM0, dqx, dqy, dl = dstate[2, c], dstate[3, c], dq[0, c], dq[1, c], dpart[c]
+                for i in range(n):
+                    acc = 0.0
+                    for k in range(n):
+                        acc += P[i, k] * (sn[k] * dqx - cs[k] * dqy)
+                    rhs[i] = dth0 + (dl * M0 + part * dM0) * tau[i] / EI + 2.0 * part * dl / EI * Pf[i] + quad * acc
+                _lu_solve(J, piv, rhs)
+                for i in range(n):
+                    dth[i] = rhs[i]
+                dx, dy, dM = 0.0, 0.0, 0.0
+                for k in range(n):
+                    dx -= S[last, k] * sn[k] * dth[k]
+                    dy += S[last, k] * cs[k] * dth[k]
+                    dM += S[last, k] * (d[k] * dth[k] + sn[k] * dqx - cs[k] * dqy)
+                dstate[0, c] += dl * Sc + part * dx
+                dstate[1, c] += dl * Ss + part * dy
+                dstate[2, c] = dth[last]
+                dstate[3, c] = dM0 + dl * Sf + part * dM
+            ei = 0.0
+            Mk = np.empty(n)
+            for i in range(n):
+                acc = 0.0
+                for k in range(n):
+                    acc += S[i, k] * f[k]
+                Mk[i] = M0 + part * acc
+            for k in range(n):
+                ei += S[last, k] * Mk[k] * Mk[k]
+            state[0] += part * Sc
+            state[1] += part * Ss
+            state[2] = th[last]
+            state[3] = Mk[last]
+            state[4] += 0.5 * part / EI * ei
+    return True
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
 def sample_free(
     state,
     qx,

@@ -53,6 +53,7 @@ from .compiled import (
     CORNER,
     POINT,
     finger_chain,
+    free_tangent,
     integrate_free,
     integrate_parts,
     sample_free,
@@ -833,6 +834,97 @@ class _System:
             )
         return np.array(res), force, moment, extra
 
+    def tangent_applies(self, k, items) -> bool:
+        """Whether ``chain_tangent`` covers finger k's chain: no natural moment, no arcs."""
+        return self.fingers[k].natural is None and all(it.kind != "arc" for it in items)
+
+    def chain_tangent(self, k, items, u, pose):
+        """Finger k's chain at one column (u (n_k,), pose (3,)) with its derivatives, carried
+        forward through the chain (free pieces by ``compiled.free_tangent``, the point and corner
+        contacts, Coulomb friction included, by their closed-form derivatives): residuals (rows,)
+        and d/d(u, pose) (rows, n_k + 3), the finger's force (2,) and moment on the object with
+        theirs (2, n_k + 3), (n_k + 3,). As ``chain_numpy`` computes them; ``tangent_applies``."""
+        fm = self.fingers[k]
+        nk = u.shape[0]
+        D = nk + 3
+        side, h = fm.side, fm.h
+        eye = np.eye(D)
+        ex, ey, erot = eye[nk], eye[nk + 1], eye[nk + 2]
+        X = np.zeros(5)
+        dX = np.zeros((4, D))
+        X[0], X[1] = fm.base
+        if fm.base_angle is None:
+            X[2], dX[2] = u[0], eye[0]
+        else:
+            X[2], X[3], dX[3] = fm.base_angle, u[0], eye[0]
+        Q, dQ = u[1:3].astype(float).copy(), eye[1:3].copy()
+        s, ds = 0.0, np.zeros(D)
+        center = self.outline.c0 + pose[:2]
+        dcenter = np.stack([ex, ey])
+        res, dres = [], []
+        force, dforce = np.zeros(2), np.zeros((2, D))
+        moment, dmoment = 0.0, np.zeros(D)
+        tau_n, S, P, _ = _spectral_tools(SPECTRAL_NODES)
+        sliding = bool(self.mu and self.slip)
+
+        def free(X, dX, Q, dQ, s, ds, s1, ds1):
+            ok = free_tangent(
+                X, dX, float(Q[0]), float(Q[1]), dQ, float(s), ds, float(s1), ds1, *fm.piece_arrays,
+                SPECTRAL_REACH, SPECTRAL_PARTS_MAX, tau_n, S, P, SPECTRAL_TOL, SPECTRAL_NEWTON_MAX,
+            )  # fmt: skip
+            if not ok:
+                X[:], dX[:] = np.nan, np.nan
+
+        idx = 3
+        for it in items:
+            free(X, dX, Q, dQ, s, ds, u[idx], eye[idx])
+            s, ds = float(u[idx]), eye[idx]
+            r, dr, th, dth, M, dM = X[:2].copy(), dX[:2].copy(), X[2], dX[2].copy(), X[3], dX[3].copy()
+            nl, dnl = np.array([-np.sin(th), np.cos(th)]), np.outer([-np.cos(th), -np.sin(th)], dth)
+            arm, darm = r - center, dr - dcenter
+            before = M + _cross(arm, Q)
+            dbefore = dM + darm[0] * Q[1] + arm[0] * dQ[1] - darm[1] * Q[0] - arm[1] * dQ[0]
+            Q_before, dQ_before = Q.copy(), dQ.copy()
+            if it.kind == "corner":
+                F, dF = u[idx + 1], eye[idx + 1]
+                vert = self.outline.vertices(pose[:, None])[it.feature[1], :, 0]
+                w = vert - center
+                dvert = dcenter + np.outer([-w[1], w[0]], erot)
+                res += list(r - side * h * nl - vert)
+                dres += list(dr - side * h * dnl - dvert)
+                Q = Q - F * side * nl
+                dQ = dQ - side * (np.outer(nl, dF) + F * dnl)
+                if sliding:
+                    t, dt = np.array([np.cos(th), np.sin(th)]), np.outer([-np.sin(th), np.cos(th)], dth)
+                    grip_sign = np.sign(self.slip * t[0])
+                    Q = Q - self.mu * grip_sign * F * t
+                    dQ = dQ - self.mu * grip_sign * (np.outer(t, dF) + F * dt)
+            else:
+                sig, F, dsig, dF = u[idx + 1], u[idx + 2], eye[idx + 1], eye[idx + 2]
+                c, tau, kc, _, speed, n = self.outline.curve(it.feature, np.array([sig]), pose[:, None], h)
+                c, tau, kc, speed, n = c[:, 0], float(tau[0]), float(kc[0]), float(speed[0]), n[:, 0]
+                t = np.array([np.cos(tau), np.sin(tau)])
+                w = c - center
+                dtau = kc * speed * dsig + erot
+                dc = dcenter + np.outer(t, speed * dsig) + np.outer([-w[1], w[0]], erot)
+                res += list(r - c) + [_wrap(th - tau - (math.pi if side > 0 else 0.0))]
+                dres += list(dr - dc) + [dth - dtau]
+                dn = np.outer(t, dtau)
+                Q = Q - F * n
+                dQ = dQ - (np.outer(n, dF) + F * dn)
+                if sliding:
+                    grip_sign = np.sign(self.slip * t[0])
+                    Q = Q - self.mu * grip_sign * F * t
+                    dQ = dQ - self.mu * grip_sign * (np.outer(t, dF) + F * np.outer(-n, dtau))
+            force, dforce = force + Q - Q_before, dforce + dQ - dQ_before
+            moment += M + _cross(arm, Q) - before
+            dmoment += dM + darm[0] * Q[1] + arm[0] * dQ[1] - darm[1] * Q[0] - arm[1] * dQ[0] - dbefore
+            idx += it.size
+        free(X, dX, Q, dQ, s, ds, fm.length, np.zeros(D))
+        res += [X[0] - fm.drive[0], X[1] - fm.drive[1], _wrap(X[2] - fm.drive[2])]
+        dres += [dX[0], dX[1], dX[2]]
+        return np.array(res, dtype=float), np.array(dres), force, dforce, moment, dmoment
+
     def _arc_record(self, it, fm, EI, s_a, ell, v, pose, T_a):
         """The arc's samples (s, centreline, angle, curvature, shear, speed, sigma), its tension T
         there, its friction force on the finger and (with friction) its normal load (column 0)."""
@@ -952,7 +1044,10 @@ class _System:
         return np.vstack(out + [balance]) if len(self.free_pose) else np.vstack(out)
 
     def jacobian(self, items, u):
-        """Residual at u (n,) and its finite-difference Jacobian, one batch per finger."""
+        """Residual at u (n,) and its Jacobian: compiled finite differences where the compiled
+        chain applies; otherwise, per finger, the exact derivatives of ``chain_tangent`` where it
+        covers the finger's chain (a sliding grip on points and corners), else finite differences
+        in one batch."""
         if self._compiled():
             return self._compiled_system(items, u, True)
         sizes, n = self.layout(items)
@@ -969,6 +1064,14 @@ class _System:
         for k in range(2):
             own = list(range(offsets[k], offsets[k] + sizes[k]))
             cols = own + list(range(pose_at, pose_at + npose))
+            if self.tangent_applies(k, items[k]):  # exact derivatives where the chain has them
+                r, dr, f, df, m, dm = self.chain_tangent(k, items[k], u[own], base_pose)
+                picked = list(range(sizes[k])) + [sizes[k] + d for d in self.free_pose]
+                R[own] = r
+                J[np.ix_(own, cols)] = dr[:, picked]
+                fb[k] = [f[0], f[1], m]
+                fcols.append((cols, np.vstack([df, dm[None]])[:, picked]))
+                continue
             steps = FD_STEP * (1.0 + np.abs(u[cols]))
             U = np.repeat(u[:, None], len(cols) + 1, axis=1)
             U[cols, np.arange(1, len(cols) + 1)] += steps

@@ -569,7 +569,8 @@ def test_the_frictionless_exact_pullout_is_reversible(default_circle):
 
 
 class _NumpyOnly:
-    """A ``_System`` seen through the numpy path (its compiled system switched off)."""
+    """A ``_System`` seen through the numpy path (its compiled system and its exact derivatives
+    switched off)."""
 
     def __init__(self, system):
         self._system = system
@@ -578,6 +579,9 @@ class _NumpyOnly:
         return getattr(self._system, name)
 
     def _compiled(self):
+        return False
+
+    def tangent_applies(self, k, items):  # (the finite differences, as the compiled system's)
         return False
 
     def chain(self, k, items, u, pose, record=False, near_first=False):
@@ -638,3 +642,53 @@ def test_the_compiled_chain_is_the_numpy_chain(case_name, monkeypatch):
         r1 = system.residual(items, u[:, None])
         np.testing.assert_allclose(r1[:, 0], R, rtol=0.0, atol=tol.EXACT_PIECE_ABS * (1.0 + np.max(np.abs(R))))
     assert kinds
+
+
+@pytest.mark.parametrize("case_name", ["model2-y0.1-circle", "model2-y0-elementD-rectangle", "fig5.8-triangle"])
+@pytest.mark.parametrize("mu, slip", [(0.0, 0.0), (0.5, -1.0), (0.5, 1.0)])
+def test_the_chain_tangent_is_the_chain_derivative(case_name, mu, slip):
+    """Points on a circle, a reinforced finger's corners and a point on a triangle's side, at the
+    solved grip and at a perturbed iterate, frictionless and sliding either way: the chain's exact
+    derivatives (``chain_tangent``, used by ``jacobian`` where the chain slides) are its central
+    differences (in the finger's unknowns and the object's pose), and its values the numpy chain's."""
+    from leafgrip.analytic import bend_lines
+    from leafgrip.validation.phases import ideal_shape
+    from leafgrip.validation.study import load_study
+
+    case = next(c for c in load_study("default").cases if c.name == case_name)
+    _, shape = ideal_shape(case, *bend_lines(case.config))
+    grip = exact._Grip(case.config, shape, case.preloads[0], case.pose == "held", False)
+    solved = grip.solve()
+    system, items = grip.system, grip.items
+    system.mu, system.slip = mu, slip
+    rng = np.random.default_rng(3)
+    sizes, _ = system.layout(items)
+    for u in (solved.u, solved.u * (1.0 + 1e-4 * rng.standard_normal(solved.u.size))):
+        start = 0
+        for k in range(2):
+            assert system.tangent_applies(k, items[k])
+            u_k = u[start : start + sizes[k]]
+            start += sizes[k]
+            pose = solved.pose + 1e-5 * rng.standard_normal(3)
+            r, dr, f, df, m, dm = system.chain_tangent(k, items[k], u_k, pose)
+            r0, f0, m0, _ = system.chain_numpy(k, items[k], u_k[:, None], pose[:, None])
+            values = np.concatenate([r, f, [m]])
+            want = np.concatenate([r0[:, 0], f0[:, 0], m0])
+            np.testing.assert_allclose(values, want, rtol=0.0, atol=tol.EXACT_PIECE_ABS * (1.0 + np.max(np.abs(want))))
+            columns = []
+            for c in range(u_k.size + 3):
+                step = 1e-6 * (1.0 + (abs(u_k[c]) if c < u_k.size else 0.0))
+                sides = []
+                for sign in (1.0, -1.0):
+                    U, P = u_k.copy(), pose.copy()
+                    if c < u_k.size:
+                        U[c] += sign * step
+                    else:
+                        P[c - u_k.size] += sign * step
+                    rr, ff, mm, _ = system.chain_numpy(k, items[k], U[:, None], P[:, None])
+                    sides.append(np.concatenate([rr[:, 0], ff[:, 0], mm]))
+                columns.append((sides[0] - sides[1]) / (2.0 * step))
+            numeric = np.stack(columns, axis=1)
+            exact_d = np.vstack([dr, df, dm[None]])
+            scale = np.max(np.abs(numeric))
+            np.testing.assert_allclose(exact_d / scale, numeric / scale, rtol=0.0, atol=tol.EXACT_TANGENT_REL)

@@ -162,6 +162,11 @@ EXACT_JACOBIAN_REL = 1e-6
 """The compiled system's forward-difference Jacobian against the numpy system's, relative to its
 largest entry: both difference residuals that agree to round-off (1e-14 of values up to ~100) over
 steps of FD_STEP = 1e-7 (measured: 4.8e-9 on the default study's contact sets)."""
+EXACT_TANGENT_REL = 1e-7
+"""The exact derivatives of a finger chain (``_System.chain_tangent``: free pieces, points and
+corners, with and without sliding friction) against central differences of the numpy chain (step
+1e-6 relative: truncation ~1e-12, round-off ~1e-10 of values up to ~100), relative to the largest
+entry (measured: 2e-11 to 1.1e-9 on the default study's point and corner contact sets)."""
 EXACT_CONTACT_ENERGY_REL = 1e-7
 """dU/dd against its drive force, the object held (issue 12's 1e-7)."""
 EXACT_CONTACT_DISCRETE_REL = 0.005
