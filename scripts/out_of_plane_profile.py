@@ -5,6 +5,7 @@ docs/validation.md): python scripts/out_of_plane_profile.py [--rate N_PER_S] [ca
 import argparse
 import sys
 
+from leafgrip.analytic.errors import ParameterError
 from leafgrip.validation.benchmarks import out_of_plane_profiles
 
 
@@ -14,7 +15,10 @@ def main(argv: list[str]) -> int:
     parser.add_argument("case", nargs="?", default="model1-y0.1-circle")
     parser.add_argument("elements", nargs="*", type=int)
     args = parser.parse_args(argv)
-    r = out_of_plane_profiles(args.case, tuple(args.elements) or (40, 80, 160), pull_z_rate=args.rate)
+    try:
+        r = out_of_plane_profiles(args.case, tuple(args.elements) or (40, 80, 160), pull_z_rate=args.rate)
+    except ParameterError as err:
+        parser.error(str(err))
     rate = "the default z rate" if r["pull_z_rate"] is None else f"z rate {r['pull_z_rate']:g} N/s"
     print(
         f"{r['case']} ({rate}): analytic F_z {r['force_z_analytic']:.4f} N, "

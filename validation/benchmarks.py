@@ -295,17 +295,16 @@ def out_of_plane_profiles(
     if case_name not in cases:
         raise ParameterError("case_name", case_name, f"a case of the {study} study: {sorted(cases)}")
     case = cases[case_name]
+    slower = {} if pull_z_rate is None else {"pull_z_rate": pull_z_rate, "pull_z_time_limit": SLOW_PULL_TIME_LIMIT}
+    all_settings = [SimSettings(elements=n, **slower) for n in elements]  # (bad input named before any solve)
     _, shape = ideal_shape(case, *bend_lines(case.config))
     preload, held = case.preloads[0], case.pose == "held"
     grip = solve_grip(case.config, shape, preload, case.friction, hold_pose=held, method="exact")
     analytic = holding_force_z(grip, case.friction)
     obj = GraspObject(shape, density=case.object_density, friction=case.friction)
     rows = []
-    for n in elements:
+    for n, settings in zip(elements, all_settings):  # (a slower ramp needs longer to reach the capacity and slide)
         start = time.perf_counter()
-        settings = SimSettings(elements=n)
-        if pull_z_rate is not None:  # a slower ramp needs longer to reach the capacity and slide
-            settings = SimSettings(elements=n, pull_z_rate=pull_z_rate, pull_z_time_limit=SLOW_PULL_TIME_LIMIT)
         sim = simulate_grip(case.config, obj, settings, preload=preload, pulls={"z"}, hold_pose=held)
         profiles = out_of_plane_profile(sim.pull_z, analytic)
         fingers = []
