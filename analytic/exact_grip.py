@@ -144,8 +144,12 @@ NATURAL_DEGREE = 96
 """Degree of the Chebyshev series that carries a natural moment along a finger."""
 NATURAL_STEPS = 2
 """Continuation steps from one natural moment of the fingers to the next (``NaturalMomentGrips``)."""
-SLIDE_HALVINGS = 6
-"""Times a pull-out step of the exact grip is cut in half where its contact sets fail."""
+SLIDE_HALVINGS = 10
+"""Times a pull-out step of the exact grip is cut in half where its contact sets fail (down to
+1/1024 of the step). A strip pulled tight between two corners amplifies a change at a free piece's
+start by about e^(l sqrt(T/EI)), so Newton's reach from the last substep shrinks as the tension
+grows: the element-D rectangle's pull (500-900 EI/L^2) needs substeps of a few um past 7 mm, and
+with 6 halvings (15 um) its path stopped there, at half the force that counts as a jam."""
 FRICTION_PARTS = 8
 """Equal steps in mu in which an exact pull-out switches its friction on at the first step."""
 JUMP_RATE = 20.0
