@@ -26,15 +26,22 @@ def main(argv: list[str]) -> int:
     )
     print(
         "| elements | finger | s of peak (mm) | z sim (um) | z analytic (um) | sim / analytic "
-        "| profile error | F_z sim (N) | time (s) |"
+        "| profile error | twist sim / analytic (mrad, at s mm) | twist profile error | F_z sim (N) | time (s) |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for row in r["rows"]:
         for name, f in zip(("upper", "lower"), row["fingers"]):
+            twist = error = "-"
+            if "twist_error" in f:
+                twist = (
+                    f"{1e3 * f['twist_simulated']:.2f} / {1e3 * f['twist_analytic']:.2f} "
+                    f"({1e3 * f['twist_s_peak']:.1f})"
+                )
+                error = f"{100 * f['twist_error']:.1f}%"
             print(
                 f"| {row['elements']} | {name} | {1e3 * f['s_peak']:.1f} | {1e6 * f['simulated']:.1f} | "
                 f"{1e6 * f['analytic']:.1f} | {f['simulated'] / f['analytic']:.3f} | {100 * f['error']:.1f}% | "
-                f"{row['force_z']:.4f} ({row['outcome']}) | {row['seconds']:.0f} |"
+                f"{twist} | {error} | {row['force_z']:.4f} ({row['outcome']}) | {row['seconds']:.0f} |"
             )
     return 0
 

@@ -116,13 +116,21 @@ class _PrescribedPull:
         pass
 
 
-def _drive(sim: GripperSim, pull, steps: int, phase: str, normals: list | None = None, heights: list | None = None):
+def _drive(
+    sim: GripperSim,
+    pull,
+    steps: int,
+    phase: str,
+    normals: list | None = None,
+    heights: list | None = None,
+    twists: list | None = None,
+):
     """Step ``pull`` for at most ``steps`` steps: it loads the object before each step and says after
     it whether it has ended. Samples every SAMPLE_EVERY steps and where it ends: (time, force,
     displacement, outcome or None when it ran all its steps); ``normals``, when given, receives the
     total contact normal force at each sample (its mean over the steps since the last sample: the
     contacts of a sliding object chatter from step to step); ``heights``, when given, the fingers'
-    vertex z (2, vertices) at each sample."""
+    vertex z (2, vertices) at each sample; ``twists`` their edge twists (``finger_twists``)."""
     times: list[float] = []
     forces: list[float] = []
     disp: list[float] = []
@@ -142,6 +150,8 @@ def _drive(sim: GripperSim, pull, steps: int, phase: str, normals: list | None =
             _record(pull.sample(k), times, forces, disp, normals, block)
         if heights is not None and (recorded or outcome is not None):
             heights.append(sim.finger_heights())
+        if twists is not None and (recorded or outcome is not None):
+            twists.append(sim.finger_twists())
         if k % CHECK_EVERY == 0:
             sim.check_warnings(phase)
             sim.report(phase, k / steps)
@@ -180,20 +190,39 @@ def pull_z(sim: GripperSim, grip: GripResult, settings: SimSettings) -> PullTest
     heights: list = []
     steps = int(round(settings.pull_z_time_limit / sim.m.opt.timestep))
     spring = _SpringPull(sim, 2, +1.0, k, rate / k, lambda moved: PullOutcome.SLID if moved > end else None)
-    z0 = sim.finger_heights()
-    t, f, x, outcome = _drive(sim, spring, steps, "z pull", normals, heights)
+    z0, twist0 = sim.finger_heights(), sim.finger_twists()
+    twists: list | None = None if twist0 is None else []
+    t, f, x, outcome = _drive(sim, spring, steps, "z pull", normals, heights, twists)
     stopped = outcome is not None
     n = np.array(normals)
     z = np.array(heights) - z0
+    twist = None if twists is None else np.array(twists) - twist0
 
     def result(value_at, outcome, criterion):
         """value_at: the samples to average (the sliding window) or the index range whose largest force counts."""
         if isinstance(value_at, slice):
             i = int(np.argmax(f[value_at])) + (value_at.start or 0)
             value, n_at, z_at = float(f[i]), float(n[i]), z[i]
+            twist_at = None if twist is None else twist[i]
         else:
             value, n_at, z_at = float(np.mean(f[value_at])), float(np.mean(n[value_at])), np.mean(z[value_at], axis=0)
-        return PullTest("+z", t, f, x, value, outcome, criterion, rate, n, n_at, z_at, sim.finger_arc_lengths())
+            twist_at = None if twist is None else np.mean(twist[value_at], axis=0)
+        return PullTest(
+            "+z",
+            t,
+            f,
+            x,
+            value,
+            outcome,
+            criterion,
+            rate,
+            n,
+            n_at,
+            z_at,
+            sim.finger_arc_lengths(),
+            twist_at,
+            sim.finger_twist_arc_lengths(),
+        )
 
     sliding = (x > start) & (x <= end)
     # steady sliding follows the spring's end (measured: 2.1-3.4 times its speed at most); an object that

@@ -36,23 +36,41 @@ def out_of_plane_profile(pull, holding) -> tuple[dict, dict]:
     its force was) against the analytic out-of-plane response at full slip (``HoldingForceZ``:
     each finger's w along s, in the simulation's SI units), per finger (upper, lower): the arc
     lengths ``s`` of the vertices on the finger (0 < s < L), their ``simulated`` and ``analytic`` z
-    (m), ``peak`` the analytic largest |w| (m) and ``error`` the largest |simulated - analytic| over it."""
+    (m), ``peak`` the analytic largest |w| (m) and ``error`` the largest |simulated - analytic| over it;
+    and, where the pull read the flex fingers' twist (``PullTest.finger_twist``), the same of the
+    twist phi about the tangent at the edges' midpoints: ``twist_s``, ``twist_simulated``,
+    ``twist_analytic`` (rad), ``twist_peak``, ``twist_error`` (None without it)."""
     if pull is None or pull.finger_z is None:
         raise ParameterError("pull", "no finger z", "a z pull (PullTest with finger_z)")
     out = []
-    for z, s, strip in zip(pull.finger_z, pull.finger_s, holding.fingers):
+    for k, (z, s, strip) in enumerate(zip(pull.finger_z, pull.finger_s, holding.fingers)):
         inside = (s > 0.0) & (s < strip.s[-1])
         w = np.interp(s[inside], strip.s, strip.w)
         peak = float(np.max(np.abs(strip.w)))
-        out.append(
-            {
-                "s": s[inside],
-                "simulated": z[inside],
-                "analytic": w,
-                "peak": peak,
-                "error": float(np.max(np.abs(z[inside] - w))) / peak,
+        row = {
+            "s": s[inside],
+            "simulated": z[inside],
+            "analytic": w,
+            "peak": peak,
+            "error": float(np.max(np.abs(z[inside] - w))) / peak,
+            "twist_s": None,
+            "twist_simulated": None,
+            "twist_analytic": None,
+            "twist_peak": None,
+            "twist_error": None,
+        }
+        if pull.finger_twist is not None and pull.finger_twist_s is not None:
+            ts, tw = pull.finger_twist_s[k], pull.finger_twist[k]
+            phi = np.interp(ts, strip.s, strip.phi)
+            twist_peak = float(np.max(np.abs(strip.phi)))
+            row |= {
+                "twist_s": ts,
+                "twist_simulated": tw,
+                "twist_analytic": phi,
+                "twist_peak": twist_peak,
+                "twist_error": float(np.max(np.abs(tw - phi))) / twist_peak,
             }
-        )
+        out.append(row)
     return out[0], out[1]
 
 

@@ -84,7 +84,9 @@ class PullTest(ReadOnlyArrays):
     ``finger_z`` (2, vertices): each finger's (upper, lower) vertex z displacement (m) from the
     grip's where ``value`` was read (the mean over the sliding window, or at the largest force
     before a slip), at the vertices' reference arc lengths ``finger_s`` (2, vertices; m from the
-    base; the end edges are clamped)."""
+    base; the end edges are clamped). ``finger_twist`` (2, free edges): each flex finger's edge
+    twist about its tangent (rad, right-handed towards the drive) from the grip's, read alike, at
+    the edges' midpoints ``finger_twist_s`` (m; None for cable fingers)."""
 
     direction: str
     time: np.ndarray
@@ -98,6 +100,8 @@ class PullTest(ReadOnlyArrays):
     normal_force_at_value: float | None = None
     finger_z: np.ndarray | None = None
     finger_s: np.ndarray | None = None
+    finger_twist: np.ndarray | None = None
+    finger_twist_s: np.ndarray | None = None
 
     def __post_init__(self):
         freeze_arrays(self)
@@ -122,6 +126,8 @@ class PullTest(ReadOnlyArrays):
             "normal_force": None if self.normal_force is None else self.normal_force.tolist(),
             "finger_z": None if self.finger_z is None else self.finger_z.tolist(),
             "finger_s": None if self.finger_s is None else self.finger_s.tolist(),
+            "finger_twist": None if self.finger_twist is None else self.finger_twist.tolist(),
+            "finger_twist_s": None if self.finger_twist_s is None else self.finger_twist_s.tolist(),
         }
 
 

@@ -281,6 +281,21 @@ class GripperSim:
         """Each finger's node reference arc lengths (2, nodes; m from its base)."""
         return np.stack([self.node_s(rod) for rod in self.gm.fingers])
 
+    def finger_twists(self) -> np.ndarray | None:
+        """Each flex finger's edge twist angles (2, free edges; rad, right-handed about the edge's
+        tangent towards the drive): the twist joints' positions, measured from the edge's
+        time-parallel reference frame, so that their change between two states is the edges' turn
+        about their tangents (to first order in the tangents' tilt). None for cable fingers."""
+        if any(isinstance(rod, CableRod) for rod in self.gm.fingers):
+            return None
+        return np.stack([[self.named.qpos(j) for j in rod.twist_joints] for rod in self.gm.fingers])
+
+    def finger_twist_arc_lengths(self) -> np.ndarray | None:
+        """Reference arc lengths (2, free edges; m) of ``finger_twists``: the edges' midpoints."""
+        if any(isinstance(rod, CableRod) for rod in self.gm.fingers):
+            return None
+        return np.stack([0.5 * (rod.s[1:-2] + rod.s[2:-1]) for rod in self.gm.fingers])
+
     def positions(self) -> np.ndarray:
         """World positions of every finger node and of the object's centre (m), stacked."""
         p = np.vstack([self.nodes(rod) for rod in self.gm.fingers])

@@ -108,6 +108,12 @@ def test_holding_force_scales_with_friction():
         assert z.shape == s.shape == (2, r.settings.elements + 2)
         assert np.max(z) > 0 and np.max(np.abs(z[:, [0, 1, -2, -1]])) <= 1e-9 * np.max(z)
         assert np.max(np.abs(z[0] - z[1])) <= tol.SIM_PULL_MIRROR * np.max(z)
+        # and twists them about their tangents, the mirrored fingers in opposite senses
+        phi, phi_s = p.finger_twist, p.finger_twist_s
+        assert phi.shape == phi_s.shape == (2, r.settings.elements - 1)
+        assert np.all((phi_s > 0) & (phi_s < cfg.finger.length))
+        assert np.max(np.abs(phi[0] + phi[1])) <= tol.SIM_PULL_MIRROR * np.max(np.abs(phi))
+        assert np.max(np.abs(phi)) > 0
         forces[mu] = r.holding_force_z / r.normal_force_total
     assert forces[0.5] / forces[0.25] == pytest.approx(2.0, rel=tol.SIM_FRICTION_SCALING)
 

@@ -79,7 +79,7 @@ def test_bad_input_is_named():
 
 def test_the_profile_compares_the_free_vertices_at_equal_arc_length():
     """out_of_plane_profile: the simulated z of the vertices on the finger against the analytic w
-    interpolated at their arc lengths, the error over the analytic peak."""
+    interpolated at their arc lengths, the error over the analytic peak; the edges' twist alike."""
     L, n = 0.1, 10
     s = (np.arange(n + 2) - 0.5) * (L / n)
     strip_s = np.linspace(0.0, L, 201)
@@ -99,10 +99,32 @@ def test_the_profile_compares_the_free_vertices_at_equal_arc_length():
         finger_z=np.stack([exact, off]),
         finger_s=np.stack([s, s]),
     )
-    holding = SimpleNamespace(fingers=[SimpleNamespace(s=strip_s, w=w)] * 2)
+    holding = SimpleNamespace(fingers=[SimpleNamespace(s=strip_s, w=w, phi=1e-2 * np.sin(np.pi * strip_s / L))] * 2)
     upper, lower = out_of_plane_profile(pull, holding)
     assert np.array_equal(upper["s"], s[1:-1]) and upper["peak"] == pytest.approx(1e-4)
     assert upper["error"] <= 1e-3  # linear interpolation of w between its 201 samples
     assert lower["error"] == pytest.approx(0.02, abs=1e-3)
+    assert upper["twist_error"] is None and upper["twist_s"] is None  # a pull without twists (cable fingers)
+    edges = 0.5 * (s[1:-2] + s[2:-1])  # the free edges' midpoints
+    twist = 1e-2 * np.sin(np.pi * edges / L)
+    off_twist = twist.copy()
+    off_twist[3] -= 3e-4  # one edge 3% of the peak off
+    twisted = PullTest(
+        "+z",
+        np.zeros(1),
+        np.zeros(1),
+        np.zeros(1),
+        1.0,
+        PullOutcome.SLID,
+        "",
+        1.0,
+        finger_z=np.stack([exact, off]),
+        finger_s=np.stack([s, s]),
+        finger_twist=np.stack([twist, off_twist]),
+        finger_twist_s=np.stack([edges, edges]),
+    )
+    upper, lower = out_of_plane_profile(twisted, holding)
+    assert np.array_equal(upper["twist_s"], edges) and upper["twist_peak"] == pytest.approx(1e-2)
+    assert upper["twist_error"] <= 1e-3 and lower["twist_error"] == pytest.approx(0.03, abs=1e-3)
     with pytest.raises(ParameterError, match="pull"):
         out_of_plane_profile(None, holding)

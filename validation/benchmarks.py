@@ -280,7 +280,8 @@ def out_of_plane_profiles(
     preload) at each resolution in ``elements``, against the analytic out-of-plane response at full
     slip (``holding_force_z`` of the exact grip, with its feedback): per resolution, per finger,
     the simulated and analytic z where the analytic |w| peaks, the profile's largest difference over
-    that peak (``sim.report.out_of_plane_profile``), the simulated F_z and the time. Printed by
+    that peak (``sim.report.out_of_plane_profile``), the same of the twist phi (flex fingers), the
+    simulated F_z and the time. Printed by
     scripts/out_of_plane_profile.py (docs/validation.md). ``pull_z_rate``: N/s of the z pull's force
     ramp (None: the default, ``SimSettings.pull_z_rate``); the fingers' z lags its static value at
     the default rate."""
@@ -310,14 +311,21 @@ def out_of_plane_profiles(
         fingers = []
         for p in profiles:
             i = int(np.argmax(np.abs(p["analytic"])))
-            fingers.append(
-                {
-                    "s_peak": float(p["s"][i]),
-                    "simulated": float(p["simulated"][i]),
-                    "analytic": float(p["analytic"][i]),
-                    "error": p["error"],
+            finger = {
+                "s_peak": float(p["s"][i]),
+                "simulated": float(p["simulated"][i]),
+                "analytic": float(p["analytic"][i]),
+                "error": p["error"],
+            }
+            if p["twist_error"] is not None:
+                j = int(np.argmax(np.abs(p["twist_analytic"])))
+                finger |= {
+                    "twist_s_peak": float(p["twist_s"][j]),
+                    "twist_simulated": float(p["twist_simulated"][j]),
+                    "twist_analytic": float(p["twist_analytic"][j]),
+                    "twist_error": p["twist_error"],
                 }
-            )
+            fingers.append(finger)
         rows.append(
             {
                 "elements": n,
