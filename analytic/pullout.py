@@ -349,8 +349,8 @@ def pullout(
         if jammed:
             outcome = PulloutOutcome.JAMMED
             reason = (
-                f"the pull force passed {JAM_FORCE:g} times the grip's N_total ({form + friction:.4g} > "
-                f"{JAM_FORCE * grip_n:.4g}) at a displacement of {u:.4g}, the object still held; a lower bound"
+                f"the pull force passed {JAM_FORCE:g} times the grip's N_total ({form + friction:.6g} > "
+                f"{JAM_FORCE * grip_n:.6g}) at a displacement of {u:.4g}, the object still held; a lower bound"
             )
             break
         if len(disp) > 1 and not prev.loaded:
