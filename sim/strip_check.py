@@ -61,7 +61,9 @@ class HeldStripCheck:
     at rest (``at_rest``) (m); ``profile_error``: the largest difference of the z displacement along
     the strip (every vertex between the clamps) from the held analytic strip's, over ``held``;
     ``shape_error``: the largest distance of a vertex from the arc after bending (m); the steps both
-    static solves took."""
+    static solves took; ``twist_error``: the largest difference of the edges' twist about their
+    tangents (each twist joint's turn under the load, at the free edges' midpoints) from the held
+    analytic strip's phi, over the analytic peak twist."""
 
     elements: int
     spacing: float
@@ -71,6 +73,7 @@ class HeldStripCheck:
     profile_error: float
     shape_error: float
     steps: int
+    twist_error: float
 
     @property
     def ratio(self) -> float:
@@ -178,22 +181,42 @@ def _checked(elements, **positive):
             raise ParameterError(name, v, "a finite number > 0")
 
 
-def _z_under_force(model, data, named: Named, body: int, force: float) -> tuple[np.ndarray, int]:
-    """Ramp a z ``force`` (N) onto ``body`` from the settled state and settle again: the strip's
-    vertex z displacements (m) from the state before, and the steps the settle took."""
+def _twist_joints(elements: int) -> list[str]:
+    """The twist joints of a strip held by both clamps: its free edges 1 .. elements - 1."""
+    return [f"strip_twist_{e}" for e in range(1, elements)]
+
+
+def _z_under_force(model, data, named: Named, body: int, force: float) -> tuple[np.ndarray, np.ndarray, int]:
+    """Ramp a z ``force`` (N) onto ``body`` of a strip held by both clamps from the settled state and
+    settle again: the strip's vertex z displacements (m) and its free edges' twist (rad, each twist
+    joint's turn about the edge's tangent) from the state before, and the steps the settle took."""
+    joints = _twist_joints(len(named.flex_vertices("strip")) - 2)
     z0 = named.flex_vertices("strip")[:, 2].copy()
+    phi0 = np.array([named.qpos(j) for j in joints])
 
     def load(k):
         data.xfrc_applied[body, 2] = force * min(1.0, k / RAMP_STEPS)
 
     steps = _settle(model, data, load, RAMP_STEPS, body)
-    return named.flex_vertices("strip")[:, 2] - z0, steps
+    phi = np.array([named.qpos(j) for j in joints]) - phi0
+    return named.flex_vertices("strip")[:, 2] - z0, phi, steps
 
 
 def _profile_error(z: np.ndarray, response) -> float:
     """Largest difference of the simulated z (the free vertices) from the analytic response sampled
     at them, relative to the analytic z at the load."""
     return float(np.max(np.abs(z[2:-2] - response.w)) / abs(response.surface_z[0]))
+
+
+def _twist_error(phi: np.ndarray, response) -> float:
+    """Largest difference of the simulated twist (the free edges) from the analytic phi sampled at
+    the edges' midpoints, relative to the analytic peak twist."""
+    return float(np.max(np.abs(phi - response.phi)) / np.max(np.abs(response.phi)))
+
+
+def _edge_midpoints(s_vertices: np.ndarray) -> np.ndarray:
+    """Arc lengths of the free edges' midpoints (those of ``_twist_joints``)."""
+    return 0.5 * (s_vertices[1:-2] + s_vertices[2:-1])
 
 
 def curved_strip_check(
@@ -257,7 +280,7 @@ def held_strip_check(
         data.mocap_quat[far] = [math.cos(0.5 * end_angle), 0.0, 0.0, math.sin(0.5 * end_angle)]
 
     steps = _settle(model, data, bend, BEND_STEPS, loaded)
-    z, more = _z_under_force(model, data, named, loaded, force)
+    z, phi, more = _z_under_force(model, data, named, loaded, force)
     steps += more
     simulated = float(z[mid])
     bent = _arc(radius, s_vertices[1:-1])
@@ -267,12 +290,22 @@ def held_strip_check(
     args = (s, 1.0 / radius, EI * sec.lateral_ratio, EI * sec.torsion_ratio)
     at = s_vertices[mid]
     free = s_vertices[2:-2]  # the vertices between the clamped edges
-    held = CurvedStrip(*args, moment=EI / radius).response([at], [force], [0.0], samples=free)
+    strip_held = CurvedStrip(*args, moment=EI / radius)
+    held = strip_held.response([at], [force], [0.0], samples=free)
+    twisted = strip_held.response([at], [force], [0.0], samples=_edge_midpoints(s_vertices))
     at_rest = CurvedStrip(*args).response([at], [force], [0.0], samples=[at]).w[0]
     profile_error = _profile_error(z, held)
     shape_error = float(np.max(np.linalg.norm(named.flex_vertices("strip")[1:-1] - bent, axis=1)))
     return HeldStripCheck(
-        elements, h, simulated, float(held.surface_z[0]), float(at_rest), profile_error, shape_error, steps
+        elements,
+        h,
+        simulated,
+        float(held.surface_z[0]),
+        float(at_rest),
+        profile_error,
+        shape_error,
+        steps,
+        _twist_error(phi, twisted),
     )
 
 
@@ -321,7 +354,7 @@ def bent_finger_check(elements: int, at: float = 0.5, force: float = 0.01, confi
     loaded = model.body(f"strip_{mid}").id
     steps = _settle(model, data, lambda k: None, RAMP_STEPS, loaded)
     settled = named.flex_vertices("strip").copy()
-    z, more = _z_under_force(model, data, named, loaded, force)
+    z, phi, more = _z_under_force(model, data, named, loaded, force)
     steps += more
     sec = StripSection(finger.width, finger.thickness, POISSON)
     fg = SimpleNamespace(s=bend.s, M=bend.M, theta=bend.theta, base_force=bend.Q)
@@ -330,9 +363,18 @@ def bent_finger_check(elements: int, at: float = 0.5, force: float = 0.01, confi
     s_load = float(s_vertices[mid])
     on = s_vertices[2:-2]
     response = held.response([s_load], [force], [0.0], samples=on)
+    twisted = held.response([s_load], [force], [0.0], samples=_edge_midpoints(s_vertices))
     rest = at_rest.response([s_load], [force], [0.0]).surface_z[0]
     profile_error = _profile_error(z, response)
     shape_error = float(np.max(np.linalg.norm(settled[2:-2] - bent[2:-2], axis=1)))
     return HeldStripCheck(
-        elements, h, float(z[mid]), float(response.surface_z[0]), float(rest), profile_error, shape_error, steps
+        elements,
+        h,
+        float(z[mid]),
+        float(response.surface_z[0]),
+        float(rest),
+        profile_error,
+        shape_error,
+        steps,
+        _twist_error(phi, twisted),
     )

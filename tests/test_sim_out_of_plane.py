@@ -34,9 +34,10 @@ def test_the_curved_strip_converges_to_the_analytic_compliance():
 def test_a_strip_held_bent_converges_to_the_prestressed_strip():
     """The fingers are straight at rest and held bent: the analytic strip carries the prestress
     M = EI kappa (CurvedStrip's moment), which makes it 9% stiffer here than the same arc curved
-    at rest. MuJoCo's rod, bent by its far clamp, converges at second order to the
-    prestressed answer, not to the other. A 2 mm strip: its torsion-bending boundary layers
-    (about R (GJ / EI_n)^(1/2) = 5 mm long; 1.2 mm for the 10 mm finger) are resolved at 80 elements."""
+    at rest. MuJoCo's rod, bent by its far clamp, converges at second order to the prestressed
+    answer, not to the other, in z and in twist along the strip. A 2 mm strip: its torsion-bending
+    boundary layers (about R (GJ / EI_n)^(1/2) = 5 mm long; 1.2 mm for the 10 mm finger) are
+    resolved at 80 elements."""
     strip = dataclasses.replace(DEFAULT_STRIP, width=0.002)
     coarse, fine = (held_strip_check(n, angle=math.pi, force=0.002, strip=strip) for n in (40, 80))
     assert coarse.ratio < fine.ratio < 1.0  # from the stiff side
@@ -45,6 +46,8 @@ def test_a_strip_held_bent_converges_to_the_prestressed_strip():
     assert abs(extrapolated / fine.held - 1.0) <= tol.SIM_HELD_EXTRAPOLATED
     assert abs(extrapolated / fine.at_rest - 1.0) > 10 * tol.SIM_HELD_EXTRAPOLATED  # the prestress is seen
     assert fine.profile_error <= tol.SIM_HELD_PROFILE
+    assert coarse.twist_error / fine.twist_error >= tol.SIM_OUT_OF_PLANE_HALVING  # the twist converges too
+    assert fine.twist_error <= tol.SIM_HELD_TWIST_PROFILE
     assert fine.shape_error <= tol.SIM_HELD_SHAPE * 0.030
 
 
@@ -52,7 +55,8 @@ def test_a_strip_held_bent_converges_to_the_prestressed_strip():
 def test_a_finger_at_its_load_condition_converges_to_the_prestressed_strip():
     """The default gripper's upper finger (2 mm wide, so that 80 elements resolve it), bent into its
     bend line between its clamps, under a mid-span z force: MuJoCo converges at second order to the
-    analytic strip carrying the bend line's moment and force (the prestress holding_force_z uses)."""
+    analytic strip carrying the bend line's moment and force (the prestress holding_force_z uses),
+    in z and in twist along the finger."""
     cfg = default_gripper()
     f = cfg.finger
     narrow = dataclasses.replace(f, width=0.002, EI=f.youngs_modulus * 0.002 * f.thickness**3 / 12.0)
@@ -62,6 +66,8 @@ def test_a_finger_at_its_load_condition_converges_to_the_prestressed_strip():
     extrapolated = fine.simulated + (fine.simulated - coarse.simulated) / 3.0
     assert abs(extrapolated / fine.held - 1.0) <= tol.SIM_HELD_EXTRAPOLATED
     assert fine.profile_error <= tol.SIM_HELD_PROFILE
+    assert coarse.twist_error / fine.twist_error >= tol.SIM_OUT_OF_PLANE_HALVING
+    assert fine.twist_error <= tol.SIM_HELD_TWIST_PROFILE
     assert fine.shape_error <= tol.SIM_HELD_SHAPE * f.length
 
 

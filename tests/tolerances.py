@@ -211,6 +211,10 @@ the prestress (measured 3.6e-4; the same arc curved at rest is 9.7% more complia
 SIM_HELD_PROFILE = 0.015
 """Its z displacement along the strip at 80 elements against the analytic one, over the load
 point's (measured 0.86%)."""
+SIM_HELD_TWIST_PROFILE = 0.015
+"""Its edges' twist along the strip at 80 elements (each twist joint's turn under the load) against
+the analytic phi, over the analytic peak twist (measured 0.98% held bent, 1.08% for the finger at its
+load condition; 3.8%, 4.1% at 40 and 0.25%, 0.28% at 160 elements: second order)."""
 SIM_HELD_SHAPE = 5e-4
 """Its vertices' distance from the arc after bending, over the radius, at 80 elements (measured 1.9e-4)."""
 
