@@ -115,19 +115,8 @@ def test_the_profile_compares_the_free_vertices_at_equal_arc_length():
     twist = 1e-2 * np.sin(np.pi * edges / L)
     off_twist = twist.copy()
     off_twist[3] -= 3e-4  # one edge 3% of the peak off
-    twisted = PullTest(
-        "+z",
-        np.zeros(1),
-        np.zeros(1),
-        np.zeros(1),
-        1.0,
-        PullOutcome.SLID,
-        "",
-        1.0,
-        finger_z=np.stack([exact, off]),
-        finger_s=np.stack([s, s]),
-        finger_twist=np.stack([twist, off_twist]),
-        finger_twist_s=np.stack([edges, edges]),
+    twisted = dataclasses.replace(
+        pull, finger_twist=np.stack([twist, off_twist]), finger_twist_s=np.stack([edges, edges])
     )
     upper, lower = out_of_plane_profile(twisted, holding)
     assert np.array_equal(upper["twist_s"], edges) and upper["twist_peak"] == pytest.approx(1e-2)
