@@ -44,6 +44,7 @@ def test_wheel_holds_one_namespace_and_finds_the_models(tmp_path):
     assert "leafgrip/sim/models/scene.xml" in names and "leafgrip/sim/models/leafgrip.xml" in names
     assert "leafgrip/validation/studies/default.toml" in names
     assert "leafgrip/validation/studies/model2-y0-circle.toml" in names
+    assert "leafgrip/validation/studies/model1-converged-z.toml" in names
     assert {"leafgrip/analytic/rod.py", "leafgrip/cli.py", "leafgrip/validation/run.py"} <= set(names)
     tops = {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")}
     assert tops == {"leafgrip"}, tops  # nothing else lands at the top of site-packages

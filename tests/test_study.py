@@ -6,6 +6,9 @@ import tomllib
 import pytest
 
 from leafgrip.analytic import ParameterError
+from leafgrip.analytic.grip import solve_grip
+from leafgrip.analytic.gripper import bend_lines
+from leafgrip.validation.run import ideal_shape
 from leafgrip.validation.study import DEFAULT_STUDY, load_study, parse_study
 
 
@@ -148,6 +151,24 @@ def test_shipped_studies_by_name():
     assert [c.name for c in study.cases] == ["model2-y0-circle"]
     with pytest.raises(ParameterError, match="shipped study .*model2-y0-circle"):
         load_study("no-such-study")
+
+
+def test_the_converged_z_study_pulls_the_default_circle_fine_and_slowly():
+    """model1-converged-z is the default study's Model 1 circle (the same gripper and object), with
+    both pulls at 320 elements (0.31 mm spacing, where the curved-strip check is converged) and the z
+    force ramped at 0.625 N/s with the time to reach mu N."""
+    study, default = load_study("model1-converged-z"), load_study()
+    (case,) = study.cases
+    same = next(c for c in default.cases if c.name == case.name)
+    assert case.config == same.config and case.shape == same.shape and case.preloads == same.preloads
+    finest = study.simulation_runs(case)[-1]
+    assert finest.elements == 320 and finest.pulls
+    settings = study.simulation_of(case)
+    assert settings.pull_z_rate == 0.625
+    _, shape = ideal_shape(case, *bend_lines(case.config))
+    grip = solve_grip(case.config, shape, case.preloads[0], case.friction, method="exact")
+    planar = case.friction * grip.normal_force_total  # F_z's rise on it is +8.17% (docs/validation.md)
+    assert settings.pull_z_time_limit * settings.pull_z_rate > 1.25 * planar  # the ramp reaches past it
 
 
 def test_an_unknown_key_says_the_nearest_known_one():
