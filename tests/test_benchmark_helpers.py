@@ -5,7 +5,7 @@ checks and, on one case at coarse resolutions, that the discrete grip's extrapol
 import pytest
 
 from leafgrip.analytic.errors import ParameterError
-from leafgrip.validation.benchmarks import discrete_convergence_cases
+from leafgrip.validation.benchmarks import discrete_convergence_cases, out_of_plane_profiles
 from leafgrip.validation.metrics import limit
 
 
@@ -23,6 +23,22 @@ from leafgrip.validation.metrics import limit
 def test_discrete_convergence_cases_refuses_bad_input(kwargs, name):
     with pytest.raises(ParameterError) as err:
         discrete_convergence_cases(**kwargs)
+    assert err.value.parameter == name
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(elements=(640,)), "elements"),
+        (dict(pull_z_rate=-1.0), "pull_z_rate"),
+        (dict(pull_z_time_limit=0.0), "pull_z_time_limit"),
+        (dict(shortening="no"), "shortening"),
+        (dict(case_name="no-such-case"), "case_name"),
+    ],
+)
+def test_out_of_plane_profiles_refuses_bad_input_before_any_solve(kwargs, name):
+    with pytest.raises(ParameterError) as err:
+        out_of_plane_profiles(**kwargs)
     assert err.value.parameter == name
 
 

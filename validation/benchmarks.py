@@ -274,7 +274,12 @@ def out_of_plane_cases(studies=("default", "model2-y0-circle")) -> list[dict]:
 
 
 def out_of_plane_profiles(
-    case_name: str = "model1-y0.1-circle", elements=(40, 80, 160), study: str = "default", pull_z_rate=None
+    case_name: str = "model1-y0.1-circle",
+    elements=(40, 80, 160),
+    study: str = "default",
+    pull_z_rate=None,
+    pull_z_time_limit=None,
+    shortening: bool = True,
 ):
     """The fingers' z displacement along s during MuJoCo's z pull of one shipped case (its first
     preload) at each resolution in ``elements``, against the analytic out-of-plane response at full
@@ -284,7 +289,10 @@ def out_of_plane_profiles(
     simulated F_z and the time. Printed by
     scripts/out_of_plane_profile.py (docs/validation.md). ``pull_z_rate``: N/s of the z pull's force
     ramp (None: the default, ``SimSettings.pull_z_rate``); the fingers' z lags its static value at
-    the default rate."""
+    the default rate. ``pull_z_time_limit``: s the pull may take (None: SLOW_PULL_TIME_LIMIT with a
+    rate of its own, else the default). ``shortening``: ``holding_force_z``'s (False: the twist's
+    moment alone fed back, for a grip whose feedback with the shortening has no fixed point). Each
+    row also holds MuJoCo's grip N_total (``normal_force``), on which its F_z's rise is read."""
     from ..analytic.grip import solve_grip
     from ..analytic.out_of_plane import holding_force_z
     from ..sim.objects import GraspObject
@@ -297,11 +305,15 @@ def out_of_plane_profiles(
         raise ParameterError("case_name", case_name, f"a case of the {study} study: {sorted(cases)}")
     case = cases[case_name]
     slower = {} if pull_z_rate is None else {"pull_z_rate": pull_z_rate, "pull_z_time_limit": SLOW_PULL_TIME_LIMIT}
+    if pull_z_time_limit is not None:
+        slower["pull_z_time_limit"] = pull_z_time_limit
+    if not isinstance(shortening, bool):
+        raise ParameterError("shortening", shortening, "True or False")
     all_settings = [SimSettings(elements=n, **slower) for n in elements]  # (bad input named before any solve)
     _, shape = ideal_shape(case, *bend_lines(case.config))
     preload, held = case.preloads[0], case.pose == "held"
     grip = solve_grip(case.config, shape, preload, case.friction, hold_pose=held, method="exact")
-    analytic = holding_force_z(grip, case.friction)
+    analytic = holding_force_z(grip, case.friction, shortening=shortening)
     obj = GraspObject(shape, density=case.object_density, friction=case.friction)
     rows = []
     for n, settings in zip(elements, all_settings):  # (a slower ramp needs longer to reach the capacity and slide)
@@ -331,6 +343,7 @@ def out_of_plane_profiles(
                 "elements": n,
                 "fingers": fingers,
                 "force_z": sim.holding_force_z,
+                "normal_force": sim.normal_force_total,
                 "outcome": sim.pull_z.outcome.value,
                 "seconds": time.perf_counter() - start,
             }
@@ -338,6 +351,9 @@ def out_of_plane_profiles(
     return {
         "case": case_name,
         "force_z_analytic": analytic.force_z,
+        "force_z_planar": analytic.planar_force_z,
+        "mu": case.friction,
+        "shortening": shortening,
         "z_slip": analytic.z_slip,
         "pull_z_rate": pull_z_rate,
         "rows": rows,
