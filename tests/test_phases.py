@@ -173,3 +173,68 @@ def test_the_discrete_pull_out_replaces_a_failed_exact_one_only_where_it_is_foll
         assert "not trusted" in an.pull_discrete_failure
     else:
         assert an.pullout.method == "discrete" and an.pull_discrete_failure == ""
+
+
+def test_an_out_of_plane_feedback_without_fixed_point_still_reports_the_twist_only_mechanism(monkeypatch):
+    """Where holding_force_z with the shortening raises ConvergenceError, the report keeps the error
+    (the metric then compares with the planar mu N) and the same pull with the twist's moment alone,
+    in words marked "not compared"; where that fails too, both errors."""
+    from leafgrip.validation.views import out_of_plane_line
+
+    summary = SimpleNamespace(
+        force_z=38.5,
+        planar_force_z=33.5,
+        rise=0.149,
+        normal_force_slip=77.1,
+        feedback_iterations=11,
+        z_slip=1.4e-3,
+        stiffness_z=2.0e6,
+        max_twist=(0.084, 0.084),
+        slips=[SimpleNamespace(finger=0, s=0.02, normal_force=10.0, z=1e-4, force_z=2.0)],
+        section=SimpleNamespace(torsion="saint-venant", poisson=0.3),
+    )
+    calls = []
+
+    def stand_in(grip, mu, shortening=True):
+        calls.append(shortening)
+        if shortening:
+            raise ConvergenceError("the out-of-plane feedback runs away", 24.8)
+        return summary
+
+    monkeypatch.setattr(phases, "holding_force_z", stand_in)
+    grip = SimpleNamespace(loaded=True)
+    o = phases._out_of_plane(grip, 0.5)
+    assert calls == [True, False] and "runs away" in o["error"] and "force_z" not in o
+    assert o["twist_only"]["force_z"] == 38.5 and o["twist_only"]["slips"][0]["finger"] == "upper"
+    line = out_of_plane_line(SimpleNamespace(out_of_plane=o))
+    assert line.startswith("Out of plane: not solved (ConvergenceError: the out-of-plane feedback runs away")
+    assert "Out of plane, not compared (saint-venant torsion, the twist's moment alone fed back in 11" in line
+
+    def neither(grip, mu, shortening=True):
+        raise ConvergenceError("no fixed point" if shortening else "Newton stalled", 1.0)
+
+    monkeypatch.setattr(phases, "holding_force_z", neither)
+    o = phases._out_of_plane(grip, 0.5)
+    assert "twist_only" not in o and "Newton stalled" in o["twist_only_error"]
+    assert "not solved either (ConvergenceError: Newton stalled" in out_of_plane_line(SimpleNamespace(out_of_plane=o))
+
+
+@pytest.mark.slow  # the exact grip and two out-of-plane feedbacks: about 20 s here
+def test_the_element_d_rectangle_runs_away_with_the_shortening_and_settles_on_the_twist_alone():
+    """The default study's element-D rectangle (docs/validation.md): the linear feedback with the
+    shortening grows without bound (each iteration raises N), with the twist's moment alone it
+    settles above the planar mu N, both fingers twisting alike (the grip is symmetric)."""
+    from leafgrip.analytic.grip import solve_grip
+    from leafgrip.analytic.gripper import bend_lines
+    from leafgrip.validation.run import ideal_shape
+
+    case = next(c for c in load_study().cases if c.name == "model2-y0-elementD-rectangle")
+    _, shape = ideal_shape(case, *bend_lines(case.config))
+    grip = solve_grip(case.config, shape, case.preloads[0], case.friction, hold_pose=True, method="exact")
+    o = phases._out_of_plane(grip, case.friction)
+    assert "runs away" in o["error"] and "force_z" not in o
+    ns = [float(v) for v in o["error"].split("N_total ")[1].split(";")[0].split(" -> ")]
+    assert len(ns) >= 3 and all(b > a for a, b in zip(ns, ns[1:]))
+    twist = o["twist_only"]
+    assert twist["force_z"] > twist["planar_force_z"] and twist["rise"] > 0.05
+    assert twist["max_twist"][0] == pytest.approx(twist["max_twist"][1], rel=1e-6)

@@ -504,13 +504,26 @@ def _side(grips, elements, normal_force, contact_lengths) -> dict:
 
 
 def _out_of_plane(exact, mu: float) -> dict:
-    """The exact grip pulled along z with the fingers' out-of-plane response, for the report."""
+    """The exact grip pulled along z with the fingers' out-of-plane response, for the report. Where
+    the feedback with the shortening has no fixed point (``error``), the mechanism is still
+    reported: the same with the twist's moment alone fed back (``twist_only``), not compared."""
     if not exact.loaded:
         return {"error": "the object is not touched"}
     try:
         h = holding_force_z(exact, mu)
     except (ConvergenceError, ParameterError) as err:
-        return {"error": f"{type(err).__name__}: {err}"}
+        failed: dict = {"error": f"{type(err).__name__}: {err}"}
+        if isinstance(err, ConvergenceError):
+            try:
+                failed["twist_only"] = _out_of_plane_summary(holding_force_z(exact, mu, shortening=False))
+            except ConvergenceError as again:
+                failed["twist_only_error"] = f"{type(again).__name__}: {again}"
+        return failed
+    return _out_of_plane_summary(h)
+
+
+def _out_of_plane_summary(h) -> dict:
+    """A ``HoldingForceZ`` as the report holds it."""
     return {
         "force_z": h.force_z,
         "planar_force_z": h.planar_force_z,

@@ -105,10 +105,21 @@ def out_of_plane_line(a) -> str:
     if not o:
         return "Out of plane: not computed."
     if "error" in o:
-        return f"Out of plane: not solved ({o['error']})."
+        line = f"Out of plane: not solved ({o['error']})."
+        if "twist_only" in o:
+            line += " " + _out_of_plane_words(o["twist_only"], "the twist's moment alone", ", not compared")
+        elif "twist_only_error" in o:
+            line += f" With the twist's moment alone fed back: not solved either ({o['twist_only_error']})."
+        return line
+    return _out_of_plane_words(o, "the twist's moment")
+
+
+def _out_of_plane_words(o, fed: str, note: str = "") -> str:
+    """One out-of-plane summary (``phases._out_of_plane_summary``) in words: ``fed``, what was fed
+    back into the grip; ``note`` after its heading."""
     first = o["slips"][0]
     return (
-        f"Out of plane ({o['torsion']} torsion, the twist's moment fed back in {o['feedback_iterations']} "
+        f"Out of plane{note} ({o['torsion']} torsion, {fed} fed back in {o['feedback_iterations']} "
         f"iterations): the contacts slide one after another, the first ({first['finger']}, "
         f"{1e3 * first['s']:.2f} mm) at {first['force_z']:.4g} N, the last at F_z = {o['force_z']:.4g} N "
         f"(mu N at slip, N {o['normal_force_slip']:.4g} N: {100 * o['rise']:+.2f}% on the planar "
