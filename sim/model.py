@@ -329,6 +329,12 @@ def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: S
     # pose (a fixture, or friction the in-plane model leaves out) when the grip is solved so.
     for joint in ("object_z", *HELD_JOINTS):
         _joint_equality(spec, f"{joint}_lock", joint, settings).active = False
+    # Every object meets the rods on their mid-width line z = 0, as the analytic object does: MuJoCo
+    # meets a cylinder, an ellipsoid or a mesh with the rod elements' capsules in their mid-plane,
+    # a box with the box section's full width (contacts at both edges, z = +-w/2, which hold a
+    # twisting strip: the element-D rectangle's fingers then twist 0.57 and move 0.52 of the
+    # analytic response along z at 320 elements, 0.99 and 0.98 as a mesh prism; docs/simulation.md).
+    # So a rectangle is a mesh prism, as a triangle is.
     kind = obj.shape.kind
     geom = body.add_geom(default=spec.find_default("object"), name="object")
     area = abs(signed_area(obj.shape.outline_local()))
@@ -347,13 +353,6 @@ def _add_object(spec: mujoco.MjSpec, obj: GraspObject, depth: float, settings: S
         geom.group = 3
         _prism_inertia(body, obj, depth, area)
         _add_prism(spec, body, obj, depth, "object_visual", contype=0, conaffinity=0, density=0.0)
-    elif kind == "rectangle":
-        v = obj.shape.outline_local()
-        e0, e1 = v[1] - v[0], v[2] - v[1]
-        geom.type = mujoco.mjtGeom.mjGEOM_BOX
-        geom.size = [0.5 * float(np.hypot(*e0)), 0.5 * float(np.hypot(*e1)), 0.5 * depth]
-        ang = float(np.arctan2(e0[1], e0[0]))
-        geom.quat = [np.cos(0.5 * ang), 0.0, 0.0, np.sin(0.5 * ang)]
     else:
         geom.type = mujoco.mjtGeom.mjGEOM_MESH
         geom.meshname = _prism_mesh(spec, obj, depth)

@@ -32,6 +32,7 @@ def test_grip_holds_the_object_in_equilibrium(circle_grip):
     assert np.hypot(*resultant[:2]) <= tol.SIM_OBJECT_BALANCE * r.normal_force_total
     assert np.all(c.friction_force <= tol.SIM_FRICTIONLESS * r.normal_force_total)  # settled frictionless
     assert r.diagnostics["max_penetration"] <= tol.SIM_PENETRATION_T * cfg.finger.thickness
+    assert np.max(np.abs(c.point[:, 2])) <= tol.SIM_MID_WIDTH * cfg.finger.width  # on the mid-width line
 
 
 def test_symmetric_grip_is_symmetric(circle_grip):
@@ -148,9 +149,11 @@ def _touching(cfg, outline):
 
 @pytest.mark.parametrize("shape", ["ellipse", "rectangle"])
 def test_other_shapes_grip(shape):
-    """The ideal ellipse (an ellipsoid collider) and a touching box. (A triangle touching the curved
-    fingers with its corners slides out of a frictionless grip; triangles are held by reinforced
-    segments, issue 5's fig. 5.8 case. The smoke tests compile and step them.)"""
+    """The ideal ellipse (an ellipsoid collider) and a touching rectangle (a mesh prism), both met on
+    the strips' mid-width line as the analytic object is (a box would be met at both edges). (A
+    triangle touching the curved fingers with its corners slides out of a frictionless grip;
+    triangles are held by reinforced segments, issue 5's fig. 5.8 case. The smoke tests compile and
+    step them.)"""
     cfg = default_gripper()
     if shape == "ellipse":
         obj, _ = ideal_object(cfg, "ellipse")
@@ -163,6 +166,7 @@ def test_other_shapes_grip(shape):
     c = r.contacts
     resultant = np.sum(c.normal_force[:, None] * c.normal, axis=0)
     assert np.hypot(*resultant[:2]) <= tol.SIM_OBJECT_BALANCE * r.normal_force_total
+    assert np.max(np.abs(c.point[:, 2])) <= tol.SIM_MID_WIDTH * cfg.finger.width
 
 
 def test_missing_strip_properties_are_named():
@@ -231,6 +235,7 @@ def test_held_pose_locks_report_the_holder_force_and_a_released_wedge():
     holder = np.array(r.holder_force)
     assert np.hypot(*(holder[:2] + on_object.sum(axis=0))) <= tol.SIM_OBJECT_BALANCE * r.normal_force_total
     assert abs(holder[2] + moment) <= tol.SIM_OBJECT_BALANCE * r.normal_force_total * L
+    assert np.max(np.abs(c.point[:, 2])) <= tol.SIM_MID_WIDTH * case.config.finger.width
     assert holder[0] > 0.5 * r.normal_force_total  # the fingers push it towards -x
     assert r.pull_x.outcome is PullOutcome.RELEASED and r.pull_x.left_grip
     assert r.pullout_force_x <= 0.01 * r.normal_force_total

@@ -65,6 +65,10 @@ SIM_PENETRATION_T = 0.1
 """Largest finger-object penetration, in strip thicknesses (the issue's 10% of t)."""
 SIM_OBJECT_BALANCE = 1e-3
 """Resultant of the contact forces on a settled object, relative to the total normal force."""
+SIM_MID_WIDTH = 1e-3
+"""The finger-object contacts' distance from the rods' mid-width line z = 0, in strip widths: every
+object meets the strip there, as the analytic object does (measured 1e-5 for the cylinder, 1.8e-4
+for the rectangle's mesh prism; a box's contacts sit at both edges, 0.5)."""
 SIM_FRICTIONLESS = 1e-5
 """Tangential contact force of the frictionless in-plane settle, relative to the total normal force
 (MuJoCo's regularisation leaves ~3e-6)."""
