@@ -5,11 +5,16 @@ unknown and ends in equilibrium under the finger forces.
 Method: each finger is discretised into ``elements`` straight elements of length h = L/N with
 angles theta_i (the discrete elastica: bending energy EI_k (theta_k - theta_{k-1})^2 / (2 h) at
 every node, a half cell at a clamp, EI_k the harmonic mean over the node's cell), the drive point
-is an equality constraint per finger, and every node's surface point (centreline offset by t/2
-towards the other finger) must lie outside the object: (u/a)^2 + (v/b)^2 >= 1 in the ellipse's
-frame. The total strain energy is minimised over both fingers' angles and the object's pose with
-SLSQP; contact forces, drive forces and the object's balance come from the KKT multipliers,
-recovered by non-negative least squares on the active set. The method is second order in h.
+is an equality constraint per finger, and the fingers' surfaces (centreline offset by t/2 towards
+the other finger) must stay outside the object: an ellipse along every element (the least of
+(u/a)^2 + (v/b)^2 - 1 in its frame over the element's surface, its centreline the arc through its
+nodes that turns between their node angles; a contact then sits anywhere along an element, its
+force shared by the element's two nodes, and its place converges with the elements instead of
+keeping to the nearest node), a polygon at every node's surface point, each corner on the zone
+side of the surface segment nearest it. The total strain energy is minimised over both fingers'
+angles and the object's pose with SLSQP; contact forces, drive forces and the object's balance come
+from the KKT multipliers, recovered by non-negative least squares on the active set. The method is
+second order in h.
 """
 
 from __future__ import annotations
@@ -159,6 +164,12 @@ class _Finger:
         hi = np.clip(self.s + 0.5 * self.h, 0.0, self.L)
         self.ei = np.array([f.cell_stiffness(a, b) for a, b in zip(lo, hi)])
         self.half = 0.5 * self.h
+        W = np.zeros((elements + 1, elements))  # d node_angles / d theta (constant)
+        W[0, 0] = 0.5 if self.base_angle is not None else 1.0
+        W[elements, elements - 1] = 0.5 if self.drive_angle is not None else 1.0
+        W[np.arange(1, elements), np.arange(elements - 1)] = 0.5
+        W[np.arange(1, elements), np.arange(1, elements)] = 0.5
+        self.node_angle_jacobian = W
 
     def positions(self, th):
         e = np.column_stack([np.cos(th), np.sin(th)])
@@ -226,33 +237,67 @@ class _Finger:
         return p, J
 
 
+ELEMENT_CONTACT_NEWTON = 4
+"""Newton steps of the contact point's fraction along an element (``_element_rows``), from the
+chord's closed-form minimiser (the bow is second order in the element's length)."""
+
+
+def _element_rows(fg: "_Finger", th, pose, shape: Ellipse):
+    """The ellipse's constraint on each element of finger ``fg``: g = the least of (u/a)^2 + (v/b)^2
+    - 1 (the ellipse's frame) along the element's surface, so that the object meets an element
+    anywhere along it, not only at its nodes. The element's centreline is the arc through its two
+    nodes that turns from one node angle to the next (a parabola to second order: the chord bowed by
+    q (1 - q) h dphi / 2 at fraction q, so that a bend line touching an ideal object at its nodes
+    touches it between them too), offset by t/2 along the element's normal towards the object.
+    Returns g (N,), its gradients with respect to theta (N, N) and the pose (N, 3) (the minimiser
+    held: envelope theorem), the gradient with respect to the contact point (N, 2) and the
+    fractions q (N,)."""
+    a, b = shape.semi_axes
+    ang = shape.angle + pose[2]
+    ca, sa = math.cos(ang), math.sin(ang)
+    c = np.asarray(shape.center) + pose[:2]
+    N, h = fg.N, fg.h
+    off = fg.side * 0.5 * fg.finger.thickness
+    r = fg.positions(th)[:-1]
+    e = np.column_stack([np.cos(th), np.sin(th)])
+    nrm = np.column_stack([-np.sin(th), np.cos(th)])
+
+    def local(v):  # world vectors (N, 2) in the ellipse's frame
+        return np.column_stack([ca * v[:, 0] + sa * v[:, 1], -sa * v[:, 0] + ca * v[:, 1]])
+
+    w0, d, m = local(r + off * nrm - c), h * local(e), local(nrm)
+    bow = 0.5 * h * np.diff(fg.node_angles(th))  # the centreline is the chord - q (1 - q) bow n
+    D = np.array([1.0 / a**2, 1.0 / b**2])
+    q = np.clip(-np.sum(w0 * d * D, axis=1) / np.sum(d * d * D, axis=1), 0.0, 1.0)
+    for _ in range(ELEMENT_CONTACT_NEWTON):
+        w = w0 + q[:, None] * d - (q * (1.0 - q) * bow)[:, None] * m
+        w1 = d - ((1.0 - 2.0 * q) * bow)[:, None] * m
+        f1 = np.sum(D * w * w1, axis=1)
+        f2 = np.sum(D * (w1 * w1 + 2.0 * bow[:, None] * w * m), axis=1)
+        q = np.clip(q - np.where(f2 > 0.0, f1 / np.where(f2 > 0.0, f2, 1.0), 0.0), 0.0, 1.0)
+    lift = q * (1.0 - q) * bow
+    w = w0 + q[:, None] * d - lift[:, None] * m
+    g = np.sum(w * w * D, axis=1) - 1.0
+    gu, gv = 2.0 * w[:, 0] / a**2, 2.0 * w[:, 1] / b**2
+    gp = np.column_stack([gu * ca - gv * sa, gu * sa + gv * ca])
+    gpose = np.column_stack([-gp[:, 0], -gp[:, 1], gu * w[:, 1] - gv * w[:, 0]])
+    dr = h * np.column_stack([-np.sin(th), np.cos(th)])  # d r_i / d theta_j for j < i
+    gth = np.tril(gp @ dr.T, -1)
+    own = (q * h)[:, None] * nrm - (off - lift)[:, None] * e  # d p / d theta_i of element i's own angle
+    gth[np.arange(N), np.arange(N)] += np.sum(gp * own, axis=1)
+    along_n = -0.5 * h * q * (1.0 - q) * np.sum(gp * nrm, axis=1)  # d g / d(node angle difference)
+    gth += along_n[:, None] * np.diff(fg.node_angle_jacobian, axis=0)
+    return g, gth, gpose, gp, q
+
+
 def _unwrap_like(theta, reference):
     ref = 0.0 if reference is None else reference
     return theta + 2 * np.pi * np.round((ref - theta[-1]) / (2 * np.pi))
 
 
-def _ellipse_constraint(p, J, pose, shape: Ellipse):
-    """g = (u/a)^2 + (v/b)^2 - 1 at points p (M, 2) for the ellipse moved by pose (dx, dy, dphi), and
-    its gradients with respect to theta (M, N) (from J (M, 2, N)), the pose (M, 3) and p (M, 2)."""
-    a, b = shape.semi_axes
-    c = np.asarray(shape.center) + pose[:2]
-    ang = shape.angle + pose[2]
-    ca, sa = math.cos(ang), math.sin(ang)
-    d = p - c
-    u = ca * d[:, 0] + sa * d[:, 1]
-    v = -sa * d[:, 0] + ca * d[:, 1]
-    g = (u / a) ** 2 + (v / b) ** 2 - 1.0
-    gu, gv = 2 * u / a**2, 2 * v / b**2
-    gp = np.column_stack([gu * ca - gv * sa, gu * sa + gv * ca])
-    du_dang = -sa * d[:, 0] + ca * d[:, 1]
-    dv_dang = -ca * d[:, 0] - sa * d[:, 1]
-    gpose = np.column_stack([-gp[:, 0], -gp[:, 1], gu * du_dang + gv * dv_dang])
-    gth = np.einsum("mj,mjn->mn", gp, J)
-    return g, gth, gpose, gp
-
-
 class _EllipseObject:
-    """An ellipse at a pose (dx, dy, dphi): node constraints only (smooth, convex)."""
+    """An ellipse at a pose (dx, dy, dphi): one constraint per element (``_element_rows``: smooth,
+    convex, met anywhere along an element)."""
 
     corners = 0
 
@@ -260,8 +305,12 @@ class _EllipseObject:
         self.shape, self.length = shape, length
         self.center0 = np.asarray(shape.center, dtype=float)
 
-    def nodes(self, p, J, pose):
-        return _ellipse_constraint(p, J, pose, self.shape)
+    def contact_rows(self, fg, th, p, J, pose):
+        """Constraint values, their theta and pose gradients, and per row the force's direction
+        (gradient with respect to the contact point) and the nodes it is shared by (i, i + 1 at
+        fractions 1 - q, q)."""
+        g, gth, gpose, gp, q = _element_rows(fg, th, pose, self.shape)
+        return g, gth, gpose, gp, np.arange(fg.N), q
 
     def corner_rows(self, p, J, pose, side):
         return np.zeros(0), np.zeros((0, J.shape[2])), np.zeros((0, 3)), []
@@ -295,6 +344,11 @@ class _PolygonObject:
     def vertices(self, pose):
         R, _ = self._rot(pose[2])
         return self.local @ R.T + self.center0 + pose[:2]
+
+    def contact_rows(self, fg, th, p, J, pose):
+        """``_EllipseObject.contact_rows`` for the polygon: one row per node (its surface point)."""
+        g, gth, gpose, gp = self.nodes(p, J, pose)
+        return g, gth, gpose, gp, np.arange(len(p)), np.zeros(len(p))
 
     def nodes(self, p, J, pose):
         R, dR = self._rot(pose[2])
@@ -516,7 +570,7 @@ def solve_grip(
         for kind in ("nodes", "corners"):
             for k, (fg, (p, J)) in enumerate(zip(fingers, surfaces)):
                 if kind == "nodes":
-                    g, gth, gpose, _ = body.nodes(p, J, pose)
+                    g, gth, gpose, _, _, _ = body.contact_rows(fg, (t0, t1)[k], p, J, pose)
                 else:
                     g, gth, gpose, _ = body.corner_rows(p, J, pose, fg.side)
                 block = np.zeros((len(g), n))
@@ -573,12 +627,15 @@ def solve_grip(
         raise ConvergenceError(f"grip solve did not converge: {res.message}", kkt)
     t0, t1, pose = unpack(x)
     out = []
-    corner_start = 2 * (N + 1)
+    per_finger = len(g) // 2 - body.corners  # contact rows per finger
+    corner_start = 2 * per_finger
     for k, (fg, th) in enumerate(zip(fingers, (t0, t1))):
         p, J = fg.surface(th)
-        _, _, _, gp = body.nodes(p, J, pose)
-        lk = lam[k * (N + 1) : (k + 1) * (N + 1)]
-        force = lk[:, None] * gp
+        _, _, _, gp, at, q = body.contact_rows(fg, th, p, J, pose)
+        f_rows = lam[k * per_finger : (k + 1) * per_finger, None] * gp
+        force = np.zeros((N + 1, 2))
+        np.add.at(force, at, (1.0 - q)[:, None] * f_rows)
+        np.add.at(force, np.minimum(at + 1, N), q[:, None] * f_rows)
         # a corner pressing on segment (i, i+1) at fraction u: its force, shared by the two nodes
         _, _, _, info = body.corner_rows(p, J, pose, fg.side)
         lc = lam[corner_start + k * body.corners : corner_start + (k + 1) * body.corners]
@@ -639,8 +696,33 @@ def _element_angles(f: FingerGrip) -> np.ndarray:
     return np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
 
 
+SURFACE_SAMPLES_PER_ELEMENT = 8
+"""Points per element of the surface that ``measure_contact`` reads on a discrete grip."""
+
+
 def _surface_from(o: FingerGrip):
+    """The finger's surface as the contact constraint sees it, sampled SURFACE_SAMPLES_PER_ELEMENT
+    times per element: each element's centreline the arc through its nodes between their node
+    angles (``_element_rows``), offset by t/2 along the normal turning with it (through the node
+    surface points), so that a contact shorter than a few elements is measured on the curve and
+    not on the chords between nodes."""
     from .contact import Surface
 
-    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(o.surface, axis=0).T))])
-    return Surface(o.surface, o.s, arc)
+    r, phi = o.points, o.theta
+    d = np.diff(r, axis=0)
+    h = np.hypot(*d.T)
+    n_el = np.column_stack([-d[:, 1], d[:, 0]]) / h[:, None]
+    off = float(np.dot(o.surface[0] - r[0], [-math.sin(phi[0]), math.cos(phi[0])]))
+    q = np.arange(SURFACE_SAMPLES_PER_ELEMENT) / SURFACE_SAMPLES_PER_ELEMENT
+    dphi = np.diff(phi)
+    bow = 0.5 * h * dphi
+    Q = q[None, :]
+    centre = (
+        r[:-1, None, :] + Q[..., None] * d[:, None, :] - (Q * (1.0 - Q) * bow[:, None])[..., None] * n_el[:, None, :]
+    )
+    turn = phi[:-1, None] + Q * dphi[:, None]
+    points = centre + off * np.stack([-np.sin(turn), np.cos(turn)], axis=-1)
+    points = np.vstack([points.reshape(-1, 2), o.surface[-1:]])
+    s = np.concatenate([(o.s[:-1, None] + Q * np.diff(o.s)[:, None]).ravel(), o.s[-1:]])
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points, axis=0).T))])
+    return Surface(points, s, arc)

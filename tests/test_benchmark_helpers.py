@@ -43,15 +43,16 @@ def test_out_of_plane_profiles_refuses_bad_input_before_any_solve(kwargs, name):
 
 
 def test_discrete_convergence_extrapolates_towards_the_exact_grip():
-    """The Model 1 circle at 20, 40, 80 elements (measured: N 24.48, 34.59, 37.43 N; limit 38.54 N
-    at order 1.83 against the exact 38.44 N)."""
+    """The Model 1 circle at 40, 80, 160 elements (measured: N 34.51, 37.42, 38.18 N, the errors
+    falling 3.86 and 3.92 times a halving; limit 38.440 N at order 1.97 against the exact 38.4407 N;
+    at 20 elements, 25.78 N, the discrete grip is not yet in its asymptotic range)."""
     (row,) = discrete_convergence_cases(
-        studies=("default",), elements=(20, 40, 80), jobs=1, cases=("model1-y0.1-circle",)
+        studies=("default",), elements=(40, 80, 160), jobs=1, cases=("model1-y0.1-circle",)
     )
-    assert row["case"] == "model1-y0.1-circle" and row["elements"] == (20, 40, 80)
+    assert row["case"] == "model1-y0.1-circle" and row["elements"] == (40, 80, 160)
     ns = [r["N_total"] for r in row["runs"]]
     exact = row["exact"]["N_total"]
-    assert ns[0] < ns[1] < ns[2] < exact  # straight elements miss contact: N rises towards the exact one
-    value, order, steady = limit(ns, [20, 40, 80])
+    assert ns[0] < ns[1] < ns[2] < exact  # straight elements press over less of the arc: N rises to the exact one
+    value, order, steady = limit(ns, [40, 80, 160])
     assert row["N_total"] == {"limit": value, "order": order, "monotone": steady}
     assert abs(value - exact) < abs(ns[-1] - exact) / 5

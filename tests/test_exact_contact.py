@@ -388,17 +388,24 @@ def test_the_default_circle_is_an_admissible_equilibrium(default_circle):
 
 @pytest.mark.slow
 def test_the_discrete_grip_closes_in_on_the_default_circle(default_circle):
-    """The 160-element discrete grip against the exact one: within EXACT_CONTACT_DISCRETE_REL in
-    N_total, drive force and contact length (measured 0.14%, 0.12%, 0.14%)."""
+    """The discrete grip at 80 and 160 elements, extrapolated at order 2, against the exact one:
+    within EXACT_CONTACT_DISCRETE_REL in N_total, drive force and contact length, each closer at
+    160 than at 80."""
     from leafgrip.analytic.grip import GripSettings, solve_grip
 
     cfg, circle, preload = default_circle
     g = solve_exact_grip(cfg, circle, preload)
-    d = solve_grip(cfg, circle, preload, settings=GripSettings(elements=160), method="discrete")
-    rel = tol.EXACT_CONTACT_DISCRETE_REL
-    assert d.normal_force_total == pytest.approx(g.normal_force_total, rel=rel)
-    assert d.drive_force == pytest.approx(g.drive_force, rel=rel)
-    assert d.contact_lengths[0] == pytest.approx(g.contact_lengths[0], rel=rel)
+    coarse, fine = (
+        solve_grip(cfg, circle, preload, settings=GripSettings(elements=n), method="discrete") for n in (80, 160)
+    )
+    pairs = {
+        "N_total": (coarse.normal_force_total, fine.normal_force_total, g.normal_force_total),
+        "drive force": (coarse.drive_force, fine.drive_force, g.drive_force),
+        "contact length": (coarse.contact_lengths[0], fine.contact_lengths[0], g.contact_lengths[0]),
+    }
+    for name, (a, b, target) in pairs.items():
+        assert abs(b - target) < abs(a - target), name
+        assert b + (b - a) / 3 == pytest.approx(target, rel=tol.EXACT_CONTACT_DISCRETE_REL), name
 
 
 def test_a_held_triangle_is_gripped_at_its_sides():

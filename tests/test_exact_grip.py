@@ -119,8 +119,8 @@ def test_bad_input_is_named(radius):
 @pytest.mark.slow
 def test_the_discrete_grip_converges_to_it(grip, radius):
     """solve_grip at 40 and 80 elements closes in on the exact grip at second order: the Richardson
-    estimate from both lies within EXACT_GRIP_DISCRETE_REL of it (measured: 240.45 N against
-    241.58 N; the discrete values 204.10, 231.36 N)."""
+    estimate from both lies within EXACT_GRIP_DISCRETE_REL of it (measured: 240.37 N against
+    241.58 N; the discrete values 203.89, 231.25 N)."""
     circle = Ellipse((0.5 * CFG.span, 0.0), (radius, radius))
     n = [solve_grip(CFG, circle, RETURN, settings=GripSettings(elements=k), method="discrete") for k in (40, 80)]
     for name in ("normal_force_total", "strain_energy"):

@@ -80,6 +80,79 @@ def test_normal_force_converges_at_second_order(circle):
     assert ratio >= tol.GRIP_CONVERGENCE_RATIO, n
 
 
+def test_an_element_meets_the_ellipse_anywhere_along_it():
+    """The constraint of an element on an ellipse is the least of its implicit function along the
+    element's bowed surface (dense sampling gives the same), with gradients that finite
+    differences confirm near contact."""
+    from leafgrip.analytic.contact import Ellipse
+    from leafgrip.analytic.grip import _element_rows, _Finger
+
+    upper, _ = bend_lines(CFG)
+    fg = _Finger(upper, 40, -1.0)
+    rng = np.random.default_rng(3)
+    th = fg.theta0 + 0.02 * rng.standard_normal(40)
+    pose = np.array([1e-4, -2e-4, 0.05])
+    mid = upper.at(0.5 * L)  # an ellipse under the finger's middle, just touching it
+    shape = Ellipse((float(mid.x), float(mid.y) - 0.07 * L), (0.12 * L, 0.07 * L), 0.3)
+    g, gth, gpose, _, q = _element_rows(fg, th, pose, shape)
+    near = np.flatnonzero(g < 2.0)
+    assert len(near) and np.any((q[near] > 0.0) & (q[near] < 1.0))
+    phi = fg.node_angles(th)
+    r = fg.positions(th)
+    ca, sa = np.cos(shape.angle + pose[2]), np.sin(shape.angle + pose[2])
+    centre = np.asarray(shape.center) + pose[:2]
+    dense = np.linspace(0.0, 1.0, 20001)
+    for i in near:
+        e = np.array([np.cos(th[i]), np.sin(th[i])])
+        n = np.array([-e[1], e[0]])
+        bow = 0.5 * fg.h * (phi[i + 1] - phi[i])
+        pts = (
+            r[i]
+            + dense[:, None] * fg.h * e
+            + (fg.side * 0.5 * CFG.finger.thickness - dense * (1 - dense) * bow)[:, None] * n
+        )
+        d = pts - centre
+        u, v = ca * d[:, 0] + sa * d[:, 1], -sa * d[:, 0] + ca * d[:, 1]
+        least = np.min((u / shape.semi_axes[0]) ** 2 + (v / shape.semi_axes[1]) ** 2 - 1.0)
+        assert g[i] == pytest.approx(least, abs=1e-9 * (1.0 + abs(least)))
+
+    def central(f, x, k):
+        step = 1e-6 * np.eye(len(x))[k]
+        return (f(x + step) - f(x - step)) / 2e-6
+
+    fd = np.column_stack([central(lambda t: _element_rows(fg, t, pose, shape)[0], th, j) for j in range(40)])
+    assert np.max(np.abs(fd - gth)[near]) <= tol.GRIP_ELEMENT_GRADIENT * np.max(np.abs(gth[near]))
+    fd_pose = np.column_stack([central(lambda p: _element_rows(fg, th, p, shape)[0], pose, j) for j in range(3)])
+    assert np.max(np.abs(fd_pose - gpose)[near]) <= tol.GRIP_ELEMENT_GRADIENT * np.max(np.abs(gpose[near]))
+
+
+@pytest.mark.slow
+def test_a_contact_between_nodes_converges_to_the_exact_grip():
+    """The held Model 1 small circle (radius 1.29 mm) touches each finger at one point 0.07 mm from
+    the nearest node of the 160-, 320- and 640-element meshes: the discrete grip, its contact met
+    anywhere along an element, puts the contact point between the nodes where the exact grip has
+    it, and its N_total and drive force extrapolate at order 2 to the exact ones."""
+    from leafgrip.validation.run import ideal_shape
+    from leafgrip.validation.study import load_study
+
+    case = next(c for c in load_study().cases if c.name == "model1-y0.1-small-circle")
+    _, shape = ideal_shape(case, *bend_lines(case.config))
+    preload, length = case.preloads[0], case.config.finger.length
+    exact = solve_grip(case.config, shape, preload, hold_pose=True)
+    coarse, fine = (
+        solve_grip(case.config, shape, preload, settings=GripSettings(elements=n), hold_pose=True, method="discrete")
+        for n in (80, 160)
+    )
+    for name in ("normal_force_total", "drive_force"):
+        a, b = getattr(coarse, name), getattr(fine, name)
+        assert b + (b - a) / 3 == pytest.approx(getattr(exact, name), rel=tol.GRIP_BETWEEN_NODES_REL), name
+    (point,) = exact.fingers[0].contacts
+    f = fine.fingers[0]
+    weights = f.normal_force / f.normal_force.sum()
+    assert np.count_nonzero(weights > 1e-6) == 2  # shared by the two nodes of one element
+    assert abs(float(weights @ f.s) - point.s_start) <= tol.GRIP_BETWEEN_NODES_L * length
+
+
 def test_bad_input_is_named(circle):
     with pytest.raises(ParameterError, match="shape"):
         solve_grip(CFG, "circle", PRELOAD, method="discrete")

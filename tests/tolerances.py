@@ -110,6 +110,16 @@ GRIP_ENERGY_REL = 1e-5
 """dU/dd by central differences (step 1e-5 L) against the drive force (measured 3e-8)."""
 GRIP_CONVERGENCE_RATIO = 3.0
 """Successive differences of N_total over 40, 80, 160 elements shrink at least this much (4 for h^2)."""
+GRIP_ELEMENT_GRADIENT = 1e-7
+"""``_element_rows``' gradients against central differences (step 1e-6) near contact, relative to
+the largest (measured 2.1e-9 in theta, 6.5e-10 in the pose)."""
+GRIP_BETWEEN_NODES_REL = 5e-4
+"""A held small circle's discrete grip at 80 and 160 elements, Richardson-extrapolated at order 2,
+against the exact grip: N_total and the drive force (measured +0.003% and +0.0001% for the Model 1
+small circle)."""
+GRIP_BETWEEN_NODES_L = 2e-4
+"""Its contact point at 160 elements (the nodes' forces' centre) against the exact one, in L (measured
+1.1e-5 L; at a node, as before the element contact, 7.1e-4 L)."""
 GRIP_REVERSIBLE = 1e-4
 """Frictionless pull-out: force at the same displacement forward and back, relative (to the peak)."""
 
@@ -150,7 +160,7 @@ EXACT_GRIP_KINK = 0.5
 points into an arc than over the next step (a jump of N there would be a missed contact state)."""
 EXACT_GRIP_DISCRETE_REL = 0.01
 """The discrete grip's Richardson estimate from 40 and 80 elements against the exact grip
-(measured: N 240.45 against 241.58, -0.47%; the energy 11.8933 against 11.8957)."""
+(measured: N 240.37 against 241.58, -0.50%; the energy 11.8933 against 11.8957)."""
 
 # The general exact grip (analytic.exact_grip) against the centred construction.
 EXACT_CONTACT_REL = 1e-8
@@ -173,9 +183,10 @@ corners, with and without sliding friction) against central differences of the n
 entry (measured: 2e-11 to 1.1e-9 on the default study's point and corner contact sets)."""
 EXACT_CONTACT_ENERGY_REL = 1e-7
 """dU/dd against its drive force, the object held (issue 12's 1e-7)."""
-EXACT_CONTACT_DISCRETE_REL = 0.005
-"""The 160-element discrete grip against the exact one on the default circle (second order in the
-elements; measured 0.14% in N_total at 160)."""
+EXACT_CONTACT_DISCRETE_REL = 2e-4
+"""The discrete grip at 80 and 160 elements, Richardson-extrapolated at order 2, against the exact
+one on the default circle (measured +0.0019% in N_total, -0.0019% in the drive force, -0.0028% in
+the contact length; the 160-element values alone -0.81%, +0.10%, -0.15%)."""
 
 # The fingers' out-of-plane response (analytic.out_of_plane, issue 13).
 OUT_OF_PLANE_CLOSED_REL = 1e-9
