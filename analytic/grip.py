@@ -242,52 +242,65 @@ ELEMENT_CONTACT_NEWTON = 4
 chord's closed-form minimiser (the bow is second order in the element's length)."""
 
 
-def _element_rows(fg: "_Finger", th, pose, shape: Ellipse):
-    """The ellipse's constraint on each element of finger ``fg``: g = the least of (u/a)^2 + (v/b)^2
-    - 1 (the ellipse's frame) along the element's surface, so that the object meets an element
-    anywhere along it, not only at its nodes. The element's centreline is the arc through its two
-    nodes that turns from one node angle to the next (a parabola to second order: the chord bowed by
-    q (1 - q) h dphi / 2 at fraction q, so that a bend line touching an ideal object at its nodes
-    touches it between them too), offset by t/2 along the element's normal towards the object.
-    Returns g (N,), its gradients with respect to theta (N, N) and the pose (N, 3) (the minimiser
-    held: envelope theorem), the gradient with respect to the contact point (N, 2) and the
-    fractions q (N,)."""
-    a, b = shape.semi_axes
-    ang = shape.angle + pose[2]
-    ca, sa = math.cos(ang), math.sin(ang)
-    c = np.asarray(shape.center) + pose[:2]
-    N, h = fg.N, fg.h
+def _element_curves(fg: "_Finger", th):
+    """Each element's surface as the contact rows see it: the arc through its nodes that turns from
+    one node angle to the next (to second order the chord bowed by q (1 - q) bow, bow = h dphi / 2,
+    at fraction q along it), offset by t/2 along the element's normal towards the object, so that
+    a bend line touching an ideal object at its nodes touches it between them too: p(q) = start +
+    q chord - q (1 - q) bow n. Returns start (N, 2), chord (N, 2), bow n (N, 2) and the element
+    unit vectors e, n (N, 2) and offset."""
     off = fg.side * 0.5 * fg.finger.thickness
-    r = fg.positions(th)[:-1]
     e = np.column_stack([np.cos(th), np.sin(th)])
     nrm = np.column_stack([-np.sin(th), np.cos(th)])
+    bow = 0.5 * fg.h * np.diff(fg.node_angles(th))
+    return fg.positions(th)[:-1] + off * nrm, fg.h * e, bow[:, None] * nrm, e, nrm, off
 
-    def local(v):  # world vectors (N, 2) in the ellipse's frame
-        return np.column_stack([ca * v[:, 0] + sa * v[:, 1], -sa * v[:, 0] + ca * v[:, 1]])
 
-    w0, d, m = local(r + off * nrm - c), h * local(e), local(nrm)
-    bow = 0.5 * h * np.diff(fg.node_angles(th))  # the centreline is the chord - q (1 - q) bow n
-    D = np.array([1.0 / a**2, 1.0 / b**2])
-    q = np.clip(-np.sum(w0 * d * D, axis=1) / np.sum(d * d * D, axis=1), 0.0, 1.0)
-    for _ in range(ELEMENT_CONTACT_NEWTON):
-        w = w0 + q[:, None] * d - (q * (1.0 - q) * bow)[:, None] * m
-        w1 = d - ((1.0 - 2.0 * q) * bow)[:, None] * m
-        f1 = np.sum(D * w * w1, axis=1)
-        f2 = np.sum(D * (w1 * w1 + 2.0 * bow[:, None] * w * m), axis=1)
-        q = np.clip(q - np.where(f2 > 0.0, f1 / np.where(f2 > 0.0, f2, 1.0), 0.0), 0.0, 1.0)
-    lift = q * (1.0 - q) * bow
-    w = w0 + q[:, None] * d - lift[:, None] * m
-    g = np.sum(w * w * D, axis=1) - 1.0
-    gu, gv = 2.0 * w[:, 0] / a**2, 2.0 * w[:, 1] / b**2
-    gp = np.column_stack([gu * ca - gv * sa, gu * sa + gv * ca])
-    gpose = np.column_stack([-gp[:, 0], -gp[:, 1], gu * w[:, 1] - gv * w[:, 0]])
+def _element_gradient(fg: "_Finger", th, gp, q):
+    """d g / d theta (N, N) of element rows whose value g_i depends on the surface point p_i(q_i)
+    through its gradient gp (N, 2), the minimiser q held (envelope theorem)."""
+    N, h = fg.N, fg.h
+    _, _, _, e, nrm, off = _element_curves(fg, th)
+    lift = q * (1.0 - q) * 0.5 * h * np.diff(fg.node_angles(th))
     dr = h * np.column_stack([-np.sin(th), np.cos(th)])  # d r_i / d theta_j for j < i
     gth = np.tril(gp @ dr.T, -1)
     own = (q * h)[:, None] * nrm - (off - lift)[:, None] * e  # d p / d theta_i of element i's own angle
     gth[np.arange(N), np.arange(N)] += np.sum(gp * own, axis=1)
     along_n = -0.5 * h * q * (1.0 - q) * np.sum(gp * nrm, axis=1)  # d g / d(node angle difference)
-    gth += along_n[:, None] * np.diff(fg.node_angle_jacobian, axis=0)
-    return g, gth, gpose, gp, q
+    return gth + along_n[:, None] * np.diff(fg.node_angle_jacobian, axis=0)
+
+
+def _element_rows(fg: "_Finger", th, pose, shape: Ellipse):
+    """The ellipse's constraint on each element of finger ``fg``: g = the least of (u/a)^2 + (v/b)^2
+    - 1 (the ellipse's frame) along the element's surface (``_element_curves``), so that the object
+    meets an element anywhere along it, not only at its nodes: closed-form on the chord, then
+    ELEMENT_CONTACT_NEWTON Newton steps on the bowed curve. Returns g (N,), its gradients with
+    respect to theta (N, N) and the pose (N, 3) (the minimiser held: envelope theorem), the
+    gradient with respect to the contact point (N, 2) and the fractions q (N,)."""
+    a, b = shape.semi_axes
+    ang = shape.angle + pose[2]
+    ca, sa = math.cos(ang), math.sin(ang)
+    c = np.asarray(shape.center) + pose[:2]
+
+    def local(v):  # world vectors (N, 2) in the ellipse's frame
+        return np.column_stack([ca * v[:, 0] + sa * v[:, 1], -sa * v[:, 0] + ca * v[:, 1]])
+
+    start, chord, bowed, _, _, _ = _element_curves(fg, th)
+    w0, d, m = local(start - c), local(chord), local(bowed)
+    D = np.array([1.0 / a**2, 1.0 / b**2])
+    q = np.clip(-np.sum(w0 * d * D, axis=1) / np.sum(d * d * D, axis=1), 0.0, 1.0)
+    for _ in range(ELEMENT_CONTACT_NEWTON):
+        w = w0 + q[:, None] * d - (q * (1.0 - q))[:, None] * m
+        w1 = d - (1.0 - 2.0 * q)[:, None] * m
+        f1 = np.sum(D * w * w1, axis=1)
+        f2 = np.sum(D * (w1 * w1 + 2.0 * w * m), axis=1)
+        q = np.clip(q - np.where(f2 > 0.0, f1 / np.where(f2 > 0.0, f2, 1.0), 0.0), 0.0, 1.0)
+    w = w0 + q[:, None] * d - (q * (1.0 - q))[:, None] * m
+    g = np.sum(w * w * D, axis=1) - 1.0
+    gu, gv = 2.0 * w[:, 0] / a**2, 2.0 * w[:, 1] / b**2
+    gp = np.column_stack([gu * ca - gv * sa, gu * sa + gv * ca])
+    gpose = np.column_stack([-gp[:, 0], -gp[:, 1], gu * w[:, 1] - gv * w[:, 0]])
+    return g, _element_gradient(fg, th, gp, q), gpose, gp, q
 
 
 def _unwrap_like(theta, reference):
