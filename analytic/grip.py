@@ -247,21 +247,22 @@ def _element_curves(fg: "_Finger", th):
     one node angle to the next (to second order the chord bowed by q (1 - q) bow, bow = h dphi / 2,
     at fraction q along it), offset by t/2 along the element's normal towards the object, so that
     a bend line touching an ideal object at its nodes touches it between them too: p(q) = start +
-    q chord - q (1 - q) bow n. Returns start (N, 2), chord (N, 2), bow n (N, 2) and the element
-    unit vectors e, n (N, 2) and offset."""
+    q chord - q (1 - q) bow n. Returns start (N, 2), chord (N, 2), bow (N,), the element unit
+    vectors e, n (N, 2) and the offset."""
     off = fg.side * 0.5 * fg.finger.thickness
     e = np.column_stack([np.cos(th), np.sin(th)])
     nrm = np.column_stack([-np.sin(th), np.cos(th)])
     bow = 0.5 * fg.h * np.diff(fg.node_angles(th))
-    return fg.positions(th)[:-1] + off * nrm, fg.h * e, bow[:, None] * nrm, e, nrm, off
+    return fg.positions(th)[:-1] + off * nrm, fg.h * e, bow, e, nrm, off
 
 
-def _element_gradient(fg: "_Finger", th, gp, q):
+def _element_gradient(fg: "_Finger", th, curves, gp, q):
     """d g / d theta (N, N) of element rows whose value g_i depends on the surface point p_i(q_i)
-    through its gradient gp (N, 2), the minimiser q held (envelope theorem)."""
+    through its gradient gp (N, 2), the minimiser q held (envelope theorem); ``curves``: the
+    elements' ``_element_curves``."""
     N, h = fg.N, fg.h
-    _, _, _, e, nrm, off = _element_curves(fg, th)
-    lift = q * (1.0 - q) * 0.5 * h * np.diff(fg.node_angles(th))
+    _, _, bow, e, nrm, off = curves
+    lift = q * (1.0 - q) * bow
     dr = h * np.column_stack([-np.sin(th), np.cos(th)])  # d r_i / d theta_j for j < i
     gth = np.tril(gp @ dr.T, -1)
     own = (q * h)[:, None] * nrm - (off - lift)[:, None] * e  # d p / d theta_i of element i's own angle
@@ -285,8 +286,9 @@ def _element_rows(fg: "_Finger", th, pose, shape: Ellipse):
     def local(v):  # world vectors (N, 2) in the ellipse's frame
         return np.column_stack([ca * v[:, 0] + sa * v[:, 1], -sa * v[:, 0] + ca * v[:, 1]])
 
-    start, chord, bowed, _, _, _ = _element_curves(fg, th)
-    w0, d, m = local(start - c), local(chord), local(bowed)
+    curves = _element_curves(fg, th)
+    start, chord, bow, _, nrm, _ = curves
+    w0, d, m = local(start - c), local(chord), local(bow[:, None] * nrm)
     D = np.array([1.0 / a**2, 1.0 / b**2])
     q = np.clip(-np.sum(w0 * d * D, axis=1) / np.sum(d * d * D, axis=1), 0.0, 1.0)
     for _ in range(ELEMENT_CONTACT_NEWTON):
@@ -300,7 +302,7 @@ def _element_rows(fg: "_Finger", th, pose, shape: Ellipse):
     gu, gv = 2.0 * w[:, 0] / a**2, 2.0 * w[:, 1] / b**2
     gp = np.column_stack([gu * ca - gv * sa, gu * sa + gv * ca])
     gpose = np.column_stack([-gp[:, 0], -gp[:, 1], gu * w[:, 1] - gv * w[:, 0]])
-    return g, _element_gradient(fg, th, gp, q), gpose, gp, q
+    return g, _element_gradient(fg, th, curves, gp, q), gpose, gp, q
 
 
 def _unwrap_like(theta, reference):
@@ -575,12 +577,18 @@ def solve_grip(
         J[2:4, N : 2 * N] = fingers[1].end_jacobian(t1)
         return J / L
 
+    last_rows: list = [None, None]  # (x, rows(x)): SLSQP asks for the values and the Jacobian at each iterate
+
     def rows(x):
-        """Constraint values and Jacobian rows: both fingers' nodes, then both fingers' corner rows."""
+        """Constraint values and Jacobian rows: both fingers' contact rows, then both fingers' corner
+        rows (a polygon's)."""
+        if last_rows[0] is not None and np.array_equal(last_rows[0], x):
+            return last_rows[1]
         t0, t1, pose = unpack(x)
         values, blocks = [], []
-        surfaces = [fg.surface(th) for fg, th in zip(fingers, (t0, t1))]
-        for kind in ("nodes", "corners"):
+        # the node surface points and their Jacobian: a polygon's rows only (an ellipse's are its elements')
+        surfaces = [fg.surface(th) if body.corners else (None, None) for fg, th in zip(fingers, (t0, t1))]
+        for kind in ("nodes", "corners") if body.corners else ("nodes",):
             for k, (fg, (p, J)) in enumerate(zip(fingers, surfaces)):
                 if kind == "nodes":
                     g, gth, gpose, _, _, _ = body.contact_rows(fg, (t0, t1)[k], p, J, pose)
@@ -592,7 +600,8 @@ def solve_grip(
                     block[:, 2 * N :] = gpose[:, free_dofs] * pose_scale
                 values.append(g)
                 blocks.append(block)
-        return np.concatenate(values), np.vstack(blocks)
+        last_rows[:] = [np.array(x, copy=True), (np.concatenate(values), np.vstack(blocks))]
+        return last_rows[1]
 
     def contact(x):
         return rows(x)[0]
