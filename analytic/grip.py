@@ -6,15 +6,15 @@ Method: each finger is discretised into ``elements`` straight elements of length
 angles theta_i (the discrete elastica: bending energy EI_k (theta_k - theta_{k-1})^2 / (2 h) at
 every node, a half cell at a clamp, EI_k the harmonic mean over the node's cell), the drive point
 is an equality constraint per finger, and the fingers' surfaces (centreline offset by t/2 towards
-the other finger) must stay outside the object: an ellipse along every element (the least of
-(u/a)^2 + (v/b)^2 - 1 in its frame over the element's surface, its centreline the arc through its
-nodes that turns between their node angles; a contact then sits anywhere along an element, its
-force shared by the element's two nodes, and its place converges with the elements instead of
-keeping to the nearest node), a polygon at every node's surface point, each corner on the zone
-side of the surface segment nearest it. The total strain energy is minimised over both fingers'
-angles and the object's pose with SLSQP; contact forces, drive forces and the object's balance come
-from the KKT multipliers, recovered by non-negative least squares on the active set. The method is
-second order in h.
+the other finger) must stay outside the object along every element: the least over the element's
+surface (its centreline the arc through its nodes that turns between their node angles) of the
+ellipse's (u/a)^2 + (v/b)^2 - 1 in its frame, or of a convex polygon's outside function (the
+largest of its side-plane clearances), is >= 0. A contact, on an ellipse, a polygon's side or its
+corner, then sits anywhere along an element, its force shared by the element's two nodes, and its
+place converges with the elements instead of keeping to the nearest node. The total strain energy
+is minimised over both fingers' angles and the object's pose with SLSQP; contact forces, drive
+forces and the object's balance come from the KKT multipliers, recovered by non-negative least
+squares on the active set. The method is second order in h.
 """
 
 from __future__ import annotations
@@ -314,21 +314,16 @@ class _EllipseObject:
     """An ellipse at a pose (dx, dy, dphi): one constraint per element (``_element_rows``: smooth,
     convex, met anywhere along an element)."""
 
-    corners = 0
-
     def __init__(self, shape: Ellipse, length: float):
         self.shape, self.length = shape, length
         self.center0 = np.asarray(shape.center, dtype=float)
 
-    def contact_rows(self, fg, th, p, J, pose):
+    def contact_rows(self, fg, th, pose):
         """Constraint values, their theta and pose gradients, and per row the force's direction
         (gradient with respect to the contact point) and the nodes it is shared by (i, i + 1 at
         fractions 1 - q, q)."""
         g, gth, gpose, gp, q = _element_rows(fg, th, pose, self.shape)
         return g, gth, gpose, gp, np.arange(fg.N), q
-
-    def corner_rows(self, p, J, pose, side):
-        return np.zeros(0), np.zeros((0, J.shape[2])), np.zeros((0, 3)), []
 
     def held(self, pose):
         s = self.shape
@@ -338,10 +333,58 @@ class _EllipseObject:
         return self.center0 + pose[:2]
 
 
+def _polygon_element_rows(fg: "_Finger", th, pose, body: "_PolygonObject"):
+    """The convex polygon's constraint on each element of finger ``fg``: g = the least, along the
+    element's surface (``_element_curves``), of the polygon's outside function max_i n_i . (p - v_i)
+    over its sides i (>= 0 outside; divided by the finger length), so that a side or a corner meets
+    an element anywhere along it. Along an element each side's clearance is a quadratic in the
+    fraction q, so the least of their upper envelope lies at an end, at a side's own minimum or where
+    two sides' clearances cross (a corner inside the element's reach): all candidates are tried.
+    Where the least is such a crossing, the row's gradient is the two sides' normals weighted so
+    that it is normal to the element there (the corner's force is). Returns what ``_element_rows``
+    returns."""
+    R, dR = body._rot(pose[2])
+    n_world = body.normals @ R.T
+    v_world = body.local @ R.T + body.center0 + pose[:2]
+    curves = _element_curves(fg, th)
+    start, chord, bow, _, nrm, _ = curves
+    N, m = len(th), len(n_world)
+    # clearance of side i along element e: a + b q + c q^2 (the bow is -q (1 - q) bow n)
+    a = start @ n_world.T - np.sum(v_world * n_world, axis=1)[None, :]
+    c = bow[:, None] * (nrm @ n_world.T)
+    b = chord @ n_world.T - c
+    own = np.where(c > 0.0, -b / np.where(c > 0.0, 2.0 * c, 1.0), 0.0)
+    i, j = np.triu_indices(m, 1)
+    da, db, dc = a[:, i] - a[:, j], b[:, i] - b[:, j], c[:, i] - c[:, j]
+    cross = np.where(np.abs(db) > 0.0, -da / np.where(np.abs(db) > 0.0, db, 1.0), 0.0)
+    for _ in range(2):  # the quadratic's root next to the linear one (the bow is second order)
+        slope = db + 2.0 * dc * cross
+        cross = cross - np.where(
+            slope != 0.0, (da + (db + dc * cross) * cross) / np.where(slope != 0.0, slope, 1.0), 0.0
+        )
+    Q = np.clip(np.hstack([np.zeros((N, 1)), np.ones((N, 1)), own, np.nan_to_num(cross)]), 0.0, 1.0)
+    G = a[:, None, :] + Q[:, :, None] * (b[:, None, :] + Q[:, :, None] * c[:, None, :])
+    best = np.argmin(G.max(axis=2), axis=1)
+    rows = np.arange(N)
+    q, Gq = Q[rows, best], G[rows, best]
+    order = np.argsort(-Gq, axis=1)
+    s1, s2 = order[:, 0], order[:, 1] if m > 1 else order[:, 0]
+    g1, g2 = Gq[rows, s1], Gq[rows, s2]
+    d1, d2 = b[rows, s1] + 2.0 * c[rows, s1] * q, b[rows, s2] + 2.0 * c[rows, s2] * q
+    corner = (g1 - g2 <= 1e-12 * body.length) & (d1 * d2 < 0.0)
+    w1 = np.where(corner, d2 / np.where(corner, d2 - d1, 1.0), 1.0)
+    w2 = 1.0 - w1
+    p = start + q[:, None] * chord - (q * (1.0 - q) * bow)[:, None] * nrm
+    turn = np.einsum("mj,nj->nm", body.normals @ dR.T, p - body.center0 - pose[:2])  # d clearance / d angle
+    gp = (w1[:, None] * n_world[s1] + w2[:, None] * n_world[s2]) / body.length
+    gang = (w1 * turn[rows, s1] + w2 * turn[rows, s2]) / body.length
+    gpose = np.column_stack([-gp[:, 0], -gp[:, 1], gang])
+    return g1 / body.length, _element_gradient(fg, th, curves, gp, q), gpose, gp, q
+
+
 class _PolygonObject:
-    """A convex polygon at a pose (dx, dy, dphi about its centroid): every finger node outside it
-    (the largest edge-plane distance >= 0) and every corner on the zone side of the finger surface
-    segment nearest to it (corners must not slip through between nodes)."""
+    """A convex polygon at a pose (dx, dy, dphi about its centroid): one constraint per element
+    (``_polygon_element_rows``: its sides and corners met anywhere along an element)."""
 
     def __init__(self, shape: Polygon, length: float):
         v = np.asarray(shape.vertices, dtype=float)
@@ -350,7 +393,6 @@ class _PolygonObject:
         self.local = v - self.center0
         e = np.roll(v, -1, axis=0) - v
         self.normals = np.sign(signed_area(v)) * np.column_stack([e[:, 1], -e[:, 0]]) / np.hypot(*e.T)[:, None]
-        self.corners = len(v)
 
     def _rot(self, phi):
         c, s = math.cos(phi), math.sin(phi)
@@ -360,49 +402,10 @@ class _PolygonObject:
         R, _ = self._rot(pose[2])
         return self.local @ R.T + self.center0 + pose[:2]
 
-    def contact_rows(self, fg, th, p, J, pose):
-        """``_EllipseObject.contact_rows`` for the polygon: one row per node (its surface point)."""
-        g, gth, gpose, gp = self.nodes(p, J, pose)
-        return g, gth, gpose, gp, np.arange(len(p)), np.zeros(len(p))
-
-    def nodes(self, p, J, pose):
-        R, dR = self._rot(pose[2])
-        d = p - self.center0 - pose[:2]
-        w = d @ R  # R^T d, the points in the polygon's frame
-        values = np.einsum("mkj,kj->mk", w[:, None, :] - self.local[None, :, :], self.normals)
-        k = np.argmax(values, axis=1)
-        g = values[np.arange(len(p)), k] / self.length
-        nk = self.normals[k]
-        gp = nk @ R.T / self.length
-        gang = np.einsum("mj,mj->m", nk, d @ dR) / self.length  # d/dphi of n . R^T d
-        gpose = np.column_stack([-gp[:, 0], -gp[:, 1], gang])
-        return g, np.einsum("mj,mjn->mn", gp, J), gpose, gp
-
-    def corner_rows(self, p, J, pose, side):
-        R, dR = self._rot(pose[2])
-        V = self.local @ R.T + self.center0 + pose[:2]
-        dV_dphi = self.local @ dR.T
-        a, b = p[:-1], p[1:]
-        d = b - a
-        ell = np.hypot(*d.T)
-        tau = d / ell[:, None]
-        g, gth, gpose, info = [], [], [], []
-        for j, v in enumerate(V):
-            u = np.clip(np.sum((v - a) * tau, axis=1) / ell, 0.0, 1.0)
-            foot = a + u[:, None] * d
-            k = int(np.argmin(np.hypot(*(v - foot).T)))
-            t = tau[k]
-            nu = side * np.array([-t[1], t[0]])
-            w = v - a[k]
-            P = np.eye(2) - np.outer(t, t)
-            R90t = np.array([[0.0, 1.0], [-1.0, 0.0]])  # R90^T
-            grad_b = side * P @ (R90t @ w) / ell[k]
-            grad_a = -grad_b - nu
-            g.append(float(nu @ w) / self.length)
-            gth.append((grad_a @ J[k] + grad_b @ J[k + 1]) / self.length)
-            gpose.append(np.array([nu[0], nu[1], float(nu @ dV_dphi[j])]) / self.length)
-            info.append((k, float(u[k]), nu))
-        return np.array(g), np.array(gth), np.array(gpose), info
+    def contact_rows(self, fg, th, pose):
+        """``_EllipseObject.contact_rows`` for the polygon."""
+        g, gth, gpose, gp, q = _polygon_element_rows(fg, th, pose, self)
+        return g, gth, gpose, gp, np.arange(fg.N), q
 
     def held(self, pose):
         return Polygon(self.vertices(pose))
@@ -462,8 +465,7 @@ def solve_grip(
     friction or a fixture, the finger forces then leave a resultant that the holder supplies
     (``object_resultant``). surface_loads: dead forces (N+1, 2) per finger that the object applies to
     the finger's surface nodes besides the contact pressure (friction; force), with the opposite
-    forces on the object (its moment taken about the centre at the start pose). A polygon's corners
-    are kept on the zone side of the finger surfaces too, so that they cannot slip between nodes.
+    forces on the object (its moment taken about the centre at the start pose).
 
     method: "exact" (the default: ``exact_grip.solve_exact_grip``, contact arcs and points as
     unknowns of the rod's boundary-value problem, an ``ExactGrip`` with the same result names; it
@@ -580,26 +582,18 @@ def solve_grip(
     last_rows: list = [None, None]  # (x, rows(x)): SLSQP asks for the values and the Jacobian at each iterate
 
     def rows(x):
-        """Constraint values and Jacobian rows: both fingers' contact rows, then both fingers' corner
-        rows (a polygon's)."""
+        """Constraint values and Jacobian rows: both fingers' contact rows (one per element)."""
         if last_rows[0] is not None and np.array_equal(last_rows[0], x):
             return last_rows[1]
         t0, t1, pose = unpack(x)
         values, blocks = [], []
-        # the node surface points and their Jacobian: a polygon's rows only (an ellipse's are its elements')
-        surfaces = [fg.surface(th) if body.corners else (None, None) for fg, th in zip(fingers, (t0, t1))]
-        for kind in ("nodes", "corners") if body.corners else ("nodes",):
-            for k, (fg, (p, J)) in enumerate(zip(fingers, surfaces)):
-                if kind == "nodes":
-                    g, gth, gpose, _, _, _ = body.contact_rows(fg, (t0, t1)[k], p, J, pose)
-                else:
-                    g, gth, gpose, _ = body.corner_rows(p, J, pose, fg.side)
-                block = np.zeros((len(g), n))
-                if len(g):
-                    block[:, k * N : (k + 1) * N] = gth
-                    block[:, 2 * N :] = gpose[:, free_dofs] * pose_scale
-                values.append(g)
-                blocks.append(block)
+        for k, fg in enumerate(fingers):
+            g, gth, gpose, _, _, _ = body.contact_rows(fg, (t0, t1)[k], pose)
+            block = np.zeros((len(g), n))
+            block[:, k * N : (k + 1) * N] = gth
+            block[:, 2 * N :] = gpose[:, free_dofs] * pose_scale
+            values.append(g)
+            blocks.append(block)
         last_rows[:] = [np.array(x, copy=True), (np.concatenate(values), np.vstack(blocks))]
         return last_rows[1]
 
@@ -649,22 +643,13 @@ def solve_grip(
         raise ConvergenceError(f"grip solve did not converge: {res.message}", kkt)
     t0, t1, pose = unpack(x)
     out = []
-    per_finger = len(g) // 2 - body.corners  # contact rows per finger
-    corner_start = 2 * per_finger
     for k, (fg, th) in enumerate(zip(fingers, (t0, t1))):
-        p, J = fg.surface(th)
-        _, _, _, gp, at, q = body.contact_rows(fg, th, p, J, pose)
-        f_rows = lam[k * per_finger : (k + 1) * per_finger, None] * gp
+        p, _ = fg.surface(th)
+        _, _, _, gp, at, q = body.contact_rows(fg, th, pose)
+        f_rows = lam[k * N : (k + 1) * N, None] * gp
         force = np.zeros((N + 1, 2))
         np.add.at(force, at, (1.0 - q)[:, None] * f_rows)
         np.add.at(force, np.minimum(at + 1, N), q[:, None] * f_rows)
-        # a corner pressing on segment (i, i+1) at fraction u: its force, shared by the two nodes
-        _, _, _, info = body.corner_rows(p, J, pose, fg.side)
-        lc = lam[corner_start + k * body.corners : corner_start + (k + 1) * body.corners]
-        for (i, u, nu), lj in zip(info, lc):
-            f = -lj * nu / L
-            force[i] += (1.0 - u) * f
-            force[i + 1] += u * f
         U, _ = fg.energy_and_grad(th)
         out.append(
             FingerGrip(

@@ -408,6 +408,43 @@ def test_the_discrete_grip_closes_in_on_the_default_circle(default_circle):
         assert b + (b - a) / 3 == pytest.approx(target, rel=tol.EXACT_CONTACT_DISCRETE_REL), name
 
 
+@pytest.mark.slow
+def test_the_discrete_grip_closes_in_on_the_triangle():
+    """Fig. 5.8's held triangle, whose sides touch the fingers at points between nodes: the discrete
+    grip at 160 and 320 elements, extrapolated at order 2, against the exact one within
+    EXACT_POLYGON_DISCRETE_REL in N_total, drive force and both contact lengths, each closer at 320
+    than at 160 (with node rows on the sides it was 8.74, 9.09 N against the exact 9.18 N)."""
+    from leafgrip.analytic import bend_lines
+    from leafgrip.analytic.grip import GripSettings, solve_grip
+    from leafgrip.validation.run import ideal_shape
+    from leafgrip.validation.study import load_study
+
+    case = next(c for c in load_study().cases if c.name == "fig5.8-triangle")
+    _, triangle = ideal_shape(case, *bend_lines(case.config))
+    preload = case.preloads[0]
+    g = solve_exact_grip(case.config, triangle, preload, hold_pose=True)
+    coarse, fine = (
+        solve_grip(
+            case.config,
+            triangle,
+            preload,
+            settings=GripSettings(elements=n, max_iter=3000),
+            hold_pose=True,
+            method="discrete",
+        )
+        for n in (160, 320)
+    )
+    pairs = {
+        "N_total": (coarse.normal_force_total, fine.normal_force_total, g.normal_force_total),
+        "drive force": (coarse.drive_force, fine.drive_force, g.drive_force),
+        "upper contact length": (coarse.contact_lengths[0], fine.contact_lengths[0], g.contact_lengths[0]),
+        "lower contact length": (coarse.contact_lengths[1], fine.contact_lengths[1], g.contact_lengths[1]),
+    }
+    for name, (a, b, target) in pairs.items():
+        assert abs(b - target) < abs(a - target), name
+        assert b + (b - a) / 3 == pytest.approx(target, rel=tol.EXACT_POLYGON_DISCRETE_REL), name
+
+
 def test_a_held_triangle_is_gripped_at_its_sides():
     """Fig. 5.8's triangle (two element-D fingers, custom arrangement), held: point contacts on its
     sides, pressing, clear of every vertex, the holder's force the resultant's opposite."""

@@ -126,6 +126,73 @@ def test_an_element_meets_the_ellipse_anywhere_along_it():
     assert np.max(np.abs(fd_pose - gpose)[near]) <= tol.GRIP_ELEMENT_GRADIENT * np.max(np.abs(gpose[near]))
 
 
+@pytest.mark.parametrize("touching", ["side", "corner"])
+def test_an_element_meets_a_polygon_anywhere_along_it(touching):
+    """The constraint of an element on a convex polygon is the least of the polygon's outside
+    function (the largest side-plane clearance) along the element's bowed surface (dense sampling
+    gives the same), whether a flat side or a corner meets it; at a corner the row's gradient is
+    normal to the element (the corner's force is); gradients confirmed by finite differences."""
+    from leafgrip.analytic.contact import Polygon
+    from leafgrip.analytic.grip import _Finger, _polygon_element_rows, _PolygonObject
+
+    upper, _ = bend_lines(CFG)
+    fg = _Finger(upper, 40, +1.0)  # the upper finger's outer surface, met from above its middle
+    rng = np.random.default_rng(4)
+    th = fg.theta0 + 0.002 * rng.standard_normal(40)  # (small beside the 0.08 rad an element turns)
+    pose = np.array([1e-4, -2e-4, 0.02])
+    crest = upper.at(np.linspace(0.0, L, 2001))
+    k = int(np.argmax(crest.y))  # the finger's highest point, where it is level
+    bottom = np.array([float(crest.x[k]), float(crest.y[k]) + 0.5 * CFG.finger.thickness])
+    if touching == "side":  # a flat bottom side on the finger's top
+        w, h = 0.1 * L, 0.05 * L
+        corners = bottom + np.array([[-w, 0.0], [w, 0.0], [w, h], [-w, h]])
+    else:  # a diamond with its bottom corner there
+        r = 0.05 * L
+        corners = bottom + np.array([[0.0, 0.0], [r, r], [0.0, 2 * r], [-r, r]])
+    body = _PolygonObject(Polygon(corners), L)
+    g, gth, gpose, gp, q = _polygon_element_rows(fg, th, pose, body)
+    near = np.flatnonzero(g < 0.003)
+    assert len(near) and np.any((q[near] > 0.0) & (q[near] < 1.0))
+    phi, r_nodes = fg.node_angles(th), fg.positions(th)
+    R = np.array([[np.cos(pose[2]), -np.sin(pose[2])], [np.sin(pose[2]), np.cos(pose[2])]])
+    vertices = body.local @ R.T + body.center0 + pose[:2]
+    normals = body.normals @ R.T
+
+    def outside(i, fractions):  # the outside function along element i's surface (L)
+        e = np.array([np.cos(th[i]), np.sin(th[i])])
+        n = np.array([-e[1], e[0]])
+        bow = 0.5 * fg.h * (phi[i + 1] - phi[i])
+        lift = fg.side * 0.5 * CFG.finger.thickness - fractions * (1 - fractions) * bow
+        pts = r_nodes[i] + fractions[:, None] * fg.h * e + lift[:, None] * n
+        return np.max(np.einsum("kmj,mj->km", pts[:, None, :] - vertices[None], normals), axis=1) / L
+
+    for i in near:  # a coarse search, then a fine one about its least (a corner's least is a kink)
+        coarse = np.linspace(0.0, 1.0, 2001)
+        at = coarse[np.argmin(outside(i, coarse))]
+        fine = np.linspace(max(at - 1e-3, 0.0), min(at + 1e-3, 1.0), 20001)
+        assert g[i] == pytest.approx(np.min(outside(i, fine)), abs=1e-10)
+    contact = near[np.argmin(g[near])]
+    tangent = np.array([np.cos(th[contact]), np.sin(th[contact])])
+    p_tangent = fg.h * tangent - (1.0 - 2.0 * q[contact]) * 0.5 * fg.h * np.diff(phi)[contact] * np.array(
+        [-tangent[1], tangent[0]]
+    )
+    off_normals = np.abs(gp[contact, 0] * normals[:, 1] - gp[contact, 1] * normals[:, 0]) / np.hypot(*gp[contact])
+    if touching == "corner":  # between the two sides' normals, and normal to the element's surface
+        assert np.min(off_normals) > 0.1
+        assert abs(gp[contact] @ p_tangent) <= 1e-9 * np.hypot(*gp[contact]) * fg.h
+    else:  # the flat side's normal
+        assert np.min(off_normals) <= 1e-12
+
+    def central(f, x, k):
+        step = 1e-6 * np.eye(len(x))[k]
+        return (f(x + step) - f(x - step)) / 2e-6
+
+    fd = np.column_stack([central(lambda t: _polygon_element_rows(fg, t, pose, body)[0], th, j) for j in range(40)])
+    assert np.max(np.abs(fd - gth)[near]) <= tol.GRIP_ELEMENT_GRADIENT * np.max(np.abs(gth[near]))
+    fd_pose = np.column_stack([central(lambda p: _polygon_element_rows(fg, th, p, body)[0], pose, j) for j in range(3)])
+    assert np.max(np.abs(fd_pose - gpose)[near]) <= tol.GRIP_ELEMENT_GRADIENT * np.max(np.abs(gpose[near]))
+
+
 @pytest.mark.slow
 def test_a_contact_between_nodes_converges_to_the_exact_grip():
     """The held Model 1 small circle (radius 1.29 mm) touches each finger at one point 0.07 mm from

@@ -187,6 +187,11 @@ EXACT_CONTACT_DISCRETE_REL = 2e-4
 """The discrete grip at 80 and 160 elements, Richardson-extrapolated at order 2, against the exact
 one on the default circle (measured +0.0019% in N_total, -0.0019% in the drive force, -0.0028% in
 the contact length; the 160-element values alone -0.81%, +0.10%, -0.15%)."""
+EXACT_POLYGON_DISCRETE_REL = 1e-3
+"""The discrete grip at 160 and 320 elements, Richardson-extrapolated at order 2, against the exact
+one on fig. 5.8's triangle (issue 12's 0.1%; measured +0.072% in N_total, +0.007% in the drive
+force, +0.094% and -0.065% in the contact lengths; the 320-element values alone -0.66%, -0.04%,
++0.27%, +0.25%)."""
 
 # The fingers' out-of-plane response (analytic.out_of_plane, issue 13).
 OUT_OF_PLANE_CLOSED_REL = 1e-9
