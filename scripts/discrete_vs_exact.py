@@ -1,4 +1,5 @@
-"""Print issue 12's cross-check: the discrete grip of every shipped case at 80, 160 and 320 elements
+"""Print issue 12's cross-check: the discrete grip of every shipped grip (each case at each of its
+preloads, the preload named where a case has several) at 80, 160 and 320 elements
 (SLSQP allowed 3000 iterations), extrapolated at its observed order where it converges monotonically,
 against the exact grip: N_total, contact lengths and drive force, limit / exact - 1 (the table of
 docs/validation.md); "order" is the one the extrapolation used (``metrics.extrapolate``: observed on
@@ -42,10 +43,11 @@ def main() -> int:
     for r in rows:
         e = r["exact"]
         ns = " / ".join(f"{x['N_total']:.6g}" if "error" not in x else "failed" for x in r["runs"])
+        where = f" ({1e3 * r['preload_m']:+.2f} mm)" if r["preloads"] > 1 else ""
         up = _cell(r.get("contact_upper_m"), e["contact_lengths_m"][0], 1e3)
         low = _cell(r.get("contact_lower_m"), e["contact_lengths_m"][1], 1e3)
         print(
-            f"| {r['case']} | {ns} | {_cell(r.get('N_total'), e['N_total'])} | {up} / {low} | "
+            f"| {r['case']}{where} | {ns} | {_cell(r.get('N_total'), e['N_total'])} | {up} / {low} | "
             f"{_cell(r.get('drive_force'), e['drive_force'])} | {r['runs'][-1]['seconds']:.0f} |"
         )
         for x, n in zip(r["runs"], r["elements"]):

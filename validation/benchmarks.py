@@ -136,12 +136,13 @@ DISCRETE_MAX_ITER = 3000
 
 
 def _discrete_runs(task) -> dict:
-    """One grip of ``discrete_convergence_cases``: (study name, case name, elements) -> its numbers."""
+    """One grip of ``discrete_convergence_cases``: (study name, case name, preload, elements) -> its
+    numbers."""
     from ..analytic.grip import GripSettings, solve_grip
     from .run import ideal_shape
     from .study import load_study
 
-    name, case_name, n = task
+    name, case_name, preload, n = task
     case = next(c for c in load_study(name).cases if c.name == case_name)
     _, shape = ideal_shape(case, *bend_lines(case.config))
     t = time.perf_counter()
@@ -149,7 +150,7 @@ def _discrete_runs(task) -> dict:
         g = solve_grip(
             case.config,
             shape,
-            case.preloads[0],
+            preload,
             case.friction,
             GripSettings(elements=n, max_iter=DISCRETE_MAX_ITER),
             hold_pose=case.pose == "held",
@@ -172,7 +173,7 @@ def discrete_convergence_cases(
     jobs: int | None = None,
     cases: tuple | None = None,
 ) -> list[dict]:
-    """Every case of the shipped ``studies`` (or those named in ``cases``) at its first preload: the
+    """Every grip (case and preload) of the shipped ``studies`` (or of the cases named in ``cases``): the
     discrete grip at ``elements`` (increasing; SLSQP up to DISCRETE_MAX_ITER iterations; on
     ``jobs`` workers), extrapolated at its observed order where it converges monotonically
     (``metrics.limit``), beside the exact grip: N_total (N), contact lengths (m), drive force (N)
@@ -196,19 +197,18 @@ def discrete_convergence_cases(
         known = {case.name for _, case in every}
         if unknown := [c for c in cases if c not in known]:
             raise ParameterError("cases", unknown, f"cases of the studies {tuple(studies)}: {sorted(known)}")
-    cases = [(name, case) for name, case in every if cases is None or case.name in cases]
-    tasks = [(name, case.name, n) for name, case in cases for n in elements]
+    grips = [(name, case, p) for name, case in every if cases is None or case.name in cases for p in case.preloads]
+    tasks = [(name, case.name, preload, n) for name, case, preload in grips for n in elements]
     runs = sweep(_discrete_runs, tasks, jobs=jobs)
     rows = []
-    for i, (name, case) in enumerate(cases):
+    for i, (name, case, preload) in enumerate(grips):
         _, shape = ideal_shape(case, *bend_lines(case.config))
-        exact = solve_grip(
-            case.config, shape, case.preloads[0], case.friction, hold_pose=case.pose == "held", method="exact"
-        )
+        exact = solve_grip(case.config, shape, preload, case.friction, hold_pose=case.pose == "held", method="exact")
         mine = runs[i * len(elements) : (i + 1) * len(elements)]
         row = {
             "case": case.name,
-            "preload_m": case.preloads[0],
+            "preloads": len(case.preloads),
+            "preload_m": preload,
             "elements": tuple(elements),
             "runs": mine,
             "exact": {
