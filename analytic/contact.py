@@ -298,6 +298,21 @@ class Ellipse:
             return np.hypot(uv[:, 0], uv[:, 1]) - float(self.semi_axes[0])
         return ellipse_signed_distance(uv[:, 0], uv[:, 1], *self.semi_axes)
 
+    def depth_inside(self, points) -> np.ndarray:
+        """``signed_distance`` where a point lies inside (negative), +inf where it does not: what a
+        search for penetration needs, without the outside points' orthogonal distances (an
+        ellipse's are iterative)."""
+        if self.kind == "circle":  # (its distance is closed-form)
+            d = self.signed_distance(points)
+            return np.where(d < 0.0, d, np.inf)
+        uv = self.local(points)
+        a, b = self.semi_axes
+        out = np.full(len(uv), np.inf)
+        inside = (uv[:, 0] / a) ** 2 + (uv[:, 1] / b) ** 2 < 1.0
+        if np.any(inside):
+            out[inside] = self.signed_distance(np.atleast_2d(points)[inside])
+        return out
+
     @property
     def kind(self) -> str:
         """ "circle" (equal semi-axes to 1e-12) or "ellipse"."""
@@ -412,6 +427,12 @@ class Polygon:
     def signed_distance(self, points) -> np.ndarray:
         closed = np.vstack([self.vertices, self.vertices[:1]])
         return polyline_signed_distance(points, closed)
+
+    def depth_inside(self, points) -> np.ndarray:
+        """``signed_distance`` where a point lies inside (negative), +inf where it does not
+        (``Ellipse.depth_inside``'s counterpart)."""
+        d = self.signed_distance(points)
+        return np.where(d < 0.0, d, np.inf)
 
     @property
     def centroid(self) -> np.ndarray:

@@ -1496,8 +1496,7 @@ class _Grip:
         found here, none in contact yet)."""
         s, X = samples
         surf = self._surface(fm, X)
-        held = self.outline.held(pose)
-        gap = held.signed_distance(surf.T * self.L) / self.L
+        gap = self.outline.held(pose).depth_inside(surf.T * self.L) / self.L
         out = []
         inside = gap < -GAP_TOL
         if not np.any(inside):
