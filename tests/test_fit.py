@@ -23,6 +23,25 @@ def test_ellipse_distance_is_the_orthogonal_distance():
         assert np.max(np.abs(ellipse_signed_distance_near(p[near, 0], p[near, 1], a, b) - r[near])) < tol.DISTANCE
 
 
+def test_the_depth_inside_is_the_signed_distance_of_the_inside_points():
+    """``depth_inside`` (the penetration search's distances) is ``signed_distance`` where that is
+    negative and +inf elsewhere, for a turned ellipse, a circle and a polygon."""
+    from leafgrip.analytic.contact import Polygon
+
+    rng = np.random.default_rng(5)
+    points = rng.uniform(-0.4, 0.4, (3000, 2))
+    shapes = (
+        Ellipse((0.02, -0.01), (0.3, 0.12), 0.7),
+        Ellipse((0.02, -0.01), (0.2, 0.2)),
+        Polygon(np.array([[-0.2, -0.1], [0.25, -0.15], [0.1, 0.3]])),
+    )
+    for shape in shapes:
+        d, depth = shape.signed_distance(points), shape.depth_inside(points)
+        inside = d < 0.0
+        assert 0 < np.count_nonzero(inside) < len(points)
+        assert np.array_equal(depth[inside], d[inside]) and np.all(np.isinf(depth[~inside]))
+
+
 def test_contact_length_of_a_line_tangent_to_a_circle():
     """Surface y = r over a circle of radius r: in contact where sqrt(x^2 + r^2) - r <= delta_c, i.e.
     over a length 2 sqrt(2 r delta_c + delta_c^2); the other finger (y = -2r) touches nothing."""
