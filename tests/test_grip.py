@@ -293,9 +293,8 @@ def test_held_triangle_keeps_its_pose_and_the_holder_takes_the_rest(fig58):
     from leafgrip.analytic.rollover import grip_rollover
 
     cfg, tri, preload = fig58
-    s = GripSettings(
-        elements=40
-    )  # (at 20 the lower finger loses its contact and SLSQP ends the +-eps grips at its iteration limit)
+    # (at 20 elements the lower finger loses its contact and SLSQP ends the +-eps grips at its iteration limit)
+    s = GripSettings(elements=40)
     g = solve_grip(cfg, tri, preload, settings=s, hold_pose=True, method="discrete")
     assert g.loaded and g.kkt_residual <= s.kkt_tol
     assert g.object_pose == pytest.approx((*tri.centroid, 0.0), abs=1e-15)
