@@ -80,6 +80,20 @@ def test_normal_force_converges_at_second_order(circle):
     assert ratio >= tol.GRIP_CONVERGENCE_RATIO, n
 
 
+def _assert_row_gradients(rows, th, pose, gth, gpose, near):
+    """Contact rows' gradients (theta and pose) against central differences (step 1e-6) on the rows
+    ``near`` contact, relative to the largest."""
+
+    def central(f, x, k):
+        step = 1e-6 * np.eye(len(x))[k]
+        return (f(x + step) - f(x - step)) / 2e-6
+
+    fd = np.column_stack([central(lambda t: rows(t, pose), th, j) for j in range(len(th))])
+    assert np.max(np.abs(fd - gth)[near]) <= tol.GRIP_ELEMENT_GRADIENT * np.max(np.abs(gth[near]))
+    fd_pose = np.column_stack([central(lambda p: rows(th, p), pose, j) for j in range(3)])
+    assert np.max(np.abs(fd_pose - gpose)[near]) <= tol.GRIP_ELEMENT_GRADIENT * np.max(np.abs(gpose[near]))
+
+
 def test_an_element_meets_the_ellipse_anywhere_along_it():
     """The constraint of an element on an ellipse is the least of its implicit function along the
     element's bowed surface (dense sampling gives the same), with gradients that finite
@@ -116,14 +130,7 @@ def test_an_element_meets_the_ellipse_anywhere_along_it():
         least = np.min((u / shape.semi_axes[0]) ** 2 + (v / shape.semi_axes[1]) ** 2 - 1.0)
         assert g[i] == pytest.approx(least, abs=1e-9 * (1.0 + abs(least)))
 
-    def central(f, x, k):
-        step = 1e-6 * np.eye(len(x))[k]
-        return (f(x + step) - f(x - step)) / 2e-6
-
-    fd = np.column_stack([central(lambda t: _element_rows(fg, t, pose, shape)[0], th, j) for j in range(40)])
-    assert np.max(np.abs(fd - gth)[near]) <= tol.GRIP_ELEMENT_GRADIENT * np.max(np.abs(gth[near]))
-    fd_pose = np.column_stack([central(lambda p: _element_rows(fg, th, p, shape)[0], pose, j) for j in range(3)])
-    assert np.max(np.abs(fd_pose - gpose)[near]) <= tol.GRIP_ELEMENT_GRADIENT * np.max(np.abs(gpose[near]))
+    _assert_row_gradients(lambda t, p: _element_rows(fg, t, p, shape)[0], th, pose, gth, gpose, near)
 
 
 @pytest.mark.parametrize("touching", ["side", "corner"])
@@ -183,14 +190,7 @@ def test_an_element_meets_a_polygon_anywhere_along_it(touching):
     else:  # the flat side's normal
         assert np.min(off_normals) <= 1e-12
 
-    def central(f, x, k):
-        step = 1e-6 * np.eye(len(x))[k]
-        return (f(x + step) - f(x - step)) / 2e-6
-
-    fd = np.column_stack([central(lambda t: _polygon_element_rows(fg, t, pose, body)[0], th, j) for j in range(40)])
-    assert np.max(np.abs(fd - gth)[near]) <= tol.GRIP_ELEMENT_GRADIENT * np.max(np.abs(gth[near]))
-    fd_pose = np.column_stack([central(lambda p: _polygon_element_rows(fg, th, p, body)[0], pose, j) for j in range(3)])
-    assert np.max(np.abs(fd_pose - gpose)[near]) <= tol.GRIP_ELEMENT_GRADIENT * np.max(np.abs(gpose[near]))
+    _assert_row_gradients(lambda t, p: _polygon_element_rows(fg, t, p, body)[0], th, pose, gth, gpose, near)
 
 
 @pytest.mark.slow
