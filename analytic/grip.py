@@ -368,7 +368,7 @@ def _polygon_element_rows(fg: "_Finger", th, pose, body: "_PolygonObject"):
     rows = np.arange(N)
     q, Gq = Q[rows, best], G[rows, best]
     order = np.argsort(-Gq, axis=1)
-    s1, s2 = order[:, 0], order[:, 1] if m > 1 else order[:, 0]
+    s1, s2 = order[:, 0], order[:, 1]  # (a Polygon has three sides or more)
     g1, g2 = Gq[rows, s1], Gq[rows, s2]
     d1, d2 = b[rows, s1] + 2.0 * c[rows, s1] * q, b[rows, s2] + 2.0 * c[rows, s2] * q
     corner = (g1 - g2 <= 1e-12 * body.length) & (d1 * d2 < 0.0)
